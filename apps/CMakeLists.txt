@@ -1,0 +1,8 @@
+add_executable(nrg_cli
+  nrg/main.cpp
+  nrg/cli_common.cpp
+  nrg/cmd_info.cpp
+)
+set_target_properties(nrg_cli PROPERTIES OUTPUT_NAME nrg RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(nrg_cli PRIVATE nrg::nrg CLI11::CLI11)
+nrg_set_warnings(nrg_cli)

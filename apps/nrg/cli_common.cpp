@@ -1,0 +1,52 @@
+#include "cli_common.h"
+
+#include "nrg/core/errors.h"
+
+#include <unistd.h>
+
+#include <iostream>
+
+namespace nrg::cli {
+
+namespace {
+bool stderrIsTty() { return ::isatty(STDERR_FILENO) == 1; }
+}  // namespace
+
+void Console::note(const std::string& message) const {
+  if (!g_.quiet) std::cerr << message << '\n';
+}
+
+void Console::detail(const std::string& message) const {
+  if (g_.verbose && !g_.quiet) std::cerr << message << '\n';
+}
+
+void Console::progress(const std::string& message) const {
+  if (!g_.quiet && stderrIsTty()) std::cerr << "\r\033[K" << message << std::flush;
+}
+
+void Console::endProgress() const {
+  if (!g_.quiet && stderrIsTty()) std::cerr << "\r\033[K" << std::flush;
+}
+
+int runCommand(const Command& body) {
+  try {
+    return body();
+  } catch (const InvalidInputError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return kBadInput;
+  } catch (const IoError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return kBadInput;
+  } catch (const Error& e) {
+    std::cerr << "internal error: " << e.what() << '\n';
+    return kInternal;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "internal error: out of memory\n";
+    return kInternal;
+  } catch (const std::exception& e) {
+    std::cerr << "internal error: " << e.what() << '\n';
+    return kInternal;
+  }
+}
+
+}  // namespace nrg::cli

@@ -1,0 +1,44 @@
+// Shared pieces of the nrg command-line tool: global flags, console output, exit codes.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+
+namespace nrg::cli {
+
+/// Exit codes: 0 success, 1 internal failure, 2 bad input (including bad command lines).
+enum ExitCode : int { kOk = 0, kInternal = 1, kBadInput = 2 };
+
+/// Flags every subcommand shares.
+struct GlobalOptions {
+  bool quiet = false;    ///< only results and errors
+  bool verbose = false;  ///< extra diagnostics on stderr
+};
+
+/// Messages to stderr, honouring --quiet and --verbose; progress only when stderr is a TTY.
+class Console {
+ public:
+  explicit Console(const GlobalOptions& g) : g_(g) {}
+  /// A note for the user (suppressed by --quiet).
+  void note(const std::string& message) const;
+  /// A detail shown only with --verbose.
+  void detail(const std::string& message) const;
+  /// A progress line, only on a TTY and not with --quiet; overwritten by the next one.
+  void progress(const std::string& message) const;
+  /// Clears a pending progress line.
+  void endProgress() const;
+
+ private:
+  const GlobalOptions& g_;
+};
+
+/// A subcommand body: returns the exit code. It may throw nrg errors; run() maps them.
+using Command = std::function<int()>;
+
+/// Runs a subcommand body, mapping exceptions to messages on stderr and exit codes:
+/// InvalidInputError / TopologyError / IoError → 2, anything else → 1.
+int runCommand(const Command& body);
+
+}  // namespace nrg::cli

@@ -1,0 +1,12 @@
+// Registration of the nrg subcommands. Each adds itself to the app, parses into its own
+// Settings, and sets `*selected` to the body to run.
+#pragma once
+
+#include "cli_common.h"
+
+namespace nrg::cli {
+
+/// `nrg info [MESH] [--json]`.
+void registerInfo(CLI::App& app, const GlobalOptions& global, Command* selected);
+
+}  // namespace nrg::cli

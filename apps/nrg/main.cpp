@@ -1,0 +1,27 @@
+// nrg: near-regular structure discovery on triangle meshes (Huang, Guibas & Mitra, TOG 2014).
+#include "cli_common.h"
+#include "commands.h"
+
+#include <iostream>
+
+int main(int argc, char** argv) {
+  using namespace nrg::cli;
+  CLI::App app{"nrg: near-regular structure discovery on triangle meshes", "nrg"};
+  app.set_version_flag("--version", std::string("nrg ") + NRG_VERSION);
+  app.require_subcommand(1);
+  app.fallthrough();
+  GlobalOptions global;
+  app.add_flag("-q,--quiet", global.quiet, "Print only results and errors");
+  app.add_flag("-v,--verbose", global.verbose, "Print extra diagnostics on stderr");
+
+  Command selected;
+  registerInfo(app, global, &selected);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kOk : kBadInput;
+  }
+  return runCommand(selected);
+}

@@ -1,0 +1,20 @@
+# The nrg library. One static library; CGAL stays inside mesh_io.cpp (and, later, the oracle
+# and parameterization .cpp files).
+add_library(nrg STATIC
+  nrg/core/atomic_file.cpp
+  nrg/mesh/geometry.cpp
+  nrg/mesh/mesh.cpp
+  nrg/mesh/mesh_file_check.cpp
+  nrg/mesh/mesh_io.cpp
+  nrg/mesh/mesh_summary.cpp
+  nrg/mesh/procedural_shapes.cpp
+  nrg/mesh/topology.cpp
+  nrg/mesh/validation.cpp
+)
+add_library(nrg::nrg ALIAS nrg)
+target_include_directories(nrg PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nrg
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE CGAL::CGAL)
+target_compile_definitions(nrg PUBLIC NRG_VERSION="${PROJECT_VERSION}")
+nrg_set_warnings(nrg)

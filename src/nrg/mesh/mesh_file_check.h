@@ -1,0 +1,33 @@
+// A structural check of mesh file contents, run before the parser. It classifies a broken file
+// (empty, truncated, garbage, non-finite coordinates, out-of-range indices) and names the line or
+// element, which the parsers themselves cannot say. It also shields the parser from declared
+// counts that the file cannot hold.
+#pragma once
+
+#include "nrg/mesh/polygon_soup.h"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace nrg {
+
+/// What is wrong with a file's contents.
+enum class FileProblem { Empty, Truncated, Garbage, NonFiniteCoordinate, IndexOutOfRange };
+
+/// The result of checkMeshFile().
+struct FileCheck {
+  std::optional<FileProblem> problem;  ///< empty when the structure is sound
+  std::string message;                 ///< what and where (line or element), when problem is set
+  std::int64_t declaredVertices = -1;  ///< vertex count the file declares or holds, -1 if unknown
+  std::int64_t declaredFaces = -1;     ///< face count the file declares or holds, -1 if unknown
+};
+
+/// Checks the bytes of a mesh file of the given format without building anything.
+[[nodiscard]] FileCheck checkMeshFile(std::string_view bytes, MeshFormat format);
+
+/// Stable snake_case code of a problem ("empty_file", "truncated_file", ...).
+[[nodiscard]] const char* problemCode(FileProblem problem);
+
+}  // namespace nrg

@@ -1,0 +1,61 @@
+// Reading (OBJ, PLY, OFF, STL through CGAL's polygon-soup readers) and writing (OBJ, PLY, OFF) of
+// triangle meshes, with validation and atomic output.
+#pragma once
+
+#include "nrg/mesh/mesh.h"
+#include "nrg/mesh/polygon_soup.h"
+#include "nrg/mesh/validation.h"
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace nrg {
+
+/// The format implied by a file name's extension (case-insensitive). Throws InvalidInputError
+/// for an unknown extension.
+[[nodiscard]] MeshFormat formatFromPath(const std::string& path);
+
+/// Parses mesh file contents into a polygon soup. `source` names the input in messages.
+/// Throws InvalidInputError for an empty, truncated or garbage file, non-finite coordinates or
+/// out-of-range ids, with the line or element concerned.
+[[nodiscard]] PolygonSoup parsePolygonSoup(std::string_view bytes, MeshFormat format, const std::string& source);
+
+/// Reads a mesh file into a polygon soup (format from the extension). Throws IoError when the
+/// file cannot be read, and InvalidInputError as parsePolygonSoup().
+[[nodiscard]] PolygonSoup readPolygonSoup(const std::string& path);
+
+/// A validated mesh read from a file, with its report and the maps to the file's own ids.
+struct LoadedMesh {
+  Mesh mesh;
+  ValidationReport report;
+  std::vector<int> inputVertex;  ///< mesh vertex → vertex id in the file
+  std::vector<int> inputFace;    ///< mesh face → face (polygon) id in the file
+};
+
+/// Reads and validates a mesh file. Throws IoError, InvalidInputError or TopologyError (with every
+/// error finding in the message) when the file cannot give a valid mesh.
+[[nodiscard]] LoadedMesh loadMesh(const std::string& path, const MeshBuildOptions& options = {});
+
+/// An RGB colour, 0–255 per channel.
+using Rgb = std::array<std::uint8_t, 3>;
+
+/// Options of writeMesh().
+struct MeshWriteOptions {
+  std::vector<Rgb> vertexColors;  ///< empty, or one per vertex (PLY only)
+  std::vector<Rgb> faceColors;    ///< empty, or one per face (PLY only)
+  bool binary = true;             ///< PLY: binary little-endian (true) or ASCII
+};
+
+/// Writes positions and triangles in the format of the path's extension (obj, ply, off),
+/// atomically, with 17 significant digits so that doubles round-trip exactly. Throws IoError, or
+/// InvalidInputError for an unsupported extension or colour arrays of the wrong size.
+void writeMesh(const std::string& path, const Positions& V, const Faces& F, const MeshWriteOptions& options = {});
+
+/// Writes a Mesh; see the overload above.
+void writeMesh(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options = {});
+
+}  // namespace nrg

@@ -1,1 +1,30 @@
 include(GoogleTest)
+
+# Test helpers shared by the suites.
+add_library(nrg_test_support INTERFACE)
+target_include_directories(nrg_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(nrg_test_support INTERFACE
+  NRG_DATA_DIR="${NRG_DATA_DIR}"
+  NRG_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+function(nrg_add_test_suite name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE nrg::nrg nrg_test_support GTest::gtest GTest::gtest_main)
+  nrg_set_warnings(${name})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+nrg_add_test_suite(test_mesh
+  mesh/fuzz_regression_test.cpp
+  mesh/geometry_test.cpp
+  mesh/mesh_io_test.cpp
+  mesh/mesh_test.cpp
+  mesh/real_data_test.cpp
+  mesh/topology_test.cpp
+  mesh/validation_test.cpp
+)
+
+nrg_add_test_suite(test_cli cli/cli_test.cpp)
+target_compile_definitions(test_cli PRIVATE NRG_CLI="$<TARGET_FILE:nrg_cli>")
+add_dependencies(test_cli nrg_cli)

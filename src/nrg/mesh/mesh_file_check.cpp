@@ -388,6 +388,7 @@ FileCheck checkPly(std::string_view bytes) {
   std::vector<PlyElement> elements;
   while (reader.next(l, false)) {
     if (l.binary) return fail(FileProblem::Garbage, lineRef(l) + ": binary data inside the PLY header");
+    if (l.last && !l.endsNewline) return fail(FileProblem::Truncated, "the file ends inside the PLY header");
     if (l.tokens.empty()) continue;
     const std::string_view key = l.tokens[0];
     if (key == "end_header") {

@@ -308,7 +308,10 @@ MeshBuildResult buildMesh(const PolygonSoup& soup, const std::string& source, co
   auto tailOf = [&](int h) { return good[h / 3].v[h % 3]; };
 
   FindingBuilder nmEdge("non_manifold_edge", Severity::Error, lim);
-  std::vector<std::pair<int, int>> pairs;  // manifold interior edges (h0, h1)
+  struct EdgePair {
+    int h0, h1, lo, hi;  // the two halfedges of a manifold interior edge, and its end vertices
+  };
+  std::vector<EdgePair> pairs;
   for (std::size_t i = 0; i < uses.size();) {
     std::size_t j = i;
     while (j < uses.size() && uses[j].lo == uses[i].lo && uses[j].hi == uses[i].hi) ++j;
@@ -318,7 +321,7 @@ MeshBuildResult buildMesh(const PolygonSoup& soup, const std::string& source, co
       nmEdge.add(good[uses[i].h / 3].polygon, "edge (" + std::to_string(uses[i].lo) + ", " + std::to_string(uses[i].hi) +
                                                   ") is shared by " + std::to_string(j - i) + " faces (" + faces + ")");
     } else if (j - i == 2) {
-      pairs.emplace_back(uses[i].h, uses[i + 1].h);
+      pairs.push_back({uses[i].h, uses[i + 1].h, uses[i].lo, uses[i].hi});
     }
     i = j;
   }
@@ -327,7 +330,7 @@ MeshBuildResult buildMesh(const PolygonSoup& soup, const std::string& source, co
 
   // Orientation: propagate a consistent orientation across manifold edges.
   std::vector<std::vector<std::pair<int, bool>>> adj(static_cast<std::size_t>(nt));  // (neighbour, same direction)
-  for (const auto& [h0, h1] : pairs) {
+  for (const auto& [h0, h1, lo, hi] : pairs) {
     const bool same = tailOf(h0) == tailOf(h1);
     adj[h0 / 3].emplace_back(h1 / 3, same);
     adj[h1 / 3].emplace_back(h0 / 3, same);
@@ -390,9 +393,9 @@ MeshBuildResult buildMesh(const PolygonSoup& soup, const std::string& source, co
       }
       return -1;
     };
-    for (const auto& [h0, h1] : pairs) {
+    for (const auto& [h0, h1, lo, hi] : pairs) {
       const int t0 = h0 / 3, t1 = h1 / 3;
-      for (const int v : {tailOf(h0), good[t0].v[(h0 % 3 + 1) % 3]}) {
+      for (const int v : {lo, hi}) {
         const int c0 = corner(t0, v), c1 = corner(t1, v);
         if (c0 >= 0 && c1 >= 0) dsu.unite(c0, c1);
       }

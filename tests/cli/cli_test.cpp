@@ -1,0 +1,114 @@
+// The nrg binary end to end: exit codes, JSON keys, messages on bad input.
+#include "nrg/core/atomic_file.h"
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+namespace nrg {
+namespace {
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+CliRun run(const std::string& args) {
+  test::TempDir dir;
+  const std::string outFile = dir.file("out"), errFile = dir.file("err");
+  const std::string cmd = std::string(NRG_CLI) + " " + args + " >" + outFile + " 2>" + errFile;
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = readFileBytes(outFile);
+  r.err = readFileBytes(errFile);
+  return r;
+}
+
+TEST(Cli, VersionAndHelp) {
+  const CliRun v = run("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.out.find("nrg "), std::string::npos);
+  const CliRun h = run("--help");
+  EXPECT_EQ(h.code, 0);
+  EXPECT_NE(h.out.find("info"), std::string::npos);
+  EXPECT_EQ(run("info --help").code, 0);
+}
+
+TEST(Cli, BadCommandLinesExitWithTwo) {
+  EXPECT_EQ(run("").code, 2);
+  EXPECT_EQ(run("frobnicate").code, 2);
+  EXPECT_EQ(run("info --no-such-flag").code, 2);
+}
+
+TEST(Cli, InfoOnTheDemoSurface) {
+  const CliRun r = run("info --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"vertices", "edges", "faces", "components", "boundary_loops", "genus", "mean_edge_length",
+                          "bbox", "findings"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["genus"], 1);
+  EXPECT_EQ(j["components"], 1);
+  EXPECT_NE(r.err.find("built-in demo"), std::string::npos);
+  EXPECT_EQ(run("--quiet info").err, "");
+}
+
+TEST(Cli, InfoJsonOnAFile) {
+  test::TempDir dir;
+  test::writeBytes(dir.file("sq.off"), "OFF\n5 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 4 4\n3 0 1 2\n3 0 2 3\n");
+  const CliRun r = run("info " + dir.file("sq.off") + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["vertices"], 4);
+  EXPECT_EQ(j["edges"], 5);
+  EXPECT_EQ(j["faces"], 2);
+  EXPECT_EQ(j["boundary_loops"], 1);
+  EXPECT_EQ(j["genus"], 0);
+  EXPECT_DOUBLE_EQ(j["bbox"]["max"][0].get<double>(), 1.0);
+  ASSERT_EQ(j["findings"].size(), 1u);
+  EXPECT_EQ(j["findings"][0]["code"], "isolated_vertices");
+}
+
+TEST(Cli, EveryBadInputClassExitsWithTwoAndAClearMessage) {
+  test::TempDir dir;
+  struct Case {
+    const char* name;
+    std::string content;
+    const char* expected;
+  };
+  const Case cases[] = {
+      {"empty.off", "", "empty file"},
+      {"trunc.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n", "truncated file"},
+      {"garbage.obj", "hello there\n", "not a valid mesh file"},
+      {"nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n", "non-finite"},
+      {"range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 5\n", "refers to vertex 5"},
+      {"degenerate.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n", "degenerate"},
+      {"duplicate.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 1 2 0\n", "duplicate"},
+      {"nmedge.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n", "non-manifold edge"},
+      {"nmvertex.off", "OFF\n5 2 0\n0 0 0\n1 0 0\n1 1 0\n-1 0 0\n-1 -1 0\n3 0 1 2\n3 0 3 4\n", "non-manifold vert"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    test::writeBytes(dir.file(c.name), c.content);
+    const CliRun r = run("info " + dir.file(c.name));
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(c.name), std::string::npos) << "the message should name the file: " << r.err;
+  }
+  const CliRun missing = run("info " + dir.file("missing.obj"));
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("cannot open"), std::string::npos);
+  const CliRun invalidJson = run("info " + dir.file("duplicate.off") + " --json");
+  EXPECT_EQ(invalidJson.code, 2);
+  EXPECT_EQ(nlohmann::json::parse(invalidJson.out)["valid"], false);
+}
+
+}  // namespace
+}  // namespace nrg

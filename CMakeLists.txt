@@ -41,7 +41,9 @@ if(NRG_BUILD_FUZZ)
 endif()
 
 add_subdirectory(src)
-add_subdirectory(apps)
+if(NOT NRG_BUILD_FUZZ)
+  add_subdirectory(apps)
+endif()
 
 if(NRG_BUILD_TESTS OR NRG_BUILD_FUZZ)
   enable_testing()

@@ -15,6 +15,8 @@ struct RealMesh {
   int vertices, faces, genus, boundaryLoops;
 };
 
+void PrintTo(const RealMesh& m, std::ostream* os) { *os << m.file; }
+
 class RealData : public ::testing::TestWithParam<RealMesh> {};
 
 TEST_P(RealData, ReadsWithExpectedCounts) {

@@ -42,30 +42,29 @@ bool isBinaryByte(unsigned char ch) {
 struct Line {
   std::size_t number = 0;
   std::vector<std::string_view> tokens;
-  bool last = false;          ///< no complete line follows
-  bool endsNewline = true;    ///< the line ends with '\n' (false only for the final line)
-  bool binary = false;        ///< the line holds control bytes
+  bool last = false;           ///< no complete line follows
+  bool endsNewline = true;     ///< the line ends with '\n' (false only for the final line)
+  bool binary = false;         ///< the line holds control bytes
+  bool inlineComment = false;  ///< a '#' after data (the parsers do not accept it)
 };
 
 class LineReader {
  public:
   explicit LineReader(std::string_view text) : text_(text) {}
 
-  /// Next line (comments after '#' removed when stripComments), or false at the end of input.
-  bool next(Line& line, bool stripComments) {
+  /// Next line, or false at the end of input. With `comments`, a line whose first token starts
+  /// with '#' is empty, and a later token starting with '#' sets inlineComment.
+  bool next(Line& line, bool comments) {
     if (pos_ >= text_.size()) return false;
     std::size_t end = text_.find('\n', pos_);
     line.endsNewline = end != std::string_view::npos;
     if (!line.endsNewline) end = text_.size();
-    std::string_view s = text_.substr(pos_, end - pos_);
+    const std::string_view s = text_.substr(pos_, end - pos_);
     pos_ = end + 1;
     line.number = ++number_;
     line.last = pos_ >= text_.size();
     line.binary = std::any_of(s.begin(), s.end(), [](char c) { return isBinaryByte(static_cast<unsigned char>(c)); });
-    if (stripComments) {
-      const std::size_t hash = s.find('#');
-      if (hash != std::string_view::npos) s = s.substr(0, hash);
-    }
+    line.inlineComment = false;
     line.tokens.clear();
     std::size_t i = 0;
     while (i < s.size()) {
@@ -75,12 +74,20 @@ class LineReader {
       if (j > i) line.tokens.push_back(s.substr(i, j - i));
       i = j;
     }
+    if (comments && !line.tokens.empty()) {
+      if (line.tokens[0].front() == '#') {
+        line.tokens.clear();
+      } else {
+        line.inlineComment = std::any_of(line.tokens.begin(), line.tokens.end(),
+                                         [](std::string_view t) { return t.find('#') != std::string_view::npos; });
+      }
+    }
     return true;
   }
 
-  /// Next line with at least one token.
-  bool nextNonEmpty(Line& line, bool stripComments) {
-    while (next(line, stripComments)) {
+  /// Next line with at least one token (or binary bytes).
+  bool nextNonEmpty(Line& line, bool comments) {
+    while (next(line, comments)) {
       if (line.binary || !line.tokens.empty()) return true;
     }
     return false;
@@ -152,33 +159,45 @@ std::optional<FileCheck> checkCoordinates(const Line& l, std::size_t first, std:
 // ---------------------------------------------------------------------------------------- OFF
 
 FileCheck checkOff(std::string_view bytes) {
+  // CGAL's OFF scanner is token-based and trusts the layout (it sizes per-vertex colour buffers
+  // from the header), so this check insists on one record per line with a consistent layout.
   LineReader reader(bytes);
   Line l;
+  auto inlineComment = [&]() {
+    return fail(FileProblem::Garbage, lineRef(l) + ": comments must be on lines of their own in OFF files");
+  };
   if (!reader.nextNonEmpty(l, true)) return fail(FileProblem::Empty, "the file holds only comments");
   if (l.binary) return fail(FileProblem::Garbage, lineRef(l) + ": binary data where the OFF header should be");
-  std::string_view magic = l.tokens[0];
-  std::size_t countStart = 1;
+  if (l.inlineComment) return inlineComment();
+  const std::string_view magic = l.tokens[0];
   if (magic.size() < 3 || magic.substr(magic.size() - 3) != "OFF") {
     return fail(FileProblem::Garbage, lineRef(l) + ": expected the OFF header keyword, found " + quoted(magic));
   }
   const std::string_view prefix = magic.substr(0, magic.size() - 3);
-  if (prefix.find('4') != std::string_view::npos || prefix.find('n') != std::string_view::npos) {
+  const bool texture = prefix.starts_with("ST");
+  std::string_view rest = texture ? prefix.substr(2) : prefix;
+  const bool colour = rest.starts_with("C");
+  if (colour) rest.remove_prefix(1);
+  const bool normal = rest.starts_with("N");
+  if (normal) rest.remove_prefix(1);
+  if (!rest.empty()) {
     return fail(FileProblem::Garbage, lineRef(l) + ": the OFF variant " + quoted(magic) +
-                                          " (not 3-D) is not supported; convert to plain OFF");
+                                          " is not supported; use OFF, COFF, NOFF, CNOFF or STOFF");
   }
   if (l.tokens.size() > 1 && l.tokens[1] == "BINARY") {
     return fail(FileProblem::Garbage, lineRef(l) + ": binary OFF is not supported; convert to ASCII OFF or PLY");
   }
-  if (l.tokens.size() <= countStart) {
+  std::size_t countStart = 1;
+  if (l.tokens.size() == 1) {
     if (!reader.nextNonEmpty(l, true)) return fail(FileProblem::Truncated, "the file ends after the OFF keyword");
+    if (l.inlineComment) return inlineComment();
     countStart = 0;
   }
   std::int64_t nv = 0, nf = 0, ne = 0;
-  if (l.tokens.size() < countStart + 2 || !parseInt(l.tokens[countStart], nv) ||
-      !parseInt(l.tokens[countStart + 1], nf) ||
-      (l.tokens.size() > countStart + 2 && !parseInt(l.tokens[countStart + 2], ne)) || nv < 0 || nf < 0) {
+  if (l.tokens.size() != countStart + 3 || !parseInt(l.tokens[countStart], nv) ||
+      !parseInt(l.tokens[countStart + 1], nf) || !parseInt(l.tokens[countStart + 2], ne) || nv < 0 || nf < 0) {
     if (l.last && !l.endsNewline) return fail(FileProblem::Truncated, lineRef(l) + ": the file ends inside the OFF counts");
-    return fail(FileProblem::Garbage, lineRef(l) + ": expected the vertex, face and edge counts of the OFF header");
+    return fail(FileProblem::Garbage, lineRef(l) + ": expected the three OFF counts (vertices, faces, edges)");
   }
   // Each record needs at least 6 bytes ("0 0 0\n", "3 0 1 2\n"): reject impossible counts early.
   const auto remaining = static_cast<std::int64_t>(bytes.size() - reader.position());
@@ -187,20 +206,37 @@ FileCheck checkOff(std::string_view bytes) {
                                             std::to_string(nf) + " faces, more than the " +
                                             std::to_string(remaining) + " remaining bytes can hold");
   }
+  const std::size_t base = 3 + (normal ? 3 : 0) + (texture ? 2 : 0);
+  std::size_t layout = 0;  // the token count of every vertex line, set by the first
   for (std::int64_t v = 0; v < nv; ++v) {
     if (!reader.nextNonEmpty(l, true)) {
       return fail(FileProblem::Truncated, "the header declares " + std::to_string(nv) +
                                               " vertices but the file ends after " + std::to_string(v));
     }
     if (l.binary) return fail(FileProblem::Garbage, lineRef(l) + ": binary data inside the vertex list");
-    if (l.tokens.size() < 3) {
-      if (l.last && !l.endsNewline) {
+    if (l.inlineComment) return inlineComment();
+    const bool cut = l.last && !l.endsNewline;
+    const std::size_t n = l.tokens.size();
+    const bool validCount = colour ? (n == base + 3 || n == base + 4 || n == base + 1) : n == base;
+    if (!validCount || (layout != 0 && n != layout)) {
+      if (cut && n < base + (colour ? 3 : 0)) {
         return fail(FileProblem::Truncated, lineRef(l) + ": the file ends inside vertex " + std::to_string(v));
       }
-      return fail(FileProblem::Garbage, lineRef(l) + ": vertex " + std::to_string(v) + " has " +
-                                            std::to_string(l.tokens.size()) + " coordinates instead of 3");
+      return fail(FileProblem::Garbage, lineRef(l) + ": vertex " + std::to_string(v) + " has " + std::to_string(n) +
+                                            " values; a " + std::string(magic) + " vertex line has " +
+                                            (layout != 0 ? std::to_string(layout)
+                                                         : std::to_string(base) + (colour ? " plus 1, 3 or 4 colour values" : "")));
     }
+    layout = n;
     if (auto bad = checkCoordinates(l, 0, v)) return *bad;
+    for (std::size_t k = 3; k < n; ++k) {
+      double x = 0;
+      if (parseDouble(l.tokens[k], x) != Num::Ok || (colour && k >= base && (x < 0 || x > 255))) {
+        if (cut && k + 1 == n) return fail(FileProblem::Truncated, lineRef(l) + ": the file ends inside vertex " + std::to_string(v));
+        return fail(FileProblem::Garbage, lineRef(l) + ": vertex " + std::to_string(v) + " has the bad value " +
+                                              quoted(l.tokens[k]));
+      }
+    }
   }
   for (std::int64_t f = 0; f < nf; ++f) {
     if (!reader.nextNonEmpty(l, true)) {
@@ -208,25 +244,36 @@ FileCheck checkOff(std::string_view bytes) {
                                               " faces but the file ends after " + std::to_string(f));
     }
     if (l.binary) return fail(FileProblem::Garbage, lineRef(l) + ": binary data inside the face list");
+    if (l.inlineComment) return inlineComment();
+    const bool cut = l.last && !l.endsNewline;
     std::int64_t n = 0;
-    if (!parseInt(l.tokens[0], n) || n < 0) {
+    if (!parseInt(l.tokens[0], n) || n < 0 || n > 100000) {
       return fail(FileProblem::Garbage, lineRef(l) + ": face " + std::to_string(f) +
                                             " should start with its corner count, found " + quoted(l.tokens[0]));
     }
-    if (static_cast<std::int64_t>(l.tokens.size()) < n + 1) {
-      if (l.last && !l.endsNewline) {
+    const auto given = static_cast<std::int64_t>(l.tokens.size()) - 1;
+    const std::int64_t extra = given - n;
+    if (extra < 0 || extra == 2 || extra > 4) {
+      if (cut && extra < 0) {
         return fail(FileProblem::Truncated, lineRef(l) + ": the file ends inside face " + std::to_string(f));
       }
       return fail(FileProblem::Garbage, lineRef(l) + ": face " + std::to_string(f) + " declares " +
-                                            std::to_string(n) + " corners but lists " +
-                                            std::to_string(l.tokens.size() - 1));
+                                            std::to_string(n) + " corners but the line has " + std::to_string(given) +
+                                            " values (corners plus 0, 1, 3 or 4 colour values)");
     }
-    for (std::int64_t k = 1; k <= n; ++k) {
+    for (std::int64_t k = 1; k <= given; ++k) {
+      const std::string_view t = l.tokens[static_cast<std::size_t>(k)];
+      if (k > n) {
+        double x = 0;
+        if (parseDouble(t, x) != Num::Ok || x < 0 || x > 255) {
+          return fail(FileProblem::Garbage, lineRef(l) + ": face " + std::to_string(f) + " has the bad colour value " + quoted(t));
+        }
+        continue;
+      }
       std::int64_t id = 0;
-      if (!parseInt(l.tokens[static_cast<std::size_t>(k)], id)) {
+      if (!parseInt(t, id)) {
         return fail(FileProblem::Garbage, lineRef(l) + ": face " + std::to_string(f) + " has the vertex id " +
-                                              quoted(l.tokens[static_cast<std::size_t>(k)]) +
-                                              ", which is not an integer");
+                                              quoted(t) + ", which is not an integer");
       }
       if (id < 0 || id >= nv) {
         return fail(FileProblem::IndexOutOfRange,
@@ -255,6 +302,9 @@ FileCheck checkObj(std::string_view bytes) {
   while (reader.next(l, true)) {
     if (l.binary) return fail(FileProblem::Garbage, lineRef(l) + ": binary data in a text OBJ file");
     if (l.tokens.empty()) continue;
+    if (l.inlineComment && (l.tokens[0] == "v" || l.tokens[0] == "f")) {
+      return fail(FileProblem::Garbage, lineRef(l) + ": comments must be on lines of their own in OBJ files");
+    }
     const std::string_view key = l.tokens[0];
     const bool cut = l.last && !l.endsNewline;
     if (key == "v") {
@@ -437,21 +487,44 @@ FileCheck checkPly(std::string_view bytes) {
   if (!haveEnd) return fail(FileProblem::Truncated, "the file ends inside the PLY header (no end_header)");
   if (!haveFormat) return fail(FileProblem::Garbage, "the PLY header has no format line");
 
+  // CGAL's PLY reader trusts the property types (a mismatch crashes it), so only the layouts it
+  // supports pass: float or double coordinates, int32 or uint32 index lists, unique names.
   std::int64_t nv = -1, nf = -1;
-  for (const auto& e : elements) {
+  for (std::size_t i = 0; i < elements.size(); ++i) {
+    const auto& e = elements[i];
+    for (std::size_t j = 0; j < i; ++j) {
+      if (elements[j].name == e.name) return fail(FileProblem::Garbage, "the PLY header declares '" + e.name + "' twice");
+    }
+    for (std::size_t a = 0; a < e.properties.size(); ++a) {
+      for (std::size_t b = 0; b < a; ++b) {
+        if (e.properties[a].name == e.properties[b].name) {
+          return fail(FileProblem::Garbage, "the '" + e.name + "' element declares the property '" +
+                                                e.properties[a].name + "' twice");
+        }
+      }
+    }
     if (e.name == "vertex") {
       for (const char* axis : {"x", "y", "z"}) {
-        if (std::none_of(e.properties.begin(), e.properties.end(),
-                         [&](const PlyProperty& p) { return p.name == axis && !p.list; })) {
+        const auto p = std::find_if(e.properties.begin(), e.properties.end(),
+                                    [&](const PlyProperty& q) { return q.name == axis; });
+        if (p == e.properties.end() || p->list) {
           return fail(FileProblem::Garbage, std::string("the vertex element has no '") + axis + "' property");
+        }
+        if (!isFloatType(p->type)) {
+          return fail(FileProblem::Garbage, std::string("the vertex coordinate '") + axis +
+                                                "' must be float or double; convert the file (e.g. with MeshLab)");
         }
       }
       nv = e.count;
     } else if (e.name == "face") {
-      if (std::none_of(e.properties.begin(), e.properties.end(), [](const PlyProperty& p) {
-            return p.list && (p.name == "vertex_indices" || p.name == "vertex_index") && !isFloatType(p.type);
-          })) {
-        return fail(FileProblem::Garbage, "the face element has no integer 'vertex_indices' list");
+      const auto p = std::find_if(e.properties.begin(), e.properties.end(), [](const PlyProperty& q) {
+        return q.name == "vertex_indices" || q.name == "vertex_index";
+      });
+      if (p == e.properties.end() || !p->list) {
+        return fail(FileProblem::Garbage, "the face element has no 'vertex_indices' list");
+      }
+      if (p->type != PlyType::Int32 && p->type != PlyType::UInt32) {
+        return fail(FileProblem::Garbage, "the face indices must be int or uint; convert the file (e.g. with MeshLab)");
       }
       nf = e.count;
     }

@@ -2,6 +2,8 @@
 # and parameterization .cpp files).
 add_library(nrg STATIC
   nrg/core/atomic_file.cpp
+  nrg/geodesic/exact_geodesic.cpp
+  nrg/geodesic/surface_point.cpp
   nrg/mesh/geometry.cpp
   nrg/mesh/mesh.cpp
   nrg/mesh/mesh_file_check.cpp

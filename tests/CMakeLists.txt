@@ -25,6 +25,17 @@ nrg_add_test_suite(test_mesh
   mesh/validation_test.cpp
 )
 
+# CGAL's geodesics: the oracle of the geodesic tests and benchmarks (test-only).
+add_library(nrg_cgal_oracle STATIC geodesic/cgal_geodesic_oracle.cpp)
+target_link_libraries(nrg_cgal_oracle PUBLIC nrg::nrg PRIVATE CGAL::CGAL)
+target_include_directories(nrg_cgal_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/geodesic)
+nrg_set_warnings(nrg_cgal_oracle)
+
+nrg_add_test_suite(test_geodesic
+  geodesic/exact_geodesic_test.cpp
+)
+target_link_libraries(test_geodesic PRIVATE nrg_cgal_oracle)
+
 nrg_add_test_suite(test_cli cli/cli_test.cpp)
 target_compile_definitions(test_cli PRIVATE NRG_CLI="$<TARGET_FILE:nrg_cli>")
 add_dependencies(test_cli nrg_cli)

@@ -1,0 +1,612 @@
+// Exact polyhedral geodesics by window propagation:
+//  - J. Chen and Y. Han, "Shortest paths on a polyhedron", SoCG 1990 (the sequence tree of
+//    windows, each a pseudo-source unfolded onto an edge interval; saddle and boundary vertices
+//    become new pseudo-sources);
+//  - S.-Q. Xin and G.-J. Wang, "Improving Chen and Han's algorithm on the discrete geodesic
+//    problem", ACM TOG 28(4), 2009 (a priority queue ordered by distance, and the filter that
+//    discards a window when an edge endpoint already offers a shorter route to all its points).
+// The filter is applied in its provably safe form: for a window on edge XY with pseudo-source I,
+// σ + |I p| − |X p| does not increase as p moves away from X, so comparing with d(X) at the
+// interval end farthest from X decides for the whole interval (likewise for Y). All comparisons
+// keep a small slack in the safe direction, so rounding never discards the shortest path.
+#include "nrg/geodesic/exact_geodesic.h"
+
+#include "nrg/core/errors.h"
+#include "nrg/mesh/geometry.h"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+#include <string>
+
+namespace nrg {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+Eigen::Vector2d perp(const Eigen::Vector2d& u) { return {-u.y(), u.x()}; }
+
+}  // namespace
+
+GeodesicPropagator::GeodesicPropagator(const Mesh& mesh) : mesh_(mesh) {
+  const auto& V = mesh.V();
+  length_.resize(mesh.numEdges());
+  for (int e = 0; e < mesh.numEdges(); ++e) {
+    const auto [a, b] = mesh.edgeVertices(e);
+    length_[e] = (V.row(a) - V.row(b)).norm();
+  }
+  meanEdge_ = length_.empty() ? 1.0 : std::accumulate(length_.begin(), length_.end(), 0.0) / length_.size();
+  const int ni = mesh.numInteriorHalfedges();
+  cx_.resize(ni);
+  cy_.resize(ni);
+  angleSum_.assign(mesh.numVertices(), 0.0);
+  for (int h = 0; h < ni; ++h) {
+    const Eigen::Vector3d A = V.row(mesh.tail(h)), B = V.row(mesh.head(h)), C = V.row(mesh.tail(mesh.prev(h)));
+    const Eigen::Vector3d ab = B - A, ac = C - A;
+    const double L = halfedgeLength(h);
+    cx_[h] = ab.dot(ac) / L;
+    cy_[h] = ab.cross(ac).norm() / L;
+    angleSum_[mesh.tail(h)] += std::atan2(ab.cross(ac).norm(), ab.dot(ac));
+  }
+  // Polar angles: around each vertex in forEachOutgoing order, the sector face(h) spans from the
+  // previous outgoing halfedge to h, so the angle of h is the sum of the corners swept so far.
+  polarAt_.assign(ni, 0.0);
+  for (int v = 0; v < mesh.numVertices(); ++v) {
+    double acc = 0;
+    mesh.forEachOutgoing(v, [&](int h) {
+      if (mesh.isBoundaryHalfedge(h)) return;
+      acc += std::atan2(cy_[h], cx_[h]);
+      polarAt_[h] = acc;
+    });
+  }
+  pseudo_.resize(mesh.numVertices());
+  for (int v = 0; v < mesh.numVertices(); ++v) {
+    pseudo_[v] = mesh.isBoundaryVertex(v) || angleSum_[v] >= 2 * std::numbers::pi - 1e-9;
+  }
+  const int nv = mesh.numVertices();
+  dist_.assign(nv, kInf);
+  parent_.assign(nv, Parent{});
+  polar_.assign(nv, 0.0);
+  tie_.assign(nv, 0);
+  emitted_.assign(nv, 0);
+  isSource_.assign(nv, 0);
+  inTouched_.assign(nv, 0);
+}
+
+void GeodesicPropagator::reset() {
+  for (int v : touched_) {
+    dist_[v] = kInf;
+    parent_[v] = Parent{};
+    tie_[v] = 0;
+    emitted_[v] = 0;
+    isSource_[v] = 0;
+    inTouched_[v] = 0;
+  }
+  touched_.clear();
+  windows_.clear();
+  while (!queue_.empty()) queue_.pop();
+  faceIndexBuilt_ = false;
+  stats_ = GeodesicStats{};
+}
+
+void GeodesicPropagator::touch(int v) {
+  if (!inTouched_[v]) {
+    inTouched_[v] = 1;
+    touched_.push_back(v);
+  }
+}
+
+void GeodesicPropagator::offer(int v, const Candidate& c) {
+  if (!(c.distance < kInf)) return;
+  touch(v);
+  const double tieTol = options_.tieTolerance * meanEdge_;
+  const double best = dist_[v];
+  double gap = std::fmod(std::abs(polar_[v] - c.polar), angleSum_[v]);
+  gap = std::min(gap, angleSum_[v] - gap);
+  const bool distinct = best < kInf && gap > 1e-7;
+  if (c.distance < best - tieTol) {
+    tie_[v] = 0;
+  } else if (c.distance <= best + tieTol) {
+    if (distinct) tie_[v] = 1;
+  }
+  if (c.distance < best) {
+    dist_[v] = c.distance;
+    parent_[v] = c.parent;
+    polar_[v] = c.polar;
+    if ((pseudo_[v] || isSource_[v]) && !emitted_[v]) queue_.emplace(c.distance, -(v + 1));
+  }
+}
+
+Eigen::Vector3d GeodesicPropagator::frameToWorld(int h, const Eigen::Vector2d& p) const {
+  const Eigen::Vector3d A = mesh_.position(mesh_.tail(h)), B = mesh_.position(mesh_.head(h)),
+                        C = mesh_.position(mesh_.tail(mesh_.prev(h)));
+  const Eigen::Vector3d e1 = (B - A) / halfedgeLength(h);
+  const Eigen::Vector3d e2 = (C - A - cx_[h] * e1) / cy_[h];
+  return A + p.x() * e1 + p.y() * e2;
+}
+
+double GeodesicPropagator::polarOf(int v, int f, const Eigen::Vector3d& d) const {
+  int h = 3 * f;
+  while (mesh_.tail(h) != v) ++h;
+  const Eigen::Vector3d A = mesh_.position(v);
+  const Eigen::Vector3d e1 = (mesh_.position(mesh_.head(h)) - A) / halfedgeLength(h);
+  const Eigen::Vector3d e2 = (mesh_.position(mesh_.tail(mesh_.prev(h))) - A - cx_[h] * e1) / cy_[h];
+  const double p = polarAt_[h] - std::atan2(d.dot(e2), d.dot(e1));
+  const double theta = angleSum_[v];
+  return p - theta * std::floor(p / theta);
+}
+
+double GeodesicPropagator::windowKey(const Window& w) const {
+  const double x = std::clamp(w.sx, w.b0, w.b1);
+  return w.sigma + std::hypot(x - w.sx, w.sy);
+}
+
+bool GeodesicPropagator::useless(const Window& w) const {
+  const int x = mesh_.tail(w.h), y = mesh_.head(w.h);
+  const double L = halfedgeLength(w.h);
+  const double d1 = w.sigma + std::hypot(w.b1 - w.sx, w.sy);
+  if (d1 > dist_[x] + w.b1 + tolerance_) return true;
+  const double d0 = w.sigma + std::hypot(w.b0 - w.sx, w.sy);
+  return d0 > dist_[y] + (L - w.b0) + tolerance_;
+}
+
+void GeodesicPropagator::pushWindow(const Window& w) {
+  const double L = halfedgeLength(w.h);
+  if (!(w.b1 - w.b0 > 1e-13 * L)) return;  // a sliver carries no area; its end vertices are offered by its parent
+  if (useless(w)) {
+    ++stats_.windowsFiltered;
+    return;
+  }
+  const double key = windowKey(w);
+  if (key > options_.maxDistance) return;
+  const int id = static_cast<int>(windows_.size());
+  windows_.push_back(w);
+  ++stats_.windowsCreated;
+  queue_.emplace(key, id);
+  // The window's ends may reach the edge's vertices.
+  const double endTol = 1e-12 * L;
+  const Eigen::Vector2d I(w.sx, w.sy);
+  if (w.b0 <= endTol) {
+    const Eigen::Vector2d q(0, 0);
+    offer(mesh_.tail(w.h), {w.sigma + (I - q).norm(), Parent{id, -1, -1},
+                            polarOf(mesh_.tail(w.h), mesh_.face(w.h), frameToWorld(w.h, I) - frameToWorld(w.h, q))});
+  }
+  if (w.b1 >= L - endTol) {
+    const Eigen::Vector2d q(L, 0);
+    offer(mesh_.head(w.h), {w.sigma + (I - q).norm(), Parent{id, -1, -1},
+                            polarOf(mesh_.head(w.h), mesh_.face(w.h), frameToWorld(w.h, I) - frameToWorld(w.h, q))});
+  }
+}
+
+void GeodesicPropagator::emitFromVertex(int v) {
+  emitted_[v] = 1;
+  ++stats_.pseudoSources;
+  const double sigma = dist_[v];
+  mesh_.forEachOutgoing(v, [&](int h) {
+    offer(mesh_.head(h), {sigma + halfedgeLength(h), Parent{-1, v, -1}, edgePolar(mesh_.twin(h))});
+    if (mesh_.isBoundaryHalfedge(h)) return;
+    const int g = mesh_.next(h);  // the edge opposite v in face(h)
+    const int t = mesh_.twin(g);
+    if (mesh_.isBoundaryHalfedge(t)) return;
+    const double L = halfedgeLength(g);
+    pushWindow({t, 0.0, L, L - cx_[g], std::min(-cy_[g], 0.0), sigma, -1, v});
+  });
+}
+
+void GeodesicPropagator::emitFromFacePoint(int k) {
+  const SurfacePoint& s = sources_[static_cast<std::size_t>(k)];
+  const Eigen::Vector3d q = s.position(mesh_);
+  const int f = s.element;
+  for (int i = 0; i < 3; ++i) {
+    const int g = 3 * f + i;
+    const Eigen::Vector3d A = mesh_.position(mesh_.tail(g));
+    const Eigen::Vector3d e1 = (mesh_.position(mesh_.head(g)) - A) / halfedgeLength(g);
+    const Eigen::Vector3d e2 = (mesh_.position(mesh_.tail(mesh_.prev(g))) - A - cx_[g] * e1) / cy_[g];
+    const double qx = (q - A).dot(e1), qy = (q - A).dot(e2);
+    const int t = mesh_.twin(g);
+    if (mesh_.isBoundaryHalfedge(t)) continue;
+    const double L = halfedgeLength(g);
+    pushWindow({t, 0.0, L, L - qx, std::min(-qy, 0.0), 0.0, -1, -(k + 1)});
+  }
+}
+
+void GeodesicPropagator::propagateWindow(int id) {
+  const Window w = windows_[static_cast<std::size_t>(id)];
+  if (useless(w)) {
+    ++stats_.windowsFiltered;
+    return;
+  }
+  ++stats_.windowsPropagated;
+  const int h = w.h;
+  const double L = halfedgeLength(h);
+  const Eigen::Vector2d I(w.sx, w.sy), B(L, 0), C(cx_[h], cy_[h]);
+  const int hCA = mesh_.prev(h), hBC = mesh_.next(h);
+  const int c = mesh_.tail(hCA);
+  const double lAC = halfedgeLength(hCA), lCB = halfedgeLength(hBC);
+  // Where the ray from I through C crosses the window's edge.
+  const double xC = w.sx + (C.x() - w.sx) * (-w.sy) / (C.y() - w.sy);
+
+  if (w.b0 < xC && xC < w.b1) {
+    offer(c, {w.sigma + (I - C).norm(), Parent{id, -1, -1}, polarOf(c, mesh_.face(h), frameToWorld(h, I) - frameToWorld(h, C))});
+  }
+  // Rays through [b0, min(b1, xC)] leave the face through AC.
+  if (w.b0 < xC) {
+    auto s = [&](double x) {
+      const Eigen::Vector2d d(x - w.sx, -w.sy);
+      const double den = cross2(C, d);
+      return den == 0 ? 1.0 : std::clamp(cross2(I, d) / den, 0.0, 1.0);
+    };
+    const double c0 = s(w.b0) * lAC;
+    const double c1 = w.b1 < xC ? s(w.b1) * lAC : lAC;
+    const int t = mesh_.twin(hCA);
+    if (!mesh_.isBoundaryHalfedge(t)) {
+      const Eigen::Vector2d u = C / lAC;
+      pushWindow({t, c0, std::max(c0, c1), I.dot(u), std::min(I.dot(perp(u)), 0.0), w.sigma, id, w.origin});
+    }
+  }
+  // Rays through [max(b0, xC), b1] leave the face through CB.
+  if (w.b1 > xC) {
+    const Eigen::Vector2d IC = I - C, BC = B - C;
+    auto s = [&](double x) {
+      const Eigen::Vector2d d(x - w.sx, -w.sy);
+      const double den = cross2(BC, d);
+      return den == 0 ? 0.0 : std::clamp(cross2(IC, d) / den, 0.0, 1.0);
+    };
+    const double c0 = w.b0 > xC ? s(w.b0) * lCB : 0.0;
+    const double c1 = s(w.b1) * lCB;
+    const int t = mesh_.twin(hBC);
+    if (!mesh_.isBoundaryHalfedge(t)) {
+      const Eigen::Vector2d u = BC / lCB;
+      pushWindow({t, c0, std::max(c0, c1), IC.dot(u), std::min(IC.dot(perp(u)), 0.0), w.sigma, id, w.origin});
+    }
+  }
+}
+
+void GeodesicPropagator::propagate(int sourceVertex, const ExactGeodesicOptions& options) {
+  propagate(std::vector<SurfacePoint>{SurfacePoint::atVertex(sourceVertex)}, options);
+}
+
+void GeodesicPropagator::propagate(const std::vector<SurfacePoint>& sources, const ExactGeodesicOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  if (sources.empty()) throw InvalidInputError("geodesic propagation needs at least one source");
+  if (!(options.maxDistance > 0) || std::isnan(options.maxDistance)) {
+    throw InvalidInputError("the geodesic distance bound must be positive, got " + std::to_string(options.maxDistance));
+  }
+  reset();
+  options_ = options;
+  tolerance_ = 1e-10 * meanEdge_;
+  sources_.clear();
+  for (const SurfacePoint& s : sources) {
+    switch (s.kind) {
+      case SurfacePoint::Kind::Vertex:
+        if (s.element < 0 || s.element >= mesh_.numVertices()) {
+          throw InvalidInputError("source vertex " + std::to_string(s.element) + " is not in [0, " +
+                                  std::to_string(mesh_.numVertices()) + ")");
+        }
+        sources_.push_back(s);
+        break;
+      case SurfacePoint::Kind::Edge: {
+        if (s.element < 0 || s.element >= mesh_.numEdges() || !(s.t >= 0 && s.t <= 1)) {
+          throw InvalidInputError("source edge point (" + std::to_string(s.element) + ", " + std::to_string(s.t) +
+                                  ") is not on the mesh");
+        }
+        int h = mesh_.edgeHalfedge(s.element);
+        const auto [a, b] = mesh_.edgeVertices(s.element);
+        Eigen::Vector3d bary = Eigen::Vector3d::Zero();
+        const int f = mesh_.face(h);
+        for (int k = 0; k < 3; ++k) {
+          if (mesh_.F()(f, k) == a) bary[k] = 1 - s.t;
+          if (mesh_.F()(f, k) == b) bary[k] = s.t;
+        }
+        sources_.push_back(SurfacePoint::inFace(f, bary));
+        break;
+      }
+      case SurfacePoint::Kind::Face: {
+        const auto& b = s.barycentric;
+        if (s.element < 0 || s.element >= mesh_.numFaces() || !b.allFinite() || b.minCoeff() < -1e-12 ||
+            std::abs(b.sum() - 1) > 1e-9) {
+          throw InvalidInputError("source face point in face " + std::to_string(s.element) +
+                                  " needs non-negative barycentric coordinates that sum to 1");
+        }
+        sources_.push_back(s);
+        break;
+      }
+    }
+  }
+  for (std::size_t k = 0; k < sources_.size(); ++k) {
+    const SurfacePoint& s = sources_[k];
+    if (s.kind == SurfacePoint::Kind::Vertex) {
+      touch(s.element);
+      isSource_[s.element] = 1;
+      offer(s.element, {0.0, Parent{-1, s.element, -1}, 0.0});
+    } else {
+      const Eigen::Vector3d q = s.position(mesh_);
+      for (int i = 0; i < 3; ++i) {
+        const int v = mesh_.F()(s.element, i);
+        const Eigen::Vector3d pv = mesh_.position(v);
+        const double d = (q - pv).norm();
+        offer(v, {d, Parent{-1, -1, static_cast<int>(k)}, d > 0 ? polarOf(v, s.element, q - pv) : 0.0});
+      }
+      emitFromFacePoint(static_cast<int>(k));
+    }
+  }
+  while (!queue_.empty()) {
+    const auto [key, id] = queue_.top();
+    queue_.pop();
+    if (key > options_.maxDistance) break;
+    if (id < 0) {
+      const int v = -id - 1;
+      if (emitted_[v] || key != dist_[v]) continue;  // already emitted, or a stale event
+      emitFromVertex(v);
+    } else {
+      propagateWindow(id);
+    }
+  }
+  while (!queue_.empty()) queue_.pop();
+  for (int v : touched_) {
+    if (dist_[v] <= options_.maxDistance) ++stats_.verticesReached;
+  }
+  stats_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+double GeodesicPropagator::distance(int v) const {
+  if (v < 0 || v >= mesh_.numVertices()) throw InvalidInputError("vertex " + std::to_string(v) + " is not in the mesh");
+  return dist_[v] <= options_.maxDistance ? dist_[v] : kInf;
+}
+
+Eigen::VectorXd GeodesicPropagator::distances() const {
+  Eigen::VectorXd d = Eigen::VectorXd::Constant(mesh_.numVertices(), kInf);
+  for (int v : touched_) d[v] = distance(v);
+  return d;
+}
+
+bool GeodesicPropagator::hasTie(int v) const { return distance(v) < kInf && tie_[v]; }
+
+std::vector<int> GeodesicPropagator::reachedVertices() const {
+  std::vector<int> out;
+  for (int v : touched_) {
+    if (dist_[v] <= options_.maxDistance) out.push_back(v);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+void GeodesicPropagator::buildFaceIndex() const {
+  if (faceIndexBuilt_) return;
+  faceWindowStart_.assign(static_cast<std::size_t>(mesh_.numFaces()) + 1, 0);
+  for (const Window& w : windows_) ++faceWindowStart_[static_cast<std::size_t>(mesh_.face(w.h)) + 1];
+  for (std::size_t f = 0; f + 1 < faceWindowStart_.size(); ++f) faceWindowStart_[f + 1] += faceWindowStart_[f];
+  faceWindowIds_.resize(windows_.size());
+  std::vector<int> fill(faceWindowStart_.begin(), faceWindowStart_.end() - 1);
+  for (std::size_t i = 0; i < windows_.size(); ++i) {
+    faceWindowIds_[static_cast<std::size_t>(fill[static_cast<std::size_t>(mesh_.face(windows_[i].h))]++)] = static_cast<int>(i);
+  }
+  faceIndexBuilt_ = true;
+}
+
+GeodesicPropagator::Candidate GeodesicPropagator::bestInFace(int f, const Eigen::Vector3d& q) const {
+  buildFaceIndex();
+  Candidate best{kInf, Parent{}, 0.0};
+  for (int i = 0; i < 3; ++i) {
+    const int v = mesh_.F()(f, i);
+    if (!(dist_[v] < kInf)) continue;
+    const double d = dist_[v] + (q - mesh_.position(v)).norm();
+    if (d < best.distance) best = {d, Parent{-1, v, -1}, 0.0};
+  }
+  for (std::size_t k = 0; k < sources_.size(); ++k) {
+    if (sources_[k].kind != SurfacePoint::Kind::Face || sources_[k].element != f) continue;
+    const double d = (q - sources_[k].position(mesh_)).norm();
+    if (d < best.distance) best = {d, Parent{-1, -1, static_cast<int>(k)}, 0.0};
+  }
+  for (int j = faceWindowStart_[static_cast<std::size_t>(f)]; j < faceWindowStart_[static_cast<std::size_t>(f) + 1]; ++j) {
+    const int id = faceWindowIds_[static_cast<std::size_t>(j)];
+    const Window& w = windows_[static_cast<std::size_t>(id)];
+    const Eigen::Vector3d A = mesh_.position(mesh_.tail(w.h));
+    const Eigen::Vector3d e1 = (mesh_.position(mesh_.head(w.h)) - A) / halfedgeLength(w.h);
+    const Eigen::Vector3d e2 = (mesh_.position(mesh_.tail(mesh_.prev(w.h))) - A - cx_[w.h] * e1) / cy_[w.h];
+    const Eigen::Vector2d q2((q - A).dot(e1), std::max((q - A).dot(e2), 0.0));
+    const Eigen::Vector2d I(w.sx, w.sy);
+    // The ray from I to q crosses the edge at x; q is seen through the window when x ∈ [b0, b1].
+    const double x = q2.y() - w.sy > 0 ? w.sx + (q2.x() - w.sx) * (-w.sy) / (q2.y() - w.sy) : q2.x();
+    const double slack = 1e-12 * halfedgeLength(w.h);
+    if (x < w.b0 - slack || x > w.b1 + slack) continue;
+    const double d = w.sigma + (q2 - I).norm();
+    if (d < best.distance) best = {d, Parent{id, -1, -1}, 0.0};
+  }
+  return best;
+}
+
+double GeodesicPropagator::distance(const SurfacePoint& p) const {
+  double d = kInf;
+  switch (p.kind) {
+    case SurfacePoint::Kind::Vertex: return distance(p.element);
+    case SurfacePoint::Kind::Edge: {
+      const Eigen::Vector3d q = p.position(mesh_);
+      const int h = mesh_.edgeHalfedge(p.element);
+      for (const int g : {h, mesh_.twin(h)}) {
+        if (!mesh_.isBoundaryHalfedge(g)) d = std::min(d, bestInFace(mesh_.face(g), q).distance);
+      }
+      break;
+    }
+    case SurfacePoint::Kind::Face: d = bestInFace(p.element, p.position(mesh_)).distance; break;
+  }
+  return d <= options_.maxDistance ? d : kInf;
+}
+
+PathEnd GeodesicPropagator::vertexEnd(int v, const Eigen::Vector3d& toward) const {
+  PathEnd end;
+  end.angleSum = angleSum_[v];
+  if (toward.norm() == 0) return end;
+  const Eigen::Vector3d dir = toward.normalized();
+  // Tangent plane: the angle-weighted normal of the one-ring.
+  Eigen::Vector3d n = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d pv = mesh_.position(v);
+  double best = kInf, accumulated = 0;
+  int prevOut = -1;
+  mesh_.forEachOutgoing(v, [&](int h) {
+    if (!mesh_.isBoundaryHalfedge(h)) {
+      const Eigen::Vector3d a = mesh_.position(mesh_.head(h)) - pv;
+      const Eigen::Vector3d b = mesh_.position(mesh_.tail(mesh_.prev(h))) - pv;
+      n += std::atan2(a.cross(b).norm(), a.dot(b)) * a.cross(b).normalized();
+    }
+    // The sector swept from the previous outgoing halfedge to h is face(h).
+    if (prevOut >= 0 && !mesh_.isBoundaryHalfedge(h)) {
+      const Eigen::Vector3d a = (mesh_.position(mesh_.head(prevOut)) - pv).normalized();
+      const Eigen::Vector3d b = (mesh_.position(mesh_.head(h)) - pv).normalized();
+      const double corner = std::acos(std::clamp(a.dot(b), -1.0, 1.0));
+      const double ta = std::acos(std::clamp(a.dot(dir), -1.0, 1.0));
+      const double tb = std::acos(std::clamp(dir.dot(b), -1.0, 1.0));
+      const double miss = std::abs(ta + tb - corner);
+      if (miss < best) {
+        best = miss;
+        end.polarAngle = accumulated + ta;
+      }
+      accumulated += corner;
+    }
+    prevOut = h;
+  });
+  // Close the fan of an interior vertex: the sector from the last halfedge back to the first.
+  const int first = mesh_.vertexHalfedge(v);
+  if (!mesh_.isBoundaryHalfedge(first)) {
+    const Eigen::Vector3d a = (mesh_.position(mesh_.head(prevOut)) - pv).normalized();
+    const Eigen::Vector3d b = (mesh_.position(mesh_.head(first)) - pv).normalized();
+    const double corner = std::acos(std::clamp(a.dot(b), -1.0, 1.0));
+    const double ta = std::acos(std::clamp(a.dot(dir), -1.0, 1.0));
+    const double tb = std::acos(std::clamp(dir.dot(b), -1.0, 1.0));
+    if (std::abs(ta + tb - corner) < best) end.polarAngle = accumulated + ta;
+  }
+  if (n.norm() > 0) n.normalize();
+  const Eigen::Vector3d t = dir - dir.dot(n) * n;
+  end.tangent = t.norm() > 0 ? Eigen::Vector3d(t.normalized()) : dir;
+  return end;
+}
+
+GeodesicPath GeodesicPropagator::trace(const Parent& start, const SurfacePoint& target, double length, bool tie) const {
+  std::vector<SurfacePoint> pts{target};
+  std::vector<Eigen::Vector3d> pos{target.position(mesh_)};
+  auto pushVertex = [&](int v) {
+    if (pts.back().kind == SurfacePoint::Kind::Vertex && pts.back().element == v) return;
+    pts.push_back(SurfacePoint::atVertex(v));
+    pos.push_back(mesh_.position(v));
+  };
+  Parent p = start;
+  const std::size_t guard = windows_.size() + static_cast<std::size_t>(mesh_.numVertices()) + 8;
+  for (std::size_t step = 0;; ++step) {
+    if (step > guard) throw SolverError("geodesic path tracing did not reach the source (internal error)");
+    if (p.window >= 0) {
+      const Window& w = windows_[static_cast<std::size_t>(p.window)];
+      const int h = w.h;
+      const double L = halfedgeLength(h);
+      const Eigen::Vector3d A = mesh_.position(mesh_.tail(h));
+      const Eigen::Vector3d e1 = (mesh_.position(mesh_.head(h)) - A) / L;
+      const Eigen::Vector3d e2 = (mesh_.position(mesh_.tail(mesh_.prev(h))) - A - cx_[h] * e1) / cy_[h];
+      const Eigen::Vector3d cur = pos.back();
+      const Eigen::Vector2d q((cur - A).dot(e1), (cur - A).dot(e2));
+      if (q.y() > 1e-12 * L) {
+        const double x = std::clamp(q.x() + (w.sx - q.x()) * q.y() / (q.y() - w.sy), w.b0, w.b1);
+        const int e = mesh_.edge(h);
+        const bool forward = mesh_.edgeVertices(e).first == mesh_.tail(h);
+        const double t = forward ? x / L : 1 - x / L;
+        if (t <= 1e-12) {
+          pushVertex(mesh_.edgeVertices(e).first);
+        } else if (t >= 1 - 1e-12) {
+          pushVertex(mesh_.edgeVertices(e).second);
+        } else {
+          pts.push_back(SurfacePoint::onEdge(e, t));
+          pos.push_back(A + x * e1);
+        }
+      }
+      if (w.parent >= 0) {
+        p = Parent{w.parent, -1, -1};
+        continue;
+      }
+      if (w.origin >= 0) {
+        p = Parent{-1, w.origin, -1};
+        continue;
+      }
+      p = Parent{-1, -1, -w.origin - 1};
+      continue;
+    }
+    if (p.vertex >= 0) {
+      pushVertex(p.vertex);
+      if (isSource_[p.vertex]) break;
+      p = parent_[p.vertex];
+      continue;
+    }
+    if (p.source >= 0) {
+      pts.push_back(sources_[static_cast<std::size_t>(p.source)]);
+      pos.push_back(sources_[static_cast<std::size_t>(p.source)].position(mesh_));
+      break;
+    }
+    throw SolverError("geodesic path tracing lost its way (internal error)");
+  }
+  std::reverse(pts.begin(), pts.end());
+  std::reverse(pos.begin(), pos.end());
+  GeodesicPath path;
+  path.points = std::move(pts);
+  path.length = length;
+  path.tie = tie;
+  if (pos.size() >= 2) {
+    const Eigen::Vector3d ds = pos[1] - pos[0], dt = pos[pos.size() - 2] - pos.back();
+    if (path.points.front().kind == SurfacePoint::Kind::Vertex) {
+      path.source = vertexEnd(path.points.front().element, ds);
+    } else {
+      path.source.tangent = ds.normalized();
+    }
+    if (path.points.back().kind == SurfacePoint::Kind::Vertex) {
+      path.target = vertexEnd(path.points.back().element, dt);
+    } else {
+      path.target.tangent = dt.normalized();
+    }
+  }
+  return path;
+}
+
+GeodesicPath GeodesicPropagator::pathTo(int v) const {
+  const double d = distance(v);
+  if (!(d < kInf)) {
+    throw InvalidInputError("vertex " + std::to_string(v) + " is beyond the geodesic distance bound (or unreachable)");
+  }
+  return trace(parent_[v], SurfacePoint::atVertex(v), d, tie_[v] != 0);
+}
+
+GeodesicPath GeodesicPropagator::pathTo(const SurfacePoint& p) const {
+  if (p.kind == SurfacePoint::Kind::Vertex) return pathTo(p.element);
+  const Eigen::Vector3d q = p.position(mesh_);
+  Candidate best{kInf, Parent{}, 0.0};
+  if (p.kind == SurfacePoint::Kind::Edge) {
+    const int h = mesh_.edgeHalfedge(p.element);
+    for (const int g : {h, mesh_.twin(h)}) {
+      if (mesh_.isBoundaryHalfedge(g)) continue;
+      const Candidate c = bestInFace(mesh_.face(g), q);
+      if (c.distance < best.distance) best = c;
+    }
+  } else {
+    best = bestInFace(p.element, q);
+  }
+  if (!(best.distance <= options_.maxDistance)) {
+    throw InvalidInputError("the target point is beyond the geodesic distance bound (or unreachable)");
+  }
+  return trace(best.parent, p, best.distance, false);
+}
+
+ExactGeodesicResult computeExactGeodesic(const Mesh& mesh, const std::vector<SurfacePoint>& sources,
+                                         const ExactGeodesicOptions& options) {
+  GeodesicPropagator g(mesh);
+  g.propagate(sources, options);
+  ExactGeodesicResult r;
+  r.distance = g.distances();
+  r.tie.assign(static_cast<std::size_t>(mesh.numVertices()), 0);
+  for (int v = 0; v < mesh.numVertices(); ++v) r.tie[static_cast<std::size_t>(v)] = g.hasTie(v) ? 1 : 0;
+  r.stats = g.stats();
+  return r;
+}
+
+}  // namespace nrg

@@ -1,0 +1,171 @@
+// Exact polyhedral geodesic distances and shortest paths by window propagation, with a distance
+// bound (Chen & Han 1990, with the priority queue and window filtering of Xin & Wang 2009).
+#pragma once
+
+#include "nrg/geodesic/surface_point.h"
+#include "nrg/mesh/mesh.h"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <limits>
+#include <queue>
+#include <vector>
+
+namespace nrg {
+
+/// Options of an exact geodesic propagation.
+struct ExactGeodesicOptions {
+  /// Propagation stops at this distance (absolute, mesh units); farther vertices are unreachable
+  /// (reported as +inf, never as a large number). Infinity propagates over the whole component.
+  double maxDistance = std::numeric_limits<double>::infinity();
+  /// Two geodesically distinct paths whose lengths differ by less than this are a tie (relative to
+  /// the mean edge length). The paper assumes shortest geodesics are unique; ties flag where not.
+  double tieTolerance = 1e-6;
+};
+
+/// Counters and timing of one propagation.
+struct GeodesicStats {
+  std::int64_t windowsCreated = 0;     ///< windows that passed the filters and were queued
+  std::int64_t windowsPropagated = 0;  ///< windows taken from the queue and propagated
+  std::int64_t windowsFiltered = 0;    ///< windows discarded by the Xin–Wang filters
+  std::int64_t pseudoSources = 0;      ///< saddle or boundary vertices that emitted windows
+  int verticesReached = 0;             ///< vertices with a finite distance within the bound
+  double seconds = 0;                  ///< wall time of the propagation
+};
+
+/// One end of a geodesic path.
+struct PathEnd {
+  /// Unit tangent of the path at this end, pointing along the path away from the end, in the
+  /// tangent plane of the end (the vertex-normal plane for a vertex, the face plane otherwise).
+  Eigen::Vector3d tangent = Eigen::Vector3d::Zero();
+  /// For a vertex end: the intrinsic polar angle of the tangent, in radians in [0, angleSum),
+  /// measured counter-clockwise from the vertex's reference halfedge (Mesh::vertexHalfedge).
+  /// Scale by 2π / angleSum to compare directions at a vertex with angle defect. -1 otherwise.
+  double polarAngle = -1;
+  /// For a vertex end: the sum of the corner angles at the vertex (2π where the surface is flat).
+  double angleSum = 0;
+};
+
+/// A shortest geodesic, as surface points from the source to the target.
+struct GeodesicPath {
+  std::vector<SurfacePoint> points;  ///< source first, target last; interior points lie on edges or at vertices
+  double length = 0;                 ///< equals the geodesic distance (mesh units)
+  PathEnd source, target;            ///< tangents at both ends
+  bool tie = false;                  ///< another, distinct path has nearly the same length
+};
+
+/// Exact geodesic distances from one or several sources, with a bound. Keeps its buffers and the
+/// per-mesh precomputation (edge lengths, unfolded corners, vertex angle sums) across runs, so a
+/// propagator per thread serves many sources. Not thread-safe; the mesh must outlive it.
+class GeodesicPropagator {
+ public:
+  /// Precomputes the per-mesh data.
+  explicit GeodesicPropagator(const Mesh& mesh);
+
+  /// Propagates from the given sources (vertices, or points in faces; an edge point is taken as a
+  /// point of an adjacent face). Throws InvalidInputError for an empty source list or bad ids.
+  void propagate(const std::vector<SurfacePoint>& sources, const ExactGeodesicOptions& options = {});
+  /// Propagates from one vertex.
+  void propagate(int sourceVertex, const ExactGeodesicOptions& options = {});
+
+  /// Geodesic distance of vertex v from the nearest source, +inf beyond the bound.
+  [[nodiscard]] double distance(int v) const;
+  /// Distances of all vertices (#V), +inf beyond the bound.
+  [[nodiscard]] Eigen::VectorXd distances() const;
+  /// Distance of any surface point, +inf beyond the bound.
+  [[nodiscard]] double distance(const SurfacePoint& p) const;
+  /// True when vertex v is reached by two distinct paths of nearly equal length.
+  [[nodiscard]] bool hasTie(int v) const;
+  /// The vertices within the bound, in increasing id order.
+  [[nodiscard]] std::vector<int> reachedVertices() const;
+
+  /// The shortest path to vertex v. Throws InvalidInputError when v is beyond the bound.
+  [[nodiscard]] GeodesicPath pathTo(int v) const;
+  /// The shortest path to a surface point. Throws InvalidInputError when it is beyond the bound.
+  [[nodiscard]] GeodesicPath pathTo(const SurfacePoint& p) const;
+
+  /// Counters of the last propagation.
+  [[nodiscard]] const GeodesicStats& stats() const { return stats_; }
+  /// The mesh this propagator works on.
+  [[nodiscard]] const Mesh& mesh() const { return mesh_; }
+  /// Sum of the corner angles at each vertex (#V, radians).
+  [[nodiscard]] const std::vector<double>& angleSums() const { return angleSum_; }
+
+ private:
+  struct Window {
+    int h;           // interior halfedge; the window lies on its edge and propagates into face(h)
+    double b0, b1;   // interval along h, from tail(h), in [0, length(h)]
+    double sx, sy;   // pseudo-source, unfolded into the frame of h (tail at 0, head at (L,0), sy <= 0)
+    double sigma;    // distance at the pseudo-source
+    int parent;      // window this one came from, or -1 (emitted by a (pseudo-)source)
+    int origin;      // emitting vertex (>= 0) or -(k + 1) for face-point source k
+  };
+  struct Parent {
+    int window = -1;  // the window that set the distance, or -1
+    int vertex = -1;  // else the (pseudo-)source vertex it came straight from, or -1
+    int source = -1;  // else the face-point source index
+  };
+  struct Candidate {
+    double distance;
+    Parent parent;
+    double polar;  // intrinsic direction of the path at the vertex, toward the source (see polarAt_)
+  };
+
+  void reset();
+  void touch(int v);
+  void offer(int v, const Candidate& c);
+  void emitFromVertex(int v);
+  void emitFromFacePoint(int k);
+  void pushWindow(const Window& w);
+  void propagateWindow(int id);
+  [[nodiscard]] bool useless(const Window& w) const;
+  [[nodiscard]] double windowKey(const Window& w) const;
+  [[nodiscard]] Eigen::Vector2d frameC(int h) const { return {cx_[h], cy_[h]}; }
+  [[nodiscard]] Eigen::Vector3d frameToWorld(int h, const Eigen::Vector2d& p) const;
+  [[nodiscard]] double halfedgeLength(int h) const { return length_[mesh_.edge(h)]; }
+  [[nodiscard]] double polarOf(int v, int f, const Eigen::Vector3d& d) const;
+  [[nodiscard]] double edgePolar(int h) const { return mesh_.isBoundaryHalfedge(h) ? 0.0 : polarAt_[h]; }
+  [[nodiscard]] PathEnd vertexEnd(int v, const Eigen::Vector3d& toward) const;
+  [[nodiscard]] GeodesicPath trace(const Parent& start, const SurfacePoint& target, double length, bool tie) const;
+  void buildFaceIndex() const;
+  [[nodiscard]] Candidate bestInFace(int f, const Eigen::Vector3d& q) const;
+
+  const Mesh& mesh_;
+  std::vector<double> length_;         // per edge
+  std::vector<double> cx_, cy_;        // per interior halfedge: the opposite corner in its frame
+  std::vector<double> angleSum_;       // per vertex
+  std::vector<double> polarAt_;        // per interior halfedge: polar angle of its direction at its tail
+  std::vector<char> pseudo_;           // per vertex: saddle or boundary (geodesics may bend there)
+  double meanEdge_ = 0;
+
+  // Per-run state (reset through touched_ so bounded runs cost what they reach).
+  ExactGeodesicOptions options_;
+  std::vector<SurfacePoint> sources_;
+  std::vector<double> dist_;
+  std::vector<Parent> parent_;
+  std::vector<double> polar_;
+  std::vector<char> tie_, emitted_, isSource_, inTouched_;
+  std::vector<int> touched_;
+  std::vector<Window> windows_;
+  using QueueItem = std::pair<double, int>;  // key; window id >= 0, vertex event -(v + 1)
+  std::priority_queue<QueueItem, std::vector<QueueItem>, std::greater<>> queue_;
+  GeodesicStats stats_;
+  double tolerance_ = 0;  // absolute slack of the filters (safe direction: keeps more windows)
+  // Windows by the face they propagate into, built on the first point query after a run.
+  mutable bool faceIndexBuilt_ = false;
+  mutable std::vector<int> faceWindowStart_, faceWindowIds_;
+};
+
+/// Distances (and tie flags) of one propagation, for callers that need no paths.
+struct ExactGeodesicResult {
+  Eigen::VectorXd distance;  ///< #V, +inf beyond the bound
+  std::vector<char> tie;     ///< #V, 1 where two distinct paths nearly tie
+  GeodesicStats stats;
+};
+
+/// Exact geodesic distances from the given sources (see GeodesicPropagator).
+[[nodiscard]] ExactGeodesicResult computeExactGeodesic(const Mesh& mesh, const std::vector<SurfacePoint>& sources,
+                                                       const ExactGeodesicOptions& options = {});
+
+}  // namespace nrg

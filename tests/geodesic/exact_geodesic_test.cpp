@@ -1,0 +1,285 @@
+// Exact geodesics: analytic truth on developable surfaces, CGAL as the oracle elsewhere, paths,
+// bounds, ties, and bad inputs.
+#include "cgal_geodesic_oracle.h"
+#include "nrg/core/errors.h"
+#include "nrg/geodesic/exact_geodesic.h"
+#include "nrg/mesh/geometry.h"
+#include "nrg/mesh/mesh_io.h"
+#include "nrg/mesh/procedural_shapes.h"
+#include "test_support.h"
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <random>
+
+namespace nrg {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Mesh withPositions(const Mesh& m, const Positions& V) { return {V, m.F()}; }
+
+/// A grid with jittered interior vertices and a height field: obtuse, non-flat triangles.
+Mesh bumpyJitteredGrid(int n, double jitter, unsigned seed) {
+  const Mesh g = makeGrid(n, n, 1.0, 1.0);
+  Positions V = g.V();
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-jitter / n, jitter / n);
+  for (int v = 0; v < g.numVertices(); ++v) {
+    if (!g.isBoundaryVertex(v)) {
+      V(v, 0) += u(rng);
+      V(v, 1) += u(rng);
+    }
+    V(v, 2) = 0.15 * std::sin(6 * V(v, 0)) * std::cos(5 * V(v, 1));
+  }
+  return withPositions(g, V);
+}
+
+/// A hyperbolic paraboloid: every interior vertex is a saddle (angle sum above 2π).
+Mesh saddleSurface(int n) {
+  const Mesh g = makeGrid(n, n, 2.0, 2.0);
+  Positions V = g.V();
+  for (int v = 0; v < g.numVertices(); ++v) {
+    const double x = V(v, 0) - 1, y = V(v, 1) - 1;
+    V(v, 0) = x;
+    V(v, 1) = y;
+    V(v, 2) = 0.6 * (x * x - y * y);
+  }
+  return withPositions(g, V);
+}
+
+/// Long open cylinder with one row: long, thin, obtuse triangles (needles).
+Mesh needleCylinder() { return makeCylinder(48, 1, 1.0, 6.0); }
+
+void expectMatchesOracle(const Mesh& m, const std::vector<int>& sources, const std::string& what) {
+  GeodesicPropagator g(m);
+  for (int s : sources) {
+    SCOPED_TRACE(what + ", source " + std::to_string(s));
+    g.propagate(s);
+    const Eigen::VectorXd ours = g.distances();
+    const Eigen::VectorXd cgal = test::cgalGeodesicDistances(m, s);
+    int bad = 0;
+    double worst = 0;
+    for (int v = 0; v < m.numVertices(); ++v) {
+      const double a = ours[v], b = cgal[v];
+      if (std::isinf(b)) {
+        if (!std::isinf(a)) ++bad;
+        continue;
+      }
+      const double err = std::abs(a - b);
+      const double allowed = b < 1e-9 ? 1e-12 : 1e-9 * b;
+      worst = std::max(worst, err / std::max(b, 1e-300));
+      if (!(err <= allowed)) {
+        if (bad < 5) ADD_FAILURE() << "vertex " << v << ": nrg " << a << " CGAL " << b;
+        ++bad;
+      }
+    }
+    EXPECT_EQ(bad, 0) << "worst relative error " << worst;
+  }
+}
+
+TEST(ExactGeodesic, PlaneMatchesEuclideanDistance) {
+  const Mesh m = makeGrid(24, 17, 1.3, 0.9);
+  GeodesicPropagator g(m);
+  for (int s : {0, 100, 233}) {
+    g.propagate(s);
+    for (int v = 0; v < m.numVertices(); ++v) {
+      EXPECT_NEAR(g.distance(v), (m.position(v) - m.position(s)).norm(), 1e-12) << "source " << s << " vertex " << v;
+    }
+  }
+}
+
+TEST(ExactGeodesic, FacePointSourceOnAPlane) {
+  const Mesh m = makeGrid(10, 10);
+  const SurfacePoint src = SurfacePoint::inFace(57, Eigen::Vector3d(0.2, 0.5, 0.3));
+  GeodesicPropagator g(m);
+  g.propagate({src});
+  const Eigen::Vector3d q = src.position(m);
+  for (int v = 0; v < m.numVertices(); ++v) EXPECT_NEAR(g.distance(v), (m.position(v) - q).norm(), 1e-12);
+  // Any surface point, too.
+  const SurfacePoint target = SurfacePoint::inFace(3, Eigen::Vector3d(0.1, 0.1, 0.8));
+  EXPECT_NEAR(g.distance(target), (target.position(m) - q).norm(), 1e-12);
+}
+
+TEST(ExactGeodesic, CylinderMatchesTheUnrolledStrip) {
+  const int n = 40, rows = 12;
+  const double r = 1.0, h = 3.0;
+  const Mesh m = makeCylinder(n, rows, r, h);
+  const double chord = 2 * r * std::sin(std::numbers::pi / n);
+  GeodesicPropagator g(m);
+  for (int s : {0, 5 * n + 7}) {
+    g.propagate(s);
+    const int si = s % n, sj = s / n;
+    for (int v = 0; v < m.numVertices(); ++v) {
+      const int di = std::abs(v % n - si);
+      const double dx = std::min(di, n - di) * chord;
+      const double dz = (v / n - sj) * h / rows;
+      EXPECT_NEAR(g.distance(v), std::hypot(dx, dz), 1e-12) << "source " << s << " vertex " << v;
+    }
+  }
+}
+
+TEST(ExactGeodesic, MatchesCgalOnClosedSurfaces) {
+  expectMatchesOracle(makeIcosphere(3), {0, 77, 400}, "icosphere");
+  expectMatchesOracle(makeTorus(36, 14, 1.0, 0.4), {0, 250}, "torus");
+  BumpyTorusOptions o;
+  o.bumpsAround = 8;
+  o.bumpsAcross = 4;
+  o.samplesPerBump = 5;
+  const LatticeSurface bumpy = makeBumpyTorus(o);
+  expectMatchesOracle(bumpy.mesh, {0, 333}, "bumpy torus");
+  expectMatchesOracle(makeGenusSurface(2, 3), {0, 150}, "genus-2 plate");
+}
+
+TEST(ExactGeodesic, MatchesCgalWithBoundaryObtuseNeedlesAndSaddles) {
+  expectMatchesOracle(bumpyJitteredGrid(18, 0.45, 7), {0, 170, 200}, "jittered bumpy grid (boundary, obtuse)");
+  expectMatchesOracle(needleCylinder(), {0, 30, 60}, "needle cylinder");
+  expectMatchesOracle(saddleSurface(16), {144, 0, 30}, "saddle surface");
+}
+
+TEST(ExactGeodesic, MatchesCgalOnSharedMeshes) {
+  const std::string dir = test::sharedDataDir();
+  if (dir.empty()) GTEST_SKIP() << "the shared data folder " << NRG_DATA_DIR << " is absent; skipping real meshes";
+  for (const char* name : {"bumpy.off", "knot1.off", "3holes.off"}) {
+    const std::string path = dir + "/" + name;
+    if (!std::filesystem::exists(path)) continue;
+    const LoadedMesh m = loadMesh(path);
+    expectMatchesOracle(m.mesh, {0, m.mesh.numVertices() / 2}, name);
+  }
+}
+
+TEST(ExactGeodesic, IsSymmetric) {
+  const Mesh m = bumpyJitteredGrid(14, 0.4, 3);
+  GeodesicPropagator g(m);
+  const std::vector<int> pts = {0, 31, 97, 150, 224};
+  Eigen::MatrixXd D(pts.size(), pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    g.propagate(pts[i]);
+    for (std::size_t j = 0; j < pts.size(); ++j) D(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = g.distance(pts[j]);
+  }
+  EXPECT_LT((D - D.transpose()).cwiseAbs().maxCoeff(), 1e-12 * D.maxCoeff());
+}
+
+TEST(ExactGeodesic, BoundedRunsEqualUnboundedWithinTheBound) {
+  const Mesh m = makeTorus(40, 16, 1.0, 0.35);
+  GeodesicPropagator g(m);
+  g.propagate(5);
+  const Eigen::VectorXd full = g.distances();
+  const auto fullStats = g.stats();
+  for (double D : {0.3, 0.8, 1.5}) {
+    ExactGeodesicOptions o;
+    o.maxDistance = D;
+    g.propagate(5, o);
+    for (int v = 0; v < m.numVertices(); ++v) {
+      if (full[v] <= D) {
+        EXPECT_EQ(g.distance(v), full[v]) << "vertex " << v << " bound " << D;
+      } else {
+        EXPECT_EQ(g.distance(v), kInf) << "vertex " << v << " bound " << D;
+      }
+    }
+    EXPECT_LT(g.stats().windowsPropagated, fullStats.windowsPropagated);
+  }
+}
+
+TEST(ExactGeodesic, SeveralSourcesGiveTheMinimum) {
+  const Mesh m = makeIcosphere(2);
+  GeodesicPropagator g(m);
+  Eigen::VectorXd expected = Eigen::VectorXd::Constant(m.numVertices(), kInf);
+  for (int s : {3, 90}) {
+    g.propagate(s);
+    expected = expected.cwiseMin(g.distances());
+  }
+  g.propagate({SurfacePoint::atVertex(3), SurfacePoint::atVertex(90)});
+  EXPECT_LT((g.distances() - expected).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+/// Sum of segment lengths, and the straightness of the path across each crossed edge.
+void checkPath(const Mesh& m, const GeodesicPath& p, double expectedLength) {
+  ASSERT_GE(p.points.size(), 2u);
+  double len = 0;
+  for (std::size_t i = 1; i < p.points.size(); ++i) len += (p.points[i].position(m) - p.points[i - 1].position(m)).norm();
+  EXPECT_NEAR(len, expectedLength, 1e-9 * expectedLength);
+  EXPECT_NEAR(p.length, expectedLength, 1e-12 * expectedLength);
+  for (std::size_t i = 1; i + 1 < p.points.size(); ++i) {
+    if (p.points[i].kind != SurfacePoint::Kind::Edge) continue;
+    const auto [a, b] = m.edgeVertices(p.points[i].element);
+    const Eigen::Vector3d e = (m.position(b) - m.position(a)).normalized();
+    const Eigen::Vector3d q = p.points[i].position(m);
+    const Eigen::Vector3d in = (p.points[i - 1].position(m) - q).normalized();
+    const Eigen::Vector3d out = (p.points[i + 1].position(m) - q).normalized();
+    const double sum = std::acos(std::clamp(in.dot(e), -1.0, 1.0)) + std::acos(std::clamp(out.dot(e), -1.0, 1.0));
+    EXPECT_NEAR(sum, std::numbers::pi, 1e-7) << "path bends at point " << i;
+  }
+  EXPECT_NEAR(p.source.tangent.norm(), 1.0, 1e-12);
+  EXPECT_NEAR(p.target.tangent.norm(), 1.0, 1e-12);
+}
+
+TEST(ExactGeodesic, PathsHaveTheDistanceAsLengthAndAreStraightWhenUnfolded) {
+  for (const auto& [name, m] : {std::pair{"bumpy grid", bumpyJitteredGrid(16, 0.4, 11)},
+                                std::pair{"torus", makeTorus(30, 12, 1.0, 0.4)},
+                                std::pair{"saddle", saddleSurface(14)}}) {
+    SCOPED_TRACE(name);
+    GeodesicPropagator g(m);
+    g.propagate(0);
+    std::mt19937 rng(5);
+    for (int k = 0; k < 40; ++k) {
+      const int t = static_cast<int>(rng() % static_cast<unsigned>(m.numVertices()));
+      if (t == 0) continue;
+      const GeodesicPath p = g.pathTo(t);
+      EXPECT_EQ(p.points.front().kind, SurfacePoint::Kind::Vertex);
+      EXPECT_EQ(p.points.front().element, 0);
+      EXPECT_EQ(p.points.back().element, t);
+      checkPath(m, p, g.distance(t));
+    }
+    // A path to a point inside a face.
+    const SurfacePoint target = SurfacePoint::inFace(m.numFaces() / 2, Eigen::Vector3d(0.3, 0.3, 0.4));
+    const GeodesicPath p = g.pathTo(target);
+    checkPath(m, p, g.distance(target));
+  }
+}
+
+TEST(ExactGeodesic, PathTangentsOnAPlane) {
+  const Mesh m = makeGrid(8, 8);
+  GeodesicPropagator g(m);
+  g.propagate(0);
+  const int target = 8 * 9 + 3;  // (3, 8) / 8
+  const GeodesicPath p = g.pathTo(target);
+  const Eigen::Vector3d dir = (m.position(target) - m.position(0)).normalized();
+  EXPECT_LT((p.source.tangent - dir).norm(), 1e-9);
+  EXPECT_LT((p.target.tangent + dir).norm(), 1e-9);
+  // The corner vertex 0 has a quarter-turn fan; the polar angle is measured within it.
+  EXPECT_NEAR(p.source.angleSum, std::numbers::pi / 2, 1e-12);
+  EXPECT_GE(p.source.polarAngle, 0);
+  EXPECT_LE(p.source.polarAngle, std::numbers::pi / 2 + 1e-12);
+}
+
+TEST(ExactGeodesic, TiesAreReported) {
+  const int n = 40;
+  const Mesh m = makeCylinder(n, 4, 1.0, 1.0);
+  GeodesicPropagator g(m);
+  g.propagate(2 * n);  // row 2, column 0
+  EXPECT_TRUE(g.hasTie(2 * n + n / 2)) << "the opposite vertex is reached both ways round";
+  EXPECT_FALSE(g.hasTie(2 * n + n / 4));
+  EXPECT_FALSE(g.hasTie(2 * n + 3));
+}
+
+TEST(ExactGeodesic, BadInputsAreRefused) {
+  const Mesh m = makeGrid(3, 3);
+  GeodesicPropagator g(m);
+  EXPECT_THROW(g.propagate(std::vector<SurfacePoint>{}), InvalidInputError);
+  EXPECT_THROW(g.propagate(99), InvalidInputError);
+  EXPECT_THROW(g.propagate({SurfacePoint::inFace(0, Eigen::Vector3d(0.5, 0.6, 0.2))}), InvalidInputError);
+  ExactGeodesicOptions o;
+  o.maxDistance = -1;
+  EXPECT_THROW(g.propagate(0, o), InvalidInputError);
+  o.maxDistance = 0.2;
+  g.propagate(0, o);
+  EXPECT_THROW((void)g.pathTo(15), InvalidInputError);
+}
+
+}  // namespace
+}  // namespace nrg

@@ -22,12 +22,16 @@
 #include <numbers>
 #include <numeric>
 #include <string>
+#include <tuple>
 
 namespace nrg {
 
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// sqrt(x² + y²) without hypot's overflow care (values here are mesh-scale).
+inline double len2(double x, double y) { return std::sqrt(x * x + y * y); }
 
 double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
@@ -78,6 +82,7 @@ GeodesicPropagator::GeodesicPropagator(const Mesh& mesh) : mesh_(mesh) {
   emitted_.assign(nv, 0);
   isSource_.assign(nv, 0);
   inTouched_.assign(nv, 0);
+  edgeWindows_.resize(static_cast<std::size_t>(mesh.numEdges()));
 }
 
 void GeodesicPropagator::reset() {
@@ -90,7 +95,10 @@ void GeodesicPropagator::reset() {
     inTouched_[v] = 0;
   }
   touched_.clear();
+  for (int e : touchedEdges_) edgeWindows_[static_cast<std::size_t>(e)].clear();
+  touchedEdges_.clear();
   windows_.clear();
+  propagated_.clear();
   while (!queue_.empty()) queue_.pop();
   faceIndexBuilt_ = false;
   stats_ = GeodesicStats{};
@@ -103,24 +111,26 @@ void GeodesicPropagator::touch(int v) {
   }
 }
 
-void GeodesicPropagator::offer(int v, const Candidate& c) {
-  if (!(c.distance < kInf)) return;
-  touch(v);
-  const double tieTol = options_.tieTolerance * meanEdge_;
+template <class PolarFn>
+void GeodesicPropagator::offer(int v, double distance, const Parent& parent, PolarFn&& polarOfCandidate) {
+  if (!(distance < kInf)) return;
   const double best = dist_[v];
-  double gap = std::fmod(std::abs(polar_[v] - c.polar), angleSum_[v]);
-  gap = std::min(gap, angleSum_[v] - gap);
-  const bool distinct = best < kInf && gap > 1e-7;
-  if (c.distance < best - tieTol) {
+  const double tieTol = options_.tieTolerance * meanEdge_;
+  if (distance > best + tieTol) return;  // the common case: no use, no tie
+  touch(v);
+  const double polar = polarOfCandidate();
+  if (distance < best - tieTol) {
     tie_[v] = 0;
-  } else if (c.distance <= best + tieTol) {
-    if (distinct) tie_[v] = 1;
+  } else if (best < kInf) {
+    double gap = std::fmod(std::abs(polar_[v] - polar), angleSum_[v]);
+    gap = std::min(gap, angleSum_[v] - gap);
+    if (gap > 1e-7) tie_[v] = 1;
   }
-  if (c.distance < best) {
-    dist_[v] = c.distance;
-    parent_[v] = c.parent;
-    polar_[v] = c.polar;
-    if ((pseudo_[v] || isSource_[v]) && !emitted_[v]) queue_.emplace(c.distance, -(v + 1));
+  if (distance < best) {
+    dist_[v] = distance;
+    parent_[v] = parent;
+    polar_[v] = polar;
+    if ((pseudo_[v] || isSource_[v]) && !emitted_[v]) queue_.emplace(distance, -(v + 1));
   }
 }
 
@@ -143,31 +153,184 @@ double GeodesicPropagator::polarOf(int v, int f, const Eigen::Vector3d& d) const
   return p - theta * std::floor(p / theta);
 }
 
+double GeodesicPropagator::polarInFrame(int h, int v, const Eigen::Vector2d& d) const {
+  // The frames of a face's three halfedges differ by a rotation: find the one leaving v and the
+  // angle of its direction in the frame of h.
+  int g = h;
+  double offset = 0;
+  if (mesh_.tail(h) != v) {
+    const double L = halfedgeLength(h);
+    if (mesh_.head(h) == v) {
+      g = mesh_.next(h);
+      offset = std::atan2(cy_[h], cx_[h] - L);
+    } else {
+      g = mesh_.prev(h);
+      offset = std::atan2(-cy_[h], -cx_[h]);
+    }
+  }
+  const double p = polarAt_[g] - (std::atan2(d.y(), d.x()) - offset);
+  const double theta = angleSum_[v];
+  return p - theta * std::floor(p / theta);
+}
+
 double GeodesicPropagator::windowKey(const Window& w) const {
   const double x = std::clamp(w.sx, w.b0, w.b1);
-  return w.sigma + std::hypot(x - w.sx, w.sy);
+  return w.sigma + len2(x - w.sx, w.sy);
 }
 
 bool GeodesicPropagator::useless(const Window& w) const {
   const int x = mesh_.tail(w.h), y = mesh_.head(w.h);
   const double L = halfedgeLength(w.h);
-  const double d1 = w.sigma + std::hypot(w.b1 - w.sx, w.sy);
+  const double d1 = w.sigma + len2(w.b1 - w.sx, w.sy);
   if (d1 > dist_[x] + w.b1 + tolerance_) return true;
-  const double d0 = w.sigma + std::hypot(w.b0 - w.sx, w.sy);
+  const double d0 = w.sigma + len2(w.b0 - w.sx, w.sy);
   return d0 > dist_[y] + (L - w.b0) + tolerance_;
 }
 
-void GeodesicPropagator::pushWindow(const Window& w) {
+namespace {
+
+/// The distance function of a window along its edge: σ + sqrt((x − a)² + p).
+struct EdgeDistance {
+  double sigma, a, p;
+  [[nodiscard]] double operator()(double x) const { return sigma + std::sqrt((x - a) * (x - a) + p); }
+};
+
+/// Breakpoints in (lo, hi) where f and g may cross (roots of f − g, plus possibly extraneous
+/// roots of the squared equation, which only split a segment of constant sign).
+int crossings(const EdgeDistance& f, const EdgeDistance& g, double lo, double hi, double out[2]) {
+  // f = g  ⇔  r_f − r_g = c  with c = σ_g − σ_f; squaring twice gives a quadratic in x.
+  const double c = g.sigma - f.sigma;
+  const double alpha = 2 * (g.a - f.a);
+  const double beta = f.a * f.a - g.a * g.a + f.p - g.p - c * c;
+  double roots[2];
+  int n = 0;
+  if (c == 0) {
+    if (alpha != 0) roots[n++] = -beta / alpha;
+  } else {
+    const double c2 = 4 * c * c;
+    const double qa = alpha * alpha - c2;
+    const double qb = 2 * alpha * beta + 2 * c2 * g.a;
+    const double qc = beta * beta - c2 * (g.a * g.a + g.p);
+    if (std::abs(qa) <= 1e-14 * (alpha * alpha + c2)) {
+      if (qb != 0) roots[n++] = -qc / qb;
+    } else {
+      const double disc = qb * qb - 4 * qa * qc;
+      if (disc >= 0) {
+        const double sq = std::sqrt(disc);
+        const double q = -0.5 * (qb + (qb >= 0 ? sq : -sq));
+        roots[n++] = q / qa;
+        if (q != 0) roots[n++] = qc / q;
+      }
+    }
+  }
+  int m = 0;
+  for (int i = 0; i < n; ++i) {
+    if (roots[i] > lo && roots[i] < hi) out[m++] = roots[i];
+  }
+  if (m == 2 && out[0] > out[1]) std::swap(out[0], out[1]);
+  return m;
+}
+
+/// Trims [b0, b1] (the interval of f) from both ends where g is no worse than f + slack on the
+/// overlap [lo, hi] of both windows. Returns false when nothing of f is left.
+bool trimDominated(const EdgeDistance& f, double& b0, double& b1, const EdgeDistance& g, double lo, double hi,
+                   double slack) {
+  lo = std::max(lo, b0);
+  hi = std::min(hi, b1);
+  if (!(hi > lo)) return true;
+  // g is no better than its distance to the overlap; f (convex) is largest at an end of it.
+  const double ga = std::clamp(g.a, lo, hi) - g.a;
+  const double gMin = g.sigma + std::sqrt(ga * ga + g.p);
+  if (gMin > std::max(f(lo), f(hi)) - slack) return true;
+  double cuts[4] = {lo, 0, 0, 0};
+  double roots[2];
+  const int n = crossings(f, g, lo, hi, roots);
+  for (int i = 0; i < n; ++i) cuts[1 + i] = roots[i];
+  cuts[1 + n] = hi;
+  const int segments = n + 1;
+  auto dominated = [&](int i) {
+    const double mid = 0.5 * (cuts[i] + cuts[i + 1]);
+    return g(mid) <= f(mid) - slack;
+  };
+  const double eps = 1e-12 * (1 + std::abs(b1 - b0));
+  bool coversStart = lo <= b0 + eps, coversEnd = hi >= b1 - eps;
+  if (coversStart) {
+    int i = 0;
+    while (i < segments && dominated(i)) ++i;
+    if (i == segments && coversEnd) return false;
+    b0 = cuts[i];
+  }
+  if (coversEnd) {
+    int i = segments - 1;
+    while (i >= 0 && dominated(i)) --i;
+    b1 = cuts[i + 1];
+  }
+  return b1 > b0;
+}
+
+}  // namespace
+
+void GeodesicPropagator::pushWindow(const Window& input) {
+  Window w = input;
   const double L = halfedgeLength(w.h);
   if (!(w.b1 - w.b0 > 1e-13 * L)) return;  // a sliver carries no area; its end vertices are offered by its parent
   if (useless(w)) {
     ++stats_.windowsFiltered;
     return;
   }
+  // Edge dominance (as in Mitchell, Mount & Papadimitriou 1987): windows already on this edge, in
+  // either direction, give real path lengths to its points. Trim the new window where one of
+  // them is no worse, then trim the queued ones where the new window is strictly better.
+  const int e = mesh_.edge(w.h);
+  auto inFrame = [&](const Window& o) {  // o's distance function in w's parametrization
+    if (o.h == w.h) return std::tuple{EdgeDistance{o.sigma, o.sx, o.sy * o.sy}, o.b0, o.b1};
+    return std::tuple{EdgeDistance{o.sigma, L - o.sx, o.sy * o.sy}, L - o.b1, L - o.b0};
+  };
+  const EdgeDistance fw{w.sigma, w.sx, w.sy * w.sy};
+  auto& list = edgeWindows_[static_cast<std::size_t>(e)];
+  for (std::size_t i = 0; i < list.size();) {
+    const Window& o = windows_[static_cast<std::size_t>(list[i])];
+    if (!(o.b1 > o.b0)) {  // trimmed away earlier
+      list[i] = list.back();
+      list.pop_back();
+      continue;
+    }
+    const auto [fo, lo, hi] = inFrame(o);
+    if (hi <= w.b0 || lo >= w.b1) {
+      ++i;
+      continue;
+    }
+    if (!trimDominated(fw, w.b0, w.b1, fo, lo, hi, 0.0)) {
+      ++stats_.windowsFiltered;
+      return;
+    }
+    ++i;
+  }
+  if (!(w.b1 - w.b0 > 1e-13 * L)) return;
   const double key = windowKey(w);
   if (key > options_.maxDistance) return;
   const int id = static_cast<int>(windows_.size());
+  for (const int oid : list) {
+    Window& o = windows_[static_cast<std::size_t>(oid)];
+    if (propagated_[static_cast<std::size_t>(oid)]) continue;
+    const auto [fo, lo, hi] = inFrame(o);
+    if (hi <= w.b0 || lo >= w.b1) continue;
+    double c0 = lo, c1 = hi;
+    const bool alive = trimDominated(fo, c0, c1, fw, w.b0, w.b1, tolerance_);
+    if (!alive) {
+      o.b1 = o.b0;  // dead: skipped when popped
+    } else if (o.h == w.h) {
+      o.b0 = c0;
+      o.b1 = c1;
+    } else {
+      o.b0 = L - c1;
+      o.b1 = L - c0;
+    }
+  }
+  if (list.empty()) touchedEdges_.push_back(e);
+  list.push_back(id);
   windows_.push_back(w);
+  propagated_.push_back(0);
   ++stats_.windowsCreated;
   queue_.emplace(key, id);
   // The window's ends may reach the edge's vertices.
@@ -175,13 +338,13 @@ void GeodesicPropagator::pushWindow(const Window& w) {
   const Eigen::Vector2d I(w.sx, w.sy);
   if (w.b0 <= endTol) {
     const Eigen::Vector2d q(0, 0);
-    offer(mesh_.tail(w.h), {w.sigma + (I - q).norm(), Parent{id, -1, -1},
-                            polarOf(mesh_.tail(w.h), mesh_.face(w.h), frameToWorld(w.h, I) - frameToWorld(w.h, q))});
+    offer(mesh_.tail(w.h), w.sigma + (I - q).norm(), Parent{id, -1, -1},
+          [&] { return polarInFrame(w.h, mesh_.tail(w.h), I - q); });
   }
   if (w.b1 >= L - endTol) {
     const Eigen::Vector2d q(L, 0);
-    offer(mesh_.head(w.h), {w.sigma + (I - q).norm(), Parent{id, -1, -1},
-                            polarOf(mesh_.head(w.h), mesh_.face(w.h), frameToWorld(w.h, I) - frameToWorld(w.h, q))});
+    offer(mesh_.head(w.h), w.sigma + (I - q).norm(), Parent{id, -1, -1},
+          [&] { return polarInFrame(w.h, mesh_.head(w.h), I - q); });
   }
 }
 
@@ -190,7 +353,7 @@ void GeodesicPropagator::emitFromVertex(int v) {
   ++stats_.pseudoSources;
   const double sigma = dist_[v];
   mesh_.forEachOutgoing(v, [&](int h) {
-    offer(mesh_.head(h), {sigma + halfedgeLength(h), Parent{-1, v, -1}, edgePolar(mesh_.twin(h))});
+    offer(mesh_.head(h), sigma + halfedgeLength(h), Parent{-1, v, -1}, [&] { return edgePolar(mesh_.twin(h)); });
     if (mesh_.isBoundaryHalfedge(h)) return;
     const int g = mesh_.next(h);  // the edge opposite v in face(h)
     const int t = mesh_.twin(g);
@@ -218,7 +381,9 @@ void GeodesicPropagator::emitFromFacePoint(int k) {
 }
 
 void GeodesicPropagator::propagateWindow(int id) {
+  propagated_[static_cast<std::size_t>(id)] = 1;
   const Window w = windows_[static_cast<std::size_t>(id)];
+  if (!(w.b1 > w.b0)) return;  // trimmed away by a better window on its edge
   if (useless(w)) {
     ++stats_.windowsFiltered;
     return;
@@ -234,7 +399,8 @@ void GeodesicPropagator::propagateWindow(int id) {
   const double xC = w.sx + (C.x() - w.sx) * (-w.sy) / (C.y() - w.sy);
 
   if (w.b0 < xC && xC < w.b1) {
-    offer(c, {w.sigma + (I - C).norm(), Parent{id, -1, -1}, polarOf(c, mesh_.face(h), frameToWorld(h, I) - frameToWorld(h, C))});
+    offer(c, w.sigma + (I - C).norm(), Parent{id, -1, -1},
+          [&] { return polarInFrame(h, c, I - C); });
   }
   // Rays through [b0, min(b1, xC)] leave the face through AC.
   if (w.b0 < xC) {
@@ -325,14 +491,14 @@ void GeodesicPropagator::propagate(const std::vector<SurfacePoint>& sources, con
     if (s.kind == SurfacePoint::Kind::Vertex) {
       touch(s.element);
       isSource_[s.element] = 1;
-      offer(s.element, {0.0, Parent{-1, s.element, -1}, 0.0});
+      offer(s.element, 0.0, Parent{-1, s.element, -1}, [] { return 0.0; });
     } else {
       const Eigen::Vector3d q = s.position(mesh_);
       for (int i = 0; i < 3; ++i) {
         const int v = mesh_.F()(s.element, i);
         const Eigen::Vector3d pv = mesh_.position(v);
         const double d = (q - pv).norm();
-        offer(v, {d, Parent{-1, -1, static_cast<int>(k)}, d > 0 ? polarOf(v, s.element, q - pv) : 0.0});
+        offer(v, d, Parent{-1, -1, static_cast<int>(k)}, [&] { return d > 0 ? polarOf(v, s.element, q - pv) : 0.0; });
       }
       emitFromFacePoint(static_cast<int>(k));
     }

@@ -114,10 +114,11 @@ class GeodesicPropagator {
 
   void reset();
   void touch(int v);
-  void offer(int v, const Candidate& c);
+  template <class PolarFn>
+  void offer(int v, double distance, const Parent& parent, PolarFn&& polarOfCandidate);
   void emitFromVertex(int v);
   void emitFromFacePoint(int k);
-  void pushWindow(const Window& w);
+  void pushWindow(const Window& input);
   void propagateWindow(int id);
   [[nodiscard]] bool useless(const Window& w) const;
   [[nodiscard]] double windowKey(const Window& w) const;
@@ -125,6 +126,8 @@ class GeodesicPropagator {
   [[nodiscard]] Eigen::Vector3d frameToWorld(int h, const Eigen::Vector2d& p) const;
   [[nodiscard]] double halfedgeLength(int h) const { return length_[mesh_.edge(h)]; }
   [[nodiscard]] double polarOf(int v, int f, const Eigen::Vector3d& d) const;
+  /// The polar angle at corner v of face(h) of the direction d, given in the 2D frame of h.
+  [[nodiscard]] double polarInFrame(int h, int v, const Eigen::Vector2d& d) const;
   [[nodiscard]] double edgePolar(int h) const { return mesh_.isBoundaryHalfedge(h) ? 0.0 : polarAt_[h]; }
   [[nodiscard]] PathEnd vertexEnd(int v, const Eigen::Vector3d& toward) const;
   [[nodiscard]] GeodesicPath trace(const Parent& start, const SurfacePoint& target, double length, bool tie) const;
@@ -148,6 +151,9 @@ class GeodesicPropagator {
   std::vector<char> tie_, emitted_, isSource_, inTouched_;
   std::vector<int> touched_;
   std::vector<Window> windows_;
+  std::vector<char> propagated_;               // per window
+  std::vector<std::vector<int>> edgeWindows_;  // per edge: the live windows on it (both directions)
+  std::vector<int> touchedEdges_;
   using QueueItem = std::pair<double, int>;  // key; window id >= 0, vertex event -(v + 1)
   std::priority_queue<QueueItem, std::vector<QueueItem>, std::greater<>> queue_;
   GeodesicStats stats_;

@@ -2,7 +2,9 @@
 # and parameterization .cpp files).
 add_library(nrg STATIC
   nrg/core/atomic_file.cpp
+  nrg/geodesic/boundary_curve.cpp
   nrg/geodesic/exact_geodesic.cpp
+  nrg/geodesic/geodesic_batch.cpp
   nrg/geodesic/surface_point.cpp
   nrg/mesh/geometry.cpp
   nrg/mesh/mesh.cpp
@@ -17,6 +19,6 @@ add_library(nrg::nrg ALIAS nrg)
 target_include_directories(nrg PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nrg
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE CGAL::CGAL)
+  PRIVATE CGAL::CGAL TBB::tbb)
 target_compile_definitions(nrg PUBLIC NRG_VERSION="${PROJECT_VERSION}")
 nrg_set_warnings(nrg)

@@ -32,7 +32,9 @@ target_include_directories(nrg_cgal_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/ge
 nrg_set_warnings(nrg_cgal_oracle)
 
 nrg_add_test_suite(test_geodesic
+  geodesic/boundary_curve_test.cpp
   geodesic/exact_geodesic_test.cpp
+  geodesic/geodesic_batch_test.cpp
 )
 target_link_libraries(test_geodesic PRIVATE nrg_cgal_oracle)
 

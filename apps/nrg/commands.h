@@ -9,4 +9,7 @@ namespace nrg::cli {
 /// `nrg info [MESH] [--json]`.
 void registerInfo(CLI::App& app, const GlobalOptions& global, Command* selected);
 
+/// `nrg geodesic MESH --source V [--max-distance D] [--path-to W] [--out FILE]`.
+void registerGeodesic(CLI::App& app, const GlobalOptions& global, Command* selected);
+
 }  // namespace nrg::cli

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
 
   Command selected;
   registerInfo(app, global, &selected);
+  registerGeodesic(app, global, &selected);
 
   try {
     app.parse(argc, argv);

@@ -8,7 +8,10 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <cmath>
 #include <cstdlib>
+#include <sstream>
+#include <vector>
 
 namespace nrg {
 namespace {
@@ -108,6 +111,46 @@ TEST(Cli, EveryBadInputClassExitsWithTwoAndAClearMessage) {
   const CliRun invalidJson = run("info " + dir.file("duplicate.off") + " --json");
   EXPECT_EQ(invalidJson.code, 2);
   EXPECT_EQ(nlohmann::json::parse(invalidJson.out)["valid"], false);
+}
+
+TEST(Cli, GeodesicDistancesAndPaths) {
+  test::TempDir dir;
+  // A 3 × 3 vertex grid in the plane, plus one isolated vertex (id 9).
+  std::string off = "OFF\n10 8 0\n";
+  for (int j = 0; j < 3; ++j) {
+    for (int i = 0; i < 3; ++i) off += std::to_string(i) + " " + std::to_string(j) + " 0\n";
+  }
+  off += "5 5 5\n";
+  for (int j = 0; j < 2; ++j) {
+    for (int i = 0; i < 2; ++i) {
+      const int a = 3 * j + i, b = a + 1, c = a + 4, d = a + 3;
+      off += "3 " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(c) + "\n";
+      off += "3 " + std::to_string(a) + " " + std::to_string(c) + " " + std::to_string(d) + "\n";
+    }
+  }
+  test::writeBytes(dir.file("g.off"), off);
+  const CliRun r = run("geodesic " + dir.file("g.off") + " --source 0");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::vector<std::string> d;
+  for (std::string l; std::getline(lines, l);) d.push_back(l);
+  ASSERT_EQ(d.size(), 10u);  // one line per vertex of the file, the isolated one included
+  EXPECT_EQ(d[0], "0");
+  EXPECT_NEAR(std::stod(d[2]), 2.0, 1e-14);
+  EXPECT_NEAR(std::stod(d[8]), 2 * std::sqrt(2.0), 1e-15);
+  EXPECT_EQ(d[9], "inf");
+  const CliRun bounded = run("geodesic " + dir.file("g.off") + " --source 0 --max-distance 1.5 --out " + dir.file("d.txt"));
+  ASSERT_EQ(bounded.code, 0) << bounded.err;
+  const std::string text = readFileBytes(dir.file("d.txt"));
+  EXPECT_NE(text.find("inf"), std::string::npos);
+  const CliRun path = run("geodesic " + dir.file("g.off") + " --source 0 --path-to 8");
+  ASSERT_EQ(path.code, 0) << path.err;
+  EXPECT_NE(path.out.find("\nv 0 "), std::string::npos);
+  EXPECT_NE(path.out.find("\nv 8 "), std::string::npos);
+  EXPECT_EQ(run("geodesic " + dir.file("g.off") + " --source 9").code, 2);
+  EXPECT_EQ(run("geodesic " + dir.file("g.off") + " --source 50").code, 2);
+  EXPECT_EQ(run("geodesic " + dir.file("g.off") + " --source 0 --max-distance -1").code, 2);
+  EXPECT_EQ(run("geodesic " + dir.file("g.off")).code, 2);
 }
 
 }  // namespace

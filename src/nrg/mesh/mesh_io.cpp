@@ -103,7 +103,8 @@ PolygonSoup readPolygonSoup(const std::string& path) {
 LoadedMesh loadMesh(const std::string& path, const MeshBuildOptions& options) {
   MeshBuildResult built = buildMesh(readPolygonSoup(path), path, options);
   built.report.throwIfError();
-  return {std::move(*built.mesh), std::move(built.report), std::move(built.inputVertex), std::move(built.inputFace)};
+  return {std::move(*built.mesh), std::move(built.report), std::move(built.inputVertex), std::move(built.inputFace),
+          built.inputVertexCount};
 }
 
 namespace {

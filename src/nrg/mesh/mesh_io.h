@@ -34,6 +34,7 @@ struct LoadedMesh {
   ValidationReport report;
   std::vector<int> inputVertex;  ///< mesh vertex → vertex id in the file
   std::vector<int> inputFace;    ///< mesh face → face (polygon) id in the file
+  int inputVertexCount = 0;      ///< vertices in the file, isolated ones included
 };
 
 /// Reads and validates a mesh file. Throws IoError, InvalidInputError or TopologyError (with every

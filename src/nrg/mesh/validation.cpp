@@ -186,6 +186,7 @@ MeshBuildResult buildMesh(const PolygonSoup& soup, const std::string& source, co
     return result;
   }
   const int np = static_cast<int>(soup.points.size());
+  result.inputVertexCount = np;
 
   FindingBuilder nonFinite("non_finite_coordinate", Severity::Error, lim);
   for (int i = 0; i < np; ++i) {

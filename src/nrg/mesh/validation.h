@@ -55,6 +55,7 @@ struct MeshBuildResult {
   ValidationReport report;
   std::vector<int> inputVertex;  ///< mesh vertex → input point index
   std::vector<int> inputFace;    ///< mesh face → input polygon index (polygons are triangulated)
+  int inputVertexCount = 0;      ///< number of points in the input (isolated ones included)
 };
 
 /// Validates a soup and builds a Mesh. Findings: non_finite_coordinate, index_out_of_range,

@@ -53,7 +53,7 @@ test-fuzz:
 	ctest --test-dir $(FUZZ_DIR) --output-on-failure -j $(JOBS)
 
 bench: build
-	@for b in $(RELEASE_DIR)/bin/bench_*; do [ -x "$$b" ] && "$$b" || true; done
+	@set -e; for b in $(RELEASE_DIR)/bin/bench_*; do echo "== $$b"; "$$b"; done
 
 format:
 	git ls-files '*.h' '*.cpp' | xargs clang-format -i

@@ -1,1 +1,7 @@
-# Benchmarks (Google Benchmark). Built in Release by `make bench`; never run as timed tests.
+# Benchmarks. Plain executables that print times and ratios against a baseline run in the same
+# process (machines are noisy); never run as timed tests. `make bench` runs them.
+add_executable(bench_geodesic bench_geodesic.cpp)
+target_link_libraries(bench_geodesic PRIVATE nrg::nrg nrg_cgal_oracle)
+target_compile_definitions(bench_geodesic PRIVATE NRG_DATA_DIR="${NRG_DATA_DIR}")
+set_target_properties(bench_geodesic PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+nrg_set_warnings(bench_geodesic)

@@ -134,14 +134,6 @@ void GeodesicPropagator::offer(int v, double distance, const Parent& parent, Pol
   }
 }
 
-Eigen::Vector3d GeodesicPropagator::frameToWorld(int h, const Eigen::Vector2d& p) const {
-  const Eigen::Vector3d A = mesh_.position(mesh_.tail(h)), B = mesh_.position(mesh_.head(h)),
-                        C = mesh_.position(mesh_.tail(mesh_.prev(h)));
-  const Eigen::Vector3d e1 = (B - A) / halfedgeLength(h);
-  const Eigen::Vector3d e2 = (C - A - cx_[h] * e1) / cy_[h];
-  return A + p.x() * e1 + p.y() * e2;
-}
-
 double GeodesicPropagator::polarOf(int v, int f, const Eigen::Vector3d& d) const {
   int h = 3 * f;
   while (mesh_.tail(h) != v) ++h;
@@ -559,17 +551,17 @@ void GeodesicPropagator::buildFaceIndex() const {
 
 GeodesicPropagator::Candidate GeodesicPropagator::bestInFace(int f, const Eigen::Vector3d& q) const {
   buildFaceIndex();
-  Candidate best{kInf, Parent{}, 0.0};
+  Candidate best{kInf, Parent{}};
   for (int i = 0; i < 3; ++i) {
     const int v = mesh_.F()(f, i);
     if (!(dist_[v] < kInf)) continue;
     const double d = dist_[v] + (q - mesh_.position(v)).norm();
-    if (d < best.distance) best = {d, Parent{-1, v, -1}, 0.0};
+    if (d < best.distance) best = {d, Parent{-1, v, -1}};
   }
   for (std::size_t k = 0; k < sources_.size(); ++k) {
     if (sources_[k].kind != SurfacePoint::Kind::Face || sources_[k].element != f) continue;
     const double d = (q - sources_[k].position(mesh_)).norm();
-    if (d < best.distance) best = {d, Parent{-1, -1, static_cast<int>(k)}, 0.0};
+    if (d < best.distance) best = {d, Parent{-1, -1, static_cast<int>(k)}};
   }
   for (int j = faceWindowStart_[static_cast<std::size_t>(f)]; j < faceWindowStart_[static_cast<std::size_t>(f) + 1]; ++j) {
     const int id = faceWindowIds_[static_cast<std::size_t>(j)];
@@ -584,7 +576,7 @@ GeodesicPropagator::Candidate GeodesicPropagator::bestInFace(int f, const Eigen:
     const double slack = 1e-12 * halfedgeLength(w.h);
     if (x < w.b0 - slack || x > w.b1 + slack) continue;
     const double d = w.sigma + (q2 - I).norm();
-    if (d < best.distance) best = {d, Parent{id, -1, -1}, 0.0};
+    if (d < best.distance) best = {d, Parent{id, -1, -1}};
   }
   return best;
 }
@@ -746,7 +738,7 @@ GeodesicPath GeodesicPropagator::pathTo(int v) const {
 GeodesicPath GeodesicPropagator::pathTo(const SurfacePoint& p) const {
   if (p.kind == SurfacePoint::Kind::Vertex) return pathTo(p.element);
   const Eigen::Vector3d q = p.position(mesh_);
-  Candidate best{kInf, Parent{}, 0.0};
+  Candidate best{kInf, Parent{}};
   if (p.kind == SurfacePoint::Kind::Edge) {
     const int h = mesh_.edgeHalfedge(p.element);
     for (const int g : {h, mesh_.twin(h)}) {

@@ -106,10 +106,9 @@ class GeodesicPropagator {
     int vertex = -1;  // else the (pseudo-)source vertex it came straight from, or -1
     int source = -1;  // else the face-point source index
   };
-  struct Candidate {
+  struct Candidate {  // the best way to a surface point found by bestInFace()
     double distance;
     Parent parent;
-    double polar;  // intrinsic direction of the path at the vertex, toward the source (see polarAt_)
   };
 
   void reset();
@@ -122,8 +121,6 @@ class GeodesicPropagator {
   void propagateWindow(int id);
   [[nodiscard]] bool useless(const Window& w) const;
   [[nodiscard]] double windowKey(const Window& w) const;
-  [[nodiscard]] Eigen::Vector2d frameC(int h) const { return {cx_[h], cy_[h]}; }
-  [[nodiscard]] Eigen::Vector3d frameToWorld(int h, const Eigen::Vector2d& p) const;
   [[nodiscard]] double halfedgeLength(int h) const { return length_[mesh_.edge(h)]; }
   [[nodiscard]] double polarOf(int v, int f, const Eigen::Vector3d& d) const;
   /// The polar angle at corner v of face(h) of the direction d, given in the 2D frame of h.

@@ -14,11 +14,14 @@ add_library(nrg STATIC
   nrg/mesh/procedural_shapes.cpp
   nrg/mesh/topology.cpp
   nrg/mesh/validation.cpp
+  nrg/spectral/heat_kernel_signature.cpp
+  nrg/spectral/laplace_eigenpairs.cpp
+  nrg/spectral/laplacian.cpp
 )
 add_library(nrg::nrg ALIAS nrg)
 target_include_directories(nrg PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nrg
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE CGAL::CGAL TBB::tbb)
+  PRIVATE CGAL::CGAL TBB::tbb Spectra::Spectra)
 target_compile_definitions(nrg PUBLIC NRG_VERSION="${PROJECT_VERSION}")
 nrg_set_warnings(nrg)

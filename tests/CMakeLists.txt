@@ -38,6 +38,12 @@ nrg_add_test_suite(test_geodesic
 )
 target_link_libraries(test_geodesic PRIVATE nrg_cgal_oracle)
 
+nrg_add_test_suite(test_spectral
+  spectral/eigenpairs_test.cpp
+  spectral/hks_test.cpp
+  spectral/laplacian_test.cpp
+)
+
 nrg_add_test_suite(test_cli cli/cli_test.cpp)
 target_compile_definitions(test_cli PRIVATE NRG_CLI="$<TARGET_FILE:nrg_cli>")
 add_dependencies(test_cli nrg_cli)

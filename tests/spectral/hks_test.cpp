@@ -1,0 +1,108 @@
+// Heat kernel signature: invariance to rigid motion and (normalized) scale, stability under a
+// near-isometric bend, and the truncation error against a dense reference.
+#include "nrg/core/errors.h"
+#include "nrg/mesh/procedural_shapes.h"
+#include "nrg/spectral/heat_kernel_signature.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace nrg {
+namespace {
+
+Mesh noisyTorus() {
+  BumpyTorusOptions o;
+  o.bumpsAround = 7;
+  o.bumpsAcross = 4;
+  o.samplesPerBump = 6;
+  const Mesh t = makeBumpyTorus(o).mesh;
+  Positions V = t.V();
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-0.01, 0.01);
+  for (Eigen::Index i = 0; i < V.rows(); ++i) V.row(i) += Eigen::RowVector3d(u(rng), u(rng), u(rng));
+  return {V, t.F()};
+}
+
+TEST(Hks, InvariantUnderRigidMotion) {
+  const Mesh m = noisyTorus();
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  Positions V = m.V();
+  for (Eigen::Index i = 0; i < V.rows(); ++i) V.row(i) = (R * V.row(i).transpose() + Eigen::Vector3d(3, -1, 2)).transpose();
+  const Mesh moved(V, m.F());
+  EigenpairOptions o;
+  o.count = 60;
+  const std::vector<double> t = {0.01, 0.05};
+  const Eigen::MatrixXd a = computeHks(computeEigenbasis(m, o), t);
+  const Eigen::MatrixXd b = computeHks(computeEigenbasis(moved, o), t);
+  EXPECT_LT(((a - b).cwiseAbs().array() / a.array()).maxCoeff(), 1e-6);
+}
+
+TEST(Hks, NormalizedHksIsInvariantUnderUniformScaling) {
+  const Mesh m = noisyTorus();
+  const double s = 3.5;
+  const Mesh big(Positions(m.V() * s), m.F());
+  EigenpairOptions o;
+  o.count = 60;
+  // Times follow the mesh: the same diffusion length relative to the size.
+  const Eigen::MatrixXd a = computeHks(computeEigenbasis(m, o), {diffusionTime(0.3)}, HksNormalization::Area);
+  const Eigen::MatrixXd b = computeHks(computeEigenbasis(big, o), {diffusionTime(0.3 * s)}, HksNormalization::Area);
+  EXPECT_LT(((a - b).cwiseAbs().array() / a.array()).maxCoeff(), 1e-6);
+  const Eigen::MatrixXd raw = computeHks(computeEigenbasis(big, o), {diffusionTime(0.3 * s)});
+  EXPECT_GT(((a - raw).cwiseAbs().array() / a.array()).maxCoeff(), 0.5) << "without normalization it changes";
+}
+
+TEST(Hks, StaysCloseUnderANearIsometricBend) {
+  const Mesh straight = makeCylinder(24, 60, 0.25, 6.0);
+  // Bend the axis (z) into a circular arc of radius 4.
+  Positions V = straight.V();
+  const double rho = 4.0;
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    const double x = V(i, 0), y = V(i, 1), z = V(i, 2);
+    const double phi = z / rho;
+    V(i, 0) = (rho + x) * std::cos(phi) - rho;
+    V(i, 1) = y;
+    V(i, 2) = (rho + x) * std::sin(phi);
+  }
+  const Mesh bent(V, straight.F());
+  EigenpairOptions o;
+  o.count = 80;
+  const std::vector<double> t = {diffusionTime(0.8)};
+  const Eigen::MatrixXd a = computeHks(computeEigenbasis(straight, o), t);
+  const Eigen::MatrixXd b = computeHks(computeEigenbasis(bent, o), t);
+  const double rel = ((a - b).cwiseAbs().array() / a.array()).mean();
+  EXPECT_LT(rel, 0.05) << "mean relative change under the bend";
+}
+
+TEST(Hks, TruncationErrorAgainstADenseReference) {
+  const Mesh m = noisyTorus();  // 1,008 vertices: a dense solve is cheap
+  const LaplaceEigensolver solver(m);
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> dense(solver.L().toDense(), solver.M().toDense());
+  ASSERT_EQ(dense.info(), Eigen::Success);
+  Eigenbasis full;
+  full.values = dense.eigenvalues();
+  full.vectors = dense.eigenvectors();
+  full.mass = solver.M().diagonal();
+  EigenpairOptions o;
+  o.count = 150;
+  const Eigenbasis part = solver.compute(o);
+  EXPECT_LT((part.values - full.values.head(150)).cwiseAbs().maxCoeff(), 1e-6 * full.values[149]);
+  // Where the tail weight exp(−λ_k t) is small the truncated HKS matches; at small t it cannot.
+  for (const double t : {0.002, 0.02, 0.1}) {
+    const Eigen::MatrixXd ref = computeHks(full, {t}), trunc = computeHks(part, {t});
+    const double err = ((ref - trunc).cwiseAbs().array() / ref.array()).maxCoeff();
+    if (hksTailWeight(part, t) < 1e-3) {
+      EXPECT_LT(err, 0.01) << "t = " << t;
+    } else {
+      EXPECT_GT(err, 0.01) << "t = " << t << ": truncation visibly wrong, as the tail weight says";
+    }
+    RecordProperty("hks_truncation_error_t" + std::to_string(t), std::to_string(err));
+  }
+  EXPECT_THROW((void)computeHks(part, {0.0}), InvalidInputError);
+}
+
+}  // namespace
+}  // namespace nrg

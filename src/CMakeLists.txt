@@ -6,6 +6,9 @@ add_library(nrg STATIC
   nrg/geodesic/exact_geodesic.cpp
   nrg/geodesic/geodesic_batch.cpp
   nrg/geodesic/surface_point.cpp
+  nrg/lp/integer_program.cpp
+  nrg/lp/patch_selection_program.cpp
+  nrg/lp/patch_selection_solver.cpp
   nrg/mesh/geometry.cpp
   nrg/mesh/mesh.cpp
   nrg/mesh/mesh_file_check.cpp
@@ -14,6 +17,7 @@ add_library(nrg STATIC
   nrg/mesh/procedural_shapes.cpp
   nrg/mesh/topology.cpp
   nrg/mesh/validation.cpp
+  nrg/patch/patch_collection.cpp
   nrg/spectral/heat_kernel_signature.cpp
   nrg/spectral/laplace_eigenpairs.cpp
   nrg/spectral/laplacian.cpp
@@ -22,6 +26,6 @@ add_library(nrg::nrg ALIAS nrg)
 target_include_directories(nrg PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nrg
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE CGAL::CGAL TBB::tbb Spectra::Spectra)
+  PRIVATE CGAL::CGAL TBB::tbb Spectra::Spectra PkgConfig::NRG_CBC PkgConfig::NRG_CLP)
 target_compile_definitions(nrg PUBLIC NRG_VERSION="${PROJECT_VERSION}")
 nrg_set_warnings(nrg)

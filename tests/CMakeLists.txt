@@ -38,6 +38,8 @@ nrg_add_test_suite(test_geodesic
 )
 target_link_libraries(test_geodesic PRIVATE nrg_cgal_oracle)
 
+nrg_add_test_suite(test_lp lp/patch_selection_test.cpp)
+
 nrg_add_test_suite(test_spectral
   spectral/eigenpairs_test.cpp
   spectral/hks_test.cpp

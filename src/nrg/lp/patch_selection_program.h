@@ -1,0 +1,60 @@
+// The integer programs that select patches from a candidate collection: the complete program of
+// eq. 11 and the partial program of eq. 14 (Huang, Guibas & Mitra 2014, Sec. 3.3).
+#pragma once
+
+#include "nrg/lp/integer_program.h"
+#include "nrg/patch/patch_collection.h"
+
+#include <vector>
+
+namespace nrg {
+
+/// Which program to build.
+enum class SelectionMode {
+  Complete,  ///< eq. 11: curve equalities, uniqueness at one cell f_0 per cell group
+  Partial,   ///< eq. 14: weighted curve penalties, uniqueness ≤ 1 on a uniform sample F* of cells
+};
+
+/// Which cells carry the partial program's uniqueness constraints Σ_{P ∋ f} z_P ≤ 1.
+enum class UniquenessCells {
+  /// The paper's eq. 13 only: a uniform sample F* of the covered cells.
+  Sample,
+  /// The sample plus, for every pair of overlapping candidates, the first cell they share. Then
+  /// no two overlapping patches can both be selected (Prop. 3 holds for integral solutions),
+  /// with far fewer rows than one per face.
+  SampleAndOverlaps,
+};
+
+/// Options of buildSelectionProgram(). Defaults are the paper's, except `uniqueness`.
+struct SelectionProgramOptions {
+  SelectionMode mode = SelectionMode::Partial;
+  double lambdaV = 1.0;   ///< λ_v, weight of the vertex regularity term (0 turns the term and x_v off)
+  double lambdaC = 0.5;   ///< λ_c, weight of the curve term (partial mode)
+  double eta = 6.0;       ///< canonical valence η: 6 for triangular, 4 for quadrilateral patches
+  /// Fraction of the cells in F* (eq. 13, partial mode): a uniform stride sample of the cells
+  /// some patch covers, per cell group.
+  double uniquenessFraction = 0.05;
+  int sampleOffset = 0;   ///< offset of the stride sample (a seed, for reproducible variation)
+  /// Cells with uniqueness rows in partial mode (complete mode always uses f_0 per cell group).
+  UniquenessCells uniqueness = UniquenessCells::SampleAndOverlaps;
+};
+
+/// A built program and the meaning of its columns.
+struct SelectionProgram {
+  IntegerProgram program;
+  SelectionMode mode = SelectionMode::Partial;
+  std::vector<int> patchColumn;    ///< z_P column of each patch
+  std::vector<int> vertexColumn;   ///< x_v column of each vertex, or -1 (vertex term off or unused vertex)
+  std::vector<double> vertexWeight;  ///< resolved w_v
+  std::vector<double> curveWeight;   ///< resolved w_c (partial) or 1 (complete, interior curves)
+  std::vector<int> uniquenessCells;  ///< f_0 per group (complete) or F* (partial)
+};
+
+/// Builds eq. 11 or eq. 14 over a collection whose incidences are built. Each |·| term becomes an
+/// auxiliary column t ≥ 0 with two rows t ≥ ±(…). Variables z_P, x_v are binary, relaxed to
+/// [0, 1] by the LP solver. Throws InvalidInputError for bad options, an empty collection, or a
+/// complete program whose cell groups no patch covers.
+[[nodiscard]] SelectionProgram buildSelectionProgram(const PatchCollection& collection,
+                                                     const SelectionProgramOptions& options = {});
+
+}  // namespace nrg

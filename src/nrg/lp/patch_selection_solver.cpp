@@ -1,0 +1,168 @@
+// LP relaxation (COIN-OR Clp: dual simplex or barrier), the rounding procedure of Huang,
+// Guibas & Mitra 2014 (Sec. 3.4), and exact branch and bound with COIN-OR Cbc.
+#include "nrg/lp/patch_selection_solver.h"
+
+#include "nrg/core/errors.h"
+#include "nrg/lp/coin_bridge.h"
+
+#include <CbcModel.hpp>
+#include <OsiClpSolverInterface.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <set>
+
+namespace nrg {
+
+using coin::clpStatusName;
+using coin::CoinData;
+using coin::loadClp;
+using coin::runClp;
+
+const char* lpMethodName(LpMethod m) { return m == LpMethod::Barrier ? "barrier" : "dual"; }
+
+std::vector<double> solveLpRelaxation(const IntegerProgram& p, LpMethod method, double* objective) {
+  ClpSimplex model;
+  loadClp(model, p);
+  const int status = runClp(model, method);
+  if (status != 0) throw SolverError("the LP relaxation is " + clpStatusName(status));
+  if (objective) *objective = model.objectiveValue();
+  return {model.primalColumnSolution(), model.primalColumnSolution() + p.numCols()};
+}
+
+// ------------------------------------------------------------------------- patch selection
+
+namespace {
+
+int countFractional(const std::vector<double>& z, double tol) {
+  return static_cast<int>(std::count_if(z.begin(), z.end(), [tol](double v) { return v > tol && v < 1 - tol; }));
+}
+
+}  // namespace
+
+SelectionResult solveSelection(const SelectionProgram& sp, const PatchCollection& pc, const SelectionSolveOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const IntegerProgram& ip = sp.program;
+  const auto np = static_cast<int>(sp.patchColumn.size());
+  if (np != static_cast<int>(pc.patches.size())) throw InvalidInputError("the program does not match the collection");
+  SelectionResult r;
+  r.variables = ip.numCols();
+  r.constraints = ip.numRows();
+
+  ClpSimplex model;
+  loadClp(model, ip);
+  int status = runClp(model, o.method);
+  r.status = clpStatusName(status);
+  if (status != 0) {
+    throw SolverError("patch selection: the LP relaxation is " + r.status +
+                      (status == 1 ? " (the candidate patches cannot satisfy the constraints; try partial mode)" : ""));
+  }
+  r.iterations = model.numberIterations();
+  r.objective = model.objectiveValue();
+  auto patchValues = [&] {
+    std::vector<double> z(static_cast<std::size_t>(np));
+    const double* x = model.primalColumnSolution();
+    for (int p = 0; p < np; ++p) z[static_cast<std::size_t>(p)] = x[sp.patchColumn[static_cast<std::size_t>(p)]];
+    return z;
+  };
+  std::vector<double> z = patchValues();
+  const double tol = o.integralityTolerance;
+  r.fractional = countFractional(z, tol);
+  r.integral = r.fractional == 0;
+
+  // Rounding (Sec. 3.4): fix the largest fractional indicator next to the patches at 1, re-solve.
+  if (!r.integral && o.round) {
+    std::vector<char> fixed(static_cast<std::size_t>(np), 0);
+    for (int step = 0; countFractional(z, tol) > 0; ++step) {
+      if (step >= o.maxRoundingSteps) throw SolverError("patch selection: rounding did not finish");
+      std::set<int> near;  // patches sharing a curve or a corner with a patch at 1
+      bool anyOne = false;
+      for (int p = 0; p < np; ++p) {
+        if (z[static_cast<std::size_t>(p)] < 1 - tol) continue;
+        anyOne = true;
+        const auto& P = pc.patches[static_cast<std::size_t>(p)];
+        for (const auto& [c, s] : P.curves) {
+          for (int q : pc.leftPatches[static_cast<std::size_t>(c)]) near.insert(q);
+          for (int q : pc.rightPatches[static_cast<std::size_t>(c)]) near.insert(q);
+        }
+        for (int v : P.corners) {
+          for (int q : pc.vertexPatches[static_cast<std::size_t>(v)]) near.insert(q);
+        }
+      }
+      int best = -1;
+      auto consider = [&](int q) {
+        const double v = z[static_cast<std::size_t>(q)];
+        if (v <= tol || v >= 1 - tol || fixed[static_cast<std::size_t>(q)]) return;
+        if (best < 0 || v > z[static_cast<std::size_t>(best)]) best = q;
+      };
+      if (anyOne) {
+        for (int q : near) consider(q);
+      }
+      if (best < 0) {
+        for (int q = 0; q < np; ++q) consider(q);
+      }
+      if (best < 0) break;
+      RoundingStep rs;
+      rs.patch = best;
+      rs.value = z[static_cast<std::size_t>(best)];
+      fixed[static_cast<std::size_t>(best)] = 1;
+      model.setColumnLower(sp.patchColumn[static_cast<std::size_t>(best)], 1.0);
+      status = coin::resolveClp(model);
+      if (status != 0) {
+        throw SolverError("patch selection: after fixing patch " + std::to_string(best) + " to 1 (step " +
+                          std::to_string(step + 1) + "), the LP is " + clpStatusName(status) +
+                          "; rounding failed. Use the exact mode (Cbc) for this instance");
+      }
+      z = patchValues();
+      rs.objective = model.objectiveValue();
+      rs.fractional = countFractional(z, tol);
+      r.rounding.push_back(rs);
+    }
+  }
+  r.finalObjective = model.objectiveValue();
+  r.patchValue = z;
+  for (int p = 0; p < np; ++p) {
+    if (z[static_cast<std::size_t>(p)] >= 1 - tol) r.selected.push_back(p);
+  }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  if (o.exact) {
+    const auto t1 = std::chrono::steady_clock::now();
+    const CoinData d(ip);
+    OsiClpSolverInterface solver;
+    solver.messageHandler()->setLogLevel(0);
+    solver.loadProblem(d.matrix, d.colLower.data(), d.colUpper.data(), ip.objective.data(), d.rowLower.data(),
+                       d.rowUpper.data());
+    for (int c = 0; c < ip.numCols(); ++c) {
+      if (ip.integer[static_cast<std::size_t>(c)]) solver.setInteger(c);
+    }
+    CbcModel cbc(solver);
+    cbc.setLogLevel(0);
+    cbc.messageHandler()->setLogLevel(0);
+    cbc.setMaximumSeconds(o.exactTimeLimit);
+    cbc.branchAndBound();
+    r.exactRun = true;
+    if (cbc.isProvenInfeasible()) {
+      r.exactStatus = "infeasible";
+    } else if (cbc.isProvenOptimal()) {
+      r.exactStatus = "optimal";
+    } else {
+      r.exactStatus = "time limit";
+    }
+    r.exactBound = cbc.getBestPossibleObjValue();
+    if (const double* best = cbc.bestSolution()) {
+      r.exactObjective = cbc.getObjValue();
+      for (int p = 0; p < np; ++p) {
+        if (best[sp.patchColumn[static_cast<std::size_t>(p)]] > 0.5) r.exactSelected.push_back(p);
+      }
+      r.integralityGap = (r.exactObjective - r.objective) / std::max(1.0, std::abs(r.exactObjective));
+    } else if (r.exactStatus != "infeasible") {
+      r.exactStatus = "time limit (no integer solution)";
+    }
+    r.exactSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  }
+  return r;
+}
+
+}  // namespace nrg

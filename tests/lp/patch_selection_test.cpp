@@ -1,0 +1,224 @@
+// Patch selection by LP on hand-made collections with known optima (eq. 11 and eq. 14):
+// lattices with competitors, a fractional instance and its rounding, infeasibility, Cbc
+// certificates, barrier vs dual, and an MPS round trip.
+#include "nrg/core/errors.h"
+#include "nrg/lp/patch_selection_program.h"
+#include "nrg/lp/patch_selection_solver.h"
+#include "lattice_collections.h"
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+namespace nrg {
+namespace {
+
+using test::quadGrid;
+using test::triGrid;
+
+/// Selected patches cover every cell at most once (exactly once when `complete`), and every
+/// interior curve has as many selected patches on its left as on its right (complete).
+void expectValidSubdivision(const PatchCollection& pc, const std::vector<int>& selected, bool complete) {
+  std::vector<int> cover(static_cast<std::size_t>(pc.numCells), 0);
+  for (int p : selected) {
+    for (int f : pc.patches[static_cast<std::size_t>(p)].cells) ++cover[static_cast<std::size_t>(f)];
+  }
+  for (int f = 0; f < pc.numCells; ++f) {
+    EXPECT_LE(cover[static_cast<std::size_t>(f)], 1) << "cell " << f;
+    if (complete) {
+      EXPECT_EQ(cover[static_cast<std::size_t>(f)], 1) << "cell " << f;
+    }
+  }
+  if (!complete) return;
+  const std::set<int> s(selected.begin(), selected.end());
+  for (std::size_t c = 0; c < pc.curves.size(); ++c) {
+    if (pc.curves[c].boundary) continue;
+    int d = 0;
+    for (int p : pc.leftPatches[c]) d += s.count(p) ? 1 : 0;
+    for (int p : pc.rightPatches[c]) d -= s.count(p) ? 1 : 0;
+    EXPECT_EQ(d, 0) << "curve " << c;
+  }
+}
+
+void expectExactly(const SelectionResult& r, const std::set<int>& truth) {
+  EXPECT_TRUE(r.integral) << r.fractional << " fractional variables";
+  EXPECT_EQ(std::set<int>(r.selected.begin(), r.selected.end()), truth);
+  EXPECT_TRUE(r.rounding.empty());
+}
+
+TEST(PatchSelection, QuadGridIsRecoveredExactlyAndIntegrally) {
+  const auto [pc, truth] = quadGrid(6);
+  for (const SelectionMode mode : {SelectionMode::Partial, SelectionMode::Complete}) {
+    SelectionProgramOptions o;
+    o.mode = mode;
+    o.eta = 4;
+    SelectionSolveOptions so;
+    so.exact = true;
+    const SelectionResult r = solveSelection(buildSelectionProgram(pc, o), pc, so);
+    expectExactly(r, truth);
+    expectValidSubdivision(pc, r.selected, mode == SelectionMode::Complete);
+    // On an integral instance the LP and Cbc agree.
+    EXPECT_EQ(r.exactStatus, "optimal");
+    EXPECT_EQ(r.exactSelected, r.selected);
+    EXPECT_NEAR(r.exactObjective, r.objective, 1e-7);
+    EXPECT_NEAR(r.integralityGap, 0, 1e-7);
+  }
+}
+
+TEST(PatchSelection, TriangulatedGridIsRecoveredExactlyAndIntegrally) {
+  const auto [pc, truth] = triGrid(6);
+  for (const SelectionMode mode : {SelectionMode::Partial, SelectionMode::Complete}) {
+    SelectionProgramOptions o;
+    o.mode = mode;
+    o.eta = 6;
+    SelectionSolveOptions so;
+    so.exact = true;
+    const SelectionResult r = solveSelection(buildSelectionProgram(pc, o), pc, so);
+    expectExactly(r, truth);
+    expectValidSubdivision(pc, r.selected, mode == SelectionMode::Complete);
+    EXPECT_EQ(r.exactSelected, r.selected);
+  }
+}
+
+TEST(PatchSelection, BarrierAndDualAgree) {
+  const auto [pc, truth] = triGrid(5);
+  const SelectionProgram sp = buildSelectionProgram(pc);
+  SelectionSolveOptions dual, barrier;
+  barrier.method = LpMethod::Barrier;
+  const SelectionResult a = solveSelection(sp, pc, dual), b = solveSelection(sp, pc, barrier);
+  EXPECT_NEAR(a.objective, b.objective, 1e-6 * std::max(1.0, std::abs(a.objective)));
+  EXPECT_EQ(a.selected, b.selected);
+}
+
+/// A disc around one interior vertex, tiled two ways: 5 sectors (valence 5) or 7 (valence 7),
+/// each with the same total score. With η = 6 the LP mixes them half and half (valence 6 on
+/// average, no vertex penalty): the appendix's case of competing vertex and patch terms.
+PatchCollection competingFans() {
+  PatchCollection pc;
+  const int rim = 35;
+  pc.vertices.push_back({0, false});  // the centre
+  for (int i = 0; i < rim; ++i) pc.vertices.push_back({i + 1, true});
+  pc.numCells = rim;  // the 35 sectors (centre, p_i, p_{i+1})
+  std::map<std::pair<int, int>, int> curves;
+  auto curve = [&](int u, int w) {
+    const auto key = std::minmax(u, w);
+    const auto it = curves.find(key);
+    if (it != curves.end()) return it->second;
+    const bool boundary = u != 0 && w != 0;
+    pc.curves.push_back({key.first, key.second, boundary});
+    curves.emplace(key, static_cast<int>(pc.curves.size()) - 1);
+    return static_cast<int>(pc.curves.size()) - 1;
+  };
+  for (const int parts : {5, 7}) {
+    const int span = rim / parts;
+    for (int k = 0; k < parts; ++k) {
+      PatchCollection::Patch p;
+      p.corners.push_back(0);
+      for (int i = k * span; i <= (k + 1) * span; ++i) p.corners.push_back(1 + i % rim);
+      for (std::size_t s = 0; s < p.corners.size(); ++s) {
+        const int u = p.corners[s], w = p.corners[(s + 1) % p.corners.size()];
+        const int c = curve(u, w);
+        p.curves.emplace_back(c, pc.curves[static_cast<std::size_t>(c)].a == u ? 1 : -1);
+      }
+      for (int i = k * span; i < (k + 1) * span; ++i) p.cells.push_back(i);
+      p.score = 1.0 / parts;
+      pc.patches.push_back(p);
+    }
+  }
+  pc.buildIncidences();
+  return pc;
+}
+
+TEST(PatchSelection, FractionalInstanceIsRoundedToAValidSubdivision) {
+  const PatchCollection pc = competingFans();
+  SelectionProgramOptions o;
+  o.mode = SelectionMode::Complete;
+  o.eta = 6;
+  SelectionSolveOptions so;
+  so.exact = true;
+  const SelectionResult r = solveSelection(buildSelectionProgram(pc, o), pc, so);
+  EXPECT_FALSE(r.integral);
+  EXPECT_EQ(r.fractional, 12) << "every patch at 1/2";
+  EXPECT_NEAR(r.objective, -1.0, 1e-9);
+  ASSERT_FALSE(r.rounding.empty());
+  EXPECT_EQ(r.rounding.back().fractional, 0);
+  EXPECT_TRUE(r.selected.size() == 5 || r.selected.size() == 7) << "one of the two fans";
+  expectValidSubdivision(pc, r.selected, true);
+  EXPECT_NEAR(r.finalObjective, -1.0 + 1.0, 1e-9) << "score 1, vertex penalty λ_v |5 or 7 − 6| = 1";
+  // Cbc certifies the integer optimum, and the gap to the LP bound is the vertex penalty.
+  EXPECT_EQ(r.exactStatus, "optimal");
+  EXPECT_NEAR(r.exactObjective, 0.0, 1e-9);
+  EXPECT_NEAR(r.integralityGap, 1.0, 1e-9);
+}
+
+TEST(PatchSelection, InfeasibleProgramIsASolverError) {
+  // One patch whose interior side has nothing on its other side, in complete mode.
+  PatchCollection pc;
+  pc.vertices = {{0, false}, {1, false}, {2, false}};
+  pc.curves = {{0, 1, false}, {1, 2, true}, {0, 2, true}};
+  PatchCollection::Patch p;
+  p.corners = {0, 1, 2};
+  p.curves = {{0, 1}, {1, 1}, {2, -1}};
+  p.cells = {0};
+  p.score = 1;
+  pc.patches = {p};
+  pc.numCells = 1;
+  pc.buildIncidences();
+  SelectionProgramOptions o;
+  o.mode = SelectionMode::Complete;
+  EXPECT_THROW((void)solveSelection(buildSelectionProgram(pc, o), pc), SolverError);
+  o.mode = SelectionMode::Partial;  // partial mode only penalizes the open side
+  EXPECT_NO_THROW((void)solveSelection(buildSelectionProgram(pc, o), pc));
+}
+
+TEST(PatchSelection, BadCollectionsAreRefused) {
+  PatchCollection pc;
+  pc.vertices = {{0, false}, {1, false}, {2, false}};
+  pc.curves = {{0, 1, false}, {1, 2, false}, {0, 2, false}};
+  PatchCollection::Patch p;
+  p.corners = {0, 1, 2};
+  p.curves = {{0, 1}, {1, 1}, {2, 1}};  // the last side runs 0→2, not 2→0
+  pc.patches = {p};
+  EXPECT_THROW(pc.buildIncidences(), InvalidInputError);
+  PatchCollection empty;
+  empty.buildIncidences();
+  EXPECT_THROW((void)buildSelectionProgram(empty), InvalidInputError);
+  const auto [grid, truth] = quadGrid(2);
+  SelectionProgramOptions o;
+  o.eta = 0;
+  EXPECT_THROW((void)buildSelectionProgram(grid, o), InvalidInputError);
+}
+
+TEST(PatchSelection, MpsRoundTripGivesTheSameOptimum) {
+  const auto [pc, truth] = triGrid(4);
+  const SelectionProgram sp = buildSelectionProgram(pc);
+  test::TempDir dir;
+  const std::string path = dir.file("selection.mps");
+  writeMps(sp.program, path);
+  const IntegerProgram back = readMps(path);
+  EXPECT_EQ(back.numCols(), sp.program.numCols());
+  EXPECT_EQ(back.numRows(), sp.program.numRows());
+  EXPECT_EQ(back.numEntries(), sp.program.numEntries());
+  double a = 0, b = 0;
+  (void)solveLpRelaxation(sp.program, LpMethod::DualSimplex, &a);
+  (void)solveLpRelaxation(back, LpMethod::DualSimplex, &b);
+  EXPECT_NEAR(a, b, 1e-9 * std::max(1.0, std::abs(a)));
+  EXPECT_EQ(std::count(back.integer.begin(), back.integer.end(), 1), std::count(sp.program.integer.begin(), sp.program.integer.end(), 1));
+  EXPECT_THROW(writeMps(sp.program, dir.file("missing/x.mps")), IoError);
+}
+
+TEST(PatchSelection, WithoutTheVertexTermThereAreNoVertexColumns) {
+  const auto [pc, truth] = quadGrid(3);
+  SelectionProgramOptions o;
+  o.lambdaV = 0;
+  o.eta = 4;
+  const SelectionProgram sp = buildSelectionProgram(pc, o);
+  EXPECT_TRUE(std::all_of(sp.vertexColumn.begin(), sp.vertexColumn.end(), [](int c) { return c < 0; }));
+  expectExactly(solveSelection(sp, pc), truth);
+}
+
+}  // namespace
+}  // namespace nrg

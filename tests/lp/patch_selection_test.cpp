@@ -210,6 +210,45 @@ TEST(PatchSelection, MpsRoundTripGivesTheSameOptimum) {
   EXPECT_THROW(writeMps(sp.program, dir.file("missing/x.mps")), IoError);
 }
 
+TEST(PatchSelection, TwoSurfacesAsForHyperPatches) {
+  // Two lattices in one collection, as the correspondence stage fills it: uniqueness holds on
+  // each surface's cells separately and the vertex term is off.
+  const auto [a, truthA] = quadGrid(3);
+  const auto [b, truthB] = triGrid(3);
+  PatchCollection pc = a;
+  const int nv = static_cast<int>(a.vertices.size()), nc = static_cast<int>(a.curves.size());
+  const int np = static_cast<int>(a.patches.size());
+  for (const auto& v : b.vertices) pc.vertices.push_back(v);
+  for (auto c : b.curves) {
+    c.a += nv;
+    c.b += nv;
+    pc.curves.push_back(c);
+  }
+  for (auto p : b.patches) {
+    for (int& v : p.corners) v += nv;
+    for (auto& [c, s] : p.curves) c += nc;
+    for (int& f : p.cells) f += a.numCells;
+    pc.patches.push_back(p);
+  }
+  pc.numCells = a.numCells + b.numCells;
+  pc.cellGroupStart = {0, a.numCells};
+  pc.buildIncidences();
+  std::set<int> truth = truthA;
+  for (int p : truthB) truth.insert(p + np);
+  for (const SelectionMode mode : {SelectionMode::Complete, SelectionMode::Partial}) {
+    SelectionProgramOptions o;
+    o.mode = mode;
+    o.lambdaV = 0;
+    const SelectionProgram sp = buildSelectionProgram(pc, o);
+    if (mode == SelectionMode::Complete) {
+      ASSERT_EQ(sp.uniquenessCells.size(), 2u);
+      EXPECT_LT(sp.uniquenessCells[0], a.numCells);
+      EXPECT_GE(sp.uniquenessCells[1], a.numCells);
+    }
+    expectExactly(solveSelection(sp, pc), truth);
+  }
+}
+
 TEST(PatchSelection, WithoutTheVertexTermThereAreNoVertexColumns) {
   const auto [pc, truth] = quadGrid(3);
   SelectionProgramOptions o;

@@ -19,6 +19,7 @@ add_library(nrg STATIC
   nrg/mesh/validation.cpp
   nrg/patch/patch_collection.cpp
   nrg/spectral/heat_kernel_signature.cpp
+  nrg/spectral/hks_samples.cpp
   nrg/spectral/laplace_eigenpairs.cpp
   nrg/spectral/laplacian.cpp
 )

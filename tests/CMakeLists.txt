@@ -42,6 +42,7 @@ nrg_add_test_suite(test_lp lp/patch_selection_test.cpp)
 
 nrg_add_test_suite(test_spectral
   spectral/eigenpairs_test.cpp
+  spectral/hks_samples_test.cpp
   spectral/hks_test.cpp
   spectral/laplacian_test.cpp
 )

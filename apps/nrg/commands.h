@@ -9,6 +9,9 @@ namespace nrg::cli {
 /// `nrg info [MESH] [--json]`.
 void registerInfo(CLI::App& app, const GlobalOptions& global, Command* selected);
 
+/// `nrg samples MESH [--out FILE] [--json] [--spacing D] ...`.
+void registerSamples(CLI::App& app, const GlobalOptions& global, Command* selected);
+
 /// `nrg geodesic MESH --source V [--max-distance D] [--path-to W] [--out FILE]`.
 void registerGeodesic(CLI::App& app, const GlobalOptions& global, Command* selected);
 

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   Command selected;
   registerInfo(app, global, &selected);
   registerGeodesic(app, global, &selected);
+  registerSamples(app, global, &selected);
 
   try {
     app.parse(argc, argv);

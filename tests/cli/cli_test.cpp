@@ -1,5 +1,7 @@
 // The nrg binary end to end: exit codes, JSON keys, messages on bad input.
 #include "nrg/core/atomic_file.h"
+#include "nrg/mesh/mesh_io.h"
+#include "nrg/mesh/procedural_shapes.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
@@ -111,6 +113,33 @@ TEST(Cli, EveryBadInputClassExitsWithTwoAndAClearMessage) {
   const CliRun invalidJson = run("info " + dir.file("duplicate.off") + " --json");
   EXPECT_EQ(invalidJson.code, 2);
   EXPECT_EQ(nlohmann::json::parse(invalidJson.out)["valid"], false);
+}
+
+TEST(Cli, SamplesFileAndJson) {
+  test::TempDir dir;
+  // A bumpy torus written to disk, then sampled.
+  const std::string mesh = dir.file("bumpy.ply");
+  {
+    const LatticeSurface s = makeBumpyTorus();
+    writeMesh(mesh, s.mesh);
+  }
+  const CliRun r = run("samples " + mesh + " --out " + dir.file("s.txt") + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["samples"].size(), 72u);
+  EXPECT_GT(j["spacing"].get<double>(), 0);
+  std::istringstream in(readFileBytes(dir.file("s.txt")));
+  int ids = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    const int v = std::stoi(line);
+    EXPECT_GE(v, 0);
+    EXPECT_LT(v, 4608);
+    ++ids;
+  }
+  EXPECT_EQ(ids, 72);
+  EXPECT_EQ(run("samples " + mesh + " --hks-length -1").code, 2);
+  EXPECT_EQ(run("samples " + dir.file("missing.off")).code, 2);
 }
 
 TEST(Cli, GeodesicDistancesAndPaths) {

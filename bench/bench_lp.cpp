@@ -26,7 +26,8 @@ int main() {
       const auto c = nrg::solveSelection(sp, pc, exact);
       std::printf("%8zu %9d %9d | %10.3f %10.3f %10.3f | %s %s (%s, build %.3f s)\n", pc.patches.size(), a.variables,
                   a.constraints, a.seconds, b.seconds, c.exactSeconds, a.integral && b.integral ? "yes" : "no",
-                  a.selected == b.selected && a.selected == c.exactSelected ? "yes" : "no", tri ? "tri" : "quad", build);
+                  a.selected == b.selected && a.selected == c.exactSelected ? "yes" : "no", tri ? "tri" : "quad",
+                  build);
     }
   }
   return 0;

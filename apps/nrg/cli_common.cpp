@@ -9,7 +9,9 @@
 namespace nrg::cli {
 
 namespace {
-bool stderrIsTty() { return ::isatty(STDERR_FILENO) == 1; }
+bool stderrIsTty() {
+  return ::isatty(STDERR_FILENO) == 1;
+}
 }  // namespace
 
 void Console::note(const std::string& message) const {

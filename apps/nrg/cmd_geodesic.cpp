@@ -60,8 +60,8 @@ int runGeodesic(const GeodesicSettings& s, const GlobalOptions& g) {
   if (s.pathTo >= 0) {
     const int target = toMeshVertex(m, s.pathTo, "target vertex");
     const GeodesicPath path = prop.pathTo(target);
-    text << "# geodesic path from vertex " << s.source << " to vertex " << s.pathTo << ", length " << number(path.length)
-         << (path.tie ? " (a distinct path has nearly the same length)" : "") << '\n'
+    text << "# geodesic path from vertex " << s.source << " to vertex " << s.pathTo << ", length "
+         << number(path.length) << (path.tie ? " (a distinct path has nearly the same length)" : "") << '\n'
          << "# one point per line: v VERTEX x y z | e VERTEX_A VERTEX_B t x y z | f FACE b0 b1 b2 x y z\n";
     for (const SurfacePoint& p : path.points) {
       const Eigen::Vector3d x = p.position(m.mesh);
@@ -69,8 +69,8 @@ int runGeodesic(const GeodesicSettings& s, const GlobalOptions& g) {
         case SurfacePoint::Kind::Vertex: text << "v " << m.inputVertex[static_cast<std::size_t>(p.element)]; break;
         case SurfacePoint::Kind::Edge: {
           const auto [a, b] = m.mesh.edgeVertices(p.element);
-          text << "e " << m.inputVertex[static_cast<std::size_t>(a)] << ' ' << m.inputVertex[static_cast<std::size_t>(b)]
-               << ' ' << number(p.t);
+          text << "e " << m.inputVertex[static_cast<std::size_t>(a)] << ' '
+               << m.inputVertex[static_cast<std::size_t>(b)] << ' ' << number(p.t);
           break;
         }
         case SurfacePoint::Kind::Face:
@@ -102,10 +102,14 @@ int runGeodesic(const GeodesicSettings& s, const GlobalOptions& g) {
 void registerGeodesic(CLI::App& app, const GlobalOptions& global, Command* selected) {
   auto s = std::make_shared<GeodesicSettings>();
   CLI::App* sub = app.add_subcommand(
-      "geodesic", "Exact geodesic distances from a vertex (one per vertex, 'inf' beyond the bound), or a shortest path");
+      "geodesic",
+      "Exact geodesic distances from a vertex (one per vertex, 'inf' beyond the bound), or a shortest path");
   sub->add_option("MESH", s->mesh, "Mesh file (.obj, .ply, .off, .stl)")->required();
-  sub->add_option("--source", s->source, "Source vertex id (0-based, as in the file)")->required()->check(CLI::NonNegativeNumber);
-  sub->add_option("--max-distance", s->maxDistance, "Stop at this geodesic distance (mesh units); farther vertices print 'inf'")
+  sub->add_option("--source", s->source, "Source vertex id (0-based, as in the file)")
+      ->required()
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--max-distance", s->maxDistance,
+                  "Stop at this geodesic distance (mesh units); farther vertices print 'inf'")
       ->check(CLI::PositiveNumber);
   sub->add_option("--path-to", s->pathTo, "Print the shortest path to this vertex instead of the distances")
       ->check(CLI::NonNegativeNumber);

@@ -55,7 +55,8 @@ void registerInfo(CLI::App& app, const GlobalOptions& global, Command* selected)
   sub->add_flag("--json", settings->json,
                 "Print one JSON object (keys: vertices, edges, faces, components, boundary_loops, genus, "
                 "mean_edge_length, bbox, findings, ...)");
-  sub->callback([settings, &global, selected] { *selected = [settings, &global] { return runInfo(*settings, global); }; });
+  sub->callback(
+      [settings, &global, selected] { *selected = [settings, &global] { return runInfo(*settings, global); }; });
 }
 
 }  // namespace nrg::cli

@@ -67,7 +67,8 @@ int runSamples(const SamplesSettings& s, const GlobalOptions& g) {
 
 void registerSamples(CLI::App& app, const GlobalOptions& global, Command* selected) {
   auto s = std::make_shared<SamplesSettings>();
-  CLI::App* sub = app.add_subcommand("samples", "Sample points: HKS extrema by geodesic non-maximum suppression, and d_s");
+  CLI::App* sub =
+      app.add_subcommand("samples", "Sample points: HKS extrema by geodesic non-maximum suppression, and d_s");
   sub->add_option("MESH", s->mesh, "Mesh file (.obj, .ply, .off, .stl)")->required();
   sub->add_option("--out", s->out, "Write the samples file (one vertex id per line) here, atomically");
   sub->add_flag("--json", s->json, "Print the samples, saliencies and d_s as JSON");

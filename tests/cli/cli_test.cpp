@@ -9,8 +9,8 @@
 
 #include <sys/wait.h>
 
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 #include <vector>
@@ -96,7 +96,8 @@ TEST(Cli, EveryBadInputClassExitsWithTwoAndAClearMessage) {
       {"range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 5\n", "refers to vertex 5"},
       {"degenerate.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n", "degenerate"},
       {"duplicate.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 1 2 0\n", "duplicate"},
-      {"nmedge.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n", "non-manifold edge"},
+      {"nmedge.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n",
+       "non-manifold edge"},
       {"nmvertex.off", "OFF\n5 2 0\n0 0 0\n1 0 0\n1 1 0\n-1 0 0\n-1 -1 0\n3 0 1 2\n3 0 3 4\n", "non-manifold vert"},
   };
   for (const Case& c : cases) {
@@ -168,7 +169,8 @@ TEST(Cli, GeodesicDistancesAndPaths) {
   EXPECT_NEAR(std::stod(d[2]), 2.0, 1e-14);
   EXPECT_NEAR(std::stod(d[8]), 2 * std::sqrt(2.0), 1e-15);
   EXPECT_EQ(d[9], "inf");
-  const CliRun bounded = run("geodesic " + dir.file("g.off") + " --source 0 --max-distance 1.5 --out " + dir.file("d.txt"));
+  const CliRun bounded =
+      run("geodesic " + dir.file("g.off") + " --source 0 --max-distance 1.5 --out " + dir.file("d.txt"));
   ASSERT_EQ(bounded.code, 0) << bounded.err;
   const std::string text = readFileBytes(dir.file("d.txt"));
   EXPECT_NE(text.find("inf"), std::string::npos);

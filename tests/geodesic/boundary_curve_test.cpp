@@ -1,6 +1,6 @@
 // Boundary curves: the shorter way round a boundary loop.
-#include "nrg/core/errors.h"
 #include "nrg/geodesic/boundary_curve.h"
+#include "nrg/core/errors.h"
 #include "nrg/mesh/procedural_shapes.h"
 
 #include <gtest/gtest.h>

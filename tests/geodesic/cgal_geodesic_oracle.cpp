@@ -17,7 +17,8 @@ Eigen::VectorXd cgalGeodesicDistances(const Mesh& mesh, int source) {
   SurfaceMesh sm;
   std::vector<SurfaceMesh::Vertex_index> vs;
   vs.reserve(static_cast<std::size_t>(mesh.numVertices()));
-  for (int v = 0; v < mesh.numVertices(); ++v) vs.push_back(sm.add_vertex({mesh.V()(v, 0), mesh.V()(v, 1), mesh.V()(v, 2)}));
+  for (int v = 0; v < mesh.numVertices(); ++v)
+    vs.push_back(sm.add_vertex({mesh.V()(v, 0), mesh.V()(v, 1), mesh.V()(v, 2)}));
   for (int f = 0; f < mesh.numFaces(); ++f) {
     sm.add_face(vs[static_cast<std::size_t>(mesh.F()(f, 0))], vs[static_cast<std::size_t>(mesh.F()(f, 1))],
                 vs[static_cast<std::size_t>(mesh.F()(f, 2))]);

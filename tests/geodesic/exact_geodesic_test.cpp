@@ -1,15 +1,15 @@
 // Exact geodesics: analytic truth on developable surfaces, CGAL as the oracle elsewhere, paths,
 // bounds, ties, and bad inputs.
+#include "nrg/geodesic/exact_geodesic.h"
 #include "cgal_geodesic_oracle.h"
 #include "nrg/core/errors.h"
-#include "nrg/geodesic/exact_geodesic.h"
 #include "nrg/mesh/geometry.h"
 #include "nrg/mesh/mesh_io.h"
 #include "nrg/mesh/procedural_shapes.h"
 #include "test_support.h"
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include <cmath>
 #include <filesystem>
@@ -21,7 +21,9 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-Mesh withPositions(const Mesh& m, const Positions& V) { return {V, m.F()}; }
+Mesh withPositions(const Mesh& m, const Positions& V) {
+  return {V, m.F()};
+}
 
 /// A grid with jittered interior vertices and a height field: obtuse, non-flat triangles.
 Mesh bumpyJitteredGrid(int n, double jitter, unsigned seed) {
@@ -53,7 +55,9 @@ Mesh saddleSurface(int n) {
 }
 
 /// Long open cylinder with one row: long, thin, obtuse triangles (needles).
-Mesh needleCylinder() { return makeCylinder(48, 1, 1.0, 6.0); }
+Mesh needleCylinder() {
+  return makeCylinder(48, 1, 1.0, 6.0);
+}
 
 void expectMatchesOracle(const Mesh& m, const std::vector<int>& sources, const std::string& what) {
   GeodesicPropagator g(m);
@@ -159,7 +163,8 @@ TEST(ExactGeodesic, IsSymmetric) {
   Eigen::MatrixXd D(pts.size(), pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i) {
     g.propagate(pts[i]);
-    for (std::size_t j = 0; j < pts.size(); ++j) D(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = g.distance(pts[j]);
+    for (std::size_t j = 0; j < pts.size(); ++j)
+      D(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = g.distance(pts[j]);
   }
   EXPECT_LT((D - D.transpose()).cwiseAbs().maxCoeff(), 1e-12 * D.maxCoeff());
 }
@@ -201,7 +206,8 @@ TEST(ExactGeodesic, SeveralSourcesGiveTheMinimum) {
 void checkPath(const Mesh& m, const GeodesicPath& p, double expectedLength) {
   ASSERT_GE(p.points.size(), 2u);
   double len = 0;
-  for (std::size_t i = 1; i < p.points.size(); ++i) len += (p.points[i].position(m) - p.points[i - 1].position(m)).norm();
+  for (std::size_t i = 1; i < p.points.size(); ++i)
+    len += (p.points[i].position(m) - p.points[i - 1].position(m)).norm();
   EXPECT_NEAR(len, expectedLength, 1e-9 * expectedLength);
   EXPECT_NEAR(p.length, expectedLength, 1e-12 * expectedLength);
   for (std::size_t i = 1; i + 1 < p.points.size(); ++i) {
@@ -219,9 +225,9 @@ void checkPath(const Mesh& m, const GeodesicPath& p, double expectedLength) {
 }
 
 TEST(ExactGeodesic, PathsHaveTheDistanceAsLengthAndAreStraightWhenUnfolded) {
-  for (const auto& [name, m] : {std::pair{"bumpy grid", bumpyJitteredGrid(16, 0.4, 11)},
-                                std::pair{"torus", makeTorus(30, 12, 1.0, 0.4)},
-                                std::pair{"saddle", saddleSurface(14)}}) {
+  for (const auto& [name, m] :
+       {std::pair{"bumpy grid", bumpyJitteredGrid(16, 0.4, 11)}, std::pair{"torus", makeTorus(30, 12, 1.0, 0.4)},
+        std::pair{"saddle", saddleSurface(14)}}) {
     SCOPED_TRACE(name);
     GeodesicPropagator g(m);
     g.propagate(0);

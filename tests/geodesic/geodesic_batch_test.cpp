@@ -1,6 +1,6 @@
 // Parallel batches: the same results as one propagator, whatever the thread count.
-#include "nrg/core/errors.h"
 #include "nrg/geodesic/geodesic_batch.h"
+#include "nrg/core/errors.h"
 #include "nrg/mesh/procedural_shapes.h"
 
 #include <gtest/gtest.h>

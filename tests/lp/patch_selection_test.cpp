@@ -1,10 +1,10 @@
 // Patch selection by LP on hand-made collections with known optima (eq. 11 and eq. 14):
 // lattices with competitors, a fractional instance and its rounding, infeasibility, Cbc
 // certificates, barrier vs dual, and an MPS round trip.
+#include "lattice_collections.h"
 #include "nrg/core/errors.h"
 #include "nrg/lp/patch_selection_program.h"
 #include "nrg/lp/patch_selection_solver.h"
-#include "lattice_collections.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
@@ -206,7 +206,8 @@ TEST(PatchSelection, MpsRoundTripGivesTheSameOptimum) {
   (void)solveLpRelaxation(sp.program, LpMethod::DualSimplex, &a);
   (void)solveLpRelaxation(back, LpMethod::DualSimplex, &b);
   EXPECT_NEAR(a, b, 1e-9 * std::max(1.0, std::abs(a)));
-  EXPECT_EQ(std::count(back.integer.begin(), back.integer.end(), 1), std::count(sp.program.integer.begin(), sp.program.integer.end(), 1));
+  EXPECT_EQ(std::count(back.integer.begin(), back.integer.end(), 1),
+            std::count(sp.program.integer.begin(), sp.program.integer.end(), 1));
   EXPECT_THROW(writeMps(sp.program, dir.file("missing/x.mps")), IoError);
 }
 

@@ -18,11 +18,16 @@ void parseAll(const std::filesystem::path& root, int& count) {
     if (!entry.is_regular_file()) continue;
     const std::string format = entry.path().parent_path().filename().string();
     MeshFormat f{};
-    if (format == "obj") f = MeshFormat::Obj;
-    else if (format == "off") f = MeshFormat::Off;
-    else if (format == "ply") f = MeshFormat::Ply;
-    else if (format == "stl") f = MeshFormat::Stl;
-    else continue;
+    if (format == "obj")
+      f = MeshFormat::Obj;
+    else if (format == "off")
+      f = MeshFormat::Off;
+    else if (format == "ply")
+      f = MeshFormat::Ply;
+    else if (format == "stl")
+      f = MeshFormat::Stl;
+    else
+      continue;
     SCOPED_TRACE(entry.path().string());
     ++count;
     try {

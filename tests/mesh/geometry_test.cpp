@@ -2,8 +2,8 @@
 #include "nrg/mesh/geometry.h"
 #include "nrg/mesh/procedural_shapes.h"
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include <numbers>
 

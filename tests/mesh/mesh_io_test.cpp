@@ -1,7 +1,7 @@
 // Write-then-read round trips for every format, STL input, colours, and atomic output.
+#include "nrg/mesh/mesh_io.h"
 #include "nrg/core/atomic_file.h"
 #include "nrg/core/errors.h"
-#include "nrg/mesh/mesh_io.h"
 #include "nrg/mesh/procedural_shapes.h"
 #include "test_support.h"
 

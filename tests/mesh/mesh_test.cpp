@@ -1,6 +1,6 @@
 // Halfedge connectivity invariants and the manifold checks of the Mesh constructor.
-#include "nrg/core/errors.h"
 #include "nrg/mesh/mesh.h"
+#include "nrg/core/errors.h"
 #include "nrg/mesh/procedural_shapes.h"
 
 #include <gtest/gtest.h>
@@ -14,7 +14,8 @@ Mesh fromRows(std::vector<std::array<double, 3>> pts, std::vector<std::array<int
   Positions V(static_cast<Eigen::Index>(pts.size()), 3);
   for (std::size_t i = 0; i < pts.size(); ++i) V.row(static_cast<Eigen::Index>(i)) << pts[i][0], pts[i][1], pts[i][2];
   Faces F(static_cast<Eigen::Index>(tris.size()), 3);
-  for (std::size_t i = 0; i < tris.size(); ++i) F.row(static_cast<Eigen::Index>(i)) << tris[i][0], tris[i][1], tris[i][2];
+  for (std::size_t i = 0; i < tris.size(); ++i)
+    F.row(static_cast<Eigen::Index>(i)) << tris[i][0], tris[i][1], tris[i][2];
   return {V, F};
 }
 

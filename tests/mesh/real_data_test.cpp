@@ -15,7 +15,9 @@ struct RealMesh {
   int vertices, faces, genus, boundaryLoops;
 };
 
-void PrintTo(const RealMesh& m, std::ostream* os) { *os << m.file; }
+void PrintTo(const RealMesh& m, std::ostream* os) {
+  *os << m.file;
+}
 
 class RealData : public ::testing::TestWithParam<RealMesh> {};
 
@@ -37,22 +39,20 @@ TEST_P(RealData, ReadsWithExpectedCounts) {
 
 // Counts from ../shared/data/README.md; genera from its descriptions (knot: 1, 3holes: 3,
 // fertility: 4) and, for the others, from the Euler characteristic nrg and CGAL agree on.
-INSTANTIATE_TEST_SUITE_P(SharedData, RealData,
-                         ::testing::Values(RealMesh{"chinese-dragon-10k.off", 10000, 19994, 0, 2},
-                                           RealMesh{"stanford-dragon-50k.off", 50000, 100000, 1, 0},
-                                           RealMesh{"gargoyle.off", 10002, 20000, 0, 0},
-                                           RealMesh{"bumpy-cube.obj", 19970, 39936, 0, 0},
-                                           RealMesh{"bumpy.off", 1250, 2496, 0, 0},
-                                           RealMesh{"knot1.off", 3200, 6400, 1, 0},
-                                           RealMesh{"3holes.off", 3596, 7200, 3, 0},
-                                           RealMesh{"fertility.off", 4494, 9000, 4, 0}),
-                         [](const auto& p) {
-                           std::string n = p.param.file;
-                           for (char& c : n) {
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           }
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    SharedData, RealData,
+    ::testing::Values(RealMesh{"chinese-dragon-10k.off", 10000, 19994, 0, 2},
+                      RealMesh{"stanford-dragon-50k.off", 50000, 100000, 1, 0},
+                      RealMesh{"gargoyle.off", 10002, 20000, 0, 0}, RealMesh{"bumpy-cube.obj", 19970, 39936, 0, 0},
+                      RealMesh{"bumpy.off", 1250, 2496, 0, 0}, RealMesh{"knot1.off", 3200, 6400, 1, 0},
+                      RealMesh{"3holes.off", 3596, 7200, 3, 0}, RealMesh{"fertility.off", 4494, 9000, 4, 0}),
+    [](const auto& p) {
+      std::string n = p.param.file;
+      for (char& c : n) {
+        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+      }
+      return n;
+    });
 
 }  // namespace
 }  // namespace nrg

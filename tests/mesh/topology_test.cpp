@@ -1,6 +1,6 @@
 // Euler characteristic, genus, boundary loops and components of the procedural shapes.
-#include "nrg/mesh/procedural_shapes.h"
 #include "nrg/mesh/topology.h"
+#include "nrg/mesh/procedural_shapes.h"
 
 #include <gtest/gtest.h>
 
@@ -28,7 +28,9 @@ TEST(Topology, SpheresAreGenusZero) {
   expectTopology(makeUvSphere(5, 7), {2, 0, 0, 1});
 }
 
-TEST(Topology, TorusIsGenusOne) { expectTopology(makeTorus(20, 9), {0, 1, 0, 1}); }
+TEST(Topology, TorusIsGenusOne) {
+  expectTopology(makeTorus(20, 9), {0, 1, 0, 1});
+}
 
 TEST(Topology, CylinderHasTwoBoundaryLoops) {
   const Mesh m = makeCylinder(16, 4);

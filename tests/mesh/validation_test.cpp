@@ -1,13 +1,13 @@
 // Every bad-input class gives its own error, shown with a tiny inline mesh; and what validation
 // repairs (orientation, isolated vertices, polygons) comes back as warnings with a valid mesh.
+#include "nrg/mesh/validation.h"
 #include "nrg/core/errors.h"
 #include "nrg/mesh/mesh_io.h"
 #include "nrg/mesh/topology.h"
-#include "nrg/mesh/validation.h"
 #include "test_support.h"
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include <cmath>
 #include <cstring>
@@ -40,7 +40,9 @@ std::string loadError(const std::string& name, const std::string& content) {
   return "";
 }
 
-bool has(const std::string& haystack, const std::string& needle) { return haystack.find(needle) != std::string::npos; }
+bool has(const std::string& haystack, const std::string& needle) {
+  return haystack.find(needle) != std::string::npos;
+}
 
 const Finding* findCode(const ValidationReport& r, const std::string& code) {
   for (const auto& f : r.findings) {
@@ -96,7 +98,8 @@ TEST(Validation, EmptyFileInEveryFormat) {
 
 TEST(Validation, TruncatedFileInEveryFormat) {
   EXPECT_TRUE(has(loadError<InvalidInputError>("a.off", kSquareOff.substr(0, 30)), "truncated file"));
-  EXPECT_TRUE(has(loadError<InvalidInputError>("a.off", kSquareOff.substr(0, kSquareOff.size() - 3)), "truncated file"));
+  EXPECT_TRUE(
+      has(loadError<InvalidInputError>("a.off", kSquareOff.substr(0, kSquareOff.size() - 3)), "truncated file"));
   EXPECT_TRUE(has(loadError<InvalidInputError>("a.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n"),
                   "declares 2 faces"));
   EXPECT_TRUE(has(loadError<InvalidInputError>("a.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2"), "truncated file"));
@@ -104,15 +107,17 @@ TEST(Validation, TruncatedFileInEveryFormat) {
   const std::string ply = binaryPly({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}}, {{0, 1, 2}});
   EXPECT_TRUE(has(loadError<InvalidInputError>("a.ply", ply.substr(0, ply.size() - 5)), "truncated file"));
   EXPECT_TRUE(has(loadError<InvalidInputError>("a.ply", ply.substr(0, 40)), "truncated file"));
-  EXPECT_TRUE(has(loadError<InvalidInputError>(
-                      "a.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-                               "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
-                               "end_header\n0 0 0\n1 0 0\n"),
-                  "truncated file"));
+  EXPECT_TRUE(
+      has(loadError<InvalidInputError>("a.ply",
+                                       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                       "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                                       "end_header\n0 0 0\n1 0 0\n"),
+          "truncated file"));
   const std::string stl = binaryStl({{{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}}}, {{{0, 0, 0}, {1, 1, 0}, {0, 1, 0}}}});
   EXPECT_TRUE(has(loadError<InvalidInputError>("a.stl", stl.substr(0, stl.size() - 7)), "truncated file"));
-  EXPECT_TRUE(has(loadError<InvalidInputError>("a.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n"
-                                                        "vertex 1 0 0\nvertex 1 1 0\nendloop\nendfacet\n"),
+  EXPECT_TRUE(has(loadError<InvalidInputError>("a.stl",
+                                               "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n"
+                                               "vertex 1 0 0\nvertex 1 1 0\nendloop\nendfacet\n"),
                   "truncated file"));
 }
 
@@ -124,8 +129,9 @@ TEST(Validation, GarbageInEveryFormat) {
         << name;
     EXPECT_TRUE(has(loadError<InvalidInputError>(name, binary), "file")) << name;
   }
-  EXPECT_TRUE(has(loadError<InvalidInputError>("a.off", "OFF\n4 2 0\n0 0 0\n1 zero 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n"),
-                  "line 4"));
+  EXPECT_TRUE(
+      has(loadError<InvalidInputError>("a.off", "OFF\n4 2 0\n0 0 0\n1 zero 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n"),
+          "line 4"));
   EXPECT_TRUE(has(loadError<InvalidInputError>("a.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 x\n"), "line 4"));
   EXPECT_TRUE(has(loadError<InvalidInputError>("a.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty flot x\n"),
                   "unknown property type"));
@@ -140,8 +146,9 @@ TEST(Validation, NonFiniteCoordinates) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_TRUE(has(loadError<InvalidInputError>("a.ply", binaryPly({{0, 0, 0}, {1, 0, 0}, {1, nan, 0}}, {{0, 1, 2}})),
                   "vertex 2 has a non-finite coordinate"));
-  EXPECT_TRUE(has(loadError<InvalidInputError>("a.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n"
-                                                        "vertex 1 0 0\nvertex 1 -inf 0\nendloop\nendfacet\nendsolid x\n"),
+  EXPECT_TRUE(has(loadError<InvalidInputError>("a.stl",
+                                               "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n"
+                                               "vertex 1 0 0\nvertex 1 -inf 0\nendloop\nendfacet\nendsolid x\n"),
                   "non-finite"));
   // The soup level catches what a parser might let through.
   const auto r = buildMesh(soup({{0, 0, 0}, {1, 0, 0}, {0, nan, 0}}, {{0, 1, 2}}), "inline");
@@ -151,11 +158,12 @@ TEST(Validation, NonFiniteCoordinates) {
 }
 
 TEST(Validation, IndexOutOfRange) {
-  EXPECT_TRUE(has(loadError<InvalidInputError>("a.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n1 1 0\n3 0 1 3\n"),
-                  "refers to vertex 3"));
+  EXPECT_TRUE(
+      has(loadError<InvalidInputError>("a.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n1 1 0\n3 0 1 3\n"), "refers to vertex 3"));
   EXPECT_TRUE(has(loadError<InvalidInputError>("a.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 4\n"), "refers to vertex 4"));
   EXPECT_TRUE(has(loadError<InvalidInputError>("a.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 0 1 2\n"), "1-based"));
-  EXPECT_TRUE(has(loadError<InvalidInputError>("a.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf -1 -2 -4\n"), "index out of range"));
+  EXPECT_TRUE(
+      has(loadError<InvalidInputError>("a.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf -1 -2 -4\n"), "index out of range"));
   EXPECT_TRUE(has(loadError<InvalidInputError>("a.ply", binaryPly({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}}, {{0, 1, 7}})),
                   "refers to vertex 7"));
   const auto r = buildMesh(soup({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}, {0, 2, -1}}), "inline");
@@ -182,8 +190,8 @@ TEST(Validation, DuplicateFaces) {
 }
 
 TEST(Validation, NonManifoldEdge) {
-  const std::string msg = loadError<TopologyError>(
-      "a.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n");
+  const std::string msg =
+      loadError<TopologyError>("a.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n");
   EXPECT_TRUE(has(msg, "non-manifold edges")) << msg;
   EXPECT_TRUE(has(msg, "edge (0, 1) is shared by 3 faces")) << msg;
 }
@@ -260,8 +268,8 @@ TEST(Validation, IsolatedVerticesAreDroppedWithAWarning) {
 }
 
 TEST(Validation, SeveralComponentsAreKeptAndReported) {
-  const auto r = buildMesh(soup({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {5, 0, 0}, {6, 0, 0}, {5, 1, 0}}, {{0, 1, 2}, {3, 4, 5}}),
-                           "inline");
+  const auto r = buildMesh(
+      soup({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {5, 0, 0}, {6, 0, 0}, {5, 1, 0}}, {{0, 1, 2}, {3, 4, 5}}), "inline");
   ASSERT_TRUE(r.mesh);
   const Finding* f = findCode(r.report, "components");
   ASSERT_NE(f, nullptr);
@@ -272,9 +280,10 @@ TEST(Validation, SeveralComponentsAreKeptAndReported) {
 
 TEST(Validation, PolygonsAreTriangulated) {
   // A non-convex L-shaped hexagon and a quad.
-  const auto r = buildMesh(soup({{0, 0, 0}, {2, 0, 0}, {2, 1, 0}, {1, 1, 0}, {1, 2, 0}, {0, 2, 0}, {3, 0, 0}, {3, 1, 0}},
-                                {{0, 1, 2, 3, 4, 5}, {1, 6, 7, 2}}),
-                           "inline");
+  const auto r =
+      buildMesh(soup({{0, 0, 0}, {2, 0, 0}, {2, 1, 0}, {1, 1, 0}, {1, 2, 0}, {0, 2, 0}, {3, 0, 0}, {3, 1, 0}},
+                     {{0, 1, 2, 3, 4, 5}, {1, 6, 7, 2}}),
+                "inline");
   ASSERT_TRUE(r.mesh) << r.report.errorMessage();
   EXPECT_EQ(r.mesh->numFaces(), 4 + 2);
   EXPECT_EQ(r.inputFace, (std::vector<int>{0, 0, 0, 0, 1, 1}));

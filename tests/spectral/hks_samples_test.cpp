@@ -1,16 +1,16 @@
 // Sample points: HKS extrema on a lattice of bumps, the spacing estimate, and geodesic
 // farthest-point sampling.
+#include "nrg/spectral/hks_samples.h"
 #include "nrg/core/errors.h"
 #include "nrg/geodesic/exact_geodesic.h"
 #include "nrg/mesh/procedural_shapes.h"
-#include "nrg/spectral/hks_samples.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <limits>
-#include <set>
 #include <numbers>
+#include <set>
 
 namespace nrg {
 namespace {

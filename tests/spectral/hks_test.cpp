@@ -4,9 +4,9 @@
 #include "nrg/mesh/procedural_shapes.h"
 #include "nrg/spectral/heat_kernel_signature.h"
 
+#include <gtest/gtest.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
-#include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
@@ -31,7 +31,8 @@ TEST(Hks, InvariantUnderRigidMotion) {
   const Mesh m = noisyTorus();
   const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   Positions V = m.V();
-  for (Eigen::Index i = 0; i < V.rows(); ++i) V.row(i) = (R * V.row(i).transpose() + Eigen::Vector3d(3, -1, 2)).transpose();
+  for (Eigen::Index i = 0; i < V.rows(); ++i)
+    V.row(i) = (R * V.row(i).transpose() + Eigen::Vector3d(3, -1, 2)).transpose();
   const Mesh moved(V, m.F());
   EigenpairOptions o;
   o.count = 60;

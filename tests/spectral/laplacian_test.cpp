@@ -1,10 +1,10 @@
 // Cotangent Laplacian and mixed Voronoi mass: invariants and linear precision.
+#include "nrg/spectral/laplacian.h"
 #include "nrg/mesh/geometry.h"
 #include "nrg/mesh/procedural_shapes.h"
-#include "nrg/spectral/laplacian.h"
 
-#include <Eigen/SparseCore>
 #include <gtest/gtest.h>
+#include <Eigen/SparseCore>
 
 #include <random>
 
@@ -48,7 +48,7 @@ void expectInvariants(const Mesh& m) {
 TEST(Laplacian, InvariantsOnRegularObtuseAndNeedleMeshes) {
   expectInvariants(makeIcosphere(3));
   expectInvariants(makeTorus(30, 12));
-  expectInvariants(jitteredGrid(12, 0.45));  // many obtuse triangles
+  expectInvariants(jitteredGrid(12, 0.45));          // many obtuse triangles
   expectInvariants(makeCylinder(64, 1, 1.0, 20.0));  // needles
 }
 

@@ -36,8 +36,8 @@ class BoundaryCurveFinder {
  private:
   const Mesh& mesh_;
   std::vector<BoundaryLoop> loops_;
-  std::vector<int> loopOf_, position_;       // per vertex
-  std::vector<std::vector<double>> arc_;     // per loop: arc length at each position (and the total)
+  std::vector<int> loopOf_, position_;    // per vertex
+  std::vector<std::vector<double>> arc_;  // per loop: arc length at each position (and the total)
 };
 
 /// The shorter way along the boundary between a and b. Throws InvalidInputError when they are not

@@ -31,11 +31,17 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// sqrt(x² + y²) without hypot's overflow care (values here are mesh-scale).
-inline double len2(double x, double y) { return std::sqrt(x * x + y * y); }
+inline double len2(double x, double y) {
+  return std::sqrt(x * x + y * y);
+}
 
-double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
 
-Eigen::Vector2d perp(const Eigen::Vector2d& u) { return {-u.y(), u.x()}; }
+Eigen::Vector2d perp(const Eigen::Vector2d& u) {
+  return {-u.y(), u.x()};
+}
 
 }  // namespace
 
@@ -391,8 +397,7 @@ void GeodesicPropagator::propagateWindow(int id) {
   const double xC = w.sx + (C.x() - w.sx) * (-w.sy) / (C.y() - w.sy);
 
   if (w.b0 < xC && xC < w.b1) {
-    offer(c, w.sigma + (I - C).norm(), Parent{id, -1, -1},
-          [&] { return polarInFrame(h, c, I - C); });
+    offer(c, w.sigma + (I - C).norm(), Parent{id, -1, -1}, [&] { return polarInFrame(h, c, I - C); });
   }
   // Rays through [b0, min(b1, xC)] leave the face through AC.
   if (w.b0 < xC) {
@@ -525,7 +530,9 @@ Eigen::VectorXd GeodesicPropagator::distances() const {
   return d;
 }
 
-bool GeodesicPropagator::hasTie(int v) const { return distance(v) < kInf && tie_[v]; }
+bool GeodesicPropagator::hasTie(int v) const {
+  return distance(v) < kInf && tie_[v];
+}
 
 std::vector<int> GeodesicPropagator::reachedVertices() const {
   std::vector<int> out;
@@ -544,7 +551,8 @@ void GeodesicPropagator::buildFaceIndex() const {
   faceWindowIds_.resize(windows_.size());
   std::vector<int> fill(faceWindowStart_.begin(), faceWindowStart_.end() - 1);
   for (std::size_t i = 0; i < windows_.size(); ++i) {
-    faceWindowIds_[static_cast<std::size_t>(fill[static_cast<std::size_t>(mesh_.face(windows_[i].h))]++)] = static_cast<int>(i);
+    faceWindowIds_[static_cast<std::size_t>(fill[static_cast<std::size_t>(mesh_.face(windows_[i].h))]++)] =
+        static_cast<int>(i);
   }
   faceIndexBuilt_ = true;
 }
@@ -563,7 +571,8 @@ GeodesicPropagator::Candidate GeodesicPropagator::bestInFace(int f, const Eigen:
     const double d = (q - sources_[k].position(mesh_)).norm();
     if (d < best.distance) best = {d, Parent{-1, -1, static_cast<int>(k)}};
   }
-  for (int j = faceWindowStart_[static_cast<std::size_t>(f)]; j < faceWindowStart_[static_cast<std::size_t>(f) + 1]; ++j) {
+  for (int j = faceWindowStart_[static_cast<std::size_t>(f)]; j < faceWindowStart_[static_cast<std::size_t>(f) + 1];
+       ++j) {
     const int id = faceWindowIds_[static_cast<std::size_t>(j)];
     const Window& w = windows_[static_cast<std::size_t>(id)];
     const Eigen::Vector3d A = mesh_.position(mesh_.tail(w.h));

@@ -94,12 +94,12 @@ class GeodesicPropagator {
 
  private:
   struct Window {
-    int h;           // interior halfedge; the window lies on its edge and propagates into face(h)
-    double b0, b1;   // interval along h, from tail(h), in [0, length(h)]
-    double sx, sy;   // pseudo-source, unfolded into the frame of h (tail at 0, head at (L,0), sy <= 0)
-    double sigma;    // distance at the pseudo-source
-    int parent;      // window this one came from, or -1 (emitted by a (pseudo-)source)
-    int origin;      // emitting vertex (>= 0) or -(k + 1) for face-point source k
+    int h;          // interior halfedge; the window lies on its edge and propagates into face(h)
+    double b0, b1;  // interval along h, from tail(h), in [0, length(h)]
+    double sx, sy;  // pseudo-source, unfolded into the frame of h (tail at 0, head at (L,0), sy <= 0)
+    double sigma;   // distance at the pseudo-source
+    int parent;     // window this one came from, or -1 (emitted by a (pseudo-)source)
+    int origin;     // emitting vertex (>= 0) or -(k + 1) for face-point source k
   };
   struct Parent {
     int window = -1;  // the window that set the distance, or -1
@@ -132,11 +132,11 @@ class GeodesicPropagator {
   [[nodiscard]] Candidate bestInFace(int f, const Eigen::Vector3d& q) const;
 
   const Mesh& mesh_;
-  std::vector<double> length_;         // per edge
-  std::vector<double> cx_, cy_;        // per interior halfedge: the opposite corner in its frame
-  std::vector<double> angleSum_;       // per vertex
-  std::vector<double> polarAt_;        // per interior halfedge: polar angle of its direction at its tail
-  std::vector<char> pseudo_;           // per vertex: saddle or boundary (geodesics may bend there)
+  std::vector<double> length_;    // per edge
+  std::vector<double> cx_, cy_;   // per interior halfedge: the opposite corner in its frame
+  std::vector<double> angleSum_;  // per vertex
+  std::vector<double> polarAt_;   // per interior halfedge: polar angle of its direction at its tail
+  std::vector<char> pseudo_;      // per vertex: saddle or boundary (geodesics may bend there)
   double meanEdge_ = 0;
 
   // Per-run state (reset through touched_ so bounded runs cost what they reach).

@@ -24,14 +24,15 @@ void runGeodesicBatch(const Mesh& mesh, const std::vector<int>& sources, const G
   if (options.threads < 0) throw InvalidInputError("the thread count must be 0 (all cores) or positive");
   tbb::enumerable_thread_specific<std::optional<GeodesicPropagator>> local;
   auto body = [&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, sources.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
-      auto& slot = local.local();
-      if (!slot) slot.emplace(mesh);
-      for (std::size_t i = r.begin(); i != r.end(); ++i) {
-        slot->propagate(sources[i], options.geodesic);
-        visit(i, *slot);
-      }
-    });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, sources.size(), 1),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        auto& slot = local.local();
+                        if (!slot) slot.emplace(mesh);
+                        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                          slot->propagate(sources[i], options.geodesic);
+                          visit(i, *slot);
+                        }
+                      });
   };
   if (options.threads > 0) {
     tbb::task_arena arena(options.threads);

@@ -26,7 +26,7 @@ void runGeodesicBatch(const Mesh& mesh, const std::vector<int>& sources, const G
 struct SourceReach {
   int source = -1;
   std::vector<std::pair<int, double>> reached;  ///< (vertex, distance), by increasing vertex id
-  std::vector<int> ties;                         ///< reached vertices with a near tie
+  std::vector<int> ties;                        ///< reached vertices with a near tie
   GeodesicStats stats;
 };
 

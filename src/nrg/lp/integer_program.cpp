@@ -23,7 +23,8 @@ int IntegerProgram::addColumn(double lower, double upper, double cost, bool isIn
   return numCols() - 1;
 }
 
-int IntegerProgram::addRow(double lower, double upper, const std::vector<std::pair<int, double>>& terms, std::string name) {
+int IntegerProgram::addRow(double lower, double upper, const std::vector<std::pair<int, double>>& terms,
+                           std::string name) {
   const int r = numRows();
   rowLower.push_back(lower);
   rowUpper.push_back(upper);
@@ -35,7 +36,6 @@ int IntegerProgram::addRow(double lower, double upper, const std::vector<std::pa
   }
   return r;
 }
-
 
 void writeMps(const IntegerProgram& p, const std::string& path) {
   const std::filesystem::path target(path);
@@ -72,8 +72,8 @@ IntegerProgram readMps(const std::string& path) {
   IntegerProgram p;
   const int nc = model.numberColumns(), nr = model.numberRows();
   for (int c = 0; c < nc; ++c) {
-    p.addColumn(fromCoin(model.columnLower()[c]), fromCoin(model.columnUpper()[c]), model.objective()[c], model.isInteger(c),
-                model.columnName(c));
+    p.addColumn(fromCoin(model.columnLower()[c]), fromCoin(model.columnUpper()[c]), model.objective()[c],
+                model.isInteger(c), model.columnName(c));
   }
   for (int r = 0; r < nr; ++r) {
     p.rowLower.push_back(fromCoin(model.rowLower()[r]));

@@ -14,7 +14,7 @@ struct IntegerProgram {
   static constexpr double kInf = std::numeric_limits<double>::infinity();
 
   std::vector<double> colLower, colUpper, objective;
-  std::vector<char> integer;        ///< 1 for an integer (binary) column
+  std::vector<char> integer;  ///< 1 for an integer (binary) column
   std::vector<std::string> colNames;
   std::vector<double> rowLower, rowUpper;
   std::vector<std::string> rowNames;

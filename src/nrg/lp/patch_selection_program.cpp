@@ -12,7 +12,9 @@ namespace nrg {
 
 namespace {
 
-std::string tag(const char* what, int id) { return std::string(what) + std::to_string(id); }
+std::string tag(const char* what, int id) {
+  return std::string(what) + std::to_string(id);
+}
 
 }  // namespace
 
@@ -22,7 +24,8 @@ SelectionProgram buildSelectionProgram(const PatchCollection& pc, const Selectio
       static_cast<int>(pc.cellPatches.size()) != pc.numCells) {
     throw InvalidInputError("the patch collection's incidences are not built (call buildIncidences())");
   }
-  if (!(o.lambdaV >= 0) || !(o.lambdaC >= 0) || !(o.eta > 0) || !(o.uniquenessFraction > 0 && o.uniquenessFraction <= 1)) {
+  if (!(o.lambdaV >= 0) || !(o.lambdaC >= 0) || !(o.eta > 0) ||
+      !(o.uniquenessFraction > 0 && o.uniquenessFraction <= 1)) {
     throw InvalidInputError("selection program: need λ_v ≥ 0, λ_c ≥ 0, η > 0 and a uniqueness fraction in (0, 1]");
   }
   SelectionProgram sp;
@@ -35,7 +38,8 @@ SelectionProgram buildSelectionProgram(const PatchCollection& pc, const Selectio
   // z_P: cost −w_P.
   sp.patchColumn.resize(static_cast<std::size_t>(np));
   for (int p = 0; p < np; ++p) {
-    sp.patchColumn[static_cast<std::size_t>(p)] = ip.addColumn(0, 1, -pc.patches[static_cast<std::size_t>(p)].score, true, tag("z", p));
+    sp.patchColumn[static_cast<std::size_t>(p)] =
+        ip.addColumn(0, 1, -pc.patches[static_cast<std::size_t>(p)].score, true, tag("z", p));
   }
 
   // Curve weights: w_c = min(max_L w_P, max_R w_P) (partial), used for interior curves only.
@@ -58,15 +62,18 @@ SelectionProgram buildSelectionProgram(const PatchCollection& pc, const Selectio
   sp.vertexWeight.assign(static_cast<std::size_t>(nv), 0.0);
   sp.vertexColumn.assign(static_cast<std::size_t>(nv), -1);
   for (int v = 0; v < nv; ++v) {
-    if (pc.vertices[static_cast<std::size_t>(v)].boundary || pc.vertexPatches[static_cast<std::size_t>(v)].empty()) continue;
+    if (pc.vertices[static_cast<std::size_t>(v)].boundary || pc.vertexPatches[static_cast<std::size_t>(v)].empty())
+      continue;
     if (complete) {
       sp.vertexWeight[static_cast<std::size_t>(v)] = 1;
     } else {
       double w = 1;
       bool any = false;
       for (int c : pc.vertexCurves[static_cast<std::size_t>(v)]) {
-        if (pc.leftPatches[static_cast<std::size_t>(c)].empty() && pc.rightPatches[static_cast<std::size_t>(c)].empty()) continue;
-        w = std::min(w, pc.curves[static_cast<std::size_t>(c)].boundary ? 0.0 : sp.curveWeight[static_cast<std::size_t>(c)]);
+        if (pc.leftPatches[static_cast<std::size_t>(c)].empty() && pc.rightPatches[static_cast<std::size_t>(c)].empty())
+          continue;
+        w = std::min(
+            w, pc.curves[static_cast<std::size_t>(c)].boundary ? 0.0 : sp.curveWeight[static_cast<std::size_t>(c)]);
         any = true;
       }
       sp.vertexWeight[static_cast<std::size_t>(v)] = any ? w : 0.0;
@@ -131,7 +138,8 @@ SelectionProgram buildSelectionProgram(const PatchCollection& pc, const Selectio
       if (!pc.cellPatches[static_cast<std::size_t>(f)].empty()) covered.push_back(f);
     }
     if (covered.empty()) {
-      if (complete) throw InvalidInputError("complete selection: no candidate patch covers cell group " + std::to_string(g));
+      if (complete)
+        throw InvalidInputError("complete selection: no candidate patch covers cell group " + std::to_string(g));
       continue;
     }
     std::vector<int> chosen;
@@ -139,9 +147,11 @@ SelectionProgram buildSelectionProgram(const PatchCollection& pc, const Selectio
       chosen.push_back(covered.front());  // f_0: the smallest covered cell
     } else {
       const double stride = 1.0 / o.uniquenessFraction;
-      const auto count = static_cast<std::size_t>(std::max(1.0, std::floor(static_cast<double>(covered.size()) / stride)));
+      const auto count =
+          static_cast<std::size_t>(std::max(1.0, std::floor(static_cast<double>(covered.size()) / stride)));
       for (std::size_t k = 0; k < count; ++k) {
-        const auto i = static_cast<std::size_t>((static_cast<double>(k) + 0.5) * stride + o.sampleOffset) % covered.size();
+        const auto i =
+            static_cast<std::size_t>((static_cast<double>(k) + 0.5) * stride + o.sampleOffset) % covered.size();
         chosen.push_back(covered[i]);
       }
       if (o.uniqueness == UniquenessCells::SampleAndOverlaps) {
@@ -166,7 +176,8 @@ SelectionProgram buildSelectionProgram(const PatchCollection& pc, const Selectio
     }
     for (int f : chosen) {
       std::vector<std::pair<int, double>> terms;
-      for (int p : pc.cellPatches[static_cast<std::size_t>(f)]) terms.emplace_back(sp.patchColumn[static_cast<std::size_t>(p)], 1.0);
+      for (int p : pc.cellPatches[static_cast<std::size_t>(f)])
+        terms.emplace_back(sp.patchColumn[static_cast<std::size_t>(p)], 1.0);
       ip.addRow(complete ? 1.0 : -IntegerProgram::kInf, 1.0, terms, tag("unique_f", f));
       sp.uniquenessCells.push_back(f);
     }

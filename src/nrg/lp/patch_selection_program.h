@@ -28,13 +28,13 @@ enum class UniquenessCells {
 /// Options of buildSelectionProgram(). Defaults are the paper's, except `uniqueness`.
 struct SelectionProgramOptions {
   SelectionMode mode = SelectionMode::Partial;
-  double lambdaV = 1.0;   ///< λ_v, weight of the vertex regularity term (0 turns the term and x_v off)
-  double lambdaC = 0.5;   ///< λ_c, weight of the curve term (partial mode)
-  double eta = 6.0;       ///< canonical valence η: 6 for triangular, 4 for quadrilateral patches
+  double lambdaV = 1.0;  ///< λ_v, weight of the vertex regularity term (0 turns the term and x_v off)
+  double lambdaC = 0.5;  ///< λ_c, weight of the curve term (partial mode)
+  double eta = 6.0;      ///< canonical valence η: 6 for triangular, 4 for quadrilateral patches
   /// Fraction of the cells in F* (eq. 13, partial mode): a uniform stride sample of the cells
   /// some patch covers, per cell group.
   double uniquenessFraction = 0.05;
-  int sampleOffset = 0;   ///< offset of the stride sample (a seed, for reproducible variation)
+  int sampleOffset = 0;  ///< offset of the stride sample (a seed, for reproducible variation)
   /// Cells with uniqueness rows in partial mode (complete mode always uses f_0 per cell group).
   UniquenessCells uniqueness = UniquenessCells::SampleAndOverlaps;
 };
@@ -43,8 +43,8 @@ struct SelectionProgramOptions {
 struct SelectionProgram {
   IntegerProgram program;
   SelectionMode mode = SelectionMode::Partial;
-  std::vector<int> patchColumn;    ///< z_P column of each patch
-  std::vector<int> vertexColumn;   ///< x_v column of each vertex, or -1 (vertex term off or unused vertex)
+  std::vector<int> patchColumn;      ///< z_P column of each patch
+  std::vector<int> vertexColumn;     ///< x_v column of each vertex, or -1 (vertex term off or unused vertex)
   std::vector<double> vertexWeight;  ///< resolved w_v
   std::vector<double> curveWeight;   ///< resolved w_c (partial) or 1 (complete, interior curves)
   std::vector<int> uniquenessCells;  ///< f_0 per group (complete) or F* (partial)

@@ -20,7 +20,9 @@ using coin::CoinData;
 using coin::loadClp;
 using coin::runClp;
 
-const char* lpMethodName(LpMethod m) { return m == LpMethod::Barrier ? "barrier" : "dual"; }
+const char* lpMethodName(LpMethod m) {
+  return m == LpMethod::Barrier ? "barrier" : "dual";
+}
 
 std::vector<double> solveLpRelaxation(const IntegerProgram& p, LpMethod method, double* objective) {
   ClpSimplex model;

@@ -48,10 +48,10 @@ struct SelectionResult {
   int variables = 0, constraints = 0;
   // Exact mode (Cbc):
   bool exactRun = false;
-  std::string exactStatus;         ///< "optimal", "time limit", "infeasible"
-  double exactObjective = 0;       ///< best integer objective found
-  double exactBound = 0;           ///< Cbc's lower bound
-  double integralityGap = 0;       ///< (integer optimum − LP bound) / max(1, |integer optimum|)
+  std::string exactStatus;    ///< "optimal", "time limit", "infeasible"
+  double exactObjective = 0;  ///< best integer objective found
+  double exactBound = 0;      ///< Cbc's lower bound
+  double integralityGap = 0;  ///< (integer optimum − LP bound) / max(1, |integer optimum|)
   double exactSeconds = 0;
   std::vector<int> exactSelected;  ///< patches of Cbc's best integer solution
 };
@@ -63,7 +63,8 @@ struct SelectionResult {
 
 /// Solves a plain LP relaxation of any IntegerProgram with Clp; returns the column values.
 /// Throws SolverError unless optimal. `objective` receives the optimum when non-null.
-[[nodiscard]] std::vector<double> solveLpRelaxation(const IntegerProgram& program, LpMethod method = LpMethod::DualSimplex,
+[[nodiscard]] std::vector<double> solveLpRelaxation(const IntegerProgram& program,
+                                                    LpMethod method = LpMethod::DualSimplex,
                                                     double* objective = nullptr);
 
 /// Lower-case name of a method ("dual", "barrier").

@@ -18,7 +18,9 @@ Eigen::VectorXd faceAreas(const Mesh& mesh) {
   return A;
 }
 
-double totalArea(const Mesh& mesh) { return faceAreas(mesh).sum(); }
+double totalArea(const Mesh& mesh) {
+  return faceAreas(mesh).sum();
+}
 
 Positions faceNormals(const Mesh& mesh) {
   const auto& V = mesh.V();
@@ -75,6 +77,8 @@ BoundingBox boundingBox(const Positions& V) {
   return box;
 }
 
-BoundingBox boundingBox(const Mesh& mesh) { return boundingBox(mesh.V()); }
+BoundingBox boundingBox(const Mesh& mesh) {
+  return boundingBox(mesh.V());
+}
 
 }  // namespace nrg

@@ -13,8 +13,8 @@ namespace nrg {
 namespace {
 
 std::string faceString(const Faces& F, int f) {
-  return "face " + std::to_string(f) + " (vertices " + std::to_string(F(f, 0)) + ", " +
-         std::to_string(F(f, 1)) + ", " + std::to_string(F(f, 2)) + ")";
+  return "face " + std::to_string(f) + " (vertices " + std::to_string(F(f, 0)) + ", " + std::to_string(F(f, 1)) + ", " +
+         std::to_string(F(f, 2)) + ")";
 }
 
 }  // namespace
@@ -27,8 +27,8 @@ Mesh::Mesh(Positions V, Faces F) : V_(std::move(V)), F_(std::move(F)) {
   for (int f = 0; f < nf; ++f) {
     for (int k = 0; k < 3; ++k) {
       if (F_(f, k) < 0 || F_(f, k) >= nv) {
-        throw InvalidInputError(faceString(F_, f) + " refers to vertex " + std::to_string(F_(f, k)) +
-                                ", outside [0, " + std::to_string(nv) + ")");
+        throw InvalidInputError(faceString(F_, f) + " refers to vertex " + std::to_string(F_(f, k)) + ", outside [0, " +
+                                std::to_string(nv) + ")");
       }
     }
     if (F_(f, 0) == F_(f, 1) || F_(f, 1) == F_(f, 2) || F_(f, 2) == F_(f, 0)) {
@@ -60,20 +60,17 @@ Mesh::Mesh(Positions V, Faces F) : V_(std::move(V)), F_(std::move(F)) {
     const int b = F_(h / 3, (h % 3 + 1) % 3);
     keys[h] = {std::min(a, b), std::max(a, b), h};
   }
-  std::sort(keys.begin(), keys.end(), [](const Key& x, const Key& y) {
-    return std::tie(x.lo, x.hi, x.h) < std::tie(y.lo, y.hi, y.h);
-  });
+  std::sort(keys.begin(), keys.end(),
+            [](const Key& x, const Key& y) { return std::tie(x.lo, x.hi, x.h) < std::tie(y.lo, y.hi, y.h); });
 
   std::vector<int> boundaryInterior;  // interior halfedges without a twin, in edge order
   for (std::size_t i = 0; i < keys.size();) {
     std::size_t j = i;
     while (j < keys.size() && keys[j].lo == keys[i].lo && keys[j].hi == keys[i].hi) ++j;
     const int e = static_cast<int>(edgeHalfedge_.size());
-    const std::string edgeName =
-        "edge (" + std::to_string(keys[i].lo) + ", " + std::to_string(keys[i].hi) + ")";
+    const std::string edgeName = "edge (" + std::to_string(keys[i].lo) + ", " + std::to_string(keys[i].hi) + ")";
     if (j - i > 2) {
-      throw TopologyError(edgeName + " is shared by " + std::to_string(j - i) +
-                          " faces (non-manifold edge)");
+      throw TopologyError(edgeName + " is shared by " + std::to_string(j - i) + " faces (non-manifold edge)");
     }
     const int h0 = keys[i].h;
     edge_[h0] = e;
@@ -81,9 +78,8 @@ Mesh::Mesh(Positions V, Faces F) : V_(std::move(V)), F_(std::move(F)) {
     if (j - i == 2) {
       const int h1 = keys[i + 1].h;
       if (tail_[h0] == tail_[h1]) {
-        throw TopologyError(edgeName + " is traversed in the same direction by faces " +
-                            std::to_string(h0 / 3) + " and " + std::to_string(h1 / 3) +
-                            " (inconsistent orientation)");
+        throw TopologyError(edgeName + " is traversed in the same direction by faces " + std::to_string(h0 / 3) +
+                            " and " + std::to_string(h1 / 3) + " (inconsistent orientation)");
       }
       twin_[h0] = h1;
       twin_[h1] = h0;
@@ -110,8 +106,7 @@ Mesh::Mesh(Positions V, Faces F) : V_(std::move(V)), F_(std::move(F)) {
     edge_[b] = edge_[h];
     tail_[b] = F_(h / 3, (h % 3 + 1) % 3);
     if (outBoundary[tail_[b]] != -1) {
-      throw TopologyError("vertex " + std::to_string(tail_[b]) +
-                          " joins two boundary fans (non-manifold vertex)");
+      throw TopologyError("vertex " + std::to_string(tail_[b]) + " joins two boundary fans (non-manifold vertex)");
     }
     outBoundary[tail_[b]] = b;
   }
@@ -137,14 +132,12 @@ Mesh::Mesh(Positions V, Faces F) : V_(std::move(V)), F_(std::move(F)) {
   }
   for (int v = 0; v < nv; ++v) {
     if (vertexHalfedge_[v] == -1) {
-      throw InvalidInputError("vertex " + std::to_string(v) +
-                              " is used by no face (isolated vertex)");
+      throw InvalidInputError("vertex " + std::to_string(v) + " is used by no face (isolated vertex)");
     }
     int orbit = 0;
     forEachOutgoing(v, [&](int) { ++orbit; });
     if (orbit != outCount[v]) {
-      throw TopologyError("vertex " + std::to_string(v) +
-                          " joins several fans of faces (non-manifold vertex)");
+      throw TopologyError("vertex " + std::to_string(v) + " joins several fans of faces (non-manifold vertex)");
     }
   }
 }

@@ -32,7 +32,9 @@ FileCheck fail(FileProblem p, std::string message) {
   return c;
 }
 
-bool isSpace(char ch) { return ch == ' ' || ch == '\t' || ch == '\r' || ch == '\n' || ch == '\v' || ch == '\f'; }
+bool isSpace(char ch) {
+  return ch == ' ' || ch == '\t' || ch == '\r' || ch == '\n' || ch == '\v' || ch == '\f';
+}
 
 bool isBinaryByte(unsigned char ch) {
   return ch == 0 || (ch < 0x20 && !isSpace(static_cast<char>(ch))) || ch == 0x7f;
@@ -123,7 +125,9 @@ bool parseInt(std::string_view t, std::int64_t& out) {
   return ec == std::errc() && p == t.data() + t.size();
 }
 
-std::string lineRef(const Line& l) { return "line " + std::to_string(l.number); }
+std::string lineRef(const Line& l) {
+  return "line " + std::to_string(l.number);
+}
 
 std::string quoted(std::string_view t) {
   std::string s(t.substr(0, 40));
@@ -143,14 +147,13 @@ std::optional<FileCheck> checkCoordinates(const Line& l, std::size_t first, std:
     double x = 0;
     const Num n = parseDouble(l.tokens[k], x);
     if (n == Num::NonFinite) {
-      return fail(FileProblem::NonFiniteCoordinate,
-                  lineRef(l) + ": vertex " + std::to_string(vertex) + " has the non-finite coordinate " +
-                      quoted(l.tokens[k]) + "; fix or remove that vertex");
+      return fail(FileProblem::NonFiniteCoordinate, lineRef(l) + ": vertex " + std::to_string(vertex) +
+                                                        " has the non-finite coordinate " + quoted(l.tokens[k]) +
+                                                        "; fix or remove that vertex");
     }
     if (n == Num::Bad) {
-      return fail(FileProblem::Garbage, lineRef(l) + ": vertex " + std::to_string(vertex) +
-                                            " has the coordinate " + quoted(l.tokens[k]) +
-                                            ", which is not a number");
+      return fail(FileProblem::Garbage, lineRef(l) + ": vertex " + std::to_string(vertex) + " has the coordinate " +
+                                            quoted(l.tokens[k]) + ", which is not a number");
     }
   }
   return std::nullopt;
@@ -196,15 +199,16 @@ FileCheck checkOff(std::string_view bytes) {
   std::int64_t nv = 0, nf = 0, ne = 0;
   if (l.tokens.size() != countStart + 3 || !parseInt(l.tokens[countStart], nv) ||
       !parseInt(l.tokens[countStart + 1], nf) || !parseInt(l.tokens[countStart + 2], ne) || nv < 0 || nf < 0) {
-    if (l.last && !l.endsNewline) return fail(FileProblem::Truncated, lineRef(l) + ": the file ends inside the OFF counts");
+    if (l.last && !l.endsNewline)
+      return fail(FileProblem::Truncated, lineRef(l) + ": the file ends inside the OFF counts");
     return fail(FileProblem::Garbage, lineRef(l) + ": expected the three OFF counts (vertices, faces, edges)");
   }
   // Each record needs at least 6 bytes ("0 0 0\n", "3 0 1 2\n"): reject impossible counts early.
   const auto remaining = static_cast<std::int64_t>(bytes.size() - reader.position());
   if (nv > remaining / 6 + 1 || nf > remaining / 8 + 1) {
     return fail(FileProblem::Truncated, "the header declares " + std::to_string(nv) + " vertices and " +
-                                            std::to_string(nf) + " faces, more than the " +
-                                            std::to_string(remaining) + " remaining bytes can hold");
+                                            std::to_string(nf) + " faces, more than the " + std::to_string(remaining) +
+                                            " remaining bytes can hold");
   }
   const std::size_t base = 3 + (normal ? 3 : 0) + (texture ? 2 : 0);
   std::size_t layout = 0;  // the token count of every vertex line, set by the first
@@ -222,26 +226,28 @@ FileCheck checkOff(std::string_view bytes) {
       if (cut && n < base + (colour ? 3 : 0)) {
         return fail(FileProblem::Truncated, lineRef(l) + ": the file ends inside vertex " + std::to_string(v));
       }
-      return fail(FileProblem::Garbage, lineRef(l) + ": vertex " + std::to_string(v) + " has " + std::to_string(n) +
-                                            " values; a " + std::string(magic) + " vertex line has " +
-                                            (layout != 0 ? std::to_string(layout)
-                                                         : std::to_string(base) + (colour ? " plus 1, 3 or 4 colour values" : "")));
+      return fail(FileProblem::Garbage,
+                  lineRef(l) + ": vertex " + std::to_string(v) + " has " + std::to_string(n) + " values; a " +
+                      std::string(magic) + " vertex line has " +
+                      (layout != 0 ? std::to_string(layout)
+                                   : std::to_string(base) + (colour ? " plus 1, 3 or 4 colour values" : "")));
     }
     layout = n;
     if (auto bad = checkCoordinates(l, 0, v)) return *bad;
     for (std::size_t k = 3; k < n; ++k) {
       double x = 0;
       if (parseDouble(l.tokens[k], x) != Num::Ok || (colour && k >= base && (x < 0 || x > 255))) {
-        if (cut && k + 1 == n) return fail(FileProblem::Truncated, lineRef(l) + ": the file ends inside vertex " + std::to_string(v));
-        return fail(FileProblem::Garbage, lineRef(l) + ": vertex " + std::to_string(v) + " has the bad value " +
-                                              quoted(l.tokens[k]));
+        if (cut && k + 1 == n)
+          return fail(FileProblem::Truncated, lineRef(l) + ": the file ends inside vertex " + std::to_string(v));
+        return fail(FileProblem::Garbage,
+                    lineRef(l) + ": vertex " + std::to_string(v) + " has the bad value " + quoted(l.tokens[k]));
       }
     }
   }
   for (std::int64_t f = 0; f < nf; ++f) {
     if (!reader.nextNonEmpty(l, true)) {
-      return fail(FileProblem::Truncated, "the header declares " + std::to_string(nf) +
-                                              " faces but the file ends after " + std::to_string(f));
+      return fail(FileProblem::Truncated,
+                  "the header declares " + std::to_string(nf) + " faces but the file ends after " + std::to_string(f));
     }
     if (l.binary) return fail(FileProblem::Garbage, lineRef(l) + ": binary data inside the face list");
     if (l.inlineComment) return inlineComment();
@@ -257,8 +263,8 @@ FileCheck checkOff(std::string_view bytes) {
       if (cut && extra < 0) {
         return fail(FileProblem::Truncated, lineRef(l) + ": the file ends inside face " + std::to_string(f));
       }
-      return fail(FileProblem::Garbage, lineRef(l) + ": face " + std::to_string(f) + " declares " +
-                                            std::to_string(n) + " corners but the line has " + std::to_string(given) +
+      return fail(FileProblem::Garbage, lineRef(l) + ": face " + std::to_string(f) + " declares " + std::to_string(n) +
+                                            " corners but the line has " + std::to_string(given) +
                                             " values (corners plus 0, 1, 3 or 4 colour values)");
     }
     for (std::int64_t k = 1; k <= given; ++k) {
@@ -266,7 +272,8 @@ FileCheck checkOff(std::string_view bytes) {
       if (k > n) {
         double x = 0;
         if (parseDouble(t, x) != Num::Ok || x < 0 || x > 255) {
-          return fail(FileProblem::Garbage, lineRef(l) + ": face " + std::to_string(f) + " has the bad colour value " + quoted(t));
+          return fail(FileProblem::Garbage,
+                      lineRef(l) + ": face " + std::to_string(f) + " has the bad colour value " + quoted(t));
         }
         continue;
       }
@@ -276,9 +283,9 @@ FileCheck checkOff(std::string_view bytes) {
                                               quoted(t) + ", which is not an integer");
       }
       if (id < 0 || id >= nv) {
-        return fail(FileProblem::IndexOutOfRange,
-                    lineRef(l) + ": face " + std::to_string(f) + " refers to vertex " + std::to_string(id) +
-                        ", but the file has " + std::to_string(nv) + " vertices (0-based ids)");
+        return fail(FileProblem::IndexOutOfRange, lineRef(l) + ": face " + std::to_string(f) + " refers to vertex " +
+                                                      std::to_string(id) + ", but the file has " + std::to_string(nv) +
+                                                      " vertices (0-based ids)");
       }
     }
   }
@@ -309,7 +316,8 @@ FileCheck checkObj(std::string_view bytes) {
     const bool cut = l.last && !l.endsNewline;
     if (key == "v") {
       if (l.tokens.size() < 4) {
-        if (cut) return fail(FileProblem::Truncated, lineRef(l) + ": the file ends inside vertex " + std::to_string(nv));
+        if (cut)
+          return fail(FileProblem::Truncated, lineRef(l) + ": the file ends inside vertex " + std::to_string(nv));
         return fail(FileProblem::Garbage, lineRef(l) + ": vertex " + std::to_string(nv) + " has " +
                                               std::to_string(l.tokens.size() - 1) + " coordinates instead of 3");
       }
@@ -335,9 +343,9 @@ FileCheck checkObj(std::string_view bytes) {
                                                 quoted(t) + ", which is not a vertex reference");
         }
         if (id == 0 || (id < 0 && -id > nv)) {
-          return fail(FileProblem::IndexOutOfRange,
-                      lineRef(l) + ": face " + std::to_string(nf) + " refers to vertex " + std::to_string(id) +
-                          "; OBJ ids are 1-based and " + std::to_string(nv) + " vertices precede this face");
+          return fail(FileProblem::IndexOutOfRange, lineRef(l) + ": face " + std::to_string(nf) + " refers to vertex " +
+                                                        std::to_string(id) + "; OBJ ids are 1-based and " +
+                                                        std::to_string(nv) + " vertices precede this face");
         }
         if (id > nv) forward.push_back({l.number, nf, id});
       }
@@ -391,7 +399,9 @@ std::size_t plySize(PlyType t) {
   return 0;
 }
 
-bool isFloatType(PlyType t) { return t == PlyType::Float32 || t == PlyType::Float64; }
+bool isFloatType(PlyType t) {
+  return t == PlyType::Float32 || t == PlyType::Float64;
+}
 
 struct PlyProperty {
   std::string name;
@@ -415,14 +425,54 @@ bool readBinary(std::string_view bytes, std::size_t& pos, PlyType t, bool bigEnd
   pos += n;
   if (bigEndian != (std::endian::native == std::endian::big)) std::reverse(buf, buf + n);
   switch (t) {
-    case PlyType::Int8: { std::int8_t v; std::memcpy(&v, buf, 1); out = v; break; }
-    case PlyType::UInt8: { std::uint8_t v; std::memcpy(&v, buf, 1); out = v; break; }
-    case PlyType::Int16: { std::int16_t v; std::memcpy(&v, buf, 2); out = v; break; }
-    case PlyType::UInt16: { std::uint16_t v; std::memcpy(&v, buf, 2); out = v; break; }
-    case PlyType::Int32: { std::int32_t v; std::memcpy(&v, buf, 4); out = v; break; }
-    case PlyType::UInt32: { std::uint32_t v; std::memcpy(&v, buf, 4); out = v; break; }
-    case PlyType::Float32: { float v; std::memcpy(&v, buf, 4); out = v; break; }
-    case PlyType::Float64: { double v; std::memcpy(&v, buf, 8); out = v; break; }
+    case PlyType::Int8: {
+      std::int8_t v;
+      std::memcpy(&v, buf, 1);
+      out = v;
+      break;
+    }
+    case PlyType::UInt8: {
+      std::uint8_t v;
+      std::memcpy(&v, buf, 1);
+      out = v;
+      break;
+    }
+    case PlyType::Int16: {
+      std::int16_t v;
+      std::memcpy(&v, buf, 2);
+      out = v;
+      break;
+    }
+    case PlyType::UInt16: {
+      std::uint16_t v;
+      std::memcpy(&v, buf, 2);
+      out = v;
+      break;
+    }
+    case PlyType::Int32: {
+      std::int32_t v;
+      std::memcpy(&v, buf, 4);
+      out = v;
+      break;
+    }
+    case PlyType::UInt32: {
+      std::uint32_t v;
+      std::memcpy(&v, buf, 4);
+      out = v;
+      break;
+    }
+    case PlyType::Float32: {
+      float v;
+      std::memcpy(&v, buf, 4);
+      out = v;
+      break;
+    }
+    case PlyType::Float64: {
+      double v;
+      std::memcpy(&v, buf, 8);
+      out = v;
+      break;
+    }
   }
   return true;
 }
@@ -448,10 +498,14 @@ FileCheck checkPly(std::string_view bytes) {
     if (key == "comment" || key == "obj_info") continue;
     if (key == "format") {
       if (l.tokens.size() < 3) return fail(FileProblem::Garbage, lineRef(l) + ": incomplete format line");
-      if (l.tokens[1] == "ascii") enc = Enc::Ascii;
-      else if (l.tokens[1] == "binary_little_endian") enc = Enc::Little;
-      else if (l.tokens[1] == "binary_big_endian") enc = Enc::Big;
-      else return fail(FileProblem::Garbage, lineRef(l) + ": unknown PLY format " + quoted(l.tokens[1]));
+      if (l.tokens[1] == "ascii")
+        enc = Enc::Ascii;
+      else if (l.tokens[1] == "binary_little_endian")
+        enc = Enc::Little;
+      else if (l.tokens[1] == "binary_big_endian")
+        enc = Enc::Big;
+      else
+        return fail(FileProblem::Garbage, lineRef(l) + ": unknown PLY format " + quoted(l.tokens[1]));
       haveFormat = true;
     } else if (key == "element") {
       PlyElement e;
@@ -493,13 +547,14 @@ FileCheck checkPly(std::string_view bytes) {
   for (std::size_t i = 0; i < elements.size(); ++i) {
     const auto& e = elements[i];
     for (std::size_t j = 0; j < i; ++j) {
-      if (elements[j].name == e.name) return fail(FileProblem::Garbage, "the PLY header declares '" + e.name + "' twice");
+      if (elements[j].name == e.name)
+        return fail(FileProblem::Garbage, "the PLY header declares '" + e.name + "' twice");
     }
     for (std::size_t a = 0; a < e.properties.size(); ++a) {
       for (std::size_t b = 0; b < a; ++b) {
         if (e.properties[a].name == e.properties[b].name) {
-          return fail(FileProblem::Garbage, "the '" + e.name + "' element declares the property '" +
-                                                e.properties[a].name + "' twice");
+          return fail(FileProblem::Garbage,
+                      "the '" + e.name + "' element declares the property '" + e.properties[a].name + "' twice");
         }
       }
     }
@@ -612,7 +667,9 @@ FileCheck checkPly(std::string_view bytes) {
           if (p.list && !readBinary(bytes, pos, p.countType, big, n)) {
             return fail(FileProblem::Truncated, "the file ends inside '" + e.name + "' record " + std::to_string(r));
           }
-          if (n < 0) return fail(FileProblem::Garbage, "'" + e.name + "' record " + std::to_string(r) + " has a negative list length");
+          if (n < 0)
+            return fail(FileProblem::Garbage,
+                        "'" + e.name + "' record " + std::to_string(r) + " has a negative list length");
           const auto items = static_cast<std::size_t>(n);
           if (!isXyz(e, p) && !isIndexList(e, p)) {
             const std::size_t skip = items * plySize(p.type);
@@ -644,8 +701,8 @@ FileCheck checkPly(std::string_view bytes) {
 
 FileCheck checkStlBinary(std::string_view bytes) {
   if (bytes.size() < 84) {
-    return fail(FileProblem::Truncated, "a binary STL needs an 84-byte header, but the file has " +
-                                            std::to_string(bytes.size()) + " bytes");
+    return fail(FileProblem::Truncated,
+                "a binary STL needs an 84-byte header, but the file has " + std::to_string(bytes.size()) + " bytes");
   }
   std::uint32_t n = 0;
   std::memcpy(&n, bytes.data() + 80, 4);
@@ -661,8 +718,8 @@ FileCheck checkStlBinary(std::string_view bytes) {
       float x = 0;
       std::memcpy(&x, bytes.data() + 84 + 50ULL * t + 4ULL * static_cast<unsigned>(c), 4);
       if (!std::isfinite(x)) {
-        return fail(FileProblem::NonFiniteCoordinate, "triangle " + std::to_string(t) +
-                                                          " has a non-finite corner coordinate; fix or remove it");
+        return fail(FileProblem::NonFiniteCoordinate,
+                    "triangle " + std::to_string(t) + " has a non-finite corner coordinate; fix or remove it");
       }
     }
   }
@@ -717,7 +774,8 @@ FileCheck checkStlAscii(std::string_view bytes) {
     }
   }
   if (!ended) {
-    return fail(FileProblem::Truncated, "the ASCII STL ends after " + std::to_string(facets) + " facets without 'endsolid'");
+    return fail(FileProblem::Truncated,
+                "the ASCII STL ends after " + std::to_string(facets) + " facets without 'endsolid'");
   }
   FileCheck ok;
   ok.declaredFaces = facets;
@@ -735,7 +793,8 @@ FileCheck checkStl(std::string_view bytes) {
   std::size_t i = 0;
   while (i < bytes.size() && isSpace(bytes[i])) ++i;
   const bool solid = bytes.substr(i, 5) == "solid";
-  const bool text = std::none_of(bytes.begin(), bytes.end(), [](char c) { return isBinaryByte(static_cast<unsigned char>(c)); });
+  const bool text =
+      std::none_of(bytes.begin(), bytes.end(), [](char c) { return isBinaryByte(static_cast<unsigned char>(c)); });
   if (solid && text) return checkStlAscii(bytes);
   if (text) return fail(FileProblem::Garbage, "neither an ASCII STL (no leading 'solid') nor a binary STL");
   return checkStlBinary(bytes);

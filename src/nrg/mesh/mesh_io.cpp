@@ -33,7 +33,8 @@ const char* formatName(MeshFormat format) {
 
 MeshFormat formatFromPath(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext == ".obj") return MeshFormat::Obj;
   if (ext == ".ply") return MeshFormat::Ply;
   if (ext == ".off") return MeshFormat::Off;
@@ -134,7 +135,8 @@ void writeObj(std::ostream& out, const Positions& V, const Faces& F) {
     putNumber(out, V(v, 2));
     out << '\n';
   }
-  for (Eigen::Index f = 0; f < F.rows(); ++f) out << "f " << F(f, 0) + 1 << ' ' << F(f, 1) + 1 << ' ' << F(f, 2) + 1 << '\n';
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    out << "f " << F(f, 0) + 1 << ' ' << F(f, 1) + 1 << ' ' << F(f, 2) + 1 << '\n';
 }
 
 void writeOff(std::ostream& out, const Positions& V, const Faces& F) {

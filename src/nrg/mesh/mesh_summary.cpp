@@ -109,7 +109,8 @@ std::string formatSummary(const MeshSummary& s) {
     o << "  findings          none\n";
   } else {
     o << "  findings\n";
-    for (const auto& f : s.findings) o << "    [" << severityName(f.severity) << "] " << f.code << ": " << f.message << '\n';
+    for (const auto& f : s.findings)
+      o << "    [" << severityName(f.severity) << "] " << f.code << ": " << f.message << '\n';
   }
   return o.str();
 }

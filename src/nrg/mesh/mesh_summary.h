@@ -21,10 +21,10 @@ struct MeshSummary {
   int components = 0;
   int boundaryLoops = 0;
   int eulerCharacteristic = 0;
-  int genus = 0;                  ///< sum of the components' genera
+  int genus = 0;  ///< sum of the components' genera
   std::vector<ComponentTopology> perComponent;
-  double meanEdgeLength = 0;      ///< mesh units
-  double area = 0;                ///< mesh units²
+  double meanEdgeLength = 0;  ///< mesh units
+  double area = 0;            ///< mesh units²
   BoundingBox bbox;
   std::vector<Finding> findings;
 };

@@ -41,13 +41,13 @@ struct LatticeSurface {
 
 /// Options of makeBumpyTorus().
 struct BumpyTorusOptions {
-  int bumpsAround = 12;        ///< bumps around the z axis (major direction)
-  int bumpsAcross = 6;         ///< bumps around the tube (minor direction)
-  int samplesPerBump = 8;      ///< mesh vertices between adjacent bumps, in each direction
-  double majorRadius = 1.0;    ///< R, absolute
-  double minorRadius = 0.4;    ///< r, absolute
-  double bumpHeight = 0.06;    ///< displacement at a bump's top along the normal, absolute
-  double bumpWidth = 0.25;     ///< Gaussian σ of a bump, relative to the local lattice spacing
+  int bumpsAround = 12;      ///< bumps around the z axis (major direction)
+  int bumpsAcross = 6;       ///< bumps around the tube (minor direction)
+  int samplesPerBump = 8;    ///< mesh vertices between adjacent bumps, in each direction
+  double majorRadius = 1.0;  ///< R, absolute
+  double minorRadius = 0.4;  ///< r, absolute
+  double bumpHeight = 0.06;  ///< displacement at a bump's top along the normal, absolute
+  double bumpWidth = 0.25;   ///< Gaussian σ of a bump, relative to the local lattice spacing
 };
 
 /// A torus with a quad lattice of Gaussian bumps (the demo surface with a known near-regular

@@ -26,8 +26,7 @@ const char* severityName(Severity s) {
 }
 
 bool ValidationReport::ok() const {
-  return std::none_of(findings.begin(), findings.end(),
-                      [](const Finding& f) { return f.severity == Severity::Error; });
+  return std::none_of(findings.begin(), findings.end(), [](const Finding& f) { return f.severity == Severity::Error; });
 }
 
 std::string ValidationReport::errorMessage() const {
@@ -43,9 +42,8 @@ std::string ValidationReport::errorMessage() const {
 void ValidationReport::throwIfError() const {
   if (ok()) return;
   const bool topology = std::any_of(findings.begin(), findings.end(), [](const Finding& f) {
-    return f.severity == Severity::Error &&
-           (f.code == "non_manifold_edge" || f.code == "non_manifold_vertex" || f.code == "non_orientable" ||
-            f.code == "inconsistent_orientation");
+    return f.severity == Severity::Error && (f.code == "non_manifold_edge" || f.code == "non_manifold_vertex" ||
+                                             f.code == "non_orientable" || f.code == "inconsistent_orientation");
   });
   if (topology) throw TopologyError(errorMessage());
   throw InvalidInputError(errorMessage());
@@ -67,8 +65,8 @@ std::vector<std::array<int, 3>> triangulatePolygon(const std::vector<std::array<
   for (int i = 0; i < n; ++i) {
     const auto& a = corners[i];
     const auto& b = corners[(i + 1) % n];
-    normal += Eigen::Vector3d((a[1] - b[1]) * (a[2] + b[2]), (a[2] - b[2]) * (a[0] + b[0]),
-                              (a[0] - b[0]) * (a[1] + b[1]));
+    normal +=
+        Eigen::Vector3d((a[1] - b[1]) * (a[2] + b[2]), (a[2] - b[2]) * (a[0] + b[0]), (a[0] - b[0]) * (a[1] + b[1]));
   }
   if (!(normal.norm() > 0)) return fan();
   normal.normalize();
@@ -182,7 +180,8 @@ MeshBuildResult buildMesh(const PolygonSoup& soup, const std::string& source, co
 
   if (soup.points.size() >= static_cast<std::size_t>(INT_MAX) ||
       soup.polygons.size() >= static_cast<std::size_t>(INT_MAX / 3)) {
-    report.findings.push_back({"too_large", Severity::Error, "the mesh has more elements than nrg supports (2^31)", 1, {}});
+    report.findings.push_back(
+        {"too_large", Severity::Error, "the mesh has more elements than nrg supports (2^31)", 1, {}});
     return result;
   }
   const int np = static_cast<int>(soup.points.size());
@@ -229,16 +228,18 @@ MeshBuildResult buildMesh(const PolygonSoup& soup, const std::string& source, co
     corners.reserve(poly.size());
     for (const auto id : poly) corners.push_back(soup.points[static_cast<std::size_t>(id)]);
     for (const auto& t : triangulatePolygon(corners)) {
-      tris.push_back({{static_cast<int>(poly[t[0]]), static_cast<int>(poly[t[1]]), static_cast<int>(poly[t[2]])},
-                      polygon});
+      tris.push_back(
+          {{static_cast<int>(poly[t[0]]), static_cast<int>(poly[t[1]]), static_cast<int>(poly[t[2]])}, polygon});
     }
   }
   outOfRange.emit(report, "faces refer to vertices that do not exist", "Remove these faces or the bad ids");
   tooFew.emit(report, "faces have fewer than 3 corners", "Remove these faces");
   if (triangulated > 0) {
-    report.findings.push_back({"polygons_triangulated", Severity::Info,
+    report.findings.push_back({"polygons_triangulated",
+                               Severity::Info,
                                std::to_string(triangulated) + " polygons with more than 3 corners were triangulated",
-                               triangulated, {}});
+                               triangulated,
+                               {}});
   }
 
   // Degenerate faces: repeated corners or (numerically) zero area.
@@ -318,9 +319,11 @@ MeshBuildResult buildMesh(const PolygonSoup& soup, const std::string& source, co
     while (j < uses.size() && uses[j].lo == uses[i].lo && uses[j].hi == uses[i].hi) ++j;
     if (j - i > 2) {
       std::string faces;
-      for (std::size_t k = i; k < j && k < i + 4; ++k) faces += (k > i ? ", " : "") + std::to_string(good[uses[k].h / 3].polygon);
-      nmEdge.add(good[uses[i].h / 3].polygon, "edge (" + std::to_string(uses[i].lo) + ", " + std::to_string(uses[i].hi) +
-                                                  ") is shared by " + std::to_string(j - i) + " faces (" + faces + ")");
+      for (std::size_t k = i; k < j && k < i + 4; ++k)
+        faces += (k > i ? ", " : "") + std::to_string(good[uses[k].h / 3].polygon);
+      nmEdge.add(good[uses[i].h / 3].polygon, "edge (" + std::to_string(uses[i].lo) + ", " +
+                                                  std::to_string(uses[i].hi) + ") is shared by " +
+                                                  std::to_string(j - i) + " faces (" + faces + ")");
     } else if (j - i == 2) {
       pairs.push_back({uses[i].h, uses[i + 1].h, uses[i].lo, uses[i].hi});
     }
@@ -371,14 +374,19 @@ MeshBuildResult buildMesh(const PolygonSoup& soup, const std::string& source, co
                      "nrg needs an orientable surface; cut the surface along a curve that makes it orientable");
   if (flipped > 0 && nonOrientable.count() == 0) {
     if (opt.orient) {
-      report.findings.push_back({"reoriented", Severity::Warning,
+      report.findings.push_back({"reoriented",
+                                 Severity::Warning,
                                  std::to_string(flipped) + " faces were flipped to make the orientation consistent",
-                                 flipped, {}});
+                                 flipped,
+                                 {}});
     } else {
-      report.findings.push_back({"inconsistent_orientation", Severity::Error,
-                                 std::to_string(flipped) + " faces are oriented against their neighbours. Re-orient "
-                                 "the faces consistently (MeshLab: 'Re-Orient all faces coherently')",
-                                 flipped, {}});
+      report.findings.push_back({"inconsistent_orientation",
+                                 Severity::Error,
+                                 std::to_string(flipped) +
+                                     " faces are oriented against their neighbours. Re-orient "
+                                     "the faces consistently (MeshLab: 'Re-Orient all faces coherently')",
+                                 flipped,
+                                 {}});
     }
   }
   for (int t = 0; t < nt; ++t) {
@@ -411,7 +419,8 @@ MeshBuildResult buildMesh(const PolygonSoup& soup, const std::string& source, co
       auto& r = roots[v];
       std::sort(r.begin(), r.end());
       const auto n = std::unique(r.begin(), r.end()) - r.begin();
-      if (n > 1) nmVertex.add(v, "vertex " + std::to_string(v) + " joins " + std::to_string(n) + " separate fans of faces");
+      if (n > 1)
+        nmVertex.add(v, "vertex " + std::to_string(v) + " joins " + std::to_string(n) + " separate fans of faces");
     }
     nmVertex.emit(report, "non-manifold vertices (where separate fans of faces touch)",
                   "Split these vertices (MeshLab: 'Split Vertices on non Manifold Vertices')");
@@ -434,8 +443,9 @@ MeshBuildResult buildMesh(const PolygonSoup& soup, const std::string& source, co
       isolated.add(v);
     }
   }
-  isolated.emit(report, opt.dropIsolatedVertices ? "isolated vertices (used by no face) were dropped"
-                                                 : "isolated vertices (used by no face)",
+  isolated.emit(report,
+                opt.dropIsolatedVertices ? "isolated vertices (used by no face) were dropped"
+                                         : "isolated vertices (used by no face)",
                 opt.dropIsolatedVertices ? "Output vertex ids still refer to the input as read" : "Remove them");
   if (!report.ok()) return result;
   if (nt == 0) {
@@ -466,9 +476,10 @@ MeshBuildResult buildMesh(const PolygonSoup& soup, const std::string& source, co
     std::vector<std::int64_t> sizes(comps.count, 0);
     for (int c : comps.faceComponent) ++sizes[c];
     Finding f{"components", Severity::Info, "", comps.count, {}};
-    f.message = std::to_string(comps.count) + " connected components, kept (faces per component: " +
-                idList(std::vector<std::int64_t>(sizes.begin(), sizes.begin() + std::min<int>(comps.count, lim)),
-                       comps.count) + ")";
+    f.message =
+        std::to_string(comps.count) + " connected components, kept (faces per component: " +
+        idList(std::vector<std::int64_t>(sizes.begin(), sizes.begin() + std::min<int>(comps.count, lim)), comps.count) +
+        ")";
     report.findings.push_back(std::move(f));
   }
   return result;

@@ -15,10 +15,10 @@ enum class Severity { Info, Warning, Error };
 
 /// One class of problem (or notable fact) found in an input, with the elements concerned.
 struct Finding {
-  std::string code;              ///< stable snake_case id, e.g. "degenerate_face" (tools rely on it)
+  std::string code;  ///< stable snake_case id, e.g. "degenerate_face" (tools rely on it)
   Severity severity = Severity::Info;
-  std::string message;           ///< what, where, and what to do about it
-  std::int64_t count = 0;        ///< number of elements concerned
+  std::string message;                 ///< what, where, and what to do about it
+  std::int64_t count = 0;              ///< number of elements concerned
   std::vector<std::int64_t> elements;  ///< the first few element ids (input ids, 0-based)
 };
 
@@ -67,8 +67,7 @@ struct MeshBuildResult {
 
 /// Triangulates a planar-ish polygon given by corner positions, by ear clipping in its best-fit
 /// plane (falls back to a fan when no ear is found). Returns corner-index triples.
-[[nodiscard]] std::vector<std::array<int, 3>> triangulatePolygon(
-    const std::vector<std::array<double, 3>>& corners);
+[[nodiscard]] std::vector<std::array<int, 3>> triangulatePolygon(const std::vector<std::array<double, 3>>& corners);
 
 /// Lower-case name of a severity ("info", "warning", "error").
 [[nodiscard]] const char* severityName(Severity s);

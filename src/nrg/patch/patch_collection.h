@@ -22,11 +22,11 @@ struct PatchCollection {
     bool boundary = false;  ///< lies on the surface boundary (not in C_I: no curve term)
   };
   struct Patch {
-    std::vector<int> corners;                ///< vertex ids in loop order, inside on the left
-    std::vector<std::pair<int, int>> curves; ///< (curve id, +1 if the loop runs a→b, else −1)
-    std::vector<int> cells;                  ///< covered cells (mesh faces, or face pairs), sorted
-    double area = 0;                         ///< surface area covered (informative)
-    double score = 0;                        ///< regularity score w_P (Sec. 4.1), larger is better
+    std::vector<int> corners;                 ///< vertex ids in loop order, inside on the left
+    std::vector<std::pair<int, int>> curves;  ///< (curve id, +1 if the loop runs a→b, else −1)
+    std::vector<int> cells;                   ///< covered cells (mesh faces, or face pairs), sorted
+    double area = 0;                          ///< surface area covered (informative)
+    double score = 0;                         ///< regularity score w_P (Sec. 4.1), larger is better
   };
 
   std::vector<Vertex> vertices;

@@ -19,7 +19,9 @@ enum class HksNormalization {
 
 /// The diffusion time whose diffusion length sqrt(4t) equals `length` (mesh units): t = length²/4.
 /// nrg states HKS time scales this way, as a length relative to the sample spacing d_s.
-[[nodiscard]] inline double diffusionTime(double length) { return 0.25 * length * length; }
+[[nodiscard]] inline double diffusionTime(double length) {
+  return 0.25 * length * length;
+}
 
 /// The HKS at each vertex for each time, from a truncated eigenbasis: #V × #times.
 /// Throws InvalidInputError for a non-positive time.

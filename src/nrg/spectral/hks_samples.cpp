@@ -82,11 +82,13 @@ double estimateSampleSpacing(const Mesh& mesh, const std::vector<int>& samples, 
 
 std::vector<int> farthestPointSamples(const Mesh& mesh, int count, const std::vector<int>& seeds) {
   if (count < 1 || count > mesh.numVertices()) {
-    throw InvalidInputError("farthest-point sampling: the count must be in [1, " + std::to_string(mesh.numVertices()) + "]");
+    throw InvalidInputError("farthest-point sampling: the count must be in [1, " + std::to_string(mesh.numVertices()) +
+                            "]");
   }
   std::vector<int> samples = seeds.empty() ? std::vector<int>{0} : seeds;
   for (const int s : samples) {
-    if (s < 0 || s >= mesh.numVertices()) throw InvalidInputError("farthest-point sampling: bad seed vertex " + std::to_string(s));
+    if (s < 0 || s >= mesh.numVertices())
+      throw InvalidInputError("farthest-point sampling: bad seed vertex " + std::to_string(s));
   }
   Eigen::VectorXd d = Eigen::VectorXd::Constant(mesh.numVertices(), kInf);
   GeodesicPropagator g(mesh);

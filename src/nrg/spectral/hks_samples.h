@@ -16,7 +16,7 @@ struct HksSampleOptions {
   /// Expected sample spacing d_s (absolute, mesh units). 0 starts from 10 × the mean edge length
   /// and re-estimates d_s from the samples `refinements` times.
   double spacing = 0;
-  int refinements = 2;          ///< re-estimations of d_s (and the HKS time) when spacing = 0
+  int refinements = 2;  ///< re-estimations of d_s (and the HKS time) when spacing = 0
   /// HKS time scale as a diffusion length sqrt(4t), relative to d_s (t = (hksLength·d_s)² / 4).
   double hksLength = 0.5;
   double suppressionRadius = 0.5;  ///< non-maximum suppression radius r, relative to d_s
@@ -27,13 +27,13 @@ struct HksSampleOptions {
 
 /// The samples, with their scores and diagnostics.
 struct HksSampleResult {
-  std::vector<int> samples;       ///< vertex ids, by decreasing saliency (ties by id)
-  std::vector<double> saliency;   ///< per sample: mean |HKS difference| to its one-ring (Sec. 4.1)
-  std::vector<char> isMinimum;    ///< per sample: 1 for a local minimum, 0 for a maximum
-  double spacing = 0;             ///< d_s: mean geodesic distance from each sample to its closest other sample
-  double hksTime = 0;             ///< the t used (mesh units²)
-  double tailWeight = 1;          ///< exp(−λ_k t): near 0 when k eigenpairs resolve t (see issue notes)
-  Eigen::VectorXd hks;            ///< #V, the HKS used
+  std::vector<int> samples;      ///< vertex ids, by decreasing saliency (ties by id)
+  std::vector<double> saliency;  ///< per sample: mean |HKS difference| to its one-ring (Sec. 4.1)
+  std::vector<char> isMinimum;   ///< per sample: 1 for a local minimum, 0 for a maximum
+  double spacing = 0;            ///< d_s: mean geodesic distance from each sample to its closest other sample
+  double hksTime = 0;            ///< the t used (mesh units²)
+  double tailWeight = 1;         ///< exp(−λ_k t): near 0 when k eigenpairs resolve t (see issue notes)
+  Eigen::VectorXd hks;           ///< #V, the HKS used
   bool eigenConverged = false;
   double seconds = 0;
 };

@@ -77,8 +77,8 @@ Eigenbasis LaplaceEigensolver::compute(const EigenpairOptions& o) const {
   Spectra::SymGEigsShiftSolver<FactoredShiftInvert, Spectra::SparseSymMatProd<double>, Spectra::GEigsMode::ShiftInvert>
       eigs(op, bop, nev, ncv, sigma_);
   eigs.init();
-  const Eigen::Index found = eigs.compute(Spectra::SortRule::LargestMagn, o.maxIterations, o.tolerance,
-                                          Spectra::SortRule::SmallestAlge);
+  const Eigen::Index found =
+      eigs.compute(Spectra::SortRule::LargestMagn, o.maxIterations, o.tolerance, Spectra::SortRule::SmallestAlge);
   if (eigs.info() == Spectra::CompInfo::NumericalIssue) throw SolverError("the eigensolver hit a numerical issue");
   basis.converged = eigs.info() == Spectra::CompInfo::Successful && found == nev;
   basis.iterations = static_cast<int>(eigs.num_iterations());

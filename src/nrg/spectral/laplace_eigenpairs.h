@@ -14,12 +14,12 @@ namespace nrg {
 
 /// Options of LaplaceEigensolver::compute().
 struct EigenpairOptions {
-  int count = 100;            ///< number of eigenpairs k (the smallest eigenvalues)
-  double tolerance = 1e-8;    ///< Spectra's relative convergence tolerance
+  int count = 100;          ///< number of eigenpairs k (the smallest eigenvalues)
+  double tolerance = 1e-8;  ///< Spectra's relative convergence tolerance
   /// Krylov subspace size; 0 chooses max(2k' + 1, k' + 20) for the k' = k + max(8, k/4) pairs
   /// computed (the extra ones guard against missing a copy of a repeated eigenvalue).
   int lanczosVectors = 0;
-  int maxIterations = 1000;   ///< restarts of the implicitly restarted Lanczos method
+  int maxIterations = 1000;  ///< restarts of the implicitly restarted Lanczos method
 };
 
 /// The eigenpairs, with diagnostics.

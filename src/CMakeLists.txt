@@ -18,6 +18,7 @@ add_library(nrg STATIC
   nrg/mesh/topology.cpp
   nrg/mesh/validation.cpp
   nrg/patch/patch_collection.cpp
+  nrg/spectral/heat_kernel_diagonal.cpp
   nrg/spectral/heat_kernel_signature.cpp
   nrg/spectral/hks_samples.cpp
   nrg/spectral/laplace_eigenpairs.cpp
@@ -27,6 +28,6 @@ add_library(nrg::nrg ALIAS nrg)
 target_include_directories(nrg PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nrg
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE CGAL::CGAL TBB::tbb Spectra::Spectra PkgConfig::NRG_CBC PkgConfig::NRG_CLP)
+  PRIVATE CGAL::CGAL TBB::tbb Spectra::Spectra PkgConfig::NRG_CBC PkgConfig::NRG_CLP nanoflann::nanoflann)
 target_compile_definitions(nrg PUBLIC NRG_VERSION="${PROJECT_VERSION}")
 nrg_set_warnings(nrg)

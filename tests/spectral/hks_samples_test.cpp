@@ -50,6 +50,17 @@ TEST(HksSamples, EveryBumpOfALatticeAndNothingElse) {
   EXPECT_LT(r.spacing, 0.6);
 }
 
+TEST(HksSamples, ProbingHksFindsTheSameBumps) {
+  const LatticeSurface s = makeBumpyTorus();
+  HksSampleOptions o;
+  const HksSampleResult eigen = computeHksSamples(s.mesh, o);
+  o.method = HksMethod::Probing;
+  const HksSampleResult probe = computeHksSamples(s.mesh, o);
+  EXPECT_EQ(std::set<int>(probe.samples.begin(), probe.samples.end()),
+            std::set<int>(eigen.samples.begin(), eigen.samples.end()));
+  EXPECT_EQ(probe.tailWeight, 0);
+}
+
 TEST(HksSamples, SpacingOfAKnownLattice) {
   // Vertices of a plane grid at every 4th row and column: nearest neighbours are 4 cells apart.
   const Mesh m = makeGrid(20, 20, 2.0, 2.0);

@@ -2,6 +2,7 @@
 // near-isometric bend, and the truncation error against a dense reference.
 #include "nrg/core/errors.h"
 #include "nrg/mesh/procedural_shapes.h"
+#include "nrg/spectral/heat_kernel_diagonal.h"
 #include "nrg/spectral/heat_kernel_signature.h"
 
 #include <gtest/gtest.h>
@@ -103,6 +104,33 @@ TEST(Hks, TruncationErrorAgainstADenseReference) {
     RecordProperty("hks_truncation_error_t" + std::to_string(t), std::to_string(err));
   }
   EXPECT_THROW((void)computeHks(part, {0.0}), InvalidInputError);
+}
+
+}  // namespace
+}  // namespace nrg
+
+namespace nrg {
+namespace {
+
+TEST(HeatKernelDiagonal, MatchesTheDenseReferenceAtSmallAndLargeTimes) {
+  const Mesh m = noisyTorus();
+  const LaplaceEigensolver solver(m);
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> dense(solver.L().toDense(), solver.M().toDense());
+  ASSERT_EQ(dense.info(), Eigen::Success);
+  Eigenbasis full;
+  full.values = dense.eigenvalues();
+  full.vectors = dense.eigenvectors();
+  full.mass = solver.M().diagonal();
+  const std::vector<double> times = {0.0005, 0.002, 0.02, 0.1};
+  const Eigen::MatrixXd ref = computeHks(full, times);
+  const HeatKernelDiagonal probe = computeHeatKernelDiagonal(m, times);
+  for (std::size_t j = 0; j < times.size(); ++j) {
+    const auto col = static_cast<Eigen::Index>(j);
+    const double err = ((probe.values.col(col) - ref.col(col)).cwiseAbs().array() / ref.col(col).array()).maxCoeff();
+    EXPECT_LT(err, 0.01) << "t = " << times[j] << " (degree " << probe.info[j].degree << ", " << probe.info[j].probes
+                         << " probes)";
+    RecordProperty("probe_error_t" + std::to_string(times[j]), std::to_string(err));
+  }
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include "nrg/core/errors.h"
 #include "nrg/geodesic/geodesic_batch.h"
 #include "nrg/mesh/geometry.h"
+#include "nrg/spectral/heat_kernel_diagonal.h"
 #include "nrg/spectral/heat_kernel_signature.h"
 
 #include <algorithm>
@@ -120,17 +121,29 @@ HksSampleResult computeHksSamples(const Mesh& mesh, const HksSampleOptions& o) {
     throw InvalidInputError("HKS samples: need spacing ≥ 0, hksLength > 0, suppressionRadius > 0, eigenpairs ≥ 1");
   }
   HksSampleResult r;
-  EigenpairOptions eo;
-  eo.count = std::min(o.eigenpairs, mesh.numVertices() - 1);
-  const LaplaceEigensolver solver(mesh);
-  const Eigenbasis basis = solver.compute(eo);
-  r.eigenConverged = basis.converged;
+  Eigenbasis basis;
+  if (o.method == HksMethod::Eigen) {
+    EigenpairOptions eo;
+    eo.count = std::min(o.eigenpairs, mesh.numVertices() - 1);
+    const LaplaceEigensolver solver(mesh);
+    basis = solver.compute(eo);
+    r.eigenConverged = basis.converged;
+  } else {
+    r.eigenConverged = true;  // no eigenpairs needed
+  }
   double spacing = o.spacing > 0 ? o.spacing : 10 * meanEdgeLength(mesh);
   const int rounds = o.spacing > 0 ? 1 : o.refinements + 1;
   for (int round = 0; round < rounds; ++round) {
     r.hksTime = diffusionTime(o.hksLength * spacing);
-    r.hks = computeHks(basis, {r.hksTime}).col(0);
-    r.tailWeight = hksTailWeight(basis, r.hksTime);
+    if (o.method == HksMethod::Eigen) {
+      r.hks = computeHks(basis, {r.hksTime}).col(0);
+      r.tailWeight = hksTailWeight(basis, r.hksTime);
+    } else {
+      HeatKernelDiagonalOptions ho;
+      ho.threads = o.threads;
+      r.hks = computeHeatKernelDiagonal(mesh, {r.hksTime}, ho).values.col(0);
+      r.tailWeight = 0;
+    }
     std::vector<int> maxima = geodesicExtrema(mesh, r.hks, o.suppressionRadius * spacing, true, o.threads);
     r.isMinimum.assign(maxima.size(), 0);
     if (o.minima) {

@@ -11,8 +11,19 @@
 
 namespace nrg {
 
+/// How the HKS of the samples is computed.
+enum class HksMethod {
+  /// Truncated eigen-expansion (eigenpairs below): fast; inaccurate at small t when the tail
+  /// weight exp(−λ_k t) is not small (reported in HksSampleResult::tailWeight).
+  Eigen,
+  /// Heat kernel diagonal by Chebyshev probing (heat_kernel_diagonal.h): within 1% of the full
+  /// expansion at any t, at a cost that grows with sqrt(λ_max t) and the number of probes.
+  Probing,
+};
+
 /// Options of computeHksSamples().
 struct HksSampleOptions {
+  HksMethod method = HksMethod::Eigen;  ///< see HksMethod
   /// Expected sample spacing d_s (absolute, mesh units). 0 starts from 10 × the mean edge length
   /// and re-estimates d_s from the samples `refinements` times.
   double spacing = 0;

@@ -1,0 +1,40 @@
+// Eigenpairs plus HKS on stanford-dragon-50k: time, k, and the HKS error of k eigenpairs against
+// a denser reference (2k eigenpairs), at a time the expansion resolves and at the default
+// sampling time (where the truncation shows).
+#include "nrg/mesh/mesh_io.h"
+#include "nrg/spectral/heat_kernel_signature.h"
+#include "nrg/spectral/laplace_eigenpairs.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+int main(int argc, char** argv) {
+  const std::string data = argc > 1 ? argv[1] : std::string(NRG_DATA_DIR);
+  const std::string path = data + "/stanford-dragon-50k.off";
+  if (!std::filesystem::exists(path)) {
+    std::printf("%s is absent: nothing to benchmark\n", path.c_str());
+    return 0;
+  }
+  const nrg::Mesh m = nrg::loadMesh(path).mesh;
+  const nrg::LaplaceEigensolver solver(m);
+  std::printf("setup (L, M, LDLT of L - sigma M): %.2f s\n", solver.setupSeconds());
+  for (const int k : {50, 100}) {
+    nrg::EigenpairOptions o;
+    o.count = k;
+    const nrg::Eigenbasis b = solver.compute(o);
+    o.count = 2 * k;
+    const nrg::Eigenbasis ref = solver.compute(o);
+    const double tResolved = 7.0 / b.values[k - 1];
+    const double tDefault = nrg::diffusionTime(0.5 * 0.0537);  // d_s of 1,700 even samples (bench_geodesic)
+    for (const double t : {tResolved, tDefault}) {
+      const Eigen::VectorXd h = nrg::computeHks(b, {t}).col(0), r = nrg::computeHks(ref, {t}).col(0);
+      std::printf("k = %3d: eigenpairs %.2f s (converged %d, %d solves), t = %.3g: max rel. HKS change vs %d pairs %.3g, "
+                  "tail weight %.3g\n",
+                  k, b.seconds, b.converged ? 1 : 0, b.operations, t, 2 * k,
+                  ((h - r).cwiseAbs().array() / r.array()).maxCoeff(), nrg::hksTailWeight(b, t));
+    }
+  }
+  return 0;
+}

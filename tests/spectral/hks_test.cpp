@@ -28,6 +28,17 @@ Mesh noisyTorus() {
   return {V, t.F()};
 }
 
+/// Every eigenpair, by a dense generalized solve: the reference HKS (small meshes only).
+Eigenbasis denseEigenbasis(const LaplaceEigensolver& solver) {
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> dense(solver.L().toDense(), solver.M().toDense());
+  EXPECT_EQ(dense.info(), Eigen::Success);
+  Eigenbasis full;
+  full.values = dense.eigenvalues();
+  full.vectors = dense.eigenvectors();
+  full.mass = solver.M().diagonal();
+  return full;
+}
+
 TEST(Hks, InvariantUnderRigidMotion) {
   const Mesh m = noisyTorus();
   const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
@@ -82,12 +93,7 @@ TEST(Hks, StaysCloseUnderANearIsometricBend) {
 TEST(Hks, TruncationErrorAgainstADenseReference) {
   const Mesh m = noisyTorus();  // 1,008 vertices: a dense solve is cheap
   const LaplaceEigensolver solver(m);
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> dense(solver.L().toDense(), solver.M().toDense());
-  ASSERT_EQ(dense.info(), Eigen::Success);
-  Eigenbasis full;
-  full.values = dense.eigenvalues();
-  full.vectors = dense.eigenvectors();
-  full.mass = solver.M().diagonal();
+  const Eigenbasis full = denseEigenbasis(solver);
   EigenpairOptions o;
   o.count = 150;
   const Eigenbasis part = solver.compute(o);
@@ -115,12 +121,7 @@ namespace {
 TEST(HeatKernelDiagonal, MatchesTheDenseReferenceAtSmallAndLargeTimes) {
   const Mesh m = noisyTorus();
   const LaplaceEigensolver solver(m);
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> dense(solver.L().toDense(), solver.M().toDense());
-  ASSERT_EQ(dense.info(), Eigen::Success);
-  Eigenbasis full;
-  full.values = dense.eigenvalues();
-  full.vectors = dense.eigenvectors();
-  full.mass = solver.M().diagonal();
+  const Eigenbasis full = denseEigenbasis(solver);
   const std::vector<double> times = {0.0005, 0.002, 0.02, 0.1};
   const Eigen::MatrixXd ref = computeHks(full, times);
   const HeatKernelDiagonal probe = computeHeatKernelDiagonal(m, times);

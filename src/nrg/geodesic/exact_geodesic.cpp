@@ -612,43 +612,36 @@ PathEnd GeodesicPropagator::vertexEnd(int v, const Eigen::Vector3d& toward) cons
   end.angleSum = angleSum_[v];
   if (toward.norm() == 0) return end;
   const Eigen::Vector3d dir = toward.normalized();
-  // Tangent plane: the angle-weighted normal of the one-ring.
-  Eigen::Vector3d n = Eigen::Vector3d::Zero();
   const Eigen::Vector3d pv = mesh_.position(v);
+  Eigen::Vector3d n = Eigen::Vector3d::Zero();  // the angle-weighted normal: the tangent plane
   double best = kInf, accumulated = 0;
+  // The sector from the direction of halfedge `from` to that of `to` (one face): if dir lies in
+  // it, its polar angle is the angle swept before the sector plus the angle within it.
+  auto sector = [&](int from, int to) {
+    const Eigen::Vector3d a = (mesh_.position(mesh_.head(from)) - pv).normalized();
+    const Eigen::Vector3d b = (mesh_.position(mesh_.head(to)) - pv).normalized();
+    const double corner = std::acos(std::clamp(a.dot(b), -1.0, 1.0));
+    const double ta = std::acos(std::clamp(a.dot(dir), -1.0, 1.0));
+    const double tb = std::acos(std::clamp(dir.dot(b), -1.0, 1.0));
+    const double miss = std::abs(ta + tb - corner);
+    if (miss < best) {
+      best = miss;
+      end.polarAngle = accumulated + ta;
+    }
+    accumulated += corner;
+  };
   int prevOut = -1;
   mesh_.forEachOutgoing(v, [&](int h) {
     if (!mesh_.isBoundaryHalfedge(h)) {
       const Eigen::Vector3d a = mesh_.position(mesh_.head(h)) - pv;
       const Eigen::Vector3d b = mesh_.position(mesh_.tail(mesh_.prev(h))) - pv;
       n += std::atan2(a.cross(b).norm(), a.dot(b)) * a.cross(b).normalized();
-    }
-    // The sector swept from the previous outgoing halfedge to h is face(h).
-    if (prevOut >= 0 && !mesh_.isBoundaryHalfedge(h)) {
-      const Eigen::Vector3d a = (mesh_.position(mesh_.head(prevOut)) - pv).normalized();
-      const Eigen::Vector3d b = (mesh_.position(mesh_.head(h)) - pv).normalized();
-      const double corner = std::acos(std::clamp(a.dot(b), -1.0, 1.0));
-      const double ta = std::acos(std::clamp(a.dot(dir), -1.0, 1.0));
-      const double tb = std::acos(std::clamp(dir.dot(b), -1.0, 1.0));
-      const double miss = std::abs(ta + tb - corner);
-      if (miss < best) {
-        best = miss;
-        end.polarAngle = accumulated + ta;
-      }
-      accumulated += corner;
+      if (prevOut >= 0) sector(prevOut, h);  // face(h) spans from the previous halfedge to h
     }
     prevOut = h;
   });
-  // Close the fan of an interior vertex: the sector from the last halfedge back to the first.
   const int first = mesh_.vertexHalfedge(v);
-  if (!mesh_.isBoundaryHalfedge(first)) {
-    const Eigen::Vector3d a = (mesh_.position(mesh_.head(prevOut)) - pv).normalized();
-    const Eigen::Vector3d b = (mesh_.position(mesh_.head(first)) - pv).normalized();
-    const double corner = std::acos(std::clamp(a.dot(b), -1.0, 1.0));
-    const double ta = std::acos(std::clamp(a.dot(dir), -1.0, 1.0));
-    const double tb = std::acos(std::clamp(dir.dot(b), -1.0, 1.0));
-    if (std::abs(ta + tb - corner) < best) end.polarAngle = accumulated + ta;
-  }
+  if (!mesh_.isBoundaryHalfedge(first)) sector(prevOut, first);  // close the fan of an interior vertex
   if (n.norm() > 0) n.normalize();
   const Eigen::Vector3d t = dir - dir.dot(n) * n;
   end.tangent = t.norm() > 0 ? Eigen::Vector3d(t.normalized()) : dir;

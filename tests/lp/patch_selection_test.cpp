@@ -49,12 +49,13 @@ void expectExactly(const SelectionResult& r, const std::set<int>& truth) {
   EXPECT_TRUE(r.rounding.empty());
 }
 
-TEST(PatchSelection, QuadGridIsRecoveredExactlyAndIntegrally) {
-  const auto [pc, truth] = quadGrid(6);
+/// A lattice collection is recovered exactly and integrally in both modes, and Cbc agrees.
+void expectLatticeRecovered(const PatchCollection& pc, const std::set<int>& truth, double eta) {
   for (const SelectionMode mode : {SelectionMode::Partial, SelectionMode::Complete}) {
+    SCOPED_TRACE(mode == SelectionMode::Partial ? "partial" : "complete");
     SelectionProgramOptions o;
     o.mode = mode;
-    o.eta = 4;
+    o.eta = eta;
     SelectionSolveOptions so;
     so.exact = true;
     const SelectionResult r = solveSelection(buildSelectionProgram(pc, o), pc, so);
@@ -68,19 +69,14 @@ TEST(PatchSelection, QuadGridIsRecoveredExactlyAndIntegrally) {
   }
 }
 
+TEST(PatchSelection, QuadGridIsRecoveredExactlyAndIntegrally) {
+  const auto [pc, truth] = quadGrid(6);
+  expectLatticeRecovered(pc, truth, 4);
+}
+
 TEST(PatchSelection, TriangulatedGridIsRecoveredExactlyAndIntegrally) {
   const auto [pc, truth] = triGrid(6);
-  for (const SelectionMode mode : {SelectionMode::Partial, SelectionMode::Complete}) {
-    SelectionProgramOptions o;
-    o.mode = mode;
-    o.eta = 6;
-    SelectionSolveOptions so;
-    so.exact = true;
-    const SelectionResult r = solveSelection(buildSelectionProgram(pc, o), pc, so);
-    expectExactly(r, truth);
-    expectValidSubdivision(pc, r.selected, mode == SelectionMode::Complete);
-    EXPECT_EQ(r.exactSelected, r.selected);
-  }
+  expectLatticeRecovered(pc, truth, 6);
 }
 
 TEST(PatchSelection, BarrierAndDualAgree) {

@@ -273,6 +273,20 @@ TEST(ExactGeodesic, TiesAreReported) {
   EXPECT_FALSE(g.hasTie(2 * n + 3));
 }
 
+TEST(ExactGeodesic, PathsPastAVertexOnEitherSideAreNoTie) {
+  // Along a meridian of a torus mesh, the shortest paths pass each (positively curved) vertex on
+  // its left or right with equal length. They are one curve, not a tie; their arrival angles
+  // differ by the vertices' angle defects, which polar angles must not mistake for a 2π wrap.
+  const Mesh torus = makeTorus(48, 24, 2.0, 1.0);
+  GeodesicPropagator g(torus);
+  g.propagate(0, {.maxDistance = 3.0});
+  for (const int v : g.reachedVertices()) EXPECT_FALSE(g.hasTie(v)) << "vertex " << v;
+  for (int j = 1; j <= 6; ++j) EXPECT_FALSE(g.pathTo(j).tie);  // up the meridian through 1, 2, …
+  // Across the tube's far side both ways round are far apart: a tie.
+  g.propagate(0);
+  EXPECT_TRUE(g.hasTie(24 * 24 + 12));  // major angle π, minor angle π: the antipode on the inner equator
+}
+
 TEST(ExactGeodesic, BadInputsAreRefused) {
   const Mesh m = makeGrid(3, 3);
   GeodesicPropagator g(m);

@@ -28,7 +28,31 @@ namespace nrg {
 
 namespace {
 
+// How far (relative to the window's scale) a child window's source may lie in front of its edge
+// and still be taken for rounding.
+constexpr double kBehindTolerance = 1e-12;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double pointSegmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const Eigen::Vector3d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+// The symmetric Hausdorff distance between two polylines (vertex-to-polyline both ways).
+double polylineHausdorff(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
+  auto oneWay = [](const std::vector<Eigen::Vector3d>& from, const std::vector<Eigen::Vector3d>& to) {
+    double worst = 0;
+    for (const auto& p : from) {
+      double best = to.size() == 1 ? (p - to[0]).norm() : kInf;
+      for (std::size_t i = 0; i + 1 < to.size(); ++i) best = std::min(best, pointSegmentDistance(p, to[i], to[i + 1]));
+      worst = std::max(worst, best);
+    }
+    return worst;
+  };
+  return std::max(oneWay(a, b), oneWay(b, a));
+}
 
 /// sqrt(x² + y²) without hypot's overflow care (values here are mesh-scale).
 inline double len2(double x, double y) {
@@ -85,6 +109,7 @@ GeodesicPropagator::GeodesicPropagator(const Mesh& mesh) : mesh_(mesh) {
   parent_.assign(nv, Parent{});
   polar_.assign(nv, 0.0);
   tie_.assign(nv, 0);
+  tieParent_.assign(nv, Parent{});
   emitted_.assign(nv, 0);
   isSource_.assign(nv, 0);
   inTouched_.assign(nv, 0);
@@ -96,6 +121,7 @@ void GeodesicPropagator::reset() {
     dist_[v] = kInf;
     parent_[v] = Parent{};
     tie_[v] = 0;
+    tieParent_[v] = Parent{};
     emitted_[v] = 0;
     isSource_[v] = 0;
     inTouched_[v] = 0;
@@ -130,7 +156,10 @@ void GeodesicPropagator::offer(int v, double distance, const Parent& parent, Pol
   } else if (best < kInf) {
     double gap = std::fmod(std::abs(polar_[v] - polar), angleSum_[v]);
     gap = std::min(gap, angleSum_[v] - gap);
-    if (gap > 1e-7) tie_[v] = 1;
+    if (gap > 1e-7 && !tie_[v]) {
+      tie_[v] = 1;
+      tieParent_[v] = distance < best ? parent_[v] : parent;  // the path that is not kept
+    }
   }
   if (distance < best) {
     dist_[v] = distance;
@@ -154,19 +183,27 @@ double GeodesicPropagator::polarOf(int v, int f, const Eigen::Vector3d& d) const
 double GeodesicPropagator::polarInFrame(int h, int v, const Eigen::Vector2d& d) const {
   // The frames of a face's three halfedges differ by a rotation: find the one leaving v and the
   // angle of its direction in the frame of h.
+  // The counter-clockwise angle of d from g is brought into the range where d can lie: below
+  // the edge of h for its tail ([−π, 0]) and head ([0, corner + π)), inside the corner for the
+  // third vertex ((−π, π]). Without this, atan2's 2π wrap shows up as a false angle of the
+  // vertex's angle defect.
+  constexpr double kTwoPi = 2 * std::numbers::pi;
+  double rel = std::atan2(d.y(), d.x());
   int g = h;
-  double offset = 0;
   if (mesh_.tail(h) != v) {
     const double L = halfedgeLength(h);
     if (mesh_.head(h) == v) {
       g = mesh_.next(h);
-      offset = std::atan2(cy_[h], cx_[h] - L);
+      rel -= std::atan2(cy_[h], cx_[h] - L);
+      if (rel < -1e-12) rel += kTwoPi;
     } else {
       g = mesh_.prev(h);
-      offset = std::atan2(-cy_[h], -cx_[h]);
+      rel -= std::atan2(-cy_[h], -cx_[h]);
+      if (rel <= -std::numbers::pi) rel += kTwoPi;
+      if (rel > std::numbers::pi) rel -= kTwoPi;
     }
   }
-  const double p = polarAt_[g] - (std::atan2(d.y(), d.x()) - offset);
+  const double p = polarAt_[g] - rel;
   const double theta = angleSum_[v];
   return p - theta * std::floor(p / theta);
 }
@@ -409,9 +446,13 @@ void GeodesicPropagator::propagateWindow(int id) {
     const double c0 = s(w.b0) * lAC;
     const double c1 = w.b1 < xC ? s(w.b1) * lAC : lAC;
     const int t = mesh_.twin(hCA);
-    if (!mesh_.isBoundaryHalfedge(t)) {
-      const Eigen::Vector2d u = C / lAC;
-      pushWindow({t, c0, std::max(c0, c1), I.dot(u), std::min(I.dot(perp(u)), 0.0), w.sigma, id, w.origin});
+    const Eigen::Vector2d u = C / lAC;
+    const double sy = I.dot(perp(u));
+    // A source in front of AC means no ray of w crosses the face to AC: only the ray through A
+    // would, with zero length in the face (such children would fan around A with unfolded angles
+    // past π). Rounding-level offsets are clamped onto the line.
+    if (!mesh_.isBoundaryHalfedge(t) && sy <= kBehindTolerance * (I.norm() + lAC)) {
+      pushWindow({t, c0, std::max(c0, c1), I.dot(u), std::min(sy, 0.0), w.sigma, id, w.origin});
     }
   }
   // Rays through [max(b0, xC), b1] leave the face through CB.
@@ -425,9 +466,10 @@ void GeodesicPropagator::propagateWindow(int id) {
     const double c0 = w.b0 > xC ? s(w.b0) * lCB : 0.0;
     const double c1 = s(w.b1) * lCB;
     const int t = mesh_.twin(hBC);
-    if (!mesh_.isBoundaryHalfedge(t)) {
-      const Eigen::Vector2d u = BC / lCB;
-      pushWindow({t, c0, std::max(c0, c1), IC.dot(u), std::min(IC.dot(perp(u)), 0.0), w.sigma, id, w.origin});
+    const Eigen::Vector2d u = BC / lCB;
+    const double sy = IC.dot(perp(u));
+    if (!mesh_.isBoundaryHalfedge(t) && sy <= kBehindTolerance * (IC.norm() + lCB)) {  // as for AC
+      pushWindow({t, c0, std::max(c0, c1), IC.dot(u), std::min(sy, 0.0), w.sigma, id, w.origin});
     }
   }
 }
@@ -531,7 +573,16 @@ Eigen::VectorXd GeodesicPropagator::distances() const {
 }
 
 bool GeodesicPropagator::hasTie(int v) const {
-  return distance(v) < kInf && tie_[v];
+  if (!(distance(v) < kInf) || !tie_[v]) return false;
+  // Two near-equal paths that stay within the separation of each other (they pass a vertex on
+  // either side, often by symmetry of the mesh) are one path for every use we have.
+  const SurfacePoint target = SurfacePoint::atVertex(v);
+  const GeodesicPath a = trace(parent_[v], target, dist_[v], false);
+  const GeodesicPath b = trace(tieParent_[v], target, dist_[v], false);
+  std::vector<Eigen::Vector3d> pa, pb;
+  for (const auto& p : a.points) pa.push_back(p.position(mesh_));
+  for (const auto& p : b.points) pb.push_back(p.position(mesh_));
+  return polylineHausdorff(pa, pb) > options_.tieSeparation * meanEdge_;
 }
 
 std::vector<int> GeodesicPropagator::reachedVertices() const {
@@ -734,7 +785,7 @@ GeodesicPath GeodesicPropagator::pathTo(int v) const {
   if (!(d < kInf)) {
     throw InvalidInputError("vertex " + std::to_string(v) + " is beyond the geodesic distance bound (or unreachable)");
   }
-  return trace(parent_[v], SurfacePoint::atVertex(v), d, tie_[v] != 0);
+  return trace(parent_[v], SurfacePoint::atVertex(v), d, hasTie(v));
 }
 
 GeodesicPath GeodesicPropagator::pathTo(const SurfacePoint& p) const {

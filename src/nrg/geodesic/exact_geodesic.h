@@ -22,6 +22,10 @@ struct ExactGeodesicOptions {
   /// Two geodesically distinct paths whose lengths differ by less than this are a tie (relative to
   /// the mean edge length). The paper assumes shortest geodesics are unique; ties flag where not.
   double tieTolerance = 1e-6;
+  /// Two near-equal paths are a tie only when they are farther apart than this somewhere
+  /// (Hausdorff distance, relative to the mean edge length). Closer ones pass a vertex on either
+  /// side, as on meshes with mirror symmetries, and are the same curve for the patch stage.
+  double tieSeparation = 0.5;
 };
 
 /// Counters and timing of one propagation.
@@ -40,7 +44,8 @@ struct PathEnd {
   /// tangent plane of the end (the vertex-normal plane for a vertex, the face plane otherwise).
   Eigen::Vector3d tangent = Eigen::Vector3d::Zero();
   /// For a vertex end: the intrinsic polar angle of the tangent, in radians in [0, angleSum),
-  /// measured counter-clockwise from the vertex's reference halfedge (Mesh::vertexHalfedge).
+  /// measured from the vertex's reference halfedge (Mesh::vertexHalfedge) in the rotation order
+  /// of Mesh::forEachOutgoing, which is clockwise seen from the outward normal.
   /// Scale by 2π / angleSum to compare directions at a vertex with angle defect. -1 otherwise.
   double polarAngle = -1;
   /// For a vertex end: the sum of the corner angles at the vertex (2π where the surface is flat).
@@ -75,7 +80,8 @@ class GeodesicPropagator {
   [[nodiscard]] Eigen::VectorXd distances() const;
   /// Distance of any surface point, +inf beyond the bound.
   [[nodiscard]] double distance(const SurfacePoint& p) const;
-  /// True when vertex v is reached by two distinct paths of nearly equal length.
+  /// True when vertex v is reached by two distinct paths of nearly equal length that are farther
+  /// apart than ExactGeodesicOptions::tieSeparation (this traces both paths).
   [[nodiscard]] bool hasTie(int v) const;
   /// The vertices within the bound, in increasing id order.
   [[nodiscard]] std::vector<int> reachedVertices() const;
@@ -91,6 +97,10 @@ class GeodesicPropagator {
   [[nodiscard]] const Mesh& mesh() const { return mesh_; }
   /// Sum of the corner angles at each vertex (#V, radians).
   [[nodiscard]] const std::vector<double>& angleSums() const { return angleSum_; }
+  /// The intrinsic polar angle at tail(h) of the direction of halfedge h, in [0, angleSum]
+  /// (radians, clockwise seen from the outward normal: the convention of PathEnd::polarAngle). A boundary vertex's
+  /// outgoing boundary halfedge is at 0 and its other boundary edge at the angle sum.
+  [[nodiscard]] double polarAngle(int h) const { return edgePolar(h); }
 
  private:
   struct Window {
@@ -146,6 +156,7 @@ class GeodesicPropagator {
   std::vector<Parent> parent_;
   std::vector<double> polar_;
   std::vector<char> tie_, emitted_, isSource_, inTouched_;
+  std::vector<Parent> tieParent_;  // per vertex with tie_: the other near-equal path
   std::vector<int> touched_;
   std::vector<Window> windows_;
   std::vector<char> propagated_;               // per window

@@ -82,7 +82,8 @@ class Mesh {
     return {tail(h), head(h)};
   }
 
-  /// Calls fn(h) for each halfedge leaving v, in rotation order, starting at vertexHalfedge(v).
+  /// Calls fn(h) for each halfedge leaving v, in rotation order (clockwise seen from the outward
+  /// normal: face(h) lies between h and the halfedge before it), starting at vertexHalfedge(v).
   template <class Fn>
   void forEachOutgoing(int v, Fn&& fn) const {
     const int start = vertexHalfedge_[v];

@@ -30,10 +30,11 @@ int main(int argc, char** argv) {
     const double tDefault = nrg::diffusionTime(0.5 * 0.0537);  // d_s of 1,700 even samples (bench_geodesic)
     for (const double t : {tResolved, tDefault}) {
       const Eigen::VectorXd h = nrg::computeHks(b, {t}).col(0), r = nrg::computeHks(ref, {t}).col(0);
-      std::printf("k = %3d: eigenpairs %.2f s (converged %d, %d solves), t = %.3g: max rel. HKS change vs %d pairs %.3g, "
-                  "tail weight %.3g\n",
-                  k, b.seconds, b.converged ? 1 : 0, b.operations, t, 2 * k,
-                  ((h - r).cwiseAbs().array() / r.array()).maxCoeff(), nrg::hksTailWeight(b, t));
+      std::printf(
+          "k = %3d: eigenpairs %.2f s (converged %d, %d solves), t = %.3g: max rel. HKS change vs %d pairs %.3g, "
+          "tail weight %.3g\n",
+          k, b.seconds, b.converged ? 1 : 0, b.operations, t, 2 * k,
+          ((h - r).cwiseAbs().array() / r.array()).maxCoeff(), nrg::hksTailWeight(b, t));
     }
   }
   return 0;

@@ -17,7 +17,12 @@ add_library(nrg STATIC
   nrg/mesh/procedural_shapes.cpp
   nrg/mesh/topology.cpp
   nrg/mesh/validation.cpp
+  nrg/patch/candidate_curves.cpp
+  nrg/patch/candidate_patches.cpp
+  nrg/patch/curve_intersection.cpp
+  nrg/patch/loop_regions.cpp
   nrg/patch/patch_collection.cpp
+  nrg/patch/patch_score.cpp
   nrg/spectral/heat_kernel_diagonal.cpp
   nrg/spectral/heat_kernel_signature.cpp
   nrg/spectral/hks_samples.cpp

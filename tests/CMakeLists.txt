@@ -40,6 +40,14 @@ target_link_libraries(test_geodesic PRIVATE nrg_cgal_oracle)
 
 nrg_add_test_suite(test_lp lp/patch_selection_test.cpp)
 
+nrg_add_test_suite(test_patch
+  patch/candidate_curves_test.cpp
+  patch/candidate_patches_test.cpp
+  patch/curve_intersection_test.cpp
+  patch/loop_regions_test.cpp
+  patch/sampled_lattices.cpp
+)
+
 nrg_add_test_suite(test_spectral
   spectral/eigenpairs_test.cpp
   spectral/hks_samples_test.cpp

@@ -82,9 +82,9 @@ void registerSamples(CLI::App& app, const GlobalOptions& global, Command* select
   sub->add_flag("--minima", s->options.minima, "Also take local minima of the HKS");
   sub->add_option("--eigenpairs", s->options.eigenpairs, "Eigenpairs of the HKS expansion")->check(CLI::PositiveNumber);
   sub->add_option("--hks", s->options.method, "HKS method: eigen (truncated expansion, fast) or probing (exact to 1%)")
-      ->transform(CLI::CheckedTransformer(std::map<std::string, HksMethod>{{"eigen", HksMethod::Eigen},
-                                                                           {"probing", HksMethod::Probing}},
-                                          CLI::ignore_case));
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, HksMethod>{{"eigen", HksMethod::Eigen}, {"probing", HksMethod::Probing}},
+          CLI::ignore_case));
   sub->callback([s, &global, selected] { *selected = [s, &global] { return runSamples(*s, global); }; });
 }
 

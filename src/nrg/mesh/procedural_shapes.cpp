@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 
+#include <array>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -96,6 +97,37 @@ Mesh makeUvSphere(int rings, int segments, double radius) {
     for (int j = 0; j < segments; ++j) addQuad(tris, id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
   }
   for (int j = 0; j < segments; ++j) tris.emplace_back(south, id(rings - 1, j + 1), id(rings - 1, j));
+  return fromLists(pts, tris);
+}
+
+Mesh makeCubeSphere(int n, double radius) {
+  require(n >= 1 && n <= 512, "cube sphere: n must be in [1, 512]");
+  require(radius > 0, "cube sphere: radius must be positive");
+  std::vector<Eigen::Vector3d> pts;
+  std::vector<Eigen::Vector3i> tris;
+  std::map<std::array<int, 3>, int> ids;  // by integer lattice point in [0, 2n]³ on the cube
+  auto id = [&](const Eigen::Vector3i& q) {
+    const std::array<int, 3> key{q.x(), q.y(), q.z()};
+    const auto it = ids.find(key);
+    if (it != ids.end()) return it->second;
+    pts.push_back((q.cast<double>() / n - Eigen::Vector3d::Ones()).normalized() * radius);
+    ids.emplace(key, static_cast<int>(pts.size()) - 1);
+    return static_cast<int>(pts.size()) - 1;
+  };
+  for (int d = 0; d < 3; ++d) {
+    for (const int side : {0, 1}) {
+      // Face axis d at 0 or 2n; (u, w) span it with u × w pointing outward.
+      Eigen::Vector3i u = Eigen::Vector3i::Unit((d + 1) % 3), w = Eigen::Vector3i::Unit((d + 2) % 3);
+      if (side == 0) std::swap(u, w);
+      const Eigen::Vector3i origin = Eigen::Vector3i::Unit(d) * (2 * n * side);
+      for (int a = 0; a < n; ++a) {
+        for (int b = 0; b < n; ++b) {
+          auto at = [&](int i, int j) { return id(origin + 2 * i * u + 2 * j * w); };
+          addQuad(tris, at(a, b), at(a + 1, b), at(a + 1, b + 1), at(a, b + 1));
+        }
+      }
+    }
+  }
   return fromLists(pts, tris);
 }
 

@@ -16,6 +16,10 @@ namespace nrg {
 /// at each pole. (rings - 1)·segments + 2 vertices.
 [[nodiscard]] Mesh makeUvSphere(int rings, int segments, double radius = 1.0);
 
+/// Cube sphere: the cube [−1,1]³ with each face split into n × n quads (2 triangles each),
+/// projected onto the sphere of the given radius. Its 8 cube corners are vertices, so it carries
+/// the 6-quad lattice of the cube exactly. 6n² + 2 vertices.
+[[nodiscard]] Mesh makeCubeSphere(int n, double radius = 1.0);
 /// Torus around the z axis: `majorSegments` ≥ 3 around the axis, `minorSegments` ≥ 3 around the
 /// tube, major radius R and tube radius r (R > r > 0).
 [[nodiscard]] Mesh makeTorus(int majorSegments, int minorSegments, double R = 1.0, double r = 0.35);

@@ -7,10 +7,10 @@
 #include "nrg/core/errors.h"
 #include "nrg/mesh/geometry.h"
 
-#include <Eigen/SparseCore>
-#include <nanoflann.hpp>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <Eigen/SparseCore>
+#include <nanoflann.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -121,7 +121,8 @@ HeatKernelDiagonal computeHeatKernelDiagonal(const Mesh& mesh, const std::vector
   out.values.resize(n, static_cast<Eigen::Index>(times.size()));
   for (std::size_t ti = 0; ti < times.size(); ++ti) {
     const double t = times[ti];
-    if (!(t > 0) || !std::isfinite(t)) throw InvalidInputError("heat kernel times must be positive, got " + std::to_string(t));
+    if (!(t > 0) || !std::isfinite(t))
+      throw InvalidInputError("heat kernel times must be positive, got " + std::to_string(t));
     const std::vector<double> c = chebyshevCoefficients(0.5 * t * lambdaMax, o.tolerance, o.maxDegree);
     int colours = 0;
     // Below the edge length the discrete kernel decays per ring, not per distance: keep at least
@@ -129,7 +130,8 @@ HeatKernelDiagonal computeHeatKernelDiagonal(const Mesh& mesh, const std::vector
     const double reach = std::max(std::sqrt(4 * t), edge);
     const std::vector<int> colour = colourByDistance(mesh.V(), tree, o.separation * reach, colours);
     std::vector<std::vector<int>> members(static_cast<std::size_t>(colours));
-    for (Eigen::Index v = 0; v < n; ++v) members[static_cast<std::size_t>(colour[static_cast<std::size_t>(v)])].push_back(static_cast<int>(v));
+    for (Eigen::Index v = 0; v < n; ++v)
+      members[static_cast<std::size_t>(colour[static_cast<std::size_t>(v)])].push_back(static_cast<int>(v));
     const int blocks = (colours + o.blockColumns - 1) / o.blockColumns;
     Eigen::VectorXd diag(n);
     auto runBlock = [&](int b) {

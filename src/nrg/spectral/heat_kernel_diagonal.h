@@ -19,17 +19,17 @@ struct HeatKernelDiagonalOptions {
   double separation = 3.5;
   /// Chebyshev coefficients are kept while they exceed this, relative to the first (dimensionless).
   double tolerance = 1e-10;
-  int maxDegree = 2000;     ///< a safety bound on the polynomial degree
-  int blockColumns = 32;    ///< probing vectors handled per block (memory: #V × 3 × blockColumns doubles)
-  int threads = 0;          ///< blocks run in parallel on this many threads; 0 = all cores
+  int maxDegree = 2000;   ///< a safety bound on the polynomial degree
+  int blockColumns = 32;  ///< probing vectors handled per block (memory: #V × 3 × blockColumns doubles)
+  int threads = 0;        ///< blocks run in parallel on this many threads; 0 = all cores
   LaplacianOptions laplacian;
 };
 
 /// Diagnostics of one time.
 struct HeatKernelDiagonalInfo {
   double time = 0;
-  int degree = 0;   ///< Chebyshev degree used
-  int probes = 0;   ///< probing vectors (colours)
+  int degree = 0;  ///< Chebyshev degree used
+  int probes = 0;  ///< probing vectors (colours)
 };
 
 /// The result: #V × #times, k_t(x, x) in 1 / mesh units² (the same quantity as computeHks()

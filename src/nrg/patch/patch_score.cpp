@@ -1,0 +1,52 @@
+// The regularity score of Huang, Guibas & Mitra 2014, Sec. 4.1, with the heat kernel signature
+// of Sun, Ovsjanikov & Guibas 2009 as the edge-consistency descriptor.
+#include "nrg/patch/patch_score.h"
+
+#include "nrg/core/errors.h"
+#include "nrg/patch/candidate_curves.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace nrg {
+
+double shapeScore(std::span<const double> cornerAngles, const RegularityScoreOptions& options) {
+  if (cornerAngles.empty()) return 0;
+  const double alpha = std::numbers::pi - 2 * std::numbers::pi / static_cast<double>(cornerAngles.size());
+  double worst = 0;
+  for (const double a : cornerAngles) worst = std::max(worst, std::abs(a - alpha));
+  return std::exp(-worst * worst / (2 * options.sigma * options.sigma));
+}
+
+double edgeScore(std::span<const double> curveDistances) {
+  double s = 1;
+  for (const double d : curveDistances) s = std::min(s, 1 - d);
+  return std::max(s, 0.0);
+}
+
+double regularityScore(const PatchScoreInput& patch, const RegularityScoreOptions& options) {
+  return shapeScore(patch.cornerAngles, options) * edgeScore(patch.curveDistances);
+}
+
+std::vector<double> curveDescriptorDistances(const CandidateCurveSet& curves, const Eigen::MatrixXd& descriptors) {
+  std::vector<double> d(curves.curves.size(), 0.0);
+  if (descriptors.size() == 0) return d;
+  if (descriptors.rows() != static_cast<Eigen::Index>(curves.samples.size())) {
+    throw InvalidInputError("the sample descriptors have " + std::to_string(descriptors.rows()) +
+                            " rows for " + std::to_string(curves.samples.size()) + " samples");
+  }
+  const Eigen::RowVectorXd range = descriptors.colwise().maxCoeff() - descriptors.colwise().minCoeff();
+  for (std::size_t c = 0; c < d.size(); ++c) {
+    const auto& cv = curves.curves[c];
+    double worst = 0;
+    for (Eigen::Index k = 0; k < descriptors.cols(); ++k) {
+      if (!(range[k] > 0)) continue;
+      worst = std::max(worst, std::abs(descriptors(cv.a, k) - descriptors(cv.b, k)) / range[k]);
+    }
+    d[c] = std::min(worst, 1.0);
+  }
+  return d;
+}
+
+}  // namespace nrg

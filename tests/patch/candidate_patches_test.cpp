@@ -1,0 +1,205 @@
+// Candidate patches on surfaces with a known lattice: every true cell is a valid candidate and
+// out-scores the other candidates that share its curves; Proposition 1 holds for every candidate;
+// the count grows linearly; loops around a handle are rejected.
+#include "nrg/patch/candidate_patches.h"
+
+#include "nrg/mesh/procedural_shapes.h"
+#include "sampled_lattices.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+namespace nrg {
+namespace {
+
+using test::SampledLattice;
+
+struct Built {
+  CandidateCurveSet curves;
+  CandidatePatchSet patches;
+};
+
+Built build(const SampledLattice& L, double dmaxOverSpacing = 3.0, CandidatePatchOptions options = {}) {
+  Built b;
+  b.curves = computeCandidateCurves(L.mesh, L.samples, {.maxDistance = dmaxOverSpacing * L.spacing});
+  options.pattern = L.sides == 3 ? PatchPattern::Triangle : PatchPattern::Quad;
+  b.patches = computeCandidatePatches(L.mesh, b.curves, options);
+  return b;
+}
+
+// Proposition 1, checked independently of the region grower: the perturbed loop's edges
+// separate the inside from the rest (no inside face is adjacent to an outside face across a
+// non-loop edge), the inside is on the left of every loop edge, and both sides are non-empty.
+void expectProposition1(const Mesh& mesh, const CandidateCurveSet& curves, const CandidatePatch& p) {
+  std::set<int> inside(p.faces.begin(), p.faces.end());
+  ASSERT_FALSE(inside.empty());
+  ASSERT_LT(inside.size(), static_cast<std::size_t>(mesh.numFaces()));
+  std::map<int, int> chain;  // edge -> net count along edgeHalfedge
+  for (const auto& [c, sign] : p.curves) {
+    std::vector<int> sn = curves.curves[static_cast<std::size_t>(c)].snapped;
+    if (sign < 0) std::reverse(sn.begin(), sn.end());
+    for (std::size_t i = 0; i + 1 < sn.size(); ++i) {
+      const int h = mesh.findHalfedge(sn[i], sn[i + 1]);
+      ASSERT_GE(h, 0);
+      chain[mesh.edge(h)] += h == mesh.edgeHalfedge(mesh.edge(h)) ? 1 : -1;
+    }
+  }
+  for (int f = 0; f < mesh.numFaces(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const int h = 3 * f + k, g = mesh.face(mesh.twin(h));
+      const auto it = chain.find(mesh.edge(h));
+      const int c = it == chain.end() ? 0 : it->second;
+      if (c == 0) {
+        if (g >= 0) {
+          EXPECT_EQ(inside.count(f), inside.count(g)) << "sides meet across a non-loop edge";
+        }
+      } else {
+        const bool along = (h == mesh.edgeHalfedge(mesh.edge(h))) == (c > 0);  // h runs with the loop
+        if (along) {
+          EXPECT_EQ(inside.count(f), 1U) << "the face left of a loop edge is not inside";
+        } else {
+          EXPECT_EQ(inside.count(f), 0U) << "the face right of a loop edge is inside";
+        }
+      }
+    }
+  }
+}
+
+// `slack`: how much a non-lattice candidate sharing a curve may out-score a lattice patch.
+void expectLatticeRecovered(const SampledLattice& L, double slack = 1e-9) {
+  SCOPED_TRACE(L.name);
+  const Built b = build(L);
+  ASSERT_GT(b.patches.patches.size(), 0U);
+  const auto& P = b.patches.patches;
+  std::vector<int> truthOf(P.size(), -1);
+  for (std::size_t t = 0; t < L.patches.size(); ++t) {
+    int found = -1;
+    for (std::size_t q = 0; q < P.size(); ++q) {
+      if (test::sameCycle(P[q].corners, L.patches[t])) found = static_cast<int>(q);
+    }
+    ASSERT_GE(found, 0) << "true patch " << t << " is not a candidate";
+    truthOf[static_cast<std::size_t>(found)] = static_cast<int>(t);
+  }
+  std::map<int, std::vector<std::size_t>> byCurve;
+  for (std::size_t q = 0; q < P.size(); ++q) {
+    for (const auto& cs : P[q].curves) byCurve[cs.first].push_back(q);
+  }
+  for (std::size_t q = 0; q < P.size(); ++q) {
+    if (truthOf[q] < 0) continue;
+    for (const auto& cs : P[q].curves) {
+      for (const std::size_t o : byCurve[cs.first]) {
+        if (truthOf[o] >= 0) continue;
+        EXPECT_LE(P[o].score, P[q].score + slack) << "true patch " << truthOf[q] << " is out-scored";
+      }
+    }
+  }
+  for (const auto& p : P) expectProposition1(L.mesh, b.curves, p);
+  const PatchCollection pc = makePatchCollection(L.mesh, b.curves, b.patches);
+  EXPECT_EQ(pc.patches.size(), P.size());
+}
+
+TEST(CandidatePatches, QuadLatticeOnGrid) { expectLatticeRecovered(test::quadLatticeOnGrid(5, 4)); }
+TEST(CandidatePatches, TriLatticeOnGrid) { expectLatticeRecovered(test::triLatticeOnGrid(6, 5)); }
+// On a torus of revolution the parallels bend (geodesic curvature), so a quad cell's corner
+// angles split its angle excess unevenly, while a larger cell placed symmetrically about an
+// equator has equal angles: the paper's max-deviation shape score can prefer it by 1–2%.
+TEST(CandidatePatches, QuadLatticeOnTorus) { expectLatticeRecovered(test::quadLatticeOnTorus(16, 6), 0.02); }
+// 28 × 8 points with R = 4, r = 1: rows 2π/8 apart, columns 2πR/28, so cells are near equilateral.
+TEST(CandidatePatches, TriLatticeOnTorus) { expectLatticeRecovered(test::triLatticeOnTorus(28, 8, 3)); }
+TEST(CandidatePatches, CubeOnSphere) { expectLatticeRecovered(test::cubeOnSphere()); }
+TEST(CandidatePatches, IcosahedronOnSphere) { expectLatticeRecovered(test::icosahedronOnSphere()); }
+
+TEST(CandidatePatches, CornerAnglesOfASquareAreRight) {
+  const SampledLattice L = test::quadLatticeOnGrid(3, 3);
+  const Built b = build(L);
+  for (const auto& p : b.patches.patches) {
+    if (!test::sameCycle(p.corners, L.patches[4])) continue;  // the middle cell
+    for (const double a : p.cornerAngles) EXPECT_NEAR(a, std::numbers::pi / 2, 1e-9);
+    EXPECT_NEAR(p.score, 1.0, 1e-9);
+    EXPECT_NEAR(p.area, 1.0, 1e-9);
+    return;
+  }
+  FAIL() << "the middle cell is not a candidate";
+}
+
+TEST(CandidatePatches, CountGrowsLinearlyWithTheSamples) {
+  for (const bool quads : {false, true}) {
+    SCOPED_TRACE(quads ? "quads" : "triangles");
+    std::vector<double> perSample;
+    for (const int n : {8, 16, 32}) {
+      const SampledLattice L = quads ? test::quadLatticeOnGrid(n, n, 1) : test::triLatticeOnGrid(n, n, 1);
+      const Built b = build(L);
+      perSample.push_back(static_cast<double>(b.patches.patches.size()) / static_cast<double>(L.samples.size()));
+    }
+    // Samples near the boundary have fewer candidates; as the lattice grows the count per sample
+    // must level off (on 1,089 samples the quad count is 187 per sample, triangles 55).
+    EXPECT_LT(perSample[2] / perSample[1], 1.25);
+    EXPECT_LT(perSample[2] - perSample[1], perSample[1] - perSample[0]);
+  }
+}
+
+TEST(CandidatePatches, LoopsAroundAHandleAreRejected) {
+  // Three samples around the tube of a torus: their triangle does not separate the surface.
+  const Mesh torus = makeTorus(48, 24, 2.0, 1.0);
+  const std::vector<int> samples = {0, 8, 16};  // minor angles 0, 120°, 240° at major angle 0
+  const CandidateCurveSet curves = computeCandidateCurves(torus, samples, {.maxDistance = 3.0});
+  ASSERT_EQ(curves.curves.size(), 3U);
+  CandidatePatchOptions options;
+  options.maxCornerDeviation = std::numbers::pi;  // keep every cycle
+  const CandidatePatchSet set = computeCandidatePatches(torus, curves, options);
+  EXPECT_EQ(set.stats.cycles, 1);
+  EXPECT_EQ(set.stats.notSeparating, 1);
+  EXPECT_TRUE(set.patches.empty());
+}
+
+TEST(CandidatePatches, EveryCycleIsAccountedFor) {
+  const Built b = build(test::quadLatticeOnTorus(16, 6));
+  const auto& s = b.patches.stats;
+  EXPECT_EQ(s.cycles, s.prunedByAngle + s.crossing + s.notSeparating + s.degenerate + s.emptySide + s.candidates);
+  EXPECT_GT(s.notSeparating + s.crossing, 0);
+}
+
+TEST(CandidatePatches, ThreadCountDoesNotChangeTheResult) {
+  const SampledLattice L = test::triLatticeOnTorus(20, 6, 3);
+  CandidatePatchOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const Built a = build(L, 3.0, one), b = build(L, 3.0, two);
+  ASSERT_EQ(a.patches.patches.size(), b.patches.patches.size());
+  for (std::size_t i = 0; i < a.patches.patches.size(); ++i) {
+    EXPECT_EQ(a.patches.patches[i].corners, b.patches.patches[i].corners);
+    EXPECT_EQ(a.patches.patches[i].faces, b.patches.patches[i].faces);
+    EXPECT_EQ(a.patches.patches[i].score, b.patches.patches[i].score);
+  }
+}
+
+TEST(CandidatePatches, PluggableScoreAndDescriptors) {
+  const SampledLattice L = test::quadLatticeOnGrid(3, 3);
+  CandidateCurveSet curves = computeCandidateCurves(L.mesh, L.samples, {.maxDistance = 3.0});
+  CandidatePatchOptions options;
+  options.pattern = PatchPattern::Quad;
+  options.score = [](const PatchScoreInput& p) { return p.area; };
+  const CandidatePatchSet byArea = computeCandidatePatches(L.mesh, curves, options);
+  for (const auto& p : byArea.patches) EXPECT_DOUBLE_EQ(p.score, p.area);
+  // Descriptors: sample 0 differs from all others by the full range, so every patch with corner 0
+  // has s_edge = 0.
+  options.score = nullptr;
+  options.sampleDescriptors = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(L.samples.size()), 1);
+  options.sampleDescriptors(0, 0) = 1;
+  const CandidatePatchSet withHks = computeCandidatePatches(L.mesh, curves, options);
+  for (const auto& p : withHks.patches) {
+    const bool hasZero = std::find(p.corners.begin(), p.corners.end(), 0) != p.corners.end();
+    if (hasZero) {
+      EXPECT_EQ(p.score, 0.0);
+    } else {
+      EXPECT_GT(p.score, 0.0);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace nrg

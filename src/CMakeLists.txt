@@ -17,8 +17,10 @@ add_library(nrg STATIC
   nrg/mesh/procedural_shapes.cpp
   nrg/mesh/topology.cpp
   nrg/mesh/validation.cpp
+  nrg/mesh/vertex_list_file.cpp
   nrg/patch/candidate_curves.cpp
   nrg/patch/candidate_patches.cpp
+  nrg/patch/candidate_stage.cpp
   nrg/patch/curve_intersection.cpp
   nrg/patch/loop_regions.cpp
   nrg/patch/patch_collection.cpp

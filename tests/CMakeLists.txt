@@ -23,6 +23,7 @@ nrg_add_test_suite(test_mesh
   mesh/real_data_test.cpp
   mesh/topology_test.cpp
   mesh/validation_test.cpp
+  mesh/vertex_list_test.cpp
 )
 
 # CGAL's geodesics: the oracle of the geodesic tests and benchmarks (test-only).

@@ -12,6 +12,9 @@ void registerInfo(CLI::App& app, const GlobalOptions& global, Command* selected)
 /// `nrg samples MESH [--out FILE] [--json] [--spacing D] ...`.
 void registerSamples(CLI::App& app, const GlobalOptions& global, Command* selected);
 
+/// `nrg candidates MESH --samples FILE --out FILE.json [--pattern tri|quad] [--dmax D] ...`.
+void registerCandidates(CLI::App& app, const GlobalOptions& global, Command* selected);
+
 /// `nrg geodesic MESH --source V [--max-distance D] [--path-to W] [--out FILE]`.
 void registerGeodesic(CLI::App& app, const GlobalOptions& global, Command* selected);
 

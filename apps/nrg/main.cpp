@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   registerInfo(app, global, &selected);
   registerGeodesic(app, global, &selected);
   registerSamples(app, global, &selected);
+  registerCandidates(app, global, &selected);
 
   try {
     app.parse(argc, argv);

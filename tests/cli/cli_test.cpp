@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <sstream>
 #include <vector>
 
@@ -141,6 +142,43 @@ TEST(Cli, SamplesFileAndJson) {
   EXPECT_EQ(ids, 72);
   EXPECT_EQ(run("samples " + mesh + " --hks-length -1").code, 2);
   EXPECT_EQ(run("samples " + dir.file("missing.off")).code, 2);
+}
+
+TEST(Cli, CandidatesOnTheBumpLattice) {
+  test::TempDir dir;
+  const std::string mesh = dir.file("bumpy.ply"), samples = dir.file("bumps.txt"), out = dir.file("c.json");
+  const LatticeSurface s = makeBumpyTorus();
+  writeMesh(mesh, s.mesh);
+  std::string text = "# the bump centres\n";
+  for (const int v : s.bumpVertices) text += std::to_string(v) + "  # a bump\n";
+  writeTextFileAtomically(samples, text);
+  const CliRun r = run("candidates " + mesh + " --samples " + samples + " --pattern quad --out " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(readFileBytes(out));
+  for (const char* key : {"patches", "curves", "stats", "parameters", "samples", "mesh"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  ASSERT_GT(j["patches"].size(), 72u);  // the 72 lattice cells and their competitors
+  EXPECT_EQ(j["stats"]["candidates"].get<std::size_t>(), j["patches"].size());
+  EXPECT_EQ(j["samples"].size(), 72u);
+  for (const auto& p : j["patches"]) {
+    EXPECT_EQ(p["corners"].size(), 4u);
+    EXPECT_FALSE(p["faces"].empty());
+    EXPECT_GE(p["score"].get<double>(), 0.0);
+    EXPECT_LE(p["score"].get<double>(), 1.0);
+  }
+  for (const auto& c : j["curves"]) EXPECT_GE(c["points"].size(), 2u);
+  // Bad samples files: exit 2, the line named, no output written.
+  const std::string bad = dir.file("bad.txt"), out2 = dir.file("c2.json");
+  writeTextFileAtomically(bad, "0\n1\nseven\n");
+  CliRun e = run("candidates " + mesh + " --samples " + bad + " --out " + out2);
+  EXPECT_EQ(e.code, 2);
+  EXPECT_NE(e.err.find("line 3"), std::string::npos) << e.err;
+  writeTextFileAtomically(bad, "0\n99999\n");
+  e = run("candidates " + mesh + " --samples " + bad + " --out " + out2);
+  EXPECT_EQ(e.code, 2);
+  EXPECT_NE(e.err.find("not in the mesh"), std::string::npos) << e.err;
+  EXPECT_EQ(run("candidates " + mesh + " --out " + out2).code, 2);  // --samples is required
+  EXPECT_FALSE(std::ifstream(out2).good());
 }
 
 TEST(Cli, GeodesicDistancesAndPaths) {

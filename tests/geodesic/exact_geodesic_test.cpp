@@ -287,6 +287,27 @@ TEST(ExactGeodesic, PathsPastAVertexOnEitherSideAreNoTie) {
   EXPECT_TRUE(g.hasTie(24 * 24 + 12));  // major angle π, minor angle π: the antipode on the inner equator
 }
 
+TEST(ExactGeodesic, StopAtTheNearestMaskedVertex) {
+  const Mesh m = makeTorus(60, 30, 2.0, 0.7);
+  std::vector<char> mask(static_cast<std::size_t>(m.numVertices()), 0);
+  for (const int v : {0, 300, 905, 1500}) mask[static_cast<std::size_t>(v)] = 1;  // 0 is the source
+  GeodesicPropagator full(m), early(m);
+  full.propagate(0);
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const int v : {300, 905, 1500}) nearest = std::min(nearest, full.distance(v));
+  early.propagate(0, {.stopAtNearest = &mask});
+  int found = 0;
+  for (const int v : {300, 905, 1500}) {
+    if (early.distance(v) < std::numeric_limits<double>::infinity()) {
+      EXPECT_NEAR(early.distance(v), nearest, 1e-12);
+      ++found;
+    }
+  }
+  EXPECT_EQ(found, 1);
+  for (const int v : early.reachedVertices()) EXPECT_NEAR(early.distance(v), full.distance(v), 1e-9);
+  EXPECT_LT(early.stats().windowsCreated, full.stats().windowsCreated / 4);
+}
+
 TEST(ExactGeodesic, BadInputsAreRefused) {
   const Mesh m = makeGrid(3, 3);
   GeodesicPropagator g(m);

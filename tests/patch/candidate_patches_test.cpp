@@ -102,16 +102,28 @@ void expectLatticeRecovered(const SampledLattice& L, double slack = 1e-9) {
   EXPECT_EQ(pc.patches.size(), P.size());
 }
 
-TEST(CandidatePatches, QuadLatticeOnGrid) { expectLatticeRecovered(test::quadLatticeOnGrid(5, 4)); }
-TEST(CandidatePatches, TriLatticeOnGrid) { expectLatticeRecovered(test::triLatticeOnGrid(6, 5)); }
+TEST(CandidatePatches, QuadLatticeOnGrid) {
+  expectLatticeRecovered(test::quadLatticeOnGrid(5, 4));
+}
+TEST(CandidatePatches, TriLatticeOnGrid) {
+  expectLatticeRecovered(test::triLatticeOnGrid(6, 5));
+}
 // On a torus of revolution the parallels bend (geodesic curvature), so a quad cell's corner
 // angles split its angle excess unevenly, while a larger cell placed symmetrically about an
 // equator has equal angles: the paper's max-deviation shape score can prefer it by 1–2%.
-TEST(CandidatePatches, QuadLatticeOnTorus) { expectLatticeRecovered(test::quadLatticeOnTorus(16, 6), 0.02); }
+TEST(CandidatePatches, QuadLatticeOnTorus) {
+  expectLatticeRecovered(test::quadLatticeOnTorus(16, 6), 0.02);
+}
 // 28 × 8 points with R = 4, r = 1: rows 2π/8 apart, columns 2πR/28, so cells are near equilateral.
-TEST(CandidatePatches, TriLatticeOnTorus) { expectLatticeRecovered(test::triLatticeOnTorus(28, 8, 3)); }
-TEST(CandidatePatches, CubeOnSphere) { expectLatticeRecovered(test::cubeOnSphere()); }
-TEST(CandidatePatches, IcosahedronOnSphere) { expectLatticeRecovered(test::icosahedronOnSphere()); }
+TEST(CandidatePatches, TriLatticeOnTorus) {
+  expectLatticeRecovered(test::triLatticeOnTorus(28, 8, 3));
+}
+TEST(CandidatePatches, CubeOnSphere) {
+  expectLatticeRecovered(test::cubeOnSphere());
+}
+TEST(CandidatePatches, IcosahedronOnSphere) {
+  expectLatticeRecovered(test::icosahedronOnSphere());
+}
 
 TEST(CandidatePatches, CornerAnglesOfASquareAreRight) {
   const SampledLattice L = test::quadLatticeOnGrid(3, 3);

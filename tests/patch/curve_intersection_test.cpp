@@ -10,7 +10,9 @@ namespace nrg {
 namespace {
 
 // An 8 × 8 grid of side 8; vertex (i, j).
-int at(int i, int j) { return j * 9 + i; }
+int at(int i, int j) {
+  return j * 9 + i;
+}
 
 struct Fixture {
   Mesh grid = makeGrid(8, 8, 8, 8);
@@ -50,7 +52,7 @@ TEST(CurveIntersection, PassingThroughAnotherCurvesEnd) {
   const CurveIntersectionTester t(f.grid, f.polylines());
   const int long04 = f.curve(0, 4), up12 = f.curve(1, 2);
   ASSERT_GE(std::min(long04, up12), 0);
-  EXPECT_TRUE(t.meet(long04, up12));  // (2,2)-(6,2) runs through (4,2), where (4,2)-(4,4) starts
+  EXPECT_TRUE(t.meet(long04, up12));           // (2,2)-(6,2) runs through (4,2), where (4,2)-(4,4) starts
   EXPECT_TRUE(t.meet(long04, f.curve(0, 1)));  // they share the stretch (2,2)-(4,2)
 }
 

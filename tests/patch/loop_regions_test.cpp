@@ -9,7 +9,9 @@
 namespace nrg {
 namespace {
 
-int at(int i, int j) { return j * 5 + i; }  // vertex (i, j) of makeGrid(4, 4, 4, 4)
+int at(int i, int j) {
+  return j * 5 + i;
+}  // vertex (i, j) of makeGrid(4, 4, 4, 4)
 
 TEST(LoopRegions, SquareOnAGridFromBothSides) {
   const Mesh grid = makeGrid(4, 4, 4, 4);

@@ -16,7 +16,8 @@ SampledLattice quadLatticeOnGrid(int cx, int cy, int k) {
     for (int i = 0; i <= cx; ++i) L.samples.push_back(j * k * rowLength + i * k);
   }
   for (int j = 0; j < cy; ++j) {
-    for (int i = 0; i < cx; ++i) L.patches.push_back({sample(i, j), sample(i + 1, j), sample(i + 1, j + 1), sample(i, j + 1)});
+    for (int i = 0; i < cx; ++i)
+      L.patches.push_back({sample(i, j), sample(i + 1, j), sample(i + 1, j + 1), sample(i, j + 1)});
   }
   return L;
 }
@@ -49,14 +50,19 @@ SampledLattice triLatticeOnGrid(int cols, int rows, int k) {
 }
 
 SampledLattice quadLatticeOnTorus(int n, int m, int k, double R, double r) {
-  SampledLattice L{"quad lattice on a torus", makeTorus(n * k, m * k, R, r), {}, {}, 4,
+  SampledLattice L{"quad lattice on a torus",
+                   makeTorus(n * k, m * k, R, r),
+                   {},
+                   {},
+                   4,
                    2 * std::numbers::pi * std::min((R - r) / n, r / m)};
   auto sample = [&](int i, int j) { return ((i + n) % n) * m + (j + m) % m; };
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < m; ++j) L.samples.push_back(i * k * (m * k) + j * k);
   }
   for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < m; ++j) L.patches.push_back({sample(i, j), sample(i + 1, j), sample(i + 1, j + 1), sample(i, j + 1)});
+    for (int j = 0; j < m; ++j)
+      L.patches.push_back({sample(i, j), sample(i + 1, j), sample(i + 1, j + 1), sample(i, j + 1)});
   }
   return L;
 }
@@ -64,7 +70,11 @@ SampledLattice quadLatticeOnTorus(int n, int m, int k, double R, double r) {
 SampledLattice triLatticeOnTorus(int n, int m, int k, double R, double r) {
   // Mesh: 2nk segments around the axis (half-column offsets are vertices), mk around the tube.
   const int major = 2 * n * k, minor = m * k;
-  SampledLattice L{"triangular lattice on a torus", makeTorus(major, minor, R, r), {}, {}, 3,
+  SampledLattice L{"triangular lattice on a torus",
+                   makeTorus(major, minor, R, r),
+                   {},
+                   {},
+                   3,
                    2 * std::numbers::pi * std::min((R - r) / n, r / m)};
   auto sample = [&](int i, int j) { return ((j + m) % m) * n + (i + n) % n; };
   for (int j = 0; j < m; ++j) {

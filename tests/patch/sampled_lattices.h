@@ -13,10 +13,10 @@ namespace nrg::test {
 struct SampledLattice {
   std::string name;
   Mesh mesh;
-  std::vector<int> samples;                ///< mesh vertex of each lattice point
-  std::vector<std::vector<int>> patches;   ///< true cells, sample indices in cyclic order
-  int sides = 4;                           ///< 3 or 4
-  double spacing = 0;                      ///< smallest lattice spacing, about d_s (mesh units)
+  std::vector<int> samples;               ///< mesh vertex of each lattice point
+  std::vector<std::vector<int>> patches;  ///< true cells, sample indices in cyclic order
+  int sides = 4;                          ///< 3 or 4
+  double spacing = 0;                     ///< smallest lattice spacing, about d_s (mesh units)
 };
 
 /// Quad lattice of cx × cy cells on a flat grid, k mesh cells per lattice cell, spacing 1.

@@ -162,6 +162,9 @@ void GeodesicPropagator::offer(int v, double distance, const Parent& parent, Pol
     }
   }
   if (distance < best) {
+    if (options_.stopAtNearest && (*options_.stopAtNearest)[static_cast<std::size_t>(v)] && !isSource_[v]) {
+      stopBest_ = std::min(stopBest_, distance);
+    }
     dist_[v] = distance;
     parent_[v] = parent;
     polar_[v] = polar;
@@ -485,8 +488,12 @@ void GeodesicPropagator::propagate(const std::vector<SurfacePoint>& sources, con
     throw InvalidInputError("the geodesic distance bound must be positive, got " + std::to_string(options.maxDistance));
   }
   reset();
+  if (options.stopAtNearest && options.stopAtNearest->size() != static_cast<std::size_t>(mesh_.numVertices())) {
+    throw InvalidInputError("the stop mask of a geodesic propagation needs one entry per vertex");
+  }
   options_ = options;
   tolerance_ = 1e-10 * meanEdge_;
+  stopBest_ = kInf;
   sources_.clear();
   for (const SurfacePoint& s : sources) {
     switch (s.kind) {
@@ -546,6 +553,10 @@ void GeodesicPropagator::propagate(const std::vector<SurfacePoint>& sources, con
     const auto [key, id] = queue_.top();
     queue_.pop();
     if (key > options_.maxDistance) break;
+    if (key > stopBest_) {  // nothing can come nearer than the nearest masked vertex found
+      options_.maxDistance = stopBest_;
+      break;
+    }
     if (id < 0) {
       const int v = -id - 1;
       if (emitted_[v] || key != dist_[v]) continue;  // already emitted, or a stale event

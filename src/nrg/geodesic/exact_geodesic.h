@@ -26,6 +26,10 @@ struct ExactGeodesicOptions {
   /// (Hausdorff distance, relative to the mean edge length). Closer ones pass a vertex on either
   /// side, as on meshes with mirror symmetries, and are the same curve for the patch stage.
   double tieSeparation = 0.5;
+  /// Optional per-vertex mask (#V, not owned; must outlive the run). When set, the run stops as
+  /// soon as the distance of the nearest masked vertex other than a source is final, and then
+  /// behaves as if bounded at that distance: a nearest-neighbour query that costs what it covers.
+  const std::vector<char>* stopAtNearest = nullptr;
 };
 
 /// Counters and timing of one propagation.
@@ -166,6 +170,7 @@ class GeodesicPropagator {
   std::priority_queue<QueueItem, std::vector<QueueItem>, std::greater<>> queue_;
   GeodesicStats stats_;
   double tolerance_ = 0;  // absolute slack of the filters (safe direction: keeps more windows)
+  double stopBest_ = 0;   // with options_.stopAtNearest: the best distance of a masked vertex so far
   // Windows by the face they propagate into, built on the first point query after a run.
   mutable bool faceIndexBuilt_ = false;
   mutable std::vector<int> faceWindowStart_, faceWindowIds_;

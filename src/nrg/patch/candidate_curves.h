@@ -24,9 +24,9 @@ struct CandidateCurveOptions {
 
 /// One candidate curve between two samples.
 struct CandidateCurve {
-  int a = -1, b = -1;     ///< sample indices (into CandidateCurveSet::samples), a < b: oriented a → b
-  bool boundary = false;  ///< runs along the mesh boundary (Sec. 3.1(a)(ii)); else a shortest geodesic
-  double length = 0;      ///< mesh units
+  int a = -1, b = -1;                ///< sample indices (into CandidateCurveSet::samples), a < b: oriented a → b
+  bool boundary = false;             ///< runs along the mesh boundary (Sec. 3.1(a)(ii)); else a shortest geodesic
+  double length = 0;                 ///< mesh units
   std::vector<SurfacePoint> points;  ///< the polyline from sample a to sample b
   PathEnd endA, endB;                ///< tangents and intrinsic polar angles at a and at b
   /// The perturbed curve c' (Sec. 3.1(c)): mesh vertices from a to b, consecutive ones joined by
@@ -36,9 +36,9 @@ struct CandidateCurve {
 
 /// Counters of the curve stage.
 struct CandidateCurveStats {
-  std::int64_t pairsInRange = 0;    ///< sample pairs with geodesic distance < d_max
-  std::int64_t tiesDropped = 0;     ///< of those, pairs without a unique shortest geodesic (dropped)
-  std::int64_t boundaryTooLong = 0; ///< pairs on one boundary loop whose boundary curve is ≥ d_max
+  std::int64_t pairsInRange = 0;     ///< sample pairs with geodesic distance < d_max
+  std::int64_t tiesDropped = 0;      ///< of those, pairs without a unique shortest geodesic (dropped)
+  std::int64_t boundaryTooLong = 0;  ///< pairs on one boundary loop whose boundary curve is ≥ d_max
   std::int64_t interiorCurves = 0;
   std::int64_t boundaryCurves = 0;
   double seconds = 0;  ///< wall time, geodesics included

@@ -26,7 +26,9 @@ constexpr double kTwoPi = 2 * std::numbers::pi;
 enum class Outcome : char { Candidate, Crossing, NotSeparating, Degenerate, EmptySide };
 
 // The direction data of a curve at one of its ends.
-const PathEnd& endAt(const CandidateCurve& c, int sample) { return c.a == sample ? c.endA : c.endB; }
+const PathEnd& endAt(const CandidateCurve& c, int sample) {
+  return c.a == sample ? c.endA : c.endB;
+}
 
 struct Corners {
   const Mesh& mesh;
@@ -74,7 +76,8 @@ CandidatePatchSet computeCandidatePatches(const Mesh& mesh, const CandidateCurve
   const double alpha = std::numbers::pi - kTwoPi / n;
   const int ns = static_cast<int>(set.samples.size());
   Corners corners{mesh, set, std::vector<char>(static_cast<std::size_t>(ns))};
-  for (int s = 0; s < ns; ++s) corners.boundary[static_cast<std::size_t>(s)] = mesh.isBoundaryVertex(set.samples[static_cast<std::size_t>(s)]);
+  for (int s = 0; s < ns; ++s)
+    corners.boundary[static_cast<std::size_t>(s)] = mesh.isBoundaryVertex(set.samples[static_cast<std::size_t>(s)]);
   auto angleOk = [&](int s, int c1, int c2) {
     return std::abs(corners.unsignedAngle(s, c1, c2) - alpha) <= options.maxCornerDeviation;
   };
@@ -147,64 +150,67 @@ CandidatePatchSet computeCandidatePatches(const Mesh& mesh, const CandidateCurve
   std::vector<Outcome> outcome(cycles.size(), Outcome::Candidate);
   tbb::enumerable_thread_specific<std::optional<LoopRegionGrower>> growers;
   auto body = [&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cycles.size(), 64), [&](const tbb::blocked_range<std::size_t>& r) {
-      auto& grower = growers.local();
-      if (!grower) grower.emplace(mesh);
-      std::vector<int> loop;
-      for (std::size_t k = r.begin(); k != r.end(); ++k) {
-        CandidatePatch p;
-        p.corners.assign(cycles[k].begin(), cycles[k].begin() + n);
-        for (int i = 0; i < n; ++i) {
-          const int s = p.corners[static_cast<std::size_t>(i)], t = p.corners[static_cast<std::size_t>((i + 1) % n)];
-          const int c = curveBetween(set, s, t);
-          p.curves.emplace_back(c, set.curves[static_cast<std::size_t>(c)].a == s ? 1 : -1);
-        }
-        bool crossed = false;
-        for (int i = 0; i < n && !crossed; ++i) {
-          for (int j = i + 1; j < n && !crossed; ++j) {
-            crossed = crossings.meet(p.curves[static_cast<std::size_t>(i)].first, p.curves[static_cast<std::size_t>(j)].first);
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, cycles.size(), 64), [&](const tbb::blocked_range<std::size_t>& r) {
+          auto& grower = growers.local();
+          if (!grower) grower.emplace(mesh);
+          std::vector<int> loop;
+          for (std::size_t k = r.begin(); k != r.end(); ++k) {
+            CandidatePatch p;
+            p.corners.assign(cycles[k].begin(), cycles[k].begin() + n);
+            for (int i = 0; i < n; ++i) {
+              const int s = p.corners[static_cast<std::size_t>(i)],
+                        t = p.corners[static_cast<std::size_t>((i + 1) % n)];
+              const int c = curveBetween(set, s, t);
+              p.curves.emplace_back(c, set.curves[static_cast<std::size_t>(c)].a == s ? 1 : -1);
+            }
+            bool crossed = false;
+            for (int i = 0; i < n && !crossed; ++i) {
+              for (int j = i + 1; j < n && !crossed; ++j) {
+                crossed = crossings.meet(p.curves[static_cast<std::size_t>(i)].first,
+                                         p.curves[static_cast<std::size_t>(j)].first);
+              }
+            }
+            if (crossed) {
+              outcome[k] = Outcome::Crossing;
+              continue;
+            }
+            loop.clear();
+            for (const auto& [c, sign] : p.curves) {
+              const auto& sn = set.curves[static_cast<std::size_t>(c)].snapped;
+              if (sign > 0) {
+                loop.insert(loop.end(), sn.begin(), sn.end() - 1);
+              } else {
+                loop.insert(loop.end(), sn.rbegin(), sn.rend() - 1);
+              }
+            }
+            LoopRegions regions = grower->grow(loop);
+            switch (regions.status) {
+              case LoopRegionStatus::Ok: break;
+              case LoopRegionStatus::NotSeparating: outcome[k] = Outcome::NotSeparating; continue;
+              case LoopRegionStatus::EmptySide: outcome[k] = Outcome::EmptySide; continue;
+              case LoopRegionStatus::NotAdjacent:
+              case LoopRegionStatus::Degenerate: outcome[k] = Outcome::Degenerate; continue;
+            }
+            if (!regions.insideIsLeft) {  // (d) orient the loop so that the inside is on its left
+              std::reverse(p.corners.begin() + 1, p.corners.end());
+              std::reverse(p.curves.begin(), p.curves.end());
+              for (auto& cs : p.curves) cs.second = -cs.second;
+            }
+            p.faces = std::move(regions.inside);
+            p.area = regions.insideArea;
+            std::vector<double> d;
+            for (int i = 0; i < n; ++i) {
+              const int in = p.curves[static_cast<std::size_t>((i + n - 1) % n)].first;
+              const int outCurve = p.curves[static_cast<std::size_t>(i)].first;
+              p.cornerAngles.push_back(corners.interiorAngle(p.corners[static_cast<std::size_t>(i)], in, outCurve));
+              d.push_back(distances[static_cast<std::size_t>(outCurve)]);
+            }
+            PatchScoreInput input{p.corners, p.curves, p.cornerAngles, d, p.area};
+            p.score = score(input);
+            results[k] = std::move(p);
           }
-        }
-        if (crossed) {
-          outcome[k] = Outcome::Crossing;
-          continue;
-        }
-        loop.clear();
-        for (const auto& [c, sign] : p.curves) {
-          const auto& sn = set.curves[static_cast<std::size_t>(c)].snapped;
-          if (sign > 0) {
-            loop.insert(loop.end(), sn.begin(), sn.end() - 1);
-          } else {
-            loop.insert(loop.end(), sn.rbegin(), sn.rend() - 1);
-          }
-        }
-        LoopRegions regions = grower->grow(loop);
-        switch (regions.status) {
-          case LoopRegionStatus::Ok: break;
-          case LoopRegionStatus::NotSeparating: outcome[k] = Outcome::NotSeparating; continue;
-          case LoopRegionStatus::EmptySide: outcome[k] = Outcome::EmptySide; continue;
-          case LoopRegionStatus::NotAdjacent:
-          case LoopRegionStatus::Degenerate: outcome[k] = Outcome::Degenerate; continue;
-        }
-        if (!regions.insideIsLeft) {  // (d) orient the loop so that the inside is on its left
-          std::reverse(p.corners.begin() + 1, p.corners.end());
-          std::reverse(p.curves.begin(), p.curves.end());
-          for (auto& cs : p.curves) cs.second = -cs.second;
-        }
-        p.faces = std::move(regions.inside);
-        p.area = regions.insideArea;
-        std::vector<double> d;
-        for (int i = 0; i < n; ++i) {
-          const int in = p.curves[static_cast<std::size_t>((i + n - 1) % n)].first;
-          const int outCurve = p.curves[static_cast<std::size_t>(i)].first;
-          p.cornerAngles.push_back(corners.interiorAngle(p.corners[static_cast<std::size_t>(i)], in, outCurve));
-          d.push_back(distances[static_cast<std::size_t>(outCurve)]);
-        }
-        PatchScoreInput input{p.corners, p.curves, p.cornerAngles, d, p.area};
-        p.score = score(input);
-        results[k] = std::move(p);
-      }
-    });
+        });
   };
   if (options.threads > 0) {
     tbb::task_arena arena(options.threads);

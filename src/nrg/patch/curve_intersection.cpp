@@ -79,8 +79,7 @@ bool segmentsMeet(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eige
 
 }  // namespace
 
-CurveIntersectionTester::CurveIntersectionTester(const Mesh& mesh,
-                                                 const std::vector<std::vector<SurfacePoint>>& curves)
+CurveIntersectionTester::CurveIntersectionTester(const Mesh& mesh, const std::vector<std::vector<SurfacePoint>>& curves)
     : mesh_(mesh) {
   curves_.resize(curves.size());
   for (std::size_t i = 0; i < curves.size(); ++i) {
@@ -97,8 +96,7 @@ CurveIntersectionTester::CurveIntersectionTester(const Mesh& mesh,
     std::vector<int> prevFaces = pts.empty() ? std::vector<int>{} : facesAround(mesh, pts.front());
     for (std::size_t k = 1; k < pts.size(); ++k) {
       std::vector<int> faces = facesAround(mesh, pts[k]), common;
-      std::set_intersection(prevFaces.begin(), prevFaces.end(), faces.begin(), faces.end(),
-                            std::back_inserter(common));
+      std::set_intersection(prevFaces.begin(), prevFaces.end(), faces.begin(), faces.end(), std::back_inserter(common));
       for (const int f : common) {
         const Eigen::Vector3d bp = barycentricIn(mesh, f, pts[k - 1]), bq = barycentricIn(mesh, f, pts[k]);
         const int pv = pts[k - 1].kind == SurfacePoint::Kind::Vertex ? pts[k - 1].element : -1;

@@ -20,7 +20,7 @@ enum class LoopRegionStatus {
 /// The two sides of a perturbed loop.
 struct LoopRegions {
   LoopRegionStatus status = LoopRegionStatus::Ok;
-  std::vector<int> inside;  ///< faces of the smaller-area side, sorted (empty unless Ok)
+  std::vector<int> inside;   ///< faces of the smaller-area side, sorted (empty unless Ok)
   bool insideIsLeft = true;  ///< the inside is F_L of the loop as given (else reverse the loop)
   double insideArea = 0;     ///< mesh units²
   double outsideArea = 0;    ///< area of the other side (the rest of the loop's component)

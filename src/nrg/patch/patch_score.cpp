@@ -33,8 +33,8 @@ std::vector<double> curveDescriptorDistances(const CandidateCurveSet& curves, co
   std::vector<double> d(curves.curves.size(), 0.0);
   if (descriptors.size() == 0) return d;
   if (descriptors.rows() != static_cast<Eigen::Index>(curves.samples.size())) {
-    throw InvalidInputError("the sample descriptors have " + std::to_string(descriptors.rows()) +
-                            " rows for " + std::to_string(curves.samples.size()) + " samples");
+    throw InvalidInputError("the sample descriptors have " + std::to_string(descriptors.rows()) + " rows for " +
+                            std::to_string(curves.samples.size()) + " samples");
   }
   const Eigen::RowVectorXd range = descriptors.colwise().maxCoeff() - descriptors.colwise().minCoeff();
   for (std::size_t c = 0; c < d.size(); ++c) {

@@ -16,11 +16,11 @@ struct CandidateCurveSet;
 /// What a score function sees of one candidate patch (all in the patch's loop order, inside on
 /// the left).
 struct PatchScoreInput {
-  std::span<const int> corners;                   ///< sample indices
-  std::span<const std::pair<int, int>> curves;    ///< (curve id, sign); curve k joins corners k, k+1
-  std::span<const double> cornerAngles;           ///< interior angles (radians, intrinsic, see below)
-  std::span<const double> curveDistances;         ///< d(c) ∈ [0, 1] of each loop curve
-  double area = 0;                                ///< inside area, mesh units²
+  std::span<const int> corners;                 ///< sample indices
+  std::span<const std::pair<int, int>> curves;  ///< (curve id, sign); curve k joins corners k, k+1
+  std::span<const double> cornerAngles;         ///< interior angles (radians, intrinsic, see below)
+  std::span<const double> curveDistances;       ///< d(c) ∈ [0, 1] of each loop curve
+  double area = 0;                              ///< inside area, mesh units²
 };
 
 /// A regularity score: larger is better, ≥ 0.

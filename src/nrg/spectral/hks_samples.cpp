@@ -9,6 +9,8 @@
 #include "nrg/spectral/heat_kernel_diagonal.h"
 #include "nrg/spectral/heat_kernel_signature.h"
 
+#include <nanoflann.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -18,6 +20,20 @@
 namespace nrg {
 
 namespace {
+
+struct SampleCloud {
+  const Positions& P;
+  [[nodiscard]] std::size_t kdtree_get_point_count() const { return static_cast<std::size_t>(P.rows()); }
+  [[nodiscard]] double kdtree_get_pt(std::size_t i, std::size_t d) const {
+    return P(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(d));
+  }
+  template <class Box>
+  bool kdtree_get_bbox(Box& /*box*/) const {
+    return false;
+  }
+};
+using SampleTree =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, SampleCloud>, SampleCloud, 3, std::size_t>;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -64,6 +80,7 @@ double estimateSampleSpacing(const Mesh& mesh, const std::vector<int>& samples, 
   std::vector<double> nearest(samples.size(), kInf);
   GeodesicBatchOptions o;
   o.geodesic.maxDistance = maxDistance;
+  o.geodesic.stopAtNearest = &isSample;  // each run stops at its nearest other sample
   o.threads = threads;
   runGeodesicBatch(mesh, samples, o, [&](std::size_t i, const GeodesicPropagator& g) {
     for (const int w : g.reachedVertices()) {
@@ -79,6 +96,27 @@ double estimateSampleSpacing(const Mesh& mesh, const std::vector<int>& samples, 
     }
   }
   return n ? sum / n : 0;
+}
+
+double estimateSampleSpacing(const Mesh& mesh, const std::vector<int>& samples, int threads) {
+  if (samples.size() < 2) return 0;
+  Positions P(static_cast<Eigen::Index>(samples.size()), 3);
+  for (std::size_t i = 0; i < samples.size(); ++i) P.row(static_cast<Eigen::Index>(i)) = mesh.V().row(samples[i]);
+  const SampleCloud cloud{P};
+  SampleTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  tree.buildIndex();
+  std::vector<double> nearest;
+  for (Eigen::Index i = 0; i < P.rows(); ++i) {
+    std::size_t ids[2];
+    double d2[2];
+    const double q[3] = {P(i, 0), P(i, 1), P(i, 2)};
+    const std::size_t found = tree.knnSearch(q, 2, ids, d2);
+    if (found == 2) nearest.push_back(std::sqrt(d2[1]));
+  }
+  std::nth_element(nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(nearest.size() / 2), nearest.end());
+  const double median = nearest[nearest.size() / 2];
+  if (!(median > 0)) return 0;
+  return estimateSampleSpacing(mesh, samples, 4 * median, threads);
 }
 
 std::vector<int> farthestPointSamples(const Mesh& mesh, int count, const std::vector<int>& seeds) {

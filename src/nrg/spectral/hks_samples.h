@@ -58,6 +58,9 @@ struct HksSampleResult {
 [[nodiscard]] double estimateSampleSpacing(const Mesh& mesh, const std::vector<int>& samples, double maxDistance,
                                            int threads = 0);
 
+/// d_s with the search radius chosen from the samples: four times the median Euclidean distance from a
+/// sample to its nearest other sample (a lower bound of the geodesic one).
+[[nodiscard]] double estimateSampleSpacing(const Mesh& mesh, const std::vector<int>& samples, int threads = 0);
 /// Farthest-point sampling by exact geodesic distance: starts from `seeds` (or vertex 0 when
 /// empty) and adds the vertex farthest from all samples until `count` samples exist. Each new
 /// sample's propagation is bounded by the current covering radius, so it costs what it changes.

@@ -29,7 +29,7 @@ build:
 	cmake --build $(RELEASE_DIR) -j $(JOBS)
 
 demo: deps build
-	$(NRG) info
+	$(NRG) detect
 
 test: deps
 	$(MAKE) test-release

@@ -40,9 +40,9 @@ int main(int argc, char** argv) {
   nrg::CandidateOptions o;
   o.patterns = {nrg::PatchPattern::Triangle, nrg::PatchPattern::Quad};
   const nrg::CandidateResult r = nrg::computeCandidates(m.mesh, samples, o);
-  std::printf("both patterns with HKS descriptors (%d eigenpairs): d_s %.2f s, hks %.2f s, curves %.2f s, patches "
-              "%.2f s, total %.2f s\n",
-              o.eigenpairs, r.timings.spacing, r.timings.descriptors, r.timings.curves, r.timings.patches,
-              r.timings.total);
+  std::printf(
+      "both patterns with HKS descriptors (%d eigenpairs): d_s %.2f s, hks %.2f s, curves %.2f s, patches "
+      "%.2f s, total %.2f s\n",
+      o.eigenpairs, r.timings.spacing, r.timings.descriptors, r.timings.curves, r.timings.patches, r.timings.total);
   return 0;
 }

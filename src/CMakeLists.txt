@@ -30,6 +30,8 @@ add_library(nrg STATIC
   nrg/spectral/hks_samples.cpp
   nrg/spectral/laplace_eigenpairs.cpp
   nrg/spectral/laplacian.cpp
+  nrg/structure/detect_structure.cpp
+  nrg/structure/structure_output.cpp
 )
 add_library(nrg::nrg ALIAS nrg)
 target_include_directories(nrg PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -49,6 +49,8 @@ nrg_add_test_suite(test_patch
   patch/sampled_lattices.cpp
 )
 
+nrg_add_test_suite(test_structure structure/detect_structure_test.cpp patch/sampled_lattices.cpp)
+
 nrg_add_test_suite(test_spectral
   spectral/eigenpairs_test.cpp
   spectral/hks_samples_test.cpp

@@ -58,11 +58,13 @@ int runCandidates(CandidatesSettings s, const GlobalOptions& g) {
       const Eigen::Vector3d x = p.position(m.mesh);
       pts.push_back({x.x(), x.y(), x.z()});
     }
-    curves.push_back({{"id", c},
-                      {"ends", {inputVertex(samples[static_cast<std::size_t>(cv.a)]), inputVertex(samples[static_cast<std::size_t>(cv.b)])}},
-                      {"boundary", cv.boundary},
-                      {"length", cv.length},
-                      {"points", std::move(pts)}});
+    curves.push_back(
+        {{"id", c},
+         {"ends",
+          {inputVertex(samples[static_cast<std::size_t>(cv.a)]), inputVertex(samples[static_cast<std::size_t>(cv.b)])}},
+         {"boundary", cv.boundary},
+         {"length", cv.length},
+         {"points", std::move(pts)}});
   }
   j["curves"] = std::move(curves);
   nlohmann::json patches = nlohmann::json::array();
@@ -131,8 +133,8 @@ int runCandidates(CandidatesSettings s, const GlobalOptions& g) {
 
 void registerCandidates(CLI::App& app, const GlobalOptions& global, Command* selected) {
   auto s = std::make_shared<CandidatesSettings>();
-  CLI::App* sub = app.add_subcommand(
-      "candidates", "Candidate curves and patches for given samples (Sec. 3.1), with scores, as JSON");
+  CLI::App* sub = app.add_subcommand("candidates",
+                                     "Candidate curves and patches for given samples (Sec. 3.1), with scores, as JSON");
   sub->add_option("MESH", s->mesh, "Mesh file (.obj, .ply, .off, .stl)")->required();
   sub->add_option("--samples", s->samples, "Samples file: one 0-based vertex id per line, '#' comments")->required();
   sub->add_option("--out", s->out, "Write the collection here (JSON), atomically")->required();

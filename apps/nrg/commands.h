@@ -15,6 +15,9 @@ void registerSamples(CLI::App& app, const GlobalOptions& global, Command* select
 /// `nrg candidates MESH --samples FILE --out FILE.json [--pattern tri|quad] [--dmax D] ...`.
 void registerCandidates(CLI::App& app, const GlobalOptions& global, Command* selected);
 
+/// `nrg detect [MESH] [--samples FILE] [--pattern auto|tri|quad] [--mode partial|complete] ...`.
+void registerDetect(CLI::App& app, const GlobalOptions& global, Command* selected);
+
 /// `nrg geodesic MESH --source V [--max-distance D] [--path-to W] [--out FILE]`.
 void registerGeodesic(CLI::App& app, const GlobalOptions& global, Command* selected);
 

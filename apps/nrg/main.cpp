@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   registerGeodesic(app, global, &selected);
   registerSamples(app, global, &selected);
   registerCandidates(app, global, &selected);
+  registerDetect(app, global, &selected);
 
   try {
     app.parse(argc, argv);

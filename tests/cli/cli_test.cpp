@@ -181,6 +181,42 @@ TEST(Cli, CandidatesOnTheBumpLattice) {
   EXPECT_FALSE(std::ifstream(out2).good());
 }
 
+TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
+  test::TempDir dir;
+  const std::string out = dir.file("demo");
+  const CliRun r = run("detect --out " + out + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("built-in demo"), std::string::npos);
+  const auto summary = nlohmann::json::parse(r.out);
+  EXPECT_EQ(summary["pattern"], "quad");
+  EXPECT_EQ(summary["counts"]["patches"].get<int>(), 72);
+  const auto j = nlohmann::json::parse(readFileBytes(out + "/structure.json"));
+  for (const char* key : {"mesh", "pattern", "location_points", "curves", "patches", "samples", "lp", "iterations",
+                          "timings", "parameters"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  for (const char* key : {"variables", "constraints", "objective", "status", "integral", "fractional", "seconds"}) {
+    EXPECT_TRUE(j["lp"].contains(key)) << key;
+  }
+  EXPECT_EQ(j["patches"].size(), 72u);
+  EXPECT_EQ(j["location_points"].size(), 72u);
+  for (const auto& p : j["patches"]) {
+    EXPECT_EQ(p["corners"].size(), 4u);
+    EXPECT_EQ(p["curves"].size(), 4u);
+    EXPECT_FALSE(p["faces"].empty());
+  }
+  for (const char* f : {"structure.ply", "curves.ply", "samples.ply"}) {
+    EXPECT_TRUE(std::ifstream(out + "/" + f).good()) << f;
+  }
+  // The coloured mesh reads back with the input's size.
+  EXPECT_EQ(loadMesh(out + "/structure.ply").mesh.numFaces(), j["mesh"]["faces"].get<int>());
+  // Bad samples: exit 2.
+  const std::string mesh = dir.file("t.off"), bad = dir.file("bad.txt");
+  writeMesh(mesh, makeTorus(24, 12));
+  writeTextFileAtomically(bad, "1\n2\n100000\n");
+  EXPECT_EQ(run("detect " + mesh + " --samples " + bad).code, 2);
+}
+
 TEST(Cli, GeodesicDistancesAndPaths) {
   test::TempDir dir;
   // A 3 × 3 vertex grid in the plane, plus one isolated vertex (id 9).

@@ -13,7 +13,8 @@ namespace {
 LoadedMesh squareWithAnIsolatedVertex() {
   const std::string off = "OFF\n5 2 0\n0 0 0\n1 0 0\n9 9 9\n1 1 0\n0 1 0\n3 0 1 3\n3 0 3 4\n";
   MeshBuildResult b = buildMesh(parsePolygonSoup(off, MeshFormat::Off, "x.off"), "x.off");
-  return {std::move(*b.mesh), std::move(b.report), std::move(b.inputVertex), std::move(b.inputFace), b.inputVertexCount};
+  return {std::move(*b.mesh), std::move(b.report), std::move(b.inputVertex), std::move(b.inputFace),
+          b.inputVertexCount};
 }
 
 TEST(VertexList, ParsesIdsOfTheFileAsRead) {
@@ -21,7 +22,8 @@ TEST(VertexList, ParsesIdsOfTheFileAsRead) {
   ASSERT_EQ(m.mesh.numVertices(), 4);
   const std::vector<int> v = parseVertexList("# samples\n4\n\n  0 # the origin\n3 1\n", m);
   ASSERT_EQ(v.size(), 4U);
-  for (std::size_t i = 0; i < v.size(); ++i) EXPECT_EQ(m.inputVertex[static_cast<std::size_t>(v[i])], std::vector<int>({4, 0, 3, 1})[i]);
+  for (std::size_t i = 0; i < v.size(); ++i)
+    EXPECT_EQ(m.inputVertex[static_cast<std::size_t>(v[i])], std::vector<int>({4, 0, 3, 1})[i]);
 }
 
 TEST(VertexList, BadListsNameTheLine) {

@@ -171,7 +171,8 @@ TEST(CandidatePatches, LoopsAroundAHandleAreRejected) {
 TEST(CandidatePatches, EveryCycleIsAccountedFor) {
   const Built b = build(test::quadLatticeOnTorus(16, 6));
   const auto& s = b.patches.stats;
-  EXPECT_EQ(s.cycles, s.prunedByAngle + s.crossing + s.notSeparating + s.degenerate + s.emptySide + s.candidates);
+  EXPECT_EQ(s.cycles,
+            s.prunedByAngle + s.crossing + s.notSeparating + s.degenerate + s.emptySide + s.dominated + s.candidates);
   EXPECT_GT(s.notSeparating + s.crossing, 0);
 }
 
@@ -197,11 +198,11 @@ TEST(CandidatePatches, PluggableScoreAndDescriptors) {
   options.score = [](const PatchScoreInput& p) { return p.area; };
   const CandidatePatchSet byArea = computeCandidatePatches(L.mesh, curves, options);
   for (const auto& p : byArea.patches) EXPECT_DOUBLE_EQ(p.score, p.area);
-  // Descriptors: sample 0 differs from all others by the full range, so every patch with corner 0
-  // has s_edge = 0.
+  // Descriptors: sample 0 has 0 where all others have 1, a relative difference of 1, so every
+  // patch with corner 0 has s_edge = 0.
   options.score = nullptr;
-  options.sampleDescriptors = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(L.samples.size()), 1);
-  options.sampleDescriptors(0, 0) = 1;
+  options.sampleDescriptors = Eigen::MatrixXd::Ones(static_cast<Eigen::Index>(L.samples.size()), 1);
+  options.sampleDescriptors(0, 0) = 0;
   const CandidatePatchSet withHks = computeCandidatePatches(L.mesh, curves, options);
   for (const auto& p : withHks.patches) {
     const bool hasZero = std::find(p.corners.begin(), p.corners.end(), 0) != p.corners.end();

@@ -15,6 +15,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <optional>
 
 namespace nrg {
@@ -226,6 +227,34 @@ CandidatePatchSet computeCandidatePatches(const Mesh& mesh, const CandidateCurve
       case Outcome::Degenerate: ++out.stats.degenerate; break;
       case Outcome::EmptySide: ++out.stats.emptySide; break;
     }
+  }
+  if (options.maxPerCurveSide > 0) {
+    // Per curve side, the K-th best score; a candidate below it on any of its curves goes.
+    const std::size_t K = static_cast<std::size_t>(options.maxPerCurveSide);
+    std::vector<std::vector<double>> sideScores(2 * set.curves.size());
+    for (const auto& p : out.patches) {
+      for (const auto& [c, sign] : p.curves)
+        sideScores[2 * static_cast<std::size_t>(c) + (sign > 0 ? 0 : 1)].push_back(p.score);
+    }
+    std::vector<double> threshold(sideScores.size(), -1);
+    for (std::size_t i = 0; i < sideScores.size(); ++i) {
+      auto& v = sideScores[i];
+      if (v.size() <= K) continue;
+      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(K - 1), v.end(), std::greater<>());
+      threshold[i] = v[K - 1];
+    }
+    std::vector<CandidatePatch> kept;
+    for (auto& p : out.patches) {
+      const bool keep = std::all_of(p.curves.begin(), p.curves.end(), [&](const auto& cs) {
+        return p.score >= threshold[2 * static_cast<std::size_t>(cs.first) + (cs.second > 0 ? 0 : 1)];
+      });
+      if (keep) {
+        kept.push_back(std::move(p));
+      } else {
+        ++out.stats.dominated;
+      }
+    }
+    out.patches = std::move(kept);
   }
   out.stats.candidates = static_cast<std::int64_t>(out.patches.size());
   out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -27,6 +27,12 @@ struct CandidatePatchOptions {
   /// the cube of the number of curves per sample; its s_shape is exp(−(π/3)²/2σ²) = 0.41 at the
   /// default with σ = π/4. π or more keeps every cycle.
   double maxCornerDeviation = std::numbers::pi / 3;
+  /// Keep a candidate only when, for every one of its curves, it is among the this-many best
+  /// scored candidates on its side of that curve (left or right; ties kept). A patch that K others
+  /// out-score on each of its curves is not part of a regular structure, and without this bound
+  /// the LP grows with the cube of the curves per sample (100% distractors on a lattice give
+  /// ~1,000 quads per sample). 0 keeps every candidate.
+  int maxPerCurveSide = 4;
   /// Per-sample descriptors for the edge-consistency term (#samples × k, e.g. the HKS); empty
   /// gives d(c) = 0, s_edge = 1.
   Eigen::MatrixXd sampleDescriptors;
@@ -57,6 +63,7 @@ struct CandidatePatchStats {
   std::int64_t notSeparating = 0;  ///< the sides meet (Definition 2(ii)-(iii)), e.g. around a handle
   std::int64_t degenerate = 0;     ///< the perturbed loop collapses
   std::int64_t emptySide = 0;      ///< one side has no face
+  std::int64_t dominated = 0;      ///< out-scored on some curve side by maxPerCurveSide others
   std::int64_t candidates = 0;     ///< the rest: the candidate patches
   double seconds = 0;
 };

@@ -27,7 +27,8 @@ CandidateResult computeCandidates(const Mesh& mesh, const std::vector<int>& samp
   }
   if (o.patterns.empty()) throw InvalidInputError("no patch pattern requested");
   for (const int v : samples) {
-    if (v < 0 || v >= mesh.numVertices()) throw InvalidInputError("sample vertex " + std::to_string(v) + " is not in the mesh");
+    if (v < 0 || v >= mesh.numVertices())
+      throw InvalidInputError("sample vertex " + std::to_string(v) + " is not in the mesh");
   }
   CandidateResult r;
   auto t = std::chrono::steady_clock::now();
@@ -49,7 +50,8 @@ CandidateResult computeCandidates(const Mesh& mesh, const std::vector<int>& samp
     for (const double len : o.hksLengths) times.push_back(diffusionTime(len * r.spacing));
     const Eigen::MatrixXd hks = computeHks(basis, times, HksNormalization::Area);
     r.sampleDescriptors.resize(static_cast<Eigen::Index>(samples.size()), hks.cols());
-    for (std::size_t i = 0; i < samples.size(); ++i) r.sampleDescriptors.row(static_cast<Eigen::Index>(i)) = hks.row(samples[i]);
+    for (std::size_t i = 0; i < samples.size(); ++i)
+      r.sampleDescriptors.row(static_cast<Eigen::Index>(i)) = hks.row(samples[i]);
   }
   r.timings.descriptors = secondsSince(t);
 

@@ -20,7 +20,7 @@ struct CandidateOptions {
   /// Per-sample descriptors for s_edge (#samples × k). Empty: computed as the HKS at the diffusion
   /// lengths `hksLengths` × d_s from `eigenpairs` Laplace–Beltrami eigenpairs, unless `hks` is off.
   Eigen::MatrixXd sampleDescriptors;
-  bool hks = true;                                  ///< compute HKS descriptors (else s_edge = 1)
+  bool hks = true;                                   ///< compute HKS descriptors (else s_edge = 1)
   std::vector<double> hksLengths = {0.5, 1.0, 2.0};  ///< diffusion lengths sqrt(4t), relative to d_s
   int eigenpairs = 50;                               ///< eigenpairs of the HKS expansion
   CandidatePatchOptions patch;  ///< corner pruning, score, threads (its pattern and descriptors are set per run)

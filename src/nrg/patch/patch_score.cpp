@@ -36,13 +36,13 @@ std::vector<double> curveDescriptorDistances(const CandidateCurveSet& curves, co
     throw InvalidInputError("the sample descriptors have " + std::to_string(descriptors.rows()) + " rows for " +
                             std::to_string(curves.samples.size()) + " samples");
   }
-  const Eigen::RowVectorXd range = descriptors.colwise().maxCoeff() - descriptors.colwise().minCoeff();
   for (std::size_t c = 0; c < d.size(); ++c) {
     const auto& cv = curves.curves[c];
     double worst = 0;
     for (Eigen::Index k = 0; k < descriptors.cols(); ++k) {
-      if (!(range[k] > 0)) continue;
-      worst = std::max(worst, std::abs(descriptors(cv.a, k) - descriptors(cv.b, k)) / range[k]);
+      const double x = descriptors(cv.a, k), y = descriptors(cv.b, k);
+      const double scale = std::max(std::abs(x), std::abs(y));
+      if (scale > 0) worst = std::max(worst, std::abs(x - y) / scale);
     }
     d[c] = std::min(worst, 1.0);
   }

@@ -39,10 +39,12 @@ struct RegularityScoreOptions {
 /// w_P = s_shape · s_edge (Sec. 4.1).
 [[nodiscard]] double regularityScore(const PatchScoreInput& patch, const RegularityScoreOptions& options = {});
 
-/// d(c) for every curve: the normalized difference of the samples' descriptors (#samples × k, e.g.
-/// the HKS at k times) at the curve's ends, max_k |x_a,k − x_b,k| / (range of column k over the
-/// samples), in [0, 1]. All zeros when the matrix is empty. Throws InvalidInputError on a row
-/// count that does not match the samples.
+/// d(c) for every curve: the relative difference of the samples' descriptors (#samples × k, e.g.
+/// the HKS at k times) at the curve's ends, max_k |x_a,k − x_b,k| / max(|x_a,k|, |x_b,k|), in
+/// [0, 1]. (A difference relative to the range over all samples would call the inner and outer
+/// rows of a torus lattice dissimilar: their HKS differ by a few percent, which is the whole
+/// range.) All zeros when the matrix is empty. Throws InvalidInputError on a row count that does
+/// not match the samples.
 [[nodiscard]] std::vector<double> curveDescriptorDistances(const CandidateCurveSet& curves,
                                                            const Eigen::MatrixXd& sampleDescriptors);
 

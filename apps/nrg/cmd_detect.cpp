@@ -1,0 +1,160 @@
+// `nrg detect`: the near-regular structure of a mesh (Sec. 3 and 4.1), with its output files.
+#include "commands.h"
+
+#include "nrg/core/errors.h"
+#include "nrg/lp/integer_program.h"
+#include "nrg/mesh/mesh_io.h"
+#include "nrg/mesh/procedural_shapes.h"
+#include "nrg/mesh/vertex_list_file.h"
+#include "nrg/structure/structure_output.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <numeric>
+
+namespace nrg::cli {
+
+namespace {
+
+struct DetectSettings {
+  std::string mesh, samples, out, exportLp;
+  bool json = false;
+  DetectOptions options;
+};
+
+LoadedMesh demoMesh() {
+  LatticeSurface s = makeBumpyTorus();
+  LoadedMesh m;
+  m.inputVertex.resize(static_cast<std::size_t>(s.mesh.numVertices()));
+  std::iota(m.inputVertex.begin(), m.inputVertex.end(), 0);
+  m.inputFace.resize(static_cast<std::size_t>(s.mesh.numFaces()));
+  std::iota(m.inputFace.begin(), m.inputFace.end(), 0);
+  m.inputVertexCount = s.mesh.numVertices();
+  m.mesh = std::move(s.mesh);
+  return m;
+}
+
+const char* modeName(SelectionMode m) { return m == SelectionMode::Partial ? "partial" : "complete"; }
+const char* patternName(PatternChoice p) {
+  return p == PatternChoice::Auto ? "auto" : p == PatternChoice::Triangle ? "tri" : "quad";
+}
+
+int runDetect(DetectSettings s, const GlobalOptions& g) {
+  const Console console(g);
+  LoadedMesh m;
+  if (s.mesh.empty()) {
+    const BumpyTorusOptions demo;
+    console.note("nrg detect: no MESH given, so this runs on the built-in demo surface (a torus with a " +
+                 std::to_string(demo.bumpsAround) + " x " + std::to_string(demo.bumpsAcross) + " lattice of bumps)");
+    m = demoMesh();
+  } else {
+    m = loadMesh(s.mesh);
+  }
+  if (!s.samples.empty()) s.options.samples = readVertexList(s.samples, m);
+  s.options.keepPrograms = !s.exportLp.empty();
+  s.options.progress = [&console](const std::string& stage) { console.progress(stage + " ..."); };
+  const StructureResult r = detectStructure(m.mesh, s.options);
+  console.endProgress();
+
+  const nlohmann::json parameters = {{"mesh", s.mesh.empty() ? "built-in demo" : s.mesh},
+                                     {"samples_file", s.samples},
+                                     {"pattern", patternName(s.options.pattern)},
+                                     {"mode", modeName(s.options.mode)},
+                                     {"max_distance_factor", s.options.maxDistanceFactor},
+                                     {"max_iterations", s.options.maxIterations},
+                                     {"exact", s.options.solve.exact},
+                                     {"max_corner_deviation", s.options.patch.maxCornerDeviation},
+                                     {"max_per_curve_side", s.options.patch.maxPerCurveSide},
+                                     {"lambda_v", s.options.program.lambdaV},
+                                     {"lambda_c", s.options.program.lambdaC}};
+  if (!s.out.empty()) {
+    writeStructureFiles(s.out, r, m, parameters);
+    console.note("wrote structure.json, structure.ply, curves.ply and samples.ply to " + s.out);
+  }
+  if (!s.exportLp.empty()) {
+    for (const auto& [pattern, program] : r.programs) {
+      std::string path = s.exportLp;
+      if (r.programs.size() > 1) {  // both patterns: name.mps → name.tri.mps and name.quad.mps
+        const std::string tag = pattern == PatchPattern::Triangle ? ".tri" : ".quad";
+        const auto dot = path.rfind('.');
+        path = dot == std::string::npos || dot < path.find_last_of('/') + 1 ? path + tag : path.insert(dot, tag);
+      }
+      writeMps(program, path);
+      console.note("wrote the last LP to " + path);
+    }
+  }
+  if (s.json) {
+    nlohmann::json j = structureToJson(r, m, parameters);
+    j.erase("curves");  // the summary: counts, LP and timings (the full structure is in structure.json)
+    j.erase("patches");
+    j.erase("location_points");
+    j.erase("samples");
+    j["counts"] = {{"location_points", r.locationPoints.size()},
+                   {"curves", r.curves.size()},
+                   {"patches", r.patches.size()},
+                   {"samples", r.inputSamples.size()},
+                   {"active_samples", r.activeSamples.size()}};
+    std::cout << j.dump(2) << '\n';
+    return kOk;
+  }
+  char buf[512];
+  if (r.patches.empty()) {
+    std::snprintf(buf, sizeof buf,
+                  "no near-regular structure found: %zu samples, d_s = %.6g, %zu candidate patches, none selected\n",
+                  r.inputSamples.size(), r.spacing, r.candidates);
+    std::cout << buf;
+  } else {
+    std::snprintf(buf, sizeof buf,
+                  "structure: %s, %zu patches, %zu location points, %zu curves (regularity %.4g)\n"
+                  "samples:   %zu input, %zu active; d_s = %.6g, d_max = %.6g\n"
+                  "LP:        %d variables, %d constraints, %s, %s (%d fractional), %.2f s over %d solves\n"
+                  "rounds:    %d%s\n",
+                  r.pattern.c_str(), r.patches.size(), r.locationPoints.size(), r.curves.size(), r.regularity,
+                  r.inputSamples.size(), r.activeSamples.size(), r.spacing, r.maxDistance, r.lp.variables,
+                  r.lp.constraints, r.lp.status.c_str(), r.lp.integral ? "integral" : "rounded", r.lp.fractional,
+                  r.lp.seconds, r.lp.solves, r.iterations, r.converged ? " (converged)" : "");
+    std::cout << buf;
+  }
+  std::cout << "timings:  ";
+  for (const auto& [stage, sec] : r.timings) {
+    std::snprintf(buf, sizeof buf, " %s %.2f s", stage.c_str(), sec);
+    std::cout << buf;
+  }
+  std::cout << '\n';
+  return kOk;
+}
+
+}  // namespace
+
+void registerDetect(CLI::App& app, const GlobalOptions& global, Command* selected) {
+  auto s = std::make_shared<DetectSettings>();
+  CLI::App* sub = app.add_subcommand("detect", "Detect the near-regular structure: location points, curves, patches");
+  sub->add_option("MESH", s->mesh, "Mesh file (.obj, .ply, .off, .stl); omit for the built-in demo surface");
+  sub->add_option("--samples", s->samples, "Samples file (one 0-based vertex id per line); default: HKS extrema");
+  sub->add_option("--pattern", s->options.pattern, "Patch pattern: auto (both, per component), tri or quad")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, PatternChoice>{{"auto", PatternChoice::Auto},
+                                                                               {"tri", PatternChoice::Triangle},
+                                                                               {"quad", PatternChoice::Quad}},
+                                          CLI::ignore_case));
+  sub->add_option("--mode", s->options.mode, "partial (eq. 14, default) or complete (eq. 11: must cover the surface)")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, SelectionMode>{{"partial", SelectionMode::Partial},
+                                                                               {"complete", SelectionMode::Complete}},
+                                          CLI::ignore_case));
+  sub->add_option("--out", s->out, "Write structure.json, structure.ply, curves.ply and samples.ply into this folder");
+  sub->add_flag("--json", s->json, "Print the summary as JSON instead of text");
+  sub->add_flag("--exact", s->options.solve.exact, "Also solve the integer program exactly with Cbc and use its answer");
+  sub->add_option("--export-lp", s->exportLp, "Write the last round's LP as MPS (name.tri.mps / name.quad.mps for auto)");
+  sub->add_option("--max-iterations", s->options.maxIterations, "Progressive refinement rounds (default 3)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--spacing", s->options.spacing, "Sample spacing d_s (mesh units); default: estimated")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--dmax", s->options.maxDistance, "Longest candidate curve d_max (mesh units); default 3 d_s")
+      ->check(CLI::PositiveNumber);
+  sub->callback([s, &global, selected] { *selected = [s, &global] { return runDetect(*s, global); }; });
+}
+
+}  // namespace nrg::cli

@@ -1,0 +1,309 @@
+// Near-regular structure detection (Huang, Guibas & Mitra 2014, Sec. 3 and 4.1): HKS samples
+// (Sun, Ovsjanikov & Guibas 2009), candidate patches, the LP of eq. 11 / eq. 14 with the rounding
+// of Sec. 3.4, the per-component choice of pattern (Fig. 9) and progressive refinement.
+#include "nrg/structure/detect_structure.h"
+
+#include "nrg/core/errors.h"
+#include "nrg/geodesic/exact_geodesic.h"
+#include "nrg/patch/candidate_stage.h"
+#include "nrg/spectral/heat_kernel_signature.h"
+#include "nrg/spectral/laplace_eigenpairs.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <set>
+
+namespace nrg {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct UnionFind {
+  std::vector<int> parent;
+  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int find(int x) {
+    while (parent[static_cast<std::size_t>(x)] != x) x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+    return x;
+  }
+  void unite(int a, int b) { parent[static_cast<std::size_t>(find(a))] = find(b); }
+};
+
+// A selected patch: (pattern slot, index into that pattern's candidate set).
+using Pick = std::pair<int, int>;
+
+// Fig. 9: per connected component of the selections, the pattern with the larger Σ w_P · area_P.
+// Components of different patterns that overlap (a common face or corner) compete.
+std::vector<Pick> choosePerComponent(const CandidateResult& cand, const std::vector<std::vector<int>>& selected) {
+  std::vector<Pick> picks;
+  for (std::size_t k = 0; k < selected.size(); ++k) {
+    for (const int p : selected[k]) picks.emplace_back(static_cast<int>(k), p);
+  }
+  if (selected.size() < 2) return picks;
+  auto patch = [&](const Pick& q) -> const CandidatePatch& {
+    return cand.patches[static_cast<std::size_t>(q.first)].patches[static_cast<std::size_t>(q.second)];
+  };
+  UnionFind uf(picks.size());
+  // Same pattern: patches sharing a corner form a component. Different patterns: overlapping
+  // patches (a shared face or corner) join the same competition group.
+  std::map<int, int> firstAtCorner[2], firstAtFace[2];
+  for (std::size_t i = 0; i < picks.size(); ++i) {
+    const int k = picks[i].first;
+    for (const int c : patch(picks[i]).corners) {
+      for (int kk = 0; kk < 2; ++kk) {
+        const auto it = firstAtCorner[kk].find(c);
+        if (it != firstAtCorner[kk].end()) uf.unite(static_cast<int>(i), it->second);
+      }
+      firstAtCorner[k].emplace(c, static_cast<int>(i));
+    }
+    for (const int f : patch(picks[i]).faces) {
+      const auto it = firstAtFace[1 - k].find(f);
+      if (it != firstAtFace[1 - k].end()) uf.unite(static_cast<int>(i), it->second);
+      firstAtFace[k].emplace(f, static_cast<int>(i));
+    }
+  }
+  // Per group and pattern: the regularity Σ w_P · area_P (regular area, so that two triangles do
+  // not out-count the quad they split).
+  std::map<int, std::array<double, 2>> regularity;
+  for (std::size_t i = 0; i < picks.size(); ++i) {
+    const CandidatePatch& p = patch(picks[i]);
+    regularity[uf.find(static_cast<int>(i))][static_cast<std::size_t>(picks[i].first)] += p.score * p.area;
+  }
+  std::vector<Pick> kept;
+  for (std::size_t i = 0; i < picks.size(); ++i) {
+    const auto& r = regularity[uf.find(static_cast<int>(i))];
+    const int winner = r[1] > r[0] ? 1 : 0;
+    if (picks[i].first == winner) kept.push_back(picks[i]);
+  }
+  return kept;
+}
+
+}  // namespace
+
+StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
+  const auto start = Clock::now();
+  if (o.maxIterations < 1) throw InvalidInputError("detection needs at least 1 iteration");
+  if (!(o.initialFraction > 0 && o.initialFraction <= 1)) throw InvalidInputError("the initial sample fraction must be in (0, 1]");
+  if (o.spacing < 0 || o.maxDistance < 0 || !(o.maxDistanceFactor > 0) || !(o.neighbourFactor > 0)) {
+    throw InvalidInputError("d_s, d_max and the neighbour factor must be positive (or 0 to estimate d_s and d_max)");
+  }
+  if (o.threads < 0) throw InvalidInputError("the thread count must be 0 (all cores) or positive");
+  auto progress = [&](const std::string& s) {
+    if (o.progress) o.progress(s);
+  };
+  StructureResult out;
+  std::map<std::string, double> timing;
+  std::vector<std::string> timingOrder;
+  auto addTime = [&](const std::string& stage, double s) {
+    if (!timing.count(stage)) timingOrder.push_back(stage);
+    timing[stage] += s;
+  };
+
+  // Samples.
+  auto t = Clock::now();
+  std::vector<int> pool;
+  double spacing = o.spacing;
+  if (o.samples.empty()) {
+    progress("finding HKS samples");
+    HksSampleOptions ho = o.hksSamples;
+    if (ho.threads == 0) ho.threads = o.threads;
+    if (o.spacing > 0 && ho.spacing == 0) ho.spacing = o.spacing;
+    const HksSampleResult hs = computeHksSamples(mesh, ho);
+    pool = hs.samples;
+    if (spacing == 0) spacing = hs.spacing;
+    if (pool.size() < 3) {
+      throw InvalidInputError("no samples found: the HKS has " + std::to_string(pool.size()) +
+                              " extrema at this scale; give samples or a different spacing");
+    }
+  } else {
+    std::vector<char> seen(static_cast<std::size_t>(mesh.numVertices()), 0);
+    for (const int v : o.samples) {
+      if (v < 0 || v >= mesh.numVertices()) throw InvalidInputError("sample vertex " + std::to_string(v) + " is not in the mesh");
+      if (seen[static_cast<std::size_t>(v)]) throw InvalidInputError("sample vertex " + std::to_string(v) + " is listed twice");
+      seen[static_cast<std::size_t>(v)] = 1;
+    }
+    if (o.samples.size() < 3) throw InvalidInputError("detection needs at least 3 samples");
+    pool = o.samples;
+  }
+  if (spacing == 0) spacing = estimateSampleSpacing(mesh, pool, o.threads);
+  if (!(spacing > 0)) throw InvalidInputError("cannot estimate the sample spacing d_s: no two samples are near each other");
+  out.inputSamples = pool;
+  out.spacing = spacing;
+  out.maxDistance = o.maxDistance > 0 ? o.maxDistance : o.maxDistanceFactor * spacing;
+  addTime("samples", since(t));
+
+  // HKS descriptors of every vertex, once (edge consistency, Sec. 4.1).
+  t = Clock::now();
+  progress("computing HKS descriptors");
+  EigenpairOptions eo;
+  eo.count = std::max(1, std::min(o.eigenpairs, mesh.numVertices() - 2));
+  const Eigenbasis basis = computeEigenbasis(mesh, eo);
+  std::vector<double> times;
+  for (const double len : o.hksLengths) times.push_back(diffusionTime(len * spacing));
+  const Eigen::MatrixXd hks = computeHks(basis, times, HksNormalization::Area);
+  addTime("descriptors", since(t));
+
+  std::vector<PatchPattern> patterns;
+  if (o.pattern != PatternChoice::Quad) patterns.push_back(PatchPattern::Triangle);
+  if (o.pattern != PatternChoice::Triangle) patterns.push_back(PatchPattern::Quad);
+
+  // Rounds of progressive refinement.
+  const auto initial = static_cast<std::size_t>(std::ceil(o.initialFraction * static_cast<double>(pool.size())));
+  std::vector<int> active(pool.begin(), pool.begin() + static_cast<std::ptrdiff_t>(std::max<std::size_t>(3, initial)));
+  std::vector<int> poolOrder(static_cast<std::size_t>(mesh.numVertices()), -1);
+  for (std::size_t i = 0; i < pool.size(); ++i) poolOrder[static_cast<std::size_t>(pool[i])] = static_cast<int>(i);
+  std::set<std::vector<int>> previous;
+  bool havePrevious = false;
+  for (int round = 1; round <= o.maxIterations; ++round) {
+    out.iterations = round;
+    t = Clock::now();
+    progress("round " + std::to_string(round) + ": candidate patches from " + std::to_string(active.size()) + " samples");
+    CandidateOptions co;
+    co.spacing = spacing;
+    co.maxDistance = out.maxDistance;
+    co.patterns = patterns;
+    co.sampleDescriptors.resize(static_cast<Eigen::Index>(active.size()), hks.cols());
+    for (std::size_t i = 0; i < active.size(); ++i) co.sampleDescriptors.row(static_cast<Eigen::Index>(i)) = hks.row(active[i]);
+    co.patch = o.patch;
+    co.threads = o.threads;
+    const CandidateResult cand = computeCandidates(mesh, active, co);
+    addTime("candidates", since(t));
+
+    t = Clock::now();
+    progress("round " + std::to_string(round) + ": solving the LP");
+    std::vector<std::vector<int>> selected(patterns.size());
+    LpSummary lp;
+    lp.seconds = out.lp.seconds;
+    lp.solves = out.lp.solves;
+    lp.status = "optimal";
+    out.programs.clear();
+    out.candidates = 0;
+    out.candidateCurves = cand.curves.curves.size();
+    for (std::size_t k = 0; k < patterns.size(); ++k) {
+      const CandidatePatchSet& set = cand.patches[k];
+      out.candidates += set.patches.size();
+      if (set.patches.empty()) continue;
+      const PatchCollection pc = makePatchCollection(mesh, cand.curves, set);
+      SelectionProgramOptions po = o.program;
+      po.mode = o.mode;
+      po.eta = patterns[k] == PatchPattern::Triangle ? 6.0 : 4.0;
+      const SelectionProgram sp = buildSelectionProgram(pc, po);
+      const SelectionResult sr = solveSelection(sp, pc, o.solve);
+      lp.variables += sr.variables;
+      lp.constraints += sr.constraints;
+      lp.objective += sr.objective;
+      if (sr.status != "optimal") lp.status = sr.status;
+      lp.integral = lp.integral && sr.integral;
+      lp.fractional += sr.fractional;
+      lp.seconds += sr.seconds + sr.exactSeconds;
+      ++lp.solves;
+      if (sr.exactRun) {
+        lp.exactRun = true;
+        lp.integralityGap = std::max(lp.integralityGap, sr.integralityGap);
+      }
+      selected[k] = sr.exactRun && !sr.exactSelected.empty() ? sr.exactSelected : sr.selected;
+      if (o.keepPrograms) out.programs.emplace_back(patterns[k], sp.program);
+    }
+    out.lp = lp;
+    addTime("lp", since(t));
+
+    // The structure of this round.
+    t = Clock::now();
+    const std::vector<Pick> picks = choosePerComponent(cand, selected);
+    out.patches.clear();
+    out.curves.clear();
+    std::map<int, int> curveId;
+    std::set<std::vector<int>> current;
+    std::set<int> points;
+    bool hasTri = false, hasQuad = false;
+    for (const auto& [k, p] : picks) {
+      const CandidatePatch& cp = cand.patches[static_cast<std::size_t>(k)].patches[static_cast<std::size_t>(p)];
+      StructurePatch sp;
+      sp.pattern = patterns[static_cast<std::size_t>(k)];
+      (sp.pattern == PatchPattern::Triangle ? hasTri : hasQuad) = true;
+      for (const int c : cp.corners) {
+        sp.corners.push_back(active[static_cast<std::size_t>(c)]);
+        points.insert(sp.corners.back());
+      }
+      for (const auto& [c, sign] : cp.curves) {
+        auto [it, inserted] = curveId.emplace(c, static_cast<int>(out.curves.size()));
+        if (inserted) {
+          const CandidateCurve& cc = cand.curves.curves[static_cast<std::size_t>(c)];
+          out.curves.push_back({active[static_cast<std::size_t>(cc.a)], active[static_cast<std::size_t>(cc.b)], cc.boundary,
+                                cc.length, cc.points});
+        }
+        sp.curves.push_back(it->second);
+      }
+      sp.faces = cp.faces;
+      sp.score = cp.score;
+      sp.area = cp.area;
+      sp.cornerAngles = cp.cornerAngles;
+      std::vector<int> key = sp.corners;
+      std::sort(key.begin(), key.end());
+      current.insert(std::move(key));
+      out.patches.push_back(std::move(sp));
+    }
+    out.locationPoints.assign(points.begin(), points.end());
+    out.pattern = out.patches.empty() ? "none" : hasTri && hasQuad ? "mixed" : hasTri ? "tri" : "quad";
+    out.regularity = 0;
+    for (const auto& sp : out.patches) out.regularity += sp.score * sp.area;
+    out.activeSamples = active;
+    std::sort(out.activeSamples.begin(), out.activeSamples.end());
+
+    // Refinement: prune the samples the structure covers, add those near its vertices.
+    std::vector<char> insideFace(static_cast<std::size_t>(mesh.numFaces()), 0);
+    for (const auto& sp : out.patches) {
+      for (const int f : sp.faces) insideFace[static_cast<std::size_t>(f)] = 1;
+    }
+    auto covered = [&](int v) {
+      if (points.count(v)) return false;
+      bool in = false;
+      mesh.forEachOutgoing(v, [&](int h) { in = in || (!mesh.isBoundaryHalfedge(h) && insideFace[static_cast<std::size_t>(mesh.face(h))]); });
+      return in;
+    };
+    std::vector<int> next;
+    for (const int v : active) {
+      if (!covered(v)) next.push_back(v);
+    }
+    if (!out.curves.empty()) {
+      double mean = 0;
+      for (const auto& c : out.curves) mean += c.length;
+      mean /= static_cast<double>(out.curves.size());
+      std::vector<SurfacePoint> sources;
+      for (const int v : out.locationPoints) sources.push_back(SurfacePoint::atVertex(v));
+      const ExactGeodesicResult near = computeExactGeodesic(mesh, sources, {.maxDistance = o.neighbourFactor * mean});
+      std::vector<char> isActive(static_cast<std::size_t>(mesh.numVertices()), 0);
+      for (const int v : next) isActive[static_cast<std::size_t>(v)] = 1;
+      for (const int v : pool) {
+        if (!isActive[static_cast<std::size_t>(v)] && std::isfinite(near.distance[v]) && !covered(v) &&
+            std::find(active.begin(), active.end(), v) == active.end()) {
+          next.push_back(v);
+        }
+      }
+    }
+    std::sort(next.begin(), next.end(), [&](int a, int b) { return poolOrder[static_cast<std::size_t>(a)] < poolOrder[static_cast<std::size_t>(b)]; });
+    addTime("refinement", since(t));
+    const bool sameStructure = havePrevious && current == previous;
+    std::vector<int> a = active, b = next;
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    if (sameStructure || a == b || next.size() < 3) {
+      out.converged = sameStructure || a == b;
+      break;
+    }
+    previous = std::move(current);
+    havePrevious = true;
+    active = std::move(next);
+  }
+  for (const auto& s : timingOrder) out.timings.emplace_back(s, timing[s]);
+  out.timings.emplace_back("total", since(start));
+  return out;
+}
+
+}  // namespace nrg

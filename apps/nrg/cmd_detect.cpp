@@ -38,7 +38,9 @@ LoadedMesh demoMesh() {
   return m;
 }
 
-const char* modeName(SelectionMode m) { return m == SelectionMode::Partial ? "partial" : "complete"; }
+const char* modeName(SelectionMode m) {
+  return m == SelectionMode::Partial ? "partial" : "complete";
+}
 const char* patternName(PatternChoice p) {
   return p == PatternChoice::Auto ? "auto" : p == PatternChoice::Triangle ? "tri" : "quad";
 }
@@ -136,18 +138,20 @@ void registerDetect(CLI::App& app, const GlobalOptions& global, Command* selecte
   sub->add_option("MESH", s->mesh, "Mesh file (.obj, .ply, .off, .stl); omit for the built-in demo surface");
   sub->add_option("--samples", s->samples, "Samples file (one 0-based vertex id per line); default: HKS extrema");
   sub->add_option("--pattern", s->options.pattern, "Patch pattern: auto (both, per component), tri or quad")
-      ->transform(CLI::CheckedTransformer(std::map<std::string, PatternChoice>{{"auto", PatternChoice::Auto},
-                                                                               {"tri", PatternChoice::Triangle},
-                                                                               {"quad", PatternChoice::Quad}},
-                                          CLI::ignore_case));
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, PatternChoice>{
+              {"auto", PatternChoice::Auto}, {"tri", PatternChoice::Triangle}, {"quad", PatternChoice::Quad}},
+          CLI::ignore_case));
   sub->add_option("--mode", s->options.mode, "partial (eq. 14, default) or complete (eq. 11: must cover the surface)")
       ->transform(CLI::CheckedTransformer(std::map<std::string, SelectionMode>{{"partial", SelectionMode::Partial},
                                                                                {"complete", SelectionMode::Complete}},
                                           CLI::ignore_case));
   sub->add_option("--out", s->out, "Write structure.json, structure.ply, curves.ply and samples.ply into this folder");
   sub->add_flag("--json", s->json, "Print the summary as JSON instead of text");
-  sub->add_flag("--exact", s->options.solve.exact, "Also solve the integer program exactly with Cbc and use its answer");
-  sub->add_option("--export-lp", s->exportLp, "Write the last round's LP as MPS (name.tri.mps / name.quad.mps for auto)");
+  sub->add_flag("--exact", s->options.solve.exact,
+                "Also solve the integer program exactly with Cbc and use its answer");
+  sub->add_option("--export-lp", s->exportLp,
+                  "Write the last round's LP as MPS (name.tri.mps / name.quad.mps for auto)");
   sub->add_option("--max-iterations", s->options.maxIterations, "Progressive refinement rounds (default 3)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--spacing", s->options.spacing, "Sample spacing d_s (mesh units); default: estimated")

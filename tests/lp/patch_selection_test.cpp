@@ -150,6 +150,23 @@ TEST(PatchSelection, FractionalInstanceIsRoundedToAValidSubdivision) {
   EXPECT_NEAR(r.integralityGap, 1.0, 1e-9);
 }
 
+TEST(PatchSelection, BatchRoundingMatchesThePapersSingleSteps) {
+  const PatchCollection pc = competingFans();
+  SelectionProgramOptions o;
+  o.mode = SelectionMode::Complete;
+  o.eta = 6;
+  const SelectionProgram sp = buildSelectionProgram(pc, o);
+  SelectionSolveOptions single, batch;
+  single.roundingBatch = 1;
+  batch.roundingBatch = 32;
+  const SelectionResult a = solveSelection(sp, pc, single), b = solveSelection(sp, pc, batch);
+  expectValidSubdivision(pc, a.selected, true);
+  expectValidSubdivision(pc, b.selected, true);
+  EXPECT_NEAR(a.finalObjective, b.finalObjective, 1e-9);
+  EXPECT_LE(b.rounding.size(), a.rounding.size());
+  for (const auto& step : a.rounding) EXPECT_EQ(step.batch, 1);
+}
+
 TEST(PatchSelection, InfeasibleProgramIsASolverError) {
   // One patch whose interior side has nothing on its other side, in complete mode.
   PatchCollection pc;

@@ -28,7 +28,8 @@ SampledLattice withBumps(SampledLattice L, double height, double sigma) {
   Positions V = L.mesh.V();
   for (int v = 0; v < L.mesh.numVertices(); ++v) {
     double h = 0;
-    for (const int c : L.samples) h += height * std::exp(-(L.mesh.position(v) - L.mesh.position(c)).squaredNorm() / (2 * sigma * sigma));
+    for (const int c : L.samples)
+      h += height * std::exp(-(L.mesh.position(v) - L.mesh.position(c)).squaredNorm() / (2 * sigma * sigma));
     V.row(v) += h * N.row(v);
   }
   L.mesh = Mesh(V, L.mesh.F());
@@ -77,7 +78,8 @@ int truePatchesFound(const SampledLattice& L, const StructureResult& r, int* ext
       const auto it = std::find(L.samples.begin(), L.samples.end(), v);
       cycle.push_back(it == L.samples.end() ? -1 : static_cast<int>(it - L.samples.begin()));
     }
-    const bool isTrue = std::any_of(L.patches.begin(), L.patches.end(), [&](const auto& t) { return test::sameCycle(cycle, t); });
+    const bool isTrue =
+        std::any_of(L.patches.begin(), L.patches.end(), [&](const auto& t) { return test::sameCycle(cycle, t); });
     (isTrue ? found : other) += 1;
   }
   if (extra) *extra = other;
@@ -112,9 +114,13 @@ void expectMostFromHks(const SampledLattice& L, PatternChoice pattern = PatternC
   EXPECT_GE(truePatchesFound(L, r), static_cast<int>(std::ceil(0.95 * static_cast<double>(L.patches.size()))));
 }
 
-TEST(DetectStructure, QuadTorusWithDistractors) { expectExact(bumpyTorus(), PatternChoice::Auto); }
+TEST(DetectStructure, QuadTorusWithDistractors) {
+  expectExact(bumpyTorus(), PatternChoice::Auto);
+}
 
-TEST(DetectStructure, QuadTorusFromHksSamples) { expectMostFromHks(bumpyTorus()); }
+TEST(DetectStructure, QuadTorusFromHksSamples) {
+  expectMostFromHks(bumpyTorus());
+}
 
 SampledLattice bumpyTriTorus() {
   SampledLattice L = withBumps(test::triLatticeOnTorus(28, 8, 3, 4.0, 1.0), 0.1, 0.15);
@@ -125,9 +131,13 @@ SampledLattice bumpyTriTorus() {
 // A triangular lattice is also a centred rectangular one (every other row, the middle row inside
 // the rectangles), whose right angles score as well as the triangles' near-60° ones on a torus:
 // `auto` then prefers the rectangles (see the issue notes), so this asks for triangles.
-TEST(DetectStructure, TriTorusFromItsLattice) { expectExact(bumpyTriTorus(), PatternChoice::Triangle, false); }
+TEST(DetectStructure, TriTorusFromItsLattice) {
+  expectExact(bumpyTriTorus(), PatternChoice::Triangle, false);
+}
 
-TEST(DetectStructure, TriTorusFromHksSamples) { expectMostFromHks(bumpyTriTorus(), PatternChoice::Triangle); }
+TEST(DetectStructure, TriTorusFromHksSamples) {
+  expectMostFromHks(bumpyTriTorus(), PatternChoice::Triangle);
+}
 
 SampledLattice bumpyIcosahedron() {
   SampledLattice L = withBumps(test::icosahedronOnSphere(4), 0.08, 0.15);
@@ -141,7 +151,9 @@ TEST(DetectStructure, IcosahedralSphereFromItsVertices) {
   expectExact(bumpyIcosahedron(), PatternChoice::Auto, false);
 }
 
-TEST(DetectStructure, IcosahedralSphereFromHksSamples) { expectMostFromHks(bumpyIcosahedron()); }
+TEST(DetectStructure, IcosahedralSphereFromHksSamples) {
+  expectMostFromHks(bumpyIcosahedron());
+}
 
 SampledLattice bumpyGrid() {
   SampledLattice L = withBumps(test::quadLatticeOnGrid(6, 5, 6), 0.12, 0.15);
@@ -149,9 +161,13 @@ SampledLattice bumpyGrid() {
   return L;
 }
 
-TEST(DetectStructure, GridWithBoundaryWithDistractors) { expectExact(bumpyGrid(), PatternChoice::Auto); }
+TEST(DetectStructure, GridWithBoundaryWithDistractors) {
+  expectExact(bumpyGrid(), PatternChoice::Auto);
+}
 
-TEST(DetectStructure, GridWithBoundaryFromHksSamples) { expectMostFromHks(bumpyGrid()); }
+TEST(DetectStructure, GridWithBoundaryFromHksSamples) {
+  expectMostFromHks(bumpyGrid());
+}
 
 TEST(DetectStructure, BadInput) {
   const Mesh grid = makeGrid(4, 4);

@@ -92,25 +92,51 @@ SelectionResult solveSelection(const SelectionProgram& sp, const PatchCollection
           for (int q : pc.vertexPatches[static_cast<std::size_t>(v)]) near.insert(q);
         }
       }
-      int best = -1;
+      // The fractional patches next to the selection (else anywhere), by decreasing value. Up to
+      // roundingBatch of them that share no cell are fixed together; the first is the paper's
+      // single choice, and it alone is kept when the batch makes the program infeasible.
+      std::vector<int> pool;
       auto consider = [&](int q) {
         const double v = z[static_cast<std::size_t>(q)];
-        if (v <= tol || v >= 1 - tol || fixed[static_cast<std::size_t>(q)]) return;
-        if (best < 0 || v > z[static_cast<std::size_t>(best)]) best = q;
+        if (v > tol && v < 1 - tol && !fixed[static_cast<std::size_t>(q)]) pool.push_back(q);
       };
       if (anyOne) {
         for (int q : near) consider(q);
       }
-      if (best < 0) {
+      if (pool.empty()) {
         for (int q = 0; q < np; ++q) consider(q);
       }
-      if (best < 0) break;
+      if (pool.empty()) break;
+      std::stable_sort(pool.begin(), pool.end(),
+                       [&](int a, int b) { return z[static_cast<std::size_t>(a)] > z[static_cast<std::size_t>(b)]; });
+      std::vector<int> batch;
+      std::set<int> usedCells;
+      for (const int q : pool) {
+        if (static_cast<int>(batch.size()) >= std::max(1, o.roundingBatch)) break;
+        const auto& cells = pc.patches[static_cast<std::size_t>(q)].cells;
+        if (std::any_of(cells.begin(), cells.end(), [&](int c) { return usedCells.count(c) > 0; })) continue;
+        usedCells.insert(cells.begin(), cells.end());
+        batch.push_back(q);
+      }
+      const int best = pool.front();  // batch[0]
       RoundingStep rs;
       rs.patch = best;
       rs.value = z[static_cast<std::size_t>(best)];
-      fixed[static_cast<std::size_t>(best)] = 1;
-      model.setColumnLower(sp.patchColumn[static_cast<std::size_t>(best)], 1.0);
+      for (const int q : batch) {
+        fixed[static_cast<std::size_t>(q)] = 1;
+        model.setColumnLower(sp.patchColumn[static_cast<std::size_t>(q)], 1.0);
+      }
       status = coin::resolveClp(model);
+      if (status != 0 && batch.size() > 1) {
+        for (std::size_t i = 1; i < batch.size(); ++i) {
+          fixed[static_cast<std::size_t>(batch[i])] = 0;
+          model.setColumnLower(sp.patchColumn[static_cast<std::size_t>(batch[i])], 0.0);
+        }
+        status = coin::resolveClp(model);
+        rs.batch = 1;
+      } else {
+        rs.batch = static_cast<int>(batch.size());
+      }
       if (status != 0) {
         throw SolverError("patch selection: after fixing patch " + std::to_string(best) + " to 1 (step " +
                           std::to_string(step + 1) + "), the LP is " + clpStatusName(status) +

@@ -21,13 +21,18 @@ struct SelectionSolveOptions {
   double integralityTolerance = 1e-6;  ///< a value within this of 0 or 1 counts as integral
   bool round = true;                   ///< round a fractional solution (Sec. 3.4)
   int maxRoundingSteps = 100000;       ///< a safety bound on rounding steps
-  bool exact = false;                  ///< also solve the integer program with Cbc
-  double exactTimeLimit = 60;          ///< seconds for Cbc
+  /// Fractional patches fixed per rounding re-solve: the best one (the paper's step) plus others
+  /// that share no cell with it, by decreasing value. 1 is the paper's procedure exactly; a batch
+  /// that makes the program infeasible falls back to the single best.
+  int roundingBatch = 32;
+  bool exact = false;          ///< also solve the integer program with Cbc
+  double exactTimeLimit = 60;  ///< seconds for Cbc
 };
 
 /// One rounding step: the patch fixed to 1 and the LP after re-solving.
 struct RoundingStep {
-  int patch = -1;
+  int patch = -1;        ///< the best fractional patch fixed at this step
+  int batch = 1;         ///< patches fixed at this step (see SelectionSolveOptions::roundingBatch)
   double value = 0;      ///< its LP value before fixing
   double objective = 0;  ///< the objective after re-solving
   int fractional = 0;    ///< fractional patch variables after re-solving

@@ -23,13 +23,16 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 struct UnionFind {
   std::vector<int> parent;
   explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
   int find(int x) {
-    while (parent[static_cast<std::size_t>(x)] != x) x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+    while (parent[static_cast<std::size_t>(x)] != x)
+      x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
     return x;
   }
   void unite(int a, int b) { parent[static_cast<std::size_t>(find(a))] = find(b); }
@@ -89,7 +92,8 @@ std::vector<Pick> choosePerComponent(const CandidateResult& cand, const std::vec
 StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
   const auto start = Clock::now();
   if (o.maxIterations < 1) throw InvalidInputError("detection needs at least 1 iteration");
-  if (!(o.initialFraction > 0 && o.initialFraction <= 1)) throw InvalidInputError("the initial sample fraction must be in (0, 1]");
+  if (!(o.initialFraction > 0 && o.initialFraction <= 1))
+    throw InvalidInputError("the initial sample fraction must be in (0, 1]");
   if (o.spacing < 0 || o.maxDistance < 0 || !(o.maxDistanceFactor > 0) || !(o.neighbourFactor > 0)) {
     throw InvalidInputError("d_s, d_max and the neighbour factor must be positive (or 0 to estimate d_s and d_max)");
   }
@@ -124,15 +128,18 @@ StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
   } else {
     std::vector<char> seen(static_cast<std::size_t>(mesh.numVertices()), 0);
     for (const int v : o.samples) {
-      if (v < 0 || v >= mesh.numVertices()) throw InvalidInputError("sample vertex " + std::to_string(v) + " is not in the mesh");
-      if (seen[static_cast<std::size_t>(v)]) throw InvalidInputError("sample vertex " + std::to_string(v) + " is listed twice");
+      if (v < 0 || v >= mesh.numVertices())
+        throw InvalidInputError("sample vertex " + std::to_string(v) + " is not in the mesh");
+      if (seen[static_cast<std::size_t>(v)])
+        throw InvalidInputError("sample vertex " + std::to_string(v) + " is listed twice");
       seen[static_cast<std::size_t>(v)] = 1;
     }
     if (o.samples.size() < 3) throw InvalidInputError("detection needs at least 3 samples");
     pool = o.samples;
   }
   if (spacing == 0) spacing = estimateSampleSpacing(mesh, pool, o.threads);
-  if (!(spacing > 0)) throw InvalidInputError("cannot estimate the sample spacing d_s: no two samples are near each other");
+  if (!(spacing > 0))
+    throw InvalidInputError("cannot estimate the sample spacing d_s: no two samples are near each other");
   out.inputSamples = pool;
   out.spacing = spacing;
   out.maxDistance = o.maxDistance > 0 ? o.maxDistance : o.maxDistanceFactor * spacing;
@@ -163,13 +170,15 @@ StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
   for (int round = 1; round <= o.maxIterations; ++round) {
     out.iterations = round;
     t = Clock::now();
-    progress("round " + std::to_string(round) + ": candidate patches from " + std::to_string(active.size()) + " samples");
+    progress("round " + std::to_string(round) + ": candidate patches from " + std::to_string(active.size()) +
+             " samples");
     CandidateOptions co;
     co.spacing = spacing;
     co.maxDistance = out.maxDistance;
     co.patterns = patterns;
     co.sampleDescriptors.resize(static_cast<Eigen::Index>(active.size()), hks.cols());
-    for (std::size_t i = 0; i < active.size(); ++i) co.sampleDescriptors.row(static_cast<Eigen::Index>(i)) = hks.row(active[i]);
+    for (std::size_t i = 0; i < active.size(); ++i)
+      co.sampleDescriptors.row(static_cast<Eigen::Index>(i)) = hks.row(active[i]);
     co.patch = o.patch;
     co.threads = o.threads;
     const CandidateResult cand = computeCandidates(mesh, active, co);
@@ -235,8 +244,8 @@ StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
         auto [it, inserted] = curveId.emplace(c, static_cast<int>(out.curves.size()));
         if (inserted) {
           const CandidateCurve& cc = cand.curves.curves[static_cast<std::size_t>(c)];
-          out.curves.push_back({active[static_cast<std::size_t>(cc.a)], active[static_cast<std::size_t>(cc.b)], cc.boundary,
-                                cc.length, cc.points});
+          out.curves.push_back({active[static_cast<std::size_t>(cc.a)], active[static_cast<std::size_t>(cc.b)],
+                                cc.boundary, cc.length, cc.points});
         }
         sp.curves.push_back(it->second);
       }
@@ -264,7 +273,9 @@ StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
     auto covered = [&](int v) {
       if (points.count(v)) return false;
       bool in = false;
-      mesh.forEachOutgoing(v, [&](int h) { in = in || (!mesh.isBoundaryHalfedge(h) && insideFace[static_cast<std::size_t>(mesh.face(h))]); });
+      mesh.forEachOutgoing(v, [&](int h) {
+        in = in || (!mesh.isBoundaryHalfedge(h) && insideFace[static_cast<std::size_t>(mesh.face(h))]);
+      });
       return in;
     };
     std::vector<int> next;
@@ -287,7 +298,9 @@ StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
         }
       }
     }
-    std::sort(next.begin(), next.end(), [&](int a, int b) { return poolOrder[static_cast<std::size_t>(a)] < poolOrder[static_cast<std::size_t>(b)]; });
+    std::sort(next.begin(), next.end(), [&](int a, int b) {
+      return poolOrder[static_cast<std::size_t>(a)] < poolOrder[static_cast<std::size_t>(b)];
+    });
     addTime("refinement", since(t));
     const bool sameStructure = havePrevious && current == previous;
     std::vector<int> a = active, b = next;

@@ -26,27 +26,27 @@ enum class PatternChoice {
 
 /// Options of detectStructure(). Lengths are absolute (mesh units) unless stated.
 struct DetectOptions {
-  std::vector<int> samples;      ///< sample vertices; empty takes the HKS extrema (hksSamples)
-  HksSampleOptions hksSamples;   ///< how the HKS extrema are found when `samples` is empty
+  std::vector<int> samples;     ///< sample vertices; empty takes the HKS extrema (hksSamples)
+  HksSampleOptions hksSamples;  ///< how the HKS extrema are found when `samples` is empty
   PatternChoice pattern = PatternChoice::Auto;
   SelectionMode mode = SelectionMode::Partial;  ///< eq. 14 (partial) or eq. 11 (complete)
-  double spacing = 0;            ///< d_s; 0 estimates it from all samples
-  double maxDistanceFactor = 3;  ///< d_max = this × d_s (the paper's 3)
-  double maxDistance = 0;        ///< d_max; overrides the factor when > 0
-  int maxIterations = 3;         ///< progressive refinement rounds (Sec. 4.1), at least 1
+  double spacing = 0;                           ///< d_s; 0 estimates it from all samples
+  double maxDistanceFactor = 3;                 ///< d_max = this × d_s (the paper's 3)
+  double maxDistance = 0;                       ///< d_max; overrides the factor when > 0
+  int maxIterations = 3;                        ///< progressive refinement rounds (Sec. 4.1), at least 1
   /// Fraction of the samples, most salient first, that the first round uses (1 = all). With HKS
   /// samples the order is by saliency; given samples keep the file's order.
   double initialFraction = 1.0;
   /// Refinement adds the samples whose geodesic distance to the structure's vertices is below
   /// this × the mean curve length of the structure (the paper's 2).
   double neighbourFactor = 2.0;
-  int eigenpairs = 50;  ///< eigenpairs of the HKS descriptors of the edge score
+  int eigenpairs = 50;                               ///< eigenpairs of the HKS descriptors of the edge score
   std::vector<double> hksLengths = {0.5, 1.0, 2.0};  ///< their diffusion lengths, relative to d_s
-  CandidatePatchOptions patch;   ///< corner pruning and score (pattern and descriptors set per run)
-  SelectionProgramOptions program;  ///< λ_v, λ_c, uniqueness (mode and η are set per pattern)
-  SelectionSolveOptions solve;      ///< rounding, the exact Cbc run
-  bool keepPrograms = false;        ///< keep the last round's programs in the result (for MPS export)
-  int threads = 0;                  ///< worker threads; 0 uses every core
+  CandidatePatchOptions patch;                       ///< corner pruning and score (pattern and descriptors set per run)
+  SelectionProgramOptions program;                   ///< λ_v, λ_c, uniqueness (mode and η are set per pattern)
+  SelectionSolveOptions solve;                       ///< rounding, the exact Cbc run
+  bool keepPrograms = false;                         ///< keep the last round's programs in the result (for MPS export)
+  int threads = 0;                                   ///< worker threads; 0 uses every core
   /// Called at the start of each stage with a short description (the CLI shows it on a TTY).
   std::function<void(const std::string&)> progress;
 };
@@ -73,14 +73,14 @@ struct StructurePatch {
 /// The LP runs of the last round, summed over the patterns solved.
 struct LpSummary {
   int variables = 0, constraints = 0;
-  double objective = 0;          ///< sum of the relaxations' optima
-  std::string status = "none";   ///< "optimal" when every run was
-  bool integral = true;          ///< every first relaxation was integral
-  int fractional = 0;            ///< fractional patch variables over the runs
-  double seconds = 0;            ///< LP wall time over all rounds
-  int solves = 0;                ///< programs solved over all rounds
-  bool exactRun = false;         ///< Cbc ran (then the gaps below are meaningful)
-  double integralityGap = 0;     ///< the largest gap of the Cbc runs
+  double objective = 0;         ///< sum of the relaxations' optima
+  std::string status = "none";  ///< "optimal" when every run was
+  bool integral = true;         ///< every first relaxation was integral
+  int fractional = 0;           ///< fractional patch variables over the runs
+  double seconds = 0;           ///< LP wall time over all rounds
+  int solves = 0;               ///< programs solved over all rounds
+  bool exactRun = false;        ///< Cbc ran (then the gaps below are meaningful)
+  double integralityGap = 0;    ///< the largest gap of the Cbc runs
 };
 
 /// The detected structure with its diagnostics.
@@ -89,16 +89,16 @@ struct StructureResult {
   std::vector<int> locationPoints;     ///< mesh vertices of the structure (patch corners), sorted
   std::vector<StructureCurve> curves;  ///< the curves of the selected patches
   std::vector<StructurePatch> patches;
-  std::vector<int> inputSamples;       ///< every sample (mesh vertices)
-  std::vector<int> activeSamples;      ///< the samples of the last round, sorted
+  std::vector<int> inputSamples;   ///< every sample (mesh vertices)
+  std::vector<int> activeSamples;  ///< the samples of the last round, sorted
   double spacing = 0, maxDistance = 0;
-  double regularity = 0;               ///< Σ w_P · area_P of the selected patches
-  int iterations = 0;                  ///< rounds run
-  bool converged = false;              ///< the last round changed neither structure nor samples
-  std::size_t candidates = 0;          ///< candidate patches of the last round (both patterns)
-  std::size_t candidateCurves = 0;     ///< candidate curves of the last round
+  double regularity = 0;            ///< Σ w_P · area_P of the selected patches
+  int iterations = 0;               ///< rounds run
+  bool converged = false;           ///< the last round changed neither structure nor samples
+  std::size_t candidates = 0;       ///< candidate patches of the last round (both patterns)
+  std::size_t candidateCurves = 0;  ///< candidate curves of the last round
   LpSummary lp;
-  std::vector<std::pair<std::string, double>> timings;  ///< stage → seconds, in order
+  std::vector<std::pair<std::string, double>> timings;            ///< stage → seconds, in order
   std::vector<std::pair<PatchPattern, IntegerProgram>> programs;  ///< with keepPrograms
 };
 

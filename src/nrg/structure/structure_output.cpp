@@ -65,7 +65,10 @@ nlohmann::json structureToJson(const StructureResult& r, const LoadedMesh& m, co
       const Eigen::Vector3d x = p.position(m.mesh);
       pts.push_back({x.x(), x.y(), x.z()});
     }
-    curves.push_back({{"id", i}, {"ends", {iv(c.a), iv(c.b)}}, {"boundary", c.boundary}, {"length", c.length},
+    curves.push_back({{"id", i},
+                      {"ends", {iv(c.a), iv(c.b)}},
+                      {"boundary", c.boundary},
+                      {"length", c.length},
                       {"points", std::move(pts)}});
   }
   j["curves"] = std::move(curves);
@@ -88,10 +91,11 @@ nlohmann::json structureToJson(const StructureResult& r, const LoadedMesh& m, co
   for (const int v : r.inputSamples) input.push_back(iv(v));
   for (const int v : r.activeSamples) active.push_back(iv(v));
   j["samples"] = {{"input", std::move(input)}, {"active", std::move(active)}};
-  j["lp"] = {{"variables", r.lp.variables},       {"constraints", r.lp.constraints}, {"objective", r.lp.objective},
-             {"status", r.lp.status},             {"integral", r.lp.integral},       {"fractional", r.lp.fractional},
-             {"seconds", r.lp.seconds},           {"solves", r.lp.solves},           {"exact", r.lp.exactRun},
-             {"integrality_gap", r.lp.integralityGap}};
+  j["lp"] = {{"variables", r.lp.variables}, {"constraints", r.lp.constraints},
+             {"objective", r.lp.objective}, {"status", r.lp.status},
+             {"integral", r.lp.integral},   {"fractional", r.lp.fractional},
+             {"seconds", r.lp.seconds},     {"solves", r.lp.solves},
+             {"exact", r.lp.exactRun},      {"integrality_gap", r.lp.integralityGap}};
   j["iterations"] = r.iterations;
   j["converged"] = r.converged;
   j["regularity"] = r.regularity;
@@ -110,7 +114,8 @@ void writeStructureFiles(const std::string& dir, const StructureResult& r, const
                          const nlohmann::json& parameters) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) throw IoError(dir + ": cannot create the output folder (" + ec.message() + ")");
+  if (ec || !std::filesystem::is_directory(dir))
+    throw IoError(dir + ": cannot create the output folder (" + ec.message() + ")");
   const std::filesystem::path d(dir);
   writeTextFileAtomically((d / "structure.json").string(), structureToJson(r, m, parameters).dump(1) + "\n");
 
@@ -118,7 +123,8 @@ void writeStructureFiles(const std::string& dir, const StructureResult& r, const
   MeshWriteOptions wo;
   wo.faceColors.assign(static_cast<std::size_t>(m.mesh.numFaces()), Rgb{200, 200, 200});
   for (std::size_t i = 0; i < r.patches.size(); ++i) {
-    for (const int f : r.patches[i].faces) wo.faceColors[static_cast<std::size_t>(f)] = patchColour(static_cast<int>(i));
+    for (const int f : r.patches[i].faces)
+      wo.faceColors[static_cast<std::size_t>(f)] = patchColour(static_cast<int>(i));
   }
   writeMesh((d / "structure.ply").string(), m.mesh, wo);
 

@@ -141,7 +141,8 @@ void registerCandidates(CLI::App& app, const GlobalOptions& global, Command* sel
   sub->add_option("--pattern", s->pattern, "Patch shape: tri (3-cycles) or quad (4-cycles)")
       ->transform(CLI::CheckedTransformer(
           std::map<std::string, PatchPattern>{{"tri", PatchPattern::Triangle}, {"quad", PatchPattern::Quad}},
-          CLI::ignore_case));
+          CLI::ignore_case))
+      ->option_text("tri|quad");
   sub->add_option("--dmax", s->dmax, "Longest candidate curve d_max (mesh units); default 3 d_s")
       ->check(CLI::PositiveNumber);
   sub->add_option("--spacing", s->spacing, "Sample spacing d_s (mesh units); default: estimated from the samples")

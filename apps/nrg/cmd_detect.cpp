@@ -141,11 +141,13 @@ void registerDetect(CLI::App& app, const GlobalOptions& global, Command* selecte
       ->transform(CLI::CheckedTransformer(
           std::map<std::string, PatternChoice>{
               {"auto", PatternChoice::Auto}, {"tri", PatternChoice::Triangle}, {"quad", PatternChoice::Quad}},
-          CLI::ignore_case));
+          CLI::ignore_case))
+      ->option_text("auto|tri|quad");
   sub->add_option("--mode", s->options.mode, "partial (eq. 14, default) or complete (eq. 11: must cover the surface)")
       ->transform(CLI::CheckedTransformer(std::map<std::string, SelectionMode>{{"partial", SelectionMode::Partial},
                                                                                {"complete", SelectionMode::Complete}},
-                                          CLI::ignore_case));
+                                          CLI::ignore_case))
+      ->option_text("partial|complete");
   sub->add_option("--out", s->out, "Write structure.json, structure.ply, curves.ply and samples.ply into this folder");
   sub->add_flag("--json", s->json, "Print the summary as JSON instead of text");
   sub->add_flag("--exact", s->options.solve.exact,

@@ -84,7 +84,8 @@ void registerSamples(CLI::App& app, const GlobalOptions& global, Command* select
   sub->add_option("--hks", s->options.method, "HKS method: eigen (truncated expansion, fast) or probing (exact to 1%)")
       ->transform(CLI::CheckedTransformer(
           std::map<std::string, HksMethod>{{"eigen", HksMethod::Eigen}, {"probing", HksMethod::Probing}},
-          CLI::ignore_case));
+          CLI::ignore_case))
+      ->option_text("eigen|probing");
   sub->callback([s, &global, selected] { *selected = [s, &global] { return runSamples(*s, global); }; });
 }
 

@@ -79,8 +79,8 @@ bool segmentsMeet(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eige
 
 }  // namespace
 
-CurveIntersectionTester::CurveIntersectionTester(const Mesh& mesh, const std::vector<std::vector<SurfacePoint>>& curves)
-    : mesh_(mesh) {
+CurveIntersectionTester::CurveIntersectionTester(const Mesh& mesh,
+                                                 const std::vector<std::vector<SurfacePoint>>& curves) {
   curves_.resize(curves.size());
   for (std::size_t i = 0; i < curves.size(); ++i) {
     const auto& pts = curves[i];

@@ -16,7 +16,7 @@ namespace nrg {
 /// O(total curve length) precomputation. Thread-safe for queries.
 class CurveIntersectionTester {
  public:
-  /// Splits every curve into per-face segments. The mesh must outlive the tester.
+  /// Splits every curve into per-face segments (the mesh is only read here).
   CurveIntersectionTester(const Mesh& mesh, const std::vector<std::vector<SurfacePoint>>& curves);
   /// True when curves i and j meet anywhere except at a mesh vertex that ends both.
   [[nodiscard]] bool meet(int i, int j) const;
@@ -32,7 +32,6 @@ class CurveIntersectionTester {
     std::vector<int> vertices;      // mesh vertices the curve passes through or ends at, sorted
     int first = -1, last = -1;      // end vertices (-1 when an end is not a vertex)
   };
-  const Mesh& mesh_;
   std::vector<Curve> curves_;
 };
 

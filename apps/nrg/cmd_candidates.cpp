@@ -76,16 +76,11 @@ int runCandidates(CandidatesSettings s, const GlobalOptions& g) {
       ids.push_back(c);
       signs.push_back(sign);
     }
-    std::vector<int> faces;
-    faces.reserve(p.faces.size());
-    for (const int f : p.faces) faces.push_back(m.inputFace[static_cast<std::size_t>(f)]);
-    std::sort(faces.begin(), faces.end());
-    faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
     patches.push_back({{"id", q},
                        {"corners", std::move(corners)},
                        {"curves", std::move(ids)},
                        {"signs", std::move(signs)},
-                       {"faces", faces},
+                       {"faces", inputFaceIds(m, p.faces)},
                        {"area", p.area},
                        {"corner_angles", p.cornerAngles},
                        {"score", p.score}});

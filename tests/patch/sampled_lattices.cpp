@@ -8,6 +8,27 @@
 
 namespace nrg::test {
 
+namespace {
+
+// The two triangles of each cell (i, j) of a triangular lattice whose odd rows are shifted by
+// half a column: i < cells across, j < cells up; `sample(i, j)` wraps or not as the surface does.
+template <class SampleFn>
+void addTriangleCells(std::vector<std::vector<int>>& patches, int across, int up, SampleFn&& sample) {
+  for (int j = 0; j < up; ++j) {
+    for (int i = 0; i < across; ++i) {
+      if (j % 2 == 0) {
+        patches.push_back({sample(i, j), sample(i + 1, j), sample(i, j + 1)});
+        patches.push_back({sample(i, j + 1), sample(i + 1, j), sample(i + 1, j + 1)});
+      } else {
+        patches.push_back({sample(i, j), sample(i + 1, j), sample(i + 1, j + 1)});
+        patches.push_back({sample(i, j), sample(i + 1, j + 1), sample(i, j + 1)});
+      }
+    }
+  }
+}
+
+}  // namespace
+
 SampledLattice quadLatticeOnGrid(int cx, int cy, int k) {
   SampledLattice L{"quad lattice on a grid", makeGrid(cx * k, cy * k, cx, cy), {}, {}, 4, 1.0};
   const int rowLength = cx * k + 1;
@@ -35,17 +56,7 @@ SampledLattice triLatticeOnGrid(int cols, int rows, int k) {
   for (int j = 0; j < rows; ++j) {
     for (int i = 0; i < cols; ++i) L.samples.push_back(j * k * (nx + 1) + margin + (2 * i + j % 2) * k);
   }
-  for (int j = 0; j + 1 < rows; ++j) {
-    for (int i = 0; i + 1 < cols; ++i) {
-      if (j % 2 == 0) {
-        L.patches.push_back({sample(i, j), sample(i + 1, j), sample(i, j + 1)});
-        L.patches.push_back({sample(i, j + 1), sample(i + 1, j), sample(i + 1, j + 1)});
-      } else {
-        L.patches.push_back({sample(i, j), sample(i + 1, j), sample(i + 1, j + 1)});
-        L.patches.push_back({sample(i, j), sample(i + 1, j + 1), sample(i, j + 1)});
-      }
-    }
-  }
+  addTriangleCells(L.patches, cols - 1, rows - 1, sample);
   return L;
 }
 
@@ -80,17 +91,7 @@ SampledLattice triLatticeOnTorus(int n, int m, int k, double R, double r) {
   for (int j = 0; j < m; ++j) {
     for (int i = 0; i < n; ++i) L.samples.push_back(((2 * i + j % 2) * k % major) * minor + j * k);
   }
-  for (int j = 0; j < m; ++j) {
-    for (int i = 0; i < n; ++i) {
-      if (j % 2 == 0) {
-        L.patches.push_back({sample(i, j), sample(i + 1, j), sample(i, j + 1)});
-        L.patches.push_back({sample(i, j + 1), sample(i + 1, j), sample(i + 1, j + 1)});
-      } else {
-        L.patches.push_back({sample(i, j), sample(i + 1, j), sample(i + 1, j + 1)});
-        L.patches.push_back({sample(i, j), sample(i + 1, j + 1), sample(i, j + 1)});
-      }
-    }
-  }
+  addTriangleCells(L.patches, n, m, sample);
   return L;
 }
 

@@ -108,6 +108,15 @@ LoadedMesh loadMesh(const std::string& path, const MeshBuildOptions& options) {
           built.inputVertexCount};
 }
 
+std::vector<int> inputFaceIds(const LoadedMesh& mesh, const std::vector<int>& faces) {
+  std::vector<int> out;
+  out.reserve(faces.size());
+  for (const int f : faces) out.push_back(mesh.inputFace[static_cast<std::size_t>(f)]);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 namespace {
 
 void putNumber(std::ostream& out, double x) {

@@ -41,6 +41,10 @@ struct LoadedMesh {
 /// error finding in the message) when the file cannot give a valid mesh.
 [[nodiscard]] LoadedMesh loadMesh(const std::string& path, const MeshBuildOptions& options = {});
 
+/// The file's face (polygon) ids of the given mesh faces, sorted and without repeats (a polygon
+/// triangulated on reading covers several mesh faces).
+[[nodiscard]] std::vector<int> inputFaceIds(const LoadedMesh& mesh, const std::vector<int>& faces);
+
 /// An RGB colour, 0–255 per channel.
 using Rgb = std::array<std::uint8_t, 3>;
 

@@ -101,11 +101,11 @@ CandidateCurveSet computeCandidateCurves(const Mesh& mesh, const std::vector<int
         c.endA = boundaryEnd(mesh, g, bv.front(), bv[1]);
         c.endB = boundaryEnd(mesh, g, bv.back(), bv[bv.size() - 2]);
       } else {
-        if (g.hasTie(v)) {
+        GeodesicPath path = g.pathTo(v);  // path.tie: GeodesicPropagator::hasTie(v)
+        if (path.tie) {
           ++slot.ties;
           continue;
         }
-        GeodesicPath path = g.pathTo(v);
         c.length = path.length;
         c.endA = path.source;
         c.endB = path.target;

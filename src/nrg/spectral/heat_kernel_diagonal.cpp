@@ -6,11 +6,11 @@
 
 #include "nrg/core/errors.h"
 #include "nrg/mesh/geometry.h"
+#include "nrg/mesh/point_kd_tree.h"
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <Eigen/SparseCore>
-#include <nanoflann.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -22,22 +22,11 @@ namespace nrg {
 
 namespace {
 
-struct Cloud {
-  const Positions& V;
-  [[nodiscard]] std::size_t kdtree_get_point_count() const { return static_cast<std::size_t>(V.rows()); }
-  [[nodiscard]] double kdtree_get_pt(std::size_t i, std::size_t d) const {
-    return V(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(d));
-  }
-  template <class Box>
-  bool kdtree_get_bbox(Box& /*box*/) const {
-    return false;
-  }
-};
-
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 3, std::size_t>;
+using detail::PositionCloud;
+using detail::PositionTree;
 
 /// Greedy colouring: vertices of one colour are more than `radius` apart.
-std::vector<int> colourByDistance(const Positions& V, const Tree& tree, double radius, int& colours) {
+std::vector<int> colourByDistance(const Positions& V, const PositionTree& tree, double radius, int& colours) {
   const auto n = static_cast<std::size_t>(V.rows());
   std::vector<int> colour(n, -1);
   std::vector<std::pair<std::size_t, double>> near;
@@ -111,8 +100,8 @@ HeatKernelDiagonal computeHeatKernelDiagonal(const Mesh& mesh, const std::vector
   I.setIdentity();
   B -= I;
 
-  const Cloud cloud{mesh.V()};
-  Tree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  const PositionCloud cloud{mesh.V()};
+  PositionTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   tree.buildIndex();
 
   const double edge = meanEdgeLength(mesh);

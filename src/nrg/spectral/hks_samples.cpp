@@ -6,10 +6,9 @@
 #include "nrg/core/errors.h"
 #include "nrg/geodesic/geodesic_batch.h"
 #include "nrg/mesh/geometry.h"
+#include "nrg/mesh/point_kd_tree.h"
 #include "nrg/spectral/heat_kernel_diagonal.h"
 #include "nrg/spectral/heat_kernel_signature.h"
-
-#include <nanoflann.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -20,20 +19,6 @@
 namespace nrg {
 
 namespace {
-
-struct SampleCloud {
-  const Positions& P;
-  [[nodiscard]] std::size_t kdtree_get_point_count() const { return static_cast<std::size_t>(P.rows()); }
-  [[nodiscard]] double kdtree_get_pt(std::size_t i, std::size_t d) const {
-    return P(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(d));
-  }
-  template <class Box>
-  bool kdtree_get_bbox(Box& /*box*/) const {
-    return false;
-  }
-};
-using SampleTree =
-    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, SampleCloud>, SampleCloud, 3, std::size_t>;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -102,8 +87,8 @@ double estimateSampleSpacing(const Mesh& mesh, const std::vector<int>& samples, 
   if (samples.size() < 2) return 0;
   Positions P(static_cast<Eigen::Index>(samples.size()), 3);
   for (std::size_t i = 0; i < samples.size(); ++i) P.row(static_cast<Eigen::Index>(i)) = mesh.V().row(samples[i]);
-  const SampleCloud cloud{P};
-  SampleTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  const detail::PositionCloud cloud{P};
+  detail::PositionTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   tree.buildIndex();
   std::vector<double> nearest;
   for (Eigen::Index i = 0; i < P.rows(); ++i) {

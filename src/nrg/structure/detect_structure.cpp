@@ -289,13 +289,11 @@ StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
       std::vector<SurfacePoint> sources;
       for (const int v : out.locationPoints) sources.push_back(SurfacePoint::atVertex(v));
       const ExactGeodesicResult near = computeExactGeodesic(mesh, sources, {.maxDistance = o.neighbourFactor * mean});
-      std::vector<char> isActive(static_cast<std::size_t>(mesh.numVertices()), 0);
-      for (const int v : next) isActive[static_cast<std::size_t>(v)] = 1;
-      for (const int v : pool) {
-        if (!isActive[static_cast<std::size_t>(v)] && std::isfinite(near.distance[v]) && !covered(v) &&
-            std::find(active.begin(), active.end(), v) == active.end()) {
+      std::vector<char> wasActive(static_cast<std::size_t>(mesh.numVertices()), 0);
+      for (const int v : active) wasActive[static_cast<std::size_t>(v)] = 1;
+      for (const int v : pool) {  // pruned samples stay out: they were active
+        if (!wasActive[static_cast<std::size_t>(v)] && std::isfinite(near.distance[v]) && !covered(v))
           next.push_back(v);
-        }
       }
     }
     std::sort(next.begin(), next.end(), [&](int a, int b) {

@@ -12,15 +12,6 @@ namespace nrg {
 
 namespace {
 
-std::vector<int> inputFaces(const LoadedMesh& m, const std::vector<int>& faces) {
-  std::vector<int> out;
-  out.reserve(faces.size());
-  for (const int f : faces) out.push_back(m.inputFace[static_cast<std::size_t>(f)]);
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
-  return out;
-}
-
 std::string number(double x) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.9g", x);
@@ -81,7 +72,7 @@ nlohmann::json structureToJson(const StructureResult& r, const LoadedMesh& m, co
                        {"pattern", p.pattern == PatchPattern::Triangle ? "tri" : "quad"},
                        {"corners", std::move(corners)},
                        {"curves", p.curves},
-                       {"faces", inputFaces(m, p.faces)},
+                       {"faces", inputFaceIds(m, p.faces)},
                        {"score", p.score},
                        {"area", p.area},
                        {"corner_angles", p.cornerAngles}});

@@ -136,6 +136,10 @@ TEST(Validation, GarbageInEveryFormat) {
   EXPECT_TRUE(has(loadError<InvalidInputError>("a.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty flot x\n"),
                   "unknown property type"));
   EXPECT_THROW((void)loadMesh("mesh.xyz"), InvalidInputError);
+  // CGAL reads a colour for every COFF face after the first coloured one (a fuzzer crash).
+  const std::string coff = "COFF\n4 2 0\n0 0 0 9\n1 0 0 9\n1 1 0 9\n0 1 0 9\n";
+  EXPECT_TRUE(has(loadError<InvalidInputError>("a.off", coff + "3 0 1 2 1 2 3\n3 0 2 3\n"), "needs colour values"));
+  EXPECT_EQ(parsePolygonSoup(coff + "3 0 1 2\n3 0 2 3 1 2 3\n", MeshFormat::Off, "a.off").polygons.size(), 2U);
 }
 
 TEST(Validation, NonFiniteCoordinates) {

@@ -234,9 +234,13 @@ FileCheck checkOff(std::string_view bytes) {
     }
     layout = n;
     if (auto bad = checkCoordinates(l, 0, v)) return *bad;
+    // Geomview's order (which CGAL follows): coordinates, normal, colour, texture coordinates.
+    const std::size_t colourStart = 3 + (normal ? 3 : 0);
+    const std::size_t colourEnd = colourStart + (n - base);
     for (std::size_t k = 3; k < n; ++k) {
       double x = 0;
-      if (parseDouble(l.tokens[k], x) != Num::Ok || (colour && k >= base && (x < 0 || x > 255))) {
+      const bool isColour = k >= colourStart && k < colourEnd;
+      if (parseDouble(l.tokens[k], x) != Num::Ok || (isColour && (x < 0 || x > 255))) {
         if (cut && k + 1 == n)
           return fail(FileProblem::Truncated, lineRef(l) + ": the file ends inside vertex " + std::to_string(v));
         return fail(FileProblem::Garbage,
@@ -244,6 +248,9 @@ FileCheck checkOff(std::string_view bytes) {
       }
     }
   }
+  // In a COFF file CGAL's scanner reads a colour for every face after the first coloured one, so
+  // from that face on each face must carry colour values.
+  std::int64_t firstColouredFace = -1;
   for (std::int64_t f = 0; f < nf; ++f) {
     if (!reader.nextNonEmpty(l, true)) {
       return fail(FileProblem::Truncated,
@@ -266,6 +273,14 @@ FileCheck checkOff(std::string_view bytes) {
       return fail(FileProblem::Garbage, lineRef(l) + ": face " + std::to_string(f) + " declares " + std::to_string(n) +
                                             " corners but the line has " + std::to_string(given) +
                                             " values (corners plus 0, 1, 3 or 4 colour values)");
+    }
+    if (colour && extra > 0 && firstColouredFace < 0) firstColouredFace = f;
+    if (colour && extra == 0 && firstColouredFace >= 0) {
+      if (cut) return fail(FileProblem::Truncated, lineRef(l) + ": the file ends inside face " + std::to_string(f));
+      return fail(FileProblem::Garbage, lineRef(l) + ": face " + std::to_string(f) +
+                                            " has no colour values, but face " + std::to_string(firstColouredFace) +
+                                            " has; in a " + std::string(magic) +
+                                            " file every face after the first coloured one needs colour values");
     }
     for (std::int64_t k = 1; k <= given; ++k) {
       const std::string_view t = l.tokens[static_cast<std::size_t>(k)];
@@ -480,7 +495,7 @@ bool readBinary(std::string_view bytes, std::size_t& pos, PlyType t, bool bigEnd
 FileCheck checkPly(std::string_view bytes) {
   LineReader reader(bytes);
   Line l;
-  if (!reader.next(l, false) || l.tokens.empty() || l.tokens[0] != "ply") {
+  if (!reader.next(l, false) || l.tokens.size() != 1 || l.tokens[0] != "ply") {
     return fail(FileProblem::Garbage, "line 1: expected the keyword 'ply'; this is not a PLY file");
   }
   enum class Enc { Ascii, Little, Big } enc = Enc::Ascii;
@@ -489,6 +504,9 @@ FileCheck checkPly(std::string_view bytes) {
   while (reader.next(l, false)) {
     if (l.binary) return fail(FileProblem::Garbage, lineRef(l) + ": binary data inside the PLY header");
     if (l.last && !l.endsNewline) return fail(FileProblem::Truncated, "the file ends inside the PLY header");
+    // CGAL takes line 2 for the format line, whatever it holds.
+    if (l.number == 2 && (l.tokens.empty() || l.tokens[0] != "format"))
+      return fail(FileProblem::Garbage, "line 2: expected the PLY format line (e.g. 'format ascii 1.0')");
     if (l.tokens.empty()) continue;
     const std::string_view key = l.tokens[0];
     if (key == "end_header") {
@@ -497,7 +515,11 @@ FileCheck checkPly(std::string_view bytes) {
     }
     if (key == "comment" || key == "obj_info") continue;
     if (key == "format") {
-      if (l.tokens.size() < 3) return fail(FileProblem::Garbage, lineRef(l) + ": incomplete format line");
+      if (l.tokens.size() != 3) return fail(FileProblem::Garbage, lineRef(l) + ": malformed format line");
+      if (haveFormat) return fail(FileProblem::Garbage, lineRef(l) + ": a second format line");
+      if (l.tokens[2] != "1.0") {
+        return fail(FileProblem::Garbage, lineRef(l) + ": unsupported PLY version " + quoted(l.tokens[2]) + " (1.0 is)");
+      }
       if (l.tokens[1] == "ascii")
         enc = Enc::Ascii;
       else if (l.tokens[1] == "binary_little_endian")
@@ -509,7 +531,7 @@ FileCheck checkPly(std::string_view bytes) {
       haveFormat = true;
     } else if (key == "element") {
       PlyElement e;
-      if (l.tokens.size() < 3 || !parseInt(l.tokens[2], e.count) || e.count < 0) {
+      if (l.tokens.size() != 3 || !parseInt(l.tokens[2], e.count) || e.count < 0) {
         return fail(FileProblem::Garbage, lineRef(l) + ": malformed element line");
       }
       e.name = std::string(l.tokens[1]);
@@ -557,6 +579,11 @@ FileCheck checkPly(std::string_view bytes) {
                       "the '" + e.name + "' element declares the property '" + e.properties[a].name + "' twice");
         }
       }
+    }
+    if (e.properties.empty() && e.count > 0) {
+      // Records of no bytes: a huge count would make any reader spin without consuming input.
+      return fail(FileProblem::Garbage, "the PLY element '" + e.name + "' declares " + std::to_string(e.count) +
+                                            " records but no properties");
     }
     if (e.name == "vertex") {
       for (const char* axis : {"x", "y", "z"}) {
@@ -654,6 +681,11 @@ FileCheck checkPly(std::string_view bytes) {
               return indexError(r, x, lineRef(l) + ": ");
             }
           }
+        }
+        // CGAL reads tokens, not lines: values left over would shift every later record.
+        if (t != l.tokens.size()) {
+          return fail(FileProblem::Garbage, lineRef(l) + ": '" + e.name + "' record " + std::to_string(r) +
+                                                " has more values than the header declares");
         }
       }
     }

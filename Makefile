@@ -48,7 +48,7 @@ test-asan:
 
 test-fuzz:
 	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNRG_BUILD_FUZZ=ON \
-	  -DNRG_BUILD_TESTS=OFF -DNRG_BUILD_BENCH=OFF -DNRG_FUZZ_SECONDS=$(FUZZ_SECONDS) $(CMAKE_FLAGS)
+	  -DNRG_BUILD_TESTS=OFF -DNRG_BUILD_BENCH=OFF -DNRG_BUILD_VIEWER=OFF -DNRG_FUZZ_SECONDS=$(FUZZ_SECONDS) $(CMAKE_FLAGS)
 	cmake --build $(FUZZ_DIR) -j $(JOBS)
 	ctest --test-dir $(FUZZ_DIR) --output-on-failure -j $(JOBS)
 

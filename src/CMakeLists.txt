@@ -32,8 +32,13 @@ add_library(nrg STATIC
   nrg/spectral/laplacian.cpp
   nrg/structure/detect_structure.cpp
   nrg/structure/structure_output.cpp
+  nrg/view/structure_view.cpp
+  ${NRG_VIEWER_PAGE_SOURCE}
 )
 add_library(nrg::nrg ALIAS nrg)
+if(TARGET nrg_viewer_page)
+  add_dependencies(nrg nrg_viewer_page)
+endif()
 target_include_directories(nrg PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nrg
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json

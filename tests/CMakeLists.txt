@@ -61,3 +61,13 @@ nrg_add_test_suite(test_spectral
 nrg_add_test_suite(test_cli cli/cli_test.cpp)
 target_compile_definitions(test_cli PRIVATE NRG_CLI="$<TARGET_FILE:nrg_cli>")
 add_dependencies(test_cli nrg_cli)
+
+# The viewer page in headless Chromium (viewer/test/viewer_test.mjs). Not in the sanitizer tree:
+# it tests the page, and the CLI tests already run nrg view there.
+if(NRG_BUILD_VIEWER AND NOT NRG_SANITIZE)
+  add_test(NAME viewer_browser
+           COMMAND ${NRG_NODE} ${NRG_VIEWER_WORK_DIR}/test/viewer_test.mjs --nrg $<TARGET_FILE:nrg_cli>
+                   --work ${PROJECT_BINARY_DIR}/viewer-test --artifacts ${PROJECT_BINARY_DIR}/test-artifacts
+                   --data ${NRG_DATA_DIR})
+  set_tests_properties(viewer_browser PROPERTIES SKIP_RETURN_CODE 77 LABELS viewer TIMEOUT 600)
+endif()

@@ -7,6 +7,7 @@
 #include "nrg/mesh/procedural_shapes.h"
 #include "nrg/mesh/vertex_list_file.h"
 #include "nrg/structure/structure_output.h"
+#include "nrg/view/structure_view.h"
 
 #include <nlohmann/json.hpp>
 
@@ -75,7 +76,13 @@ int runDetect(DetectSettings s, const GlobalOptions& g) {
                                      {"lambda_c", s.options.program.lambdaC}};
   if (!s.out.empty()) {
     writeStructureFiles(s.out, r, m, parameters);
-    console.note("wrote structure.json, structure.ply, curves.ply and samples.ply to " + s.out);
+    if (structureViewAvailable()) {
+      (void)writeStructureView(s.out);
+      console.note("wrote structure.json, structure.ply, curves.ply, samples.ply and view.html to " + s.out);
+    } else {
+      console.note("wrote structure.json, structure.ply, curves.ply and samples.ply to " + s.out +
+                   " (no view.html: this nrg was built without the viewer)");
+    }
   }
   if (!s.exportLp.empty()) {
     for (const auto& [pattern, program] : r.programs) {
@@ -148,7 +155,8 @@ void registerDetect(CLI::App& app, const GlobalOptions& global, Command* selecte
                                                                                {"complete", SelectionMode::Complete}},
                                           CLI::ignore_case))
       ->option_text("partial|complete");
-  sub->add_option("--out", s->out, "Write structure.json, structure.ply, curves.ply and samples.ply into this folder");
+  sub->add_option("--out", s->out,
+                  "Write structure.json, structure.ply, curves.ply, samples.ply and view.html into this folder");
   sub->add_flag("--json", s->json, "Print the summary as JSON instead of text");
   sub->add_flag("--exact", s->options.solve.exact,
                 "Also solve the integer program exactly with Cbc and use its answer");

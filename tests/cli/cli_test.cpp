@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -210,11 +211,63 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   }
   // The coloured mesh reads back with the input's size.
   EXPECT_EQ(loadMesh(out + "/structure.ply").mesh.numFaces(), j["mesh"]["faces"].get<int>());
+  EXPECT_NE(readFileBytes(out + "/structure.ply").find("property int input_face"), std::string::npos);
+
+  // view.html: written by detect --out, self-contained, with the structure embedded.
+  const std::string page = readFileBytes(out + "/view.html");
+  EXPECT_GT(page.size(), 100000u);  // three.js is inlined
+  for (const char* id : {"id=\"nrg-structure\"", "id=\"nrg-structure-ply\"", "id=\"nrg-samples-ply\""}) {
+    EXPECT_NE(page.find(id), std::string::npos) << id;
+  }
+  for (const char* remote : {"src=\"http", "href=\"http", "import(\"http"}) {
+    EXPECT_EQ(page.find(remote), std::string::npos) << remote;
+  }
+  const auto start = page.find('>', page.find("id=\"nrg-structure\"")) + 1;
+  EXPECT_EQ(nlohmann::json::parse(page.substr(start, page.find("</script>", start) - start)), j);
   // Bad samples: exit 2.
   const std::string mesh = dir.file("t.off"), bad = dir.file("bad.txt");
   writeMesh(mesh, makeTorus(24, 12));
   writeTextFileAtomically(bad, "1\n2\n100000\n");
   EXPECT_EQ(run("detect " + mesh + " --samples " + bad).code, 2);
+}
+
+TEST(Cli, ViewWritesThePageAndRejectsFoldersWithoutAStructure) {
+  test::TempDir dir;
+  const std::string out = dir.file("demo");
+  ASSERT_EQ(run("--quiet detect --out " + out).code, 0);
+  std::remove((out + "/view.html").c_str());
+  std::remove((out + "/samples.ply").c_str());
+  const CliRun r = run("view " + out + " --title 'a <demo>'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("view.html"), std::string::npos);
+  EXPECT_NE(r.err.find("no samples.ply"), std::string::npos);
+  const std::string page = readFileBytes(out + "/view.html");
+  EXPECT_NE(page.find("<title>nrg structure: a &lt;demo&gt;</title>"), std::string::npos);
+  EXPECT_EQ(page.find("id=\"nrg-samples-ply\""), std::string::npos);
+
+  // Texels, when present, are embedded; a malformed texels.json is bad input.
+  writeTextFileAtomically(out + "/texels.json", R"({"texels": [{"id": 0, "faces": [0, 1, 2]}]})");
+  ASSERT_EQ(run("view " + out).code, 0);
+  EXPECT_NE(readFileBytes(out + "/view.html").find("id=\"nrg-texels\""), std::string::npos);
+  writeTextFileAtomically(out + "/texels.json", R"({"texel": []})");
+  const CliRun badTexels = run("view " + out);
+  EXPECT_EQ(badTexels.code, 2);
+  EXPECT_NE(badTexels.err.find("'texels'"), std::string::npos) << badTexels.err;
+
+  const CliRun missing = run("view " + dir.file("nowhere"));
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("no such folder"), std::string::npos) << missing.err;
+  const std::string empty = dir.file("empty");
+  std::filesystem::create_directories(empty);
+  const CliRun noStructure = run("view " + empty);
+  EXPECT_EQ(noStructure.code, 2);
+  EXPECT_NE(noStructure.err.find("nrg detect"), std::string::npos) << noStructure.err;
+  writeTextFileAtomically(empty + "/structure.json", "{not json");
+  writeTextFileAtomically(empty + "/structure.ply", "ply\n");
+  const CliRun badJson = run("view " + empty);
+  EXPECT_EQ(badJson.code, 2);
+  EXPECT_NE(badJson.err.find("not valid JSON"), std::string::npos) << badJson.err;
+  EXPECT_FALSE(std::filesystem::exists(empty + "/view.html"));
 }
 
 TEST(Cli, GeodesicDistancesAndPaths) {

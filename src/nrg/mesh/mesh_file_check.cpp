@@ -518,7 +518,8 @@ FileCheck checkPly(std::string_view bytes) {
       if (l.tokens.size() != 3) return fail(FileProblem::Garbage, lineRef(l) + ": malformed format line");
       if (haveFormat) return fail(FileProblem::Garbage, lineRef(l) + ": a second format line");
       if (l.tokens[2] != "1.0") {
-        return fail(FileProblem::Garbage, lineRef(l) + ": unsupported PLY version " + quoted(l.tokens[2]) + " (1.0 is)");
+        return fail(FileProblem::Garbage,
+                    lineRef(l) + ": unsupported PLY version " + quoted(l.tokens[2]) + " (1.0 is)");
       }
       if (l.tokens[1] == "ascii")
         enc = Enc::Ascii;

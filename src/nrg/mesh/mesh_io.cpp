@@ -162,12 +162,13 @@ void writeOff(std::ostream& out, const Positions& V, const Faces& F) {
 }
 
 void writePly(std::ostream& out, const Positions& V, const Faces& F, const MeshWriteOptions& o) {
-  const bool vc = !o.vertexColors.empty(), fc = !o.faceColors.empty();
+  const bool vc = !o.vertexColors.empty(), fc = !o.faceColors.empty(), fl = !o.faceLabels.empty();
   out << "ply\nformat " << (o.binary ? "binary_little_endian" : "ascii") << " 1.0\ncomment written by nrg\n";
   out << "element vertex " << V.rows() << "\nproperty double x\nproperty double y\nproperty double z\n";
   if (vc) out << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   out << "element face " << F.rows() << "\nproperty list uchar int vertex_indices\n";
   if (fc) out << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+  if (fl) out << "property int " << o.faceLabelName << '\n';
   out << "end_header\n";
   for (Eigen::Index v = 0; v < V.rows(); ++v) {
     const auto c = vc ? o.vertexColors[static_cast<std::size_t>(v)] : Rgb{};
@@ -190,9 +191,11 @@ void writePly(std::ostream& out, const Positions& V, const Faces& F, const MeshW
       putBinary<std::uint8_t>(out, 3);
       for (int k = 0; k < 3; ++k) putBinary<std::int32_t>(out, F(f, k));
       if (fc) out.write(reinterpret_cast<const char*>(c.data()), 3);
+      if (fl) putBinary<std::int32_t>(out, o.faceLabels[static_cast<std::size_t>(f)]);
     } else {
       out << "3 " << F(f, 0) << ' ' << F(f, 1) << ' ' << F(f, 2);
       if (fc) out << ' ' << int{c[0]} << ' ' << int{c[1]} << ' ' << int{c[2]};
+      if (fl) out << ' ' << o.faceLabels[static_cast<std::size_t>(f)];
       out << '\n';
     }
   }
@@ -211,8 +214,20 @@ void writeMesh(const std::string& path, const Positions& V, const Faces& F, cons
     throw InvalidInputError("writeMesh: " + std::to_string(options.faceColors.size()) + " face colours for " +
                             std::to_string(F.rows()) + " faces");
   }
-  if (format != MeshFormat::Ply && (!options.vertexColors.empty() || !options.faceColors.empty())) {
-    throw InvalidInputError(path + ": colours can only be written to .ply files");
+  if (!options.faceLabels.empty() && static_cast<Eigen::Index>(options.faceLabels.size()) != F.rows()) {
+    throw InvalidInputError("writeMesh: " + std::to_string(options.faceLabels.size()) + " face labels for " +
+                            std::to_string(F.rows()) + " faces");
+  }
+  const bool validName = !options.faceLabelName.empty() &&
+                         std::all_of(options.faceLabelName.begin(), options.faceLabelName.end(),
+                                     [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+  if (!options.faceLabels.empty() && !validName) {
+    throw InvalidInputError("writeMesh: the face label property name '" + options.faceLabelName +
+                            "' is not a PLY name (letters, digits, _)");
+  }
+  if (format != MeshFormat::Ply &&
+      (!options.vertexColors.empty() || !options.faceColors.empty() || !options.faceLabels.empty())) {
+    throw InvalidInputError(path + ": colours and face labels can only be written to .ply files");
   }
   writeFileAtomically(
       path,

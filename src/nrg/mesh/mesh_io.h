@@ -52,7 +52,10 @@ using Rgb = std::array<std::uint8_t, 3>;
 struct MeshWriteOptions {
   std::vector<Rgb> vertexColors;  ///< empty, or one per vertex (PLY only)
   std::vector<Rgb> faceColors;    ///< empty, or one per face (PLY only)
-  bool binary = true;             ///< PLY: binary little-endian (true) or ASCII
+  /// Empty, or one integer per face, written as the int face property faceLabelName (PLY only).
+  std::vector<int> faceLabels;
+  std::string faceLabelName = "label";  ///< PLY property name of faceLabels
+  bool binary = true;                   ///< PLY: binary little-endian (true) or ASCII
 };
 
 /// Writes positions and triangles in the format of the path's extension (obj, ply, off),

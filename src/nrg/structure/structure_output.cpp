@@ -117,6 +117,8 @@ void writeStructureFiles(const std::string& dir, const StructureResult& r, const
     for (const int f : r.patches[i].faces)
       wo.faceColors[static_cast<std::size_t>(f)] = patchColour(static_cast<int>(i));
   }
+  wo.faceLabels = m.inputFace;  // the input face id of each face, so input ids map back to these faces
+  wo.faceLabelName = "input_face";
   writeMesh((d / "structure.ply").string(), m.mesh, wo);
 
   // Curves as polylines: ASCII PLY with vertex and edge elements.

@@ -1,0 +1,334 @@
+// The nrg structure viewer: the mesh of structure.ply with orbit controls, and layers for the
+// samples (active and inactive, as in Fig. 6 of Huang, Guibas & Mitra 2014), the curves, the
+// patches (by patch or by score), the location points and, when present, the texels.
+// All data is embedded in the page by `nrg view`; nothing is fetched.
+import * as THREE from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { parsePly } from './ply.js';
+
+const GREY = [0.78, 0.78, 0.78];
+const ACTIVE = [220 / 255, 30 / 255, 30 / 255];
+const INACTIVE = [150 / 255, 150 / 255, 150 / 255];
+
+function embedded(id) {
+  const el = document.getElementById(id);
+  return el ? el.textContent.trim() : '';
+}
+
+function embeddedJson(id) {
+  const text = embedded(id);
+  return text && text !== 'null' ? JSON.parse(text) : null;
+}
+
+function embeddedBytes(id) {
+  const text = embedded(id);
+  if (!text) return null;
+  const bin = atob(text);
+  const out = new Uint8Array(bin.length);
+  for (let i = 0; i < bin.length; ++i) out[i] = bin.charCodeAt(i);
+  return out;
+}
+
+/** The colour of patch i: golden-angle hues, as structure.ply's face colours. */
+function patchColour(i) {
+  const h = ((0.618033988749895 * i) % 1) * 6;
+  const s = 0.65, v = 0.95, c = v * s, x = c * (1 - Math.abs((h % 2) - 1)), m = v - c;
+  const table = [[c, x, 0], [x, c, 0], [0, c, x], [0, x, c], [x, 0, c], [c, 0, x]];
+  return table[Math.min(5, Math.floor(h))].map((t) => t + m);
+}
+
+/** A cool-to-warm ramp over t in [0, 1]: low scores blue, high scores red. */
+function scoreColour(t) {
+  const u = Math.min(1, Math.max(0, t));
+  const lo = [0.23, 0.3, 0.75], mid = [0.87, 0.87, 0.87], hi = [0.71, 0.02, 0.15];
+  const [a, b, s] = u < 0.5 ? [lo, mid, 2 * u] : [mid, hi, 2 * u - 1];
+  return a.map((x, k) => x + (b[k] - x) * s);
+}
+
+function buildSurface(ply) {
+  const vert = ply.elements.vertex, face = ply.elements.face;
+  if (!vert || !face) throw new Error('structure.ply has no vertex or face element');
+  const { x, y, z } = vert.properties;
+  const list = face.properties.vertex_indices || face.properties.vertex_index;
+  if (!x || !y || !z || !list) throw new Error('structure.ply lacks x, y, z or vertex_indices');
+  const triangles = [];
+  const faceOfTriangle = [];
+  for (let f = 0; f < face.count; ++f) {
+    const a = list.offsets[f], b = list.offsets[f + 1];
+    for (let k = a + 1; k + 1 < b; ++k) {
+      triangles.push(list.values[a], list.values[k], list.values[k + 1]);
+      faceOfTriangle.push(f);
+    }
+  }
+  const nt = faceOfTriangle.length;
+  const pos = new Float32Array(9 * nt);
+  for (let i = 0; i < 3 * nt; ++i) {
+    const v = triangles[i];
+    pos[3 * i] = x[v];
+    pos[3 * i + 1] = y[v];
+    pos[3 * i + 2] = z[v];
+  }
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.BufferAttribute(pos, 3));
+  g.setAttribute('color', new THREE.BufferAttribute(new Float32Array(9 * nt).fill(GREY[0]), 3));
+  g.computeVertexNormals();
+  g.computeBoundingSphere();
+  // The input face id of each file face (structure.ply's input_face), else the identity.
+  const inputFace = face.properties.input_face;
+  return { geometry: g, faceOfTriangle, faceCount: face.count, inputFace, positions: { x, y, z } };
+}
+
+function meanEdgeLength(surface) {
+  const p = surface.geometry.getAttribute('position').array;
+  let sum = 0, n = 0;
+  for (let t = 0; t < p.length / 9 && n < 30000; ++t, ++n) {
+    sum += Math.hypot(p[9 * t] - p[9 * t + 3], p[9 * t + 1] - p[9 * t + 4], p[9 * t + 2] - p[9 * t + 5]);
+  }
+  return n ? sum / n : 1;
+}
+
+class Viewer {
+  constructor() {
+    this.structure = embeddedJson('nrg-structure');
+    this.texels = embeddedJson('nrg-texels');
+    const meshBytes = embeddedBytes('nrg-structure-ply');
+    if (!this.structure || !meshBytes) throw new Error('the page holds no structure data; write it with `nrg view DIR`');
+    this.surface = buildSurface(parsePly(meshBytes));
+    const sampleBytes = embeddedBytes('nrg-samples-ply');
+    this.samplesPly = sampleBytes ? parsePly(sampleBytes) : null;
+
+    this.canvas = document.getElementById('view');
+    this.renderer = new THREE.WebGLRenderer({ canvas: this.canvas, antialias: true, preserveDrawingBuffer: true });
+    this.renderer.setPixelRatio(window.devicePixelRatio || 1);
+    this.scene = new THREE.Scene();
+    this.scene.background = new THREE.Color(0xf4f4f2);
+    this.camera = new THREE.PerspectiveCamera(40, 1, 1e-3, 1e3);
+    this.scene.add(new THREE.HemisphereLight(0xffffff, 0x555560, 1.6));
+    this.light = new THREE.DirectionalLight(0xffffff, 1.6);
+    this.camera.add(this.light);
+    this.light.position.set(0.3, 0.6, 1);
+    this.scene.add(this.camera);
+
+    this.edge = meanEdgeLength(this.surface);
+    const spacing = this.structure.parameters && this.structure.parameters.spacing;
+    this.markerRadius = spacing > 0 ? 0.1 * spacing : 2 * this.edge;
+
+    this.inputToFaces = this.mapInputFaces();
+    this.layers = {};
+    this.material = new THREE.MeshLambertMaterial({
+      vertexColors: true, side: THREE.DoubleSide, polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1,
+    });
+    this.layers.surface = new THREE.Mesh(this.surface.geometry, this.material);
+    this.layers.curves = this.buildCurves();
+    this.layers.samples = this.buildSamples();
+    this.layers.locations = this.buildLocations();
+    for (const obj of Object.values(this.layers)) if (obj) this.scene.add(obj);
+    this.colouring = 'patch';
+    this.patchesOn = true;
+    this.texelsOn = false;
+    this.recolour();
+
+    this.controls = new OrbitControls(this.camera, this.canvas);
+    this.controls.addEventListener('change', () => this.render());
+    this.frame();
+    window.addEventListener('resize', () => this.resize());
+    this.resize();
+  }
+
+  /** File faces of structure.ply for each input face id of structure.json. */
+  mapInputFaces() {
+    const map = new Map();
+    const s = this.surface;
+    for (let f = 0; f < s.faceCount; ++f) {
+      const id = s.inputFace ? s.inputFace[f] : f;
+      if (!map.has(id)) map.set(id, []);
+      map.get(id).push(f);
+    }
+    return map;
+  }
+
+  /** Colours the surface: patches (by patch or score), texels, or plain grey. */
+  recolour() {
+    const colour = new Float32Array(this.surface.faceCount * 3);
+    for (let f = 0; f < this.surface.faceCount; ++f) colour.set(GREY, 3 * f);
+    const paint = (inputFaces, rgb) => {
+      for (const id of inputFaces) for (const f of this.inputToFaces.get(id) || []) colour.set(rgb, 3 * f);
+    };
+    if (this.texelsOn && this.texels) {
+      (this.texels.texels || []).forEach((t, i) => paint(t.faces || [], patchColour(i)));
+    } else if (this.patchesOn) {
+      const patches = this.structure.patches || [];
+      const scores = patches.map((p) => p.score);
+      const lo = Math.min(...scores), hi = Math.max(...scores);
+      patches.forEach((p, i) => {
+        const rgb = this.colouring === 'score' ? scoreColour(hi > lo ? (p.score - lo) / (hi - lo) : 1) : patchColour(i);
+        paint(p.faces || [], rgb);
+      });
+    }
+    const attr = this.surface.geometry.getAttribute('color');
+    const tri = this.surface.faceOfTriangle;
+    for (let t = 0; t < tri.length; ++t) {
+      const f = tri[t];
+      for (let k = 0; k < 3; ++k) attr.array.set(colour.subarray(3 * f, 3 * f + 3), 9 * t + 3 * k);
+    }
+    attr.needsUpdate = true;
+  }
+
+  buildCurves() {
+    const pts = [];
+    for (const c of this.structure.curves || []) {
+      for (let k = 0; k + 1 < c.points.length; ++k) pts.push(...c.points[k], ...c.points[k + 1]);
+    }
+    if (!pts.length) return null;
+    const g = new THREE.BufferGeometry();
+    g.setAttribute('position', new THREE.BufferAttribute(new Float32Array(pts), 3));
+    return new THREE.LineSegments(g, new THREE.LineBasicMaterial({ color: 0x14206e }));
+  }
+
+  spheres(centres, colours, radius) {
+    if (!centres.length) return null;
+    const mesh = new THREE.InstancedMesh(new THREE.SphereGeometry(radius, 12, 8), new THREE.MeshLambertMaterial(), centres.length);
+    const m = new THREE.Matrix4();
+    centres.forEach((c, i) => {
+      mesh.setMatrixAt(i, m.makeTranslation(c[0], c[1], c[2]));
+      mesh.setColorAt(i, new THREE.Color(...colours[i]));
+    });
+    return mesh;
+  }
+
+  buildSamples() {
+    const ply = this.samplesPly;
+    if (!ply || !ply.elements.vertex) return null;
+    const v = ply.elements.vertex.properties;
+    const active = new Set((this.structure.samples && this.structure.samples.active) || []);
+    const centres = [], colours = [];
+    for (let i = 0; i < ply.elements.vertex.count; ++i) {
+      centres.push([v.x[i], v.y[i], v.z[i]]);
+      colours.push(active.has(v.input_vertex ? v.input_vertex[i] : -1) ? ACTIVE : INACTIVE);
+    }
+    return this.spheres(centres, colours, this.markerRadius);
+  }
+
+  buildLocations() {
+    const points = this.structure.location_points || [];
+    const gold = [0.95, 0.72, 0.1];
+    return this.spheres(points.map((p) => p.position), points.map(() => gold), 1.6 * this.markerRadius);
+  }
+
+  /** Shows or hides a layer: surface, samples, curves, patches, locations or texels. */
+  setLayer(name, on) {
+    if (name === 'patches') {
+      this.patchesOn = on;
+      this.recolour();
+    } else if (name === 'texels') {
+      this.texelsOn = on && !!this.texels;
+      this.recolour();
+    } else if (this.layers[name]) {
+      this.layers[name].visible = on;
+    }
+    this.render();
+  }
+
+  setColouring(mode) {
+    this.colouring = mode;
+    const scores = (this.structure.patches || []).map((p) => p.score);
+    document.getElementById('legend').textContent =
+      mode === 'score' && scores.length
+        ? `score ${Math.min(...scores).toFixed(3)} (blue) to ${Math.max(...scores).toFixed(3)} (red)`
+        : '';
+    this.recolour();
+    this.render();
+  }
+
+  frame() {
+    const s = this.surface.geometry.boundingSphere;
+    const d = s.radius / Math.sin((this.camera.fov * Math.PI) / 360);
+    this.camera.near = d / 100;
+    this.camera.far = d * 10;
+    this.camera.position.copy(s.center).add(new THREE.Vector3(0.35, 0.45, 1).normalize().multiplyScalar(d));
+    this.camera.updateProjectionMatrix();
+    this.controls.target.copy(s.center);
+    this.controls.update();
+  }
+
+  resize() {
+    const w = this.canvas.clientWidth, h = this.canvas.clientHeight;
+    this.renderer.setSize(w, h, false);
+    this.camera.aspect = w / Math.max(1, h);
+    this.camera.updateProjectionMatrix();
+    this.render();
+  }
+
+  render() {
+    this.renderer.render(this.scene, this.camera);
+  }
+
+  /** Milliseconds per frame over n frames while orbiting (for the tests and the benchmark). */
+  timeFrames(n) {
+    const gl = this.renderer.getContext();
+    const pixel = new Uint8Array(4);
+    const t0 = performance.now();
+    for (let i = 0; i < n; ++i) {
+      this.camera.position.sub(this.controls.target).applyAxisAngle(this.camera.up, 0.05).add(this.controls.target);
+      this.camera.lookAt(this.controls.target);
+      this.render();
+      gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);  // waits for the frame
+    }
+    return (performance.now() - t0) / n;
+  }
+}
+
+function fillSummary(viewer) {
+  const s = viewer.structure;
+  const patches = s.patches || [];
+  const count = (k) => patches.filter((p) => p.pattern === k).length;
+  const lp = s.lp || {};
+  const rows = [
+    ['pattern', s.pattern],
+    ['mesh', `${s.mesh ? s.mesh.vertices : '?'} vertices, ${s.mesh ? s.mesh.faces : '?'} faces`],
+    ['location points', (s.location_points || []).length],
+    ['curves', (s.curves || []).length],
+    ['patches', `${patches.length} (${count('tri')} tri, ${count('quad')} quad)`],
+    ['samples', `${(s.samples && s.samples.input || []).length} input, ${(s.samples && s.samples.active || []).length} active`],
+    ['LP', `${lp.status || '?'}, ${lp.integral ? 'integral' : 'fractional, rounded'}, ${lp.solves ?? '?'} solves`],
+    ['LP size', `${lp.variables ?? '?'} variables, ${lp.constraints ?? '?'} constraints`],
+    ['LP objective', typeof lp.objective === 'number' ? lp.objective.toFixed(4) : '?'],
+    ['iterations', `${s.iterations ?? '?'}${s.converged ? ' (converged)' : ''}`],
+  ];
+  for (const [k, v] of Object.entries(s.timings || {})) rows.push([`t ${k}`, `${Number(v).toFixed(2)} s`]);
+  const table = document.getElementById('summary');
+  for (const [k, v] of rows) {
+    const tr = table.insertRow();
+    tr.insertCell().textContent = k;
+    tr.insertCell().textContent = String(v);
+  }
+}
+
+function wire(viewer) {
+  for (const box of document.querySelectorAll('input[data-layer]')) {
+    box.addEventListener('change', () => viewer.setLayer(box.dataset.layer, box.checked));
+    if (box.dataset.layer === 'texels') {
+      box.disabled = !viewer.texels;
+      box.parentElement.title = viewer.texels ? '' : 'no texels.json in this folder';
+    }
+    if (box.dataset.layer !== 'texels' && !box.checked) viewer.setLayer(box.dataset.layer, false);
+  }
+  document.getElementById('colouring').addEventListener('change', (e) => viewer.setColouring(e.target.value));
+}
+
+function start() {
+  try {
+    const viewer = new Viewer();
+    fillSummary(viewer);
+    wire(viewer);
+    window.nrgViewer = viewer;
+    document.body.dataset.ready = 'true';
+  } catch (err) {
+    document.getElementById('error').textContent = `nrg viewer: ${err.message}`;
+    console.error(err);
+    document.body.dataset.ready = 'error';
+  }
+}
+
+if (document.readyState === 'loading') document.addEventListener('DOMContentLoaded', start);
+else start();

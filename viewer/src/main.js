@@ -51,38 +51,103 @@ function buildSurface(ply) {
   const { x, y, z } = vert.properties;
   const list = face.properties.vertex_indices || face.properties.vertex_index;
   if (!x || !y || !z || !list) throw new Error('structure.ply lacks x, y, z or vertex_indices');
-  const triangles = [];
+  const corners = [];
   const faceOfTriangle = [];
   for (let f = 0; f < face.count; ++f) {
     const a = list.offsets[f], b = list.offsets[f + 1];
     for (let k = a + 1; k + 1 < b; ++k) {
-      triangles.push(list.values[a], list.values[k], list.values[k + 1]);
+      corners.push(list.values[a], list.values[k], list.values[k + 1]);
       faceOfTriangle.push(f);
     }
   }
-  const nt = faceOfTriangle.length;
-  const pos = new Float32Array(9 * nt);
-  for (let i = 0; i < 3 * nt; ++i) {
-    const v = triangles[i];
-    pos[3 * i] = x[v];
-    pos[3 * i + 1] = y[v];
-    pos[3 * i + 2] = z[v];
+  const nv = vert.count;
+  const position = new Float32Array(3 * nv);
+  for (let v = 0; v < nv; ++v) position.set([x[v], y[v], z[v]], 3 * v);
+  // Smooth normals: area-weighted face normals summed at the vertices.
+  const normal = new Float32Array(3 * nv);
+  const p = (v) => new THREE.Vector3(position[3 * v], position[3 * v + 1], position[3 * v + 2]);
+  const n = new THREE.Vector3();
+  for (let t = 0; t < corners.length; t += 3) {
+    const a = p(corners[t]), b = p(corners[t + 1]), c = p(corners[t + 2]);
+    n.crossVectors(b.sub(a), c.sub(a));
+    for (let k = 0; k < 3; ++k) for (let d = 0; d < 3; ++d) normal[3 * corners[t + k] + d] += n.getComponent(d);
+  }
+  for (let v = 0; v < nv; ++v) {
+    const l = Math.hypot(normal[3 * v], normal[3 * v + 1], normal[3 * v + 2]) || 1;
+    for (let d = 0; d < 3; ++d) normal[3 * v + d] /= l;
+  }
+  const box = new THREE.Box3().setFromBufferAttribute(new THREE.BufferAttribute(position, 3));
+  const sphere = new THREE.Sphere(box.getCenter(new THREE.Vector3()), 0);
+  for (let v = 0; v < nv; ++v) sphere.radius = Math.max(sphere.radius, sphere.center.distanceTo(p(v)));
+  // The input face id of each file face (structure.ply's input_face), else the identity.
+  const inputFace = face.properties.input_face;
+  return { corners, faceOfTriangle, faceCount: face.count, vertexCount: nv, position, normal, sphere, inputFace };
+}
+
+/**
+ * An indexed geometry whose triangles take their file face's colour: a vertex is split once per
+ * distinct colour of the faces around it, so a mesh coloured by patches keeps about one vertex
+ * per mesh vertex (a third of what per-triangle colours need: software renderers are
+ * vertex-bound).
+ */
+function colouredGeometry(surface, faceColour) {
+  const { corners, faceOfTriangle, position, normal } = surface;
+  const keyOfColour = new Map();
+  const faceKey = new Int32Array(surface.faceCount);
+  for (let f = 0; f < surface.faceCount; ++f) {
+    const c = `${faceColour[3 * f]},${faceColour[3 * f + 1]},${faceColour[3 * f + 2]}`;
+    if (!keyOfColour.has(c)) keyOfColour.set(c, keyOfColour.size);
+    faceKey[f] = keyOfColour.get(c);
+  }
+  const firstKey = new Int32Array(surface.vertexCount).fill(-1);
+  const firstCopy = new Int32Array(surface.vertexCount);
+  const extra = new Map();
+  const source = [], sourceFace = [];
+  const index = new Uint32Array(corners.length);
+  for (let i = 0; i < corners.length; ++i) {
+    const v = corners[i], f = faceOfTriangle[Math.floor(i / 3)], key = faceKey[f];
+    let copy;
+    if (firstKey[v] < 0) {
+      firstKey[v] = key;
+      copy = firstCopy[v] = source.length;
+      source.push(v);
+      sourceFace.push(f);
+    } else if (firstKey[v] === key) {
+      copy = firstCopy[v];
+    } else {
+      const id = `${v}:${key}`;
+      copy = extra.get(id);
+      if (copy === undefined) {
+        copy = source.length;
+        extra.set(id, copy);
+        source.push(v);
+        sourceFace.push(f);
+      }
+    }
+    index[i] = copy;
+  }
+  const m = source.length;
+  const pos = new Float32Array(3 * m), nor = new Float32Array(3 * m), col = new Float32Array(3 * m);
+  for (let k = 0; k < m; ++k) {
+    pos.set(position.subarray(3 * source[k], 3 * source[k] + 3), 3 * k);
+    nor.set(normal.subarray(3 * source[k], 3 * source[k] + 3), 3 * k);
+    col.set(faceColour.subarray(3 * sourceFace[k], 3 * sourceFace[k] + 3), 3 * k);
   }
   const g = new THREE.BufferGeometry();
   g.setAttribute('position', new THREE.BufferAttribute(pos, 3));
-  g.setAttribute('color', new THREE.BufferAttribute(new Float32Array(9 * nt).fill(GREY[0]), 3));
-  g.computeVertexNormals();
-  g.computeBoundingSphere();
-  // The input face id of each file face (structure.ply's input_face), else the identity.
-  const inputFace = face.properties.input_face;
-  return { geometry: g, faceOfTriangle, faceCount: face.count, inputFace, positions: { x, y, z } };
+  g.setAttribute('normal', new THREE.BufferAttribute(nor, 3));
+  g.setAttribute('color', new THREE.BufferAttribute(col, 3));
+  g.setIndex(new THREE.BufferAttribute(index, 1));
+  g.boundingSphere = surface.sphere.clone();
+  return g;
 }
 
 function meanEdgeLength(surface) {
-  const p = surface.geometry.getAttribute('position').array;
+  const { corners, position } = surface;
   let sum = 0, n = 0;
-  for (let t = 0; t < p.length / 9 && n < 30000; ++t, ++n) {
-    sum += Math.hypot(p[9 * t] - p[9 * t + 3], p[9 * t + 1] - p[9 * t + 4], p[9 * t + 2] - p[9 * t + 5]);
+  for (let t = 0; t < corners.length && n < 30000; t += 3, ++n) {
+    const a = 3 * corners[t], b = 3 * corners[t + 1];
+    sum += Math.hypot(position[a] - position[b], position[a + 1] - position[b + 1], position[a + 2] - position[b + 2]);
   }
   return n ? sum / n : 1;
 }
@@ -118,7 +183,7 @@ class Viewer {
     this.material = new THREE.MeshLambertMaterial({
       vertexColors: true, side: THREE.DoubleSide, polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1,
     });
-    this.layers.surface = new THREE.Mesh(this.surface.geometry, this.material);
+    this.layers.surface = new THREE.Mesh(new THREE.BufferGeometry(), this.material);
     this.layers.curves = this.buildCurves();
     this.layers.samples = this.buildSamples();
     this.layers.locations = this.buildLocations();
@@ -165,13 +230,10 @@ class Viewer {
         paint(p.faces || [], rgb);
       });
     }
-    const attr = this.surface.geometry.getAttribute('color');
-    const tri = this.surface.faceOfTriangle;
-    for (let t = 0; t < tri.length; ++t) {
-      const f = tri[t];
-      for (let k = 0; k < 3; ++k) attr.array.set(colour.subarray(3 * f, 3 * f + 3), 9 * t + 3 * k);
-    }
-    attr.needsUpdate = true;
+    const mesh = this.layers.surface;
+    mesh.geometry.dispose();
+    mesh.geometry = colouredGeometry(this.surface, colour);
+    this.vertexCount = mesh.geometry.getAttribute('position').count;
   }
 
   buildCurves() {
@@ -241,7 +303,7 @@ class Viewer {
   }
 
   frame() {
-    const s = this.surface.geometry.boundingSphere;
+    const s = this.surface.sphere;
     const d = s.radius / Math.sin((this.camera.fov * Math.PI) / 360);
     this.camera.near = d / 100;
     this.camera.far = d * 10;

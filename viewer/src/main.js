@@ -9,6 +9,9 @@ import { parsePly } from './ply.js';
 const GREY = [0.78, 0.78, 0.78];
 const ACTIVE = [220 / 255, 30 / 255, 30 / 255];
 const INACTIVE = [150 / 255, 150 / 255, 150 / 255];
+// While the view moves, a renderer slower than this per frame draws the coarse surface instead.
+const SLOW_FRAME_MS = 40;
+const COARSE_TRIANGLES = 12000;
 
 function embedded(id) {
   const el = document.getElementById(id);
@@ -142,6 +145,75 @@ function colouredGeometry(surface, faceColour) {
   return g;
 }
 
+/**
+ * A coarse stand-in for the surface while the view moves on a slow renderer: vertex clustering
+ * on a grid (Rossignac & Borrel 1993) down to about `target` triangles, each keeping its face's
+ * colour. Returns null when the mesh is small enough already.
+ */
+function coarseGeometry(surface, faceColour, target) {
+  const { corners, faceOfTriangle, position, normal, sphere } = surface;
+  const nt = faceOfTriangle.length;
+  if (nt <= 2 * target) return null;
+  // Cell size from the area: a surface of area A meets about A / h² cells of size h.
+  let area = 0;
+  for (let t = 0; t < corners.length; t += 3) {
+    const a = 3 * corners[t], b = 3 * corners[t + 1], c = 3 * corners[t + 2];
+    const u = [position[b] - position[a], position[b + 1] - position[a + 1], position[b + 2] - position[a + 2]];
+    const v = [position[c] - position[a], position[c + 1] - position[a + 1], position[c + 2] - position[a + 2]];
+    area += 0.5 * Math.hypot(u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]);
+  }
+  const h = Math.sqrt(area / (target / 2));
+  const origin = sphere.center.clone().subScalar(sphere.radius);
+  const k = Math.ceil((2 * sphere.radius) / h) + 1;
+  const cellOf = new Map();
+  const cell = new Int32Array(surface.vertexCount);
+  const sum = [];
+  for (let v = 0; v < surface.vertexCount; ++v) {
+    const ix = Math.floor((position[3 * v] - origin.x) / h);
+    const iy = Math.floor((position[3 * v + 1] - origin.y) / h);
+    const iz = Math.floor((position[3 * v + 2] - origin.z) / h);
+    const key = (iz * k + iy) * k + ix;
+    let c = cellOf.get(key);
+    if (c === undefined) {
+      c = sum.length;
+      cellOf.set(key, c);
+      sum.push([0, 0, 0, 0, 0, 0, 0]);
+    }
+    cell[v] = c;
+    const acc = sum[c];
+    for (let d = 0; d < 3; ++d) {
+      acc[d] += position[3 * v + d];
+      acc[3 + d] += normal[3 * v + d];
+    }
+    acc[6] += 1;
+  }
+  const kept = [];
+  for (let t = 0; t < nt; ++t) {
+    const a = cell[corners[3 * t]], b = cell[corners[3 * t + 1]], c = cell[corners[3 * t + 2]];
+    if (a !== b && b !== c && a !== c) kept.push(t);
+  }
+  const pos = new Float32Array(9 * kept.length), nor = new Float32Array(9 * kept.length);
+  const col = new Float32Array(9 * kept.length);
+  kept.forEach((t, i) => {
+    const f = faceOfTriangle[t];
+    for (let j = 0; j < 3; ++j) {
+      const acc = sum[cell[corners[3 * t + j]]];
+      const l = Math.hypot(acc[3], acc[4], acc[5]) || 1;
+      for (let d = 0; d < 3; ++d) {
+        pos[9 * i + 3 * j + d] = acc[d] / acc[6];
+        nor[9 * i + 3 * j + d] = acc[3 + d] / l;
+        col[9 * i + 3 * j + d] = faceColour[3 * f + d];
+      }
+    }
+  });
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.BufferAttribute(pos, 3));
+  g.setAttribute('normal', new THREE.BufferAttribute(nor, 3));
+  g.setAttribute('color', new THREE.BufferAttribute(col, 3));
+  g.boundingSphere = sphere.clone();
+  return g;
+}
+
 function meanEdgeLength(surface) {
   const { corners, position } = surface;
   let sum = 0, n = 0;
@@ -195,6 +267,11 @@ class Viewer {
 
     this.controls = new OrbitControls(this.camera, this.canvas);
     this.controls.addEventListener('change', () => this.render());
+    this.controls.addEventListener('start', () => this.setMoving(true));
+    this.controls.addEventListener('end', () => this.setMoving(false));
+    this.moving = false;
+    this.lastFrameMs = 0;
+    this.slowFrameMs = SLOW_FRAME_MS;
     this.frame();
     window.addEventListener('resize', () => this.resize());
     this.resize();
@@ -233,7 +310,9 @@ class Viewer {
     const mesh = this.layers.surface;
     mesh.geometry.dispose();
     mesh.geometry = colouredGeometry(this.surface, colour);
-    this.vertexCount = mesh.geometry.getAttribute('position').count;
+    if (this.coarse) this.coarse.geometry.dispose();
+    const coarse = coarseGeometry(this.surface, colour, COARSE_TRIANGLES);
+    this.coarse = coarse ? new THREE.Mesh(coarse, this.material) : null;
   }
 
   buildCurves() {
@@ -321,12 +400,53 @@ class Viewer {
     this.render();
   }
 
-  render() {
-    this.renderer.render(this.scene, this.camera);
+  /**
+   * While the view moves, draws the coarse surface when full frames are slow (software
+   * rendering, weak GPUs); on a fast renderer nothing changes.
+   */
+  setMoving(moving) {
+    this.moving = moving;
+    this.render();
   }
 
-  /** Milliseconds per frame over n frames while orbiting (for the tests and the benchmark). */
-  timeFrames(n) {
+  /** Triangles of the full and of the coarse surface (0 when there is none). */
+  triangleCounts() {
+    const count = (g) => (g.index ? g.index.count : g.getAttribute('position').count) / 3;
+    return { full: count(this.layers.surface.geometry), coarse: this.coarse ? count(this.coarse.geometry) : 0 };
+  }
+
+  /** True when the frame being drawn uses the coarse surface. */
+  usesCoarse() {
+    return this.moving && !!this.coarse && this.lastFrameMs > this.slowFrameMs && this.layers.surface.visible;
+  }
+
+  render() {
+    const coarse = this.usesCoarse();
+    const full = this.layers.surface;
+    if (coarse) {
+      full.visible = false;
+      this.scene.add(this.coarse);
+    }
+    const t0 = performance.now();
+    this.renderer.render(this.scene, this.camera);
+    if (coarse) {
+      this.scene.remove(this.coarse);
+      full.visible = true;
+    } else if (!this.moving) {
+      // Time the full frame (finishing it) so the next movement knows whether to go coarse.
+      const gl = this.renderer.getContext();
+      gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, this.pixel || (this.pixel = new Uint8Array(4)));
+      this.lastFrameMs = performance.now() - t0;
+    }
+  }
+
+  /**
+   * Milliseconds per frame over n frames while orbiting (for the tests and the benchmark); with
+   * moving = true, as while the user drags the view.
+   */
+  timeFrames(n, moving = false) {
+    this.render();
+    this.moving = moving;
     const gl = this.renderer.getContext();
     const pixel = new Uint8Array(4);
     const t0 = performance.now();
@@ -336,6 +456,7 @@ class Viewer {
       this.render();
       gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);  // waits for the frame
     }
+    this.moving = false;
     return (performance.now() - t0) / n;
   }
 }

@@ -180,9 +180,22 @@ function binaryPly({ V, F }) {
   const { page, errors } = await open(join(big, 'view.html'), { width: 1280, height: 800 });
   const loadSeconds = (Date.now() - t0) / 1000;
   check((await page.evaluate(() => document.body.dataset.ready)) === 'true', `the page of ${name} (${mesh.F.length} faces) starts`);
-  const ms = await page.evaluate(() => window.nrgViewer.timeFrames(20));
-  console.log(`     ${name} (${mesh.F.length} faces): loads in ${loadSeconds.toFixed(1)} s, ${ms.toFixed(1)} ms per frame ` +
-    '(software rendering by SwiftShader; a GPU is far faster)');
+  const ms = await page.evaluate(() => window.nrgViewer.timeFrames(10));
+  const moving = await page.evaluate(() => window.nrgViewer.timeFrames(10, true));
+  const tris = await page.evaluate(() => window.nrgViewer.triangleCounts());
+  console.log(`     ${name} (${mesh.F.length} faces): loads in ${loadSeconds.toFixed(1)} s; ${ms.toFixed(1)} ms per full ` +
+    `frame, ${moving.toFixed(1)} ms per frame while the view moves (${tris.coarse} coarse triangles; software ` +
+    'rendering by SwiftShader, no GPU)');
+  check(tris.coarse > 0 && tris.coarse < 0.3 * tris.full, `a coarse stand-in of ${tris.coarse} triangles exists for ${tris.full}`);
+  await page.evaluate(() => window.nrgViewer.render());
+  const slow = await page.evaluate(() => window.nrgViewer.lastFrameMs > window.nrgViewer.slowFrameMs);
+  await page.mouse.move(800, 400);
+  await page.mouse.down();
+  await page.mouse.move(900, 420, { steps: 5 });
+  check((await page.evaluate(() => window.nrgViewer.usesCoarse())) === slow,
+    `dragging draws the ${slow ? 'coarse' : 'full'} surface (full frames ${slow ? 'are' : 'are not'} slow here)`);
+  await page.mouse.up();
+  check(!(await page.evaluate(() => window.nrgViewer.usesCoarse())), 'releasing the mouse draws the full surface again');
   await page.screenshot({ path: join(artifacts, 'view-large.png') });
   check(errors.length === 0, `no console errors on the large page${errors.length ? `: ${errors.join(' | ')}` : ''}`);
   await page.close();

@@ -232,11 +232,12 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
 }
 
 TEST(Cli, ViewWritesThePageAndRejectsFoldersWithoutAStructure) {
+  // A small folder by hand (the demo's page is checked in DetectOnTheDemoWritesEveryOutput).
   test::TempDir dir;
   const std::string out = dir.file("demo");
-  ASSERT_EQ(run("--quiet detect --out " + out).code, 0);
-  std::remove((out + "/view.html").c_str());
-  std::remove((out + "/samples.ply").c_str());
+  std::filesystem::create_directories(out);
+  writeMesh(out + "/structure.ply", makeTorus(12, 6));
+  writeTextFileAtomically(out + "/structure.json", R"({"location_points": [], "curves": [], "patches": []})");
   const CliRun r = run("view " + out + " --title 'a <demo>'");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("view.html"), std::string::npos);

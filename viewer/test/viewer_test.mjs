@@ -113,6 +113,7 @@ function differing(a, b) {
   check(differing(base, await pixels(page)) > 500, 'colouring the patches by score changes the pixels');
   await page.screenshot({ path: join(artifacts, 'view-demo-score.png') });
 
+  check(await page.isDisabled('input[data-layer="texels"]'), 'without texels.json the texels toggle is disabled');
   const summary = await page.evaluate(() => document.getElementById('summary').innerText);
   const structure = JSON.parse(readFileSync(join(demo, 'structure.json'), 'utf8'));
   check(summary.includes(`${structure.patches.length} (`), `the summary shows the ${structure.patches.length} patches`);
@@ -121,6 +122,23 @@ function differing(a, b) {
   console.log(`     demo (${structure.mesh.faces} faces): ${ms.toFixed(1)} ms per frame`);
   check(errors.length === 0, `no console errors${errors.length ? `: ${errors.join(' | ')}` : ''}`);
   check(requests.length === 0, `no network requests${requests.length ? `: ${requests.join(' ')}` : ''}`);
+  await page.close();
+}
+
+// --- texels: a texels.json beside the structure adds the layer (here four bands of faces)
+{
+  const structure = JSON.parse(readFileSync(join(demo, 'structure.json'), 'utf8'));
+  const faces = structure.mesh.faces;
+  const texels = [0, 1, 2, 3].map((i) => ({ id: i, faces: Array.from({ length: faces / 4 }, (_, k) => (i * faces) / 4 + k) }));
+  writeFileSync(join(demo, 'texels.json'), JSON.stringify({ texels }));
+  execFileSync(nrg, ['--quiet', 'view', demo], { stdio: ['ignore', 'ignore', 'inherit'] });
+  const { page, errors } = await open(join(demo, 'view.html'), { width: 960, height: 640 });
+  check(!(await page.isDisabled('input[data-layer="texels"]')), 'with texels.json the texels toggle is enabled');
+  const before = await pixels(page);
+  await page.click('input[data-layer="texels"]');
+  check(differing(before, await pixels(page)) > 1000, 'showing the texels recolours the surface');
+  await page.screenshot({ path: join(artifacts, 'view-demo-texels.png') });
+  check(errors.length === 0, `no console errors with texels${errors.length ? `: ${errors.join(' | ')}` : ''}`);
   await page.close();
 }
 

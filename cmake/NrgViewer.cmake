@@ -16,8 +16,14 @@ if(NOT NRG_NODE OR NOT NRG_NPM)
   message(FATAL_ERROR "nrg: the viewer needs Node.js and npm (Debian packages 'nodejs' and 'npm'; or run "
                       "sudo scripts/install-deps.sh), or configure with -DNRG_BUILD_VIEWER=OFF")
 endif()
+# esbuild and playwright-core (pinned in package-lock.json) need Node.js 18 (Debian 12's) or newer.
+execute_process(COMMAND ${NRG_NODE} -p "process.versions.node.split('.')[0]" OUTPUT_VARIABLE NRG_NODE_MAJOR
+                OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(NRG_NODE_MAJOR LESS 18)
+  message(FATAL_ERROR "nrg: the viewer needs Node.js 18 or newer; ${NRG_NODE} is version ${NRG_NODE_MAJOR}")
+endif()
 
-file(GLOB NRG_VIEWER_JS CONFIGURE_DEPENDS ${NRG_VIEWER_SOURCE_DIR}/src/*.js ${NRG_VIEWER_SOURCE_DIR}/test/*.mjs)
+file(GLOB_RECURSE NRG_VIEWER_JS CONFIGURE_DEPENDS ${NRG_VIEWER_SOURCE_DIR}/src/* ${NRG_VIEWER_SOURCE_DIR}/test/*)
 file(MAKE_DIRECTORY ${NRG_VIEWER_WORK_DIR})
 set(NRG_VIEWER_MODULES_STAMP ${NRG_VIEWER_WORK_DIR}/node_modules/.package-lock.json)
 add_custom_command(
@@ -35,6 +41,7 @@ set(NRG_VIEWER_PAGE_SOURCE ${PROJECT_BINARY_DIR}/generated/viewer_page.cpp)
 add_custom_command(
   OUTPUT ${NRG_VIEWER_PAGE_SOURCE} ${NRG_VIEWER_WORK_DIR}/viewer-template.html
   COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/generated
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${NRG_VIEWER_WORK_DIR}/src ${NRG_VIEWER_WORK_DIR}/test
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${NRG_VIEWER_SOURCE_DIR}/src ${NRG_VIEWER_WORK_DIR}/src
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${NRG_VIEWER_SOURCE_DIR}/test ${NRG_VIEWER_WORK_DIR}/test
   COMMAND ${CMAKE_COMMAND} -E copy ${NRG_VIEWER_SOURCE_DIR}/build.mjs ${NRG_VIEWER_SOURCE_DIR}/template.html

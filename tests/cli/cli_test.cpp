@@ -2,6 +2,7 @@
 #include "nrg/core/atomic_file.h"
 #include "nrg/mesh/mesh_io.h"
 #include "nrg/mesh/procedural_shapes.h"
+#include "nrg/view/structure_view.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
@@ -213,7 +214,14 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   EXPECT_EQ(loadMesh(out + "/structure.ply").mesh.numFaces(), j["mesh"]["faces"].get<int>());
   EXPECT_NE(readFileBytes(out + "/structure.ply").find("property int input_face"), std::string::npos);
 
+  // Bad samples: exit 2.
+  const std::string mesh = dir.file("t.off"), bad = dir.file("bad.txt");
+  writeMesh(mesh, makeTorus(24, 12));
+  writeTextFileAtomically(bad, "1\n2\n100000\n");
+  EXPECT_EQ(run("detect " + mesh + " --samples " + bad).code, 2);
+
   // view.html: written by detect --out, self-contained, with the structure embedded.
+  if (!structureViewAvailable()) GTEST_SKIP() << "this build has no viewer (NRG_BUILD_VIEWER=OFF)";
   const std::string page = readFileBytes(out + "/view.html");
   EXPECT_GT(page.size(), 100000u);  // three.js is inlined
   for (const char* id : {"id=\"nrg-structure\"", "id=\"nrg-structure-ply\"", "id=\"nrg-samples-ply\""}) {
@@ -224,22 +232,30 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   }
   const auto start = page.find('>', page.find("id=\"nrg-structure\"")) + 1;
   EXPECT_EQ(nlohmann::json::parse(page.substr(start, page.find("</script>", start) - start)), j);
-  // Bad samples: exit 2.
-  const std::string mesh = dir.file("t.off"), bad = dir.file("bad.txt");
-  writeMesh(mesh, makeTorus(24, 12));
-  writeTextFileAtomically(bad, "1\n2\n100000\n");
-  EXPECT_EQ(run("detect " + mesh + " --samples " + bad).code, 2);
 }
 
 TEST(Cli, ViewWritesThePageAndRejectsFoldersWithoutAStructure) {
+  if (!structureViewAvailable()) GTEST_SKIP() << "this build has no viewer (NRG_BUILD_VIEWER=OFF)";
   // A small folder by hand (the demo's page is checked in DetectOnTheDemoWritesEveryOutput).
   test::TempDir dir;
   const std::string out = dir.file("demo");
   std::filesystem::create_directories(out);
   writeMesh(out + "/structure.ply", makeTorus(12, 6));
-  writeTextFileAtomically(out + "/structure.json", R"({"location_points": [], "curves": [], "patches": []})");
+  // A mesh path with markup in it must not end or confuse the page's script blocks.
+  const nlohmann::json structure = {{"location_points", nlohmann::json::array()},
+                                    {"curves", nlohmann::json::array()},
+                                    {"patches", nlohmann::json::array()},
+                                    {"parameters", {{"mesh", "x</script><!--<script>&y.off"}}}};
+  writeTextFileAtomically(out + "/structure.json", structure.dump());
   const CliRun r = run("view " + out + " --title 'a <demo>'");
   ASSERT_EQ(r.code, 0) << r.err;
+  {
+    const std::string page = readFileBytes(out + "/view.html");
+    EXPECT_EQ(page.find("x</script>"), std::string::npos);
+    EXPECT_EQ(page.find("<!--<script>"), std::string::npos);
+    const auto start = page.find('>', page.find("id=\"nrg-structure\"")) + 1;
+    EXPECT_EQ(nlohmann::json::parse(page.substr(start, page.find("</script>", start) - start)), structure);
+  }
   EXPECT_NE(r.out.find("view.html"), std::string::npos);
   EXPECT_NE(r.err.find("no samples.ply"), std::string::npos);
   const std::string page = readFileBytes(out + "/view.html");

@@ -140,6 +140,14 @@ TEST(Validation, GarbageInEveryFormat) {
   const std::string coff = "COFF\n4 2 0\n0 0 0 9\n1 0 0 9\n1 1 0 9\n0 1 0 9\n";
   EXPECT_TRUE(has(loadError<InvalidInputError>("a.off", coff + "3 0 1 2 1 2 3\n3 0 2 3\n"), "needs colour values"));
   EXPECT_EQ(parsePolygonSoup(coff + "3 0 1 2\n3 0 2 3 1 2 3\n", MeshFormat::Off, "a.off").polygons.size(), 2U);
+  // A fractional colour makes CGAL scale all three by 255: 1.5 would overflow a byte.
+  const std::string rgb = "COFF\n3 1 0\n0 0 0 1.5 0 0\n1 0 0 1 0 0\n0 1 0 1 0 0\n3 0 1 2\n";
+  EXPECT_TRUE(has(loadError<InvalidInputError>("a.off", rgb), "neither three bytes"));
+  const std::string fractions = "COFF\n3 1 0\n0 0 0 0.5 0 1\n1 0 0 1 0 0\n0 1 0 255 9 0\n3 0 1 2 0.2 0.4 0.6\n";
+  EXPECT_EQ(parsePolygonSoup(fractions, MeshFormat::Off, "a.off").polygons.size(), 1U);
+  EXPECT_TRUE(has(
+      loadError<InvalidInputError>("a.off", "COFF\n3 1 0\n0 0 0 1 0 0\n1 0 0 1 0 0\n0 1 0 1 0 0\n3 0 1 2 9 0.5 0\n"),
+      "neither three bytes"));
 }
 
 TEST(Validation, NonFiniteCoordinates) {

@@ -11,7 +11,8 @@ const ACTIVE = [220 / 255, 30 / 255, 30 / 255];
 const INACTIVE = [150 / 255, 150 / 255, 150 / 255];
 // While the view moves, a renderer slower than this per frame draws the coarse surface instead.
 const SLOW_FRAME_MS = 40;
-const COARSE_TRIANGLES = 12000;
+const COARSE_TRIANGLES = 12000;  // meshes of more than twice this get a coarse stand-in
+const STOP_DELAY_MS = 150;  // the full surface returns this long after the last movement
 
 function embedded(id) {
   const el = document.getElementById(id);
@@ -163,15 +164,17 @@ function coarseGeometry(surface, faceColour, target) {
     area += 0.5 * Math.hypot(u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]);
   }
   const h = Math.sqrt(area / (target / 2));
+  if (!(h > 0) || !Number.isFinite(h)) return null;
   const origin = sphere.center.clone().subScalar(sphere.radius);
   const k = Math.ceil((2 * sphere.radius) / h) + 1;
+  const index = (x) => Math.min(k - 1, Math.max(0, Math.floor(x / h)));
   const cellOf = new Map();
   const cell = new Int32Array(surface.vertexCount);
   const sum = [];
   for (let v = 0; v < surface.vertexCount; ++v) {
-    const ix = Math.floor((position[3 * v] - origin.x) / h);
-    const iy = Math.floor((position[3 * v + 1] - origin.y) / h);
-    const iz = Math.floor((position[3 * v + 2] - origin.z) / h);
+    const ix = index(position[3 * v] - origin.x);
+    const iy = index(position[3 * v + 1] - origin.y);
+    const iz = index(position[3 * v + 2] - origin.z);
     const key = (iz * k + iy) * k + ix;
     let c = cellOf.get(key);
     if (c === undefined) {
@@ -188,10 +191,17 @@ function coarseGeometry(surface, faceColour, target) {
     acc[6] += 1;
   }
   const kept = [];
+  const seen = new Set();
   for (let t = 0; t < nt; ++t) {
     const a = cell[corners[3 * t]], b = cell[corners[3 * t + 1]], c = cell[corners[3 * t + 2]];
-    if (a !== b && b !== c && a !== c) kept.push(t);
+    if (a === b || b === c || a === c) continue;
+    const [p, q, r] = [a, b, c].sort((x, y) => x - y);
+    const key = `${p},${q},${r}`;  // two triangles on the same cells would z-fight
+    if (seen.has(key)) continue;
+    seen.add(key);
+    kept.push(t);
   }
+  if (!kept.length) return null;
   const pos = new Float32Array(9 * kept.length), nor = new Float32Array(9 * kept.length);
   const col = new Float32Array(9 * kept.length);
   kept.forEach((t, i) => {
@@ -267,8 +277,15 @@ class Viewer {
 
     this.controls = new OrbitControls(this.camera, this.canvas);
     this.controls.addEventListener('change', () => this.render());
-    this.controls.addEventListener('start', () => this.setMoving(true));
-    this.controls.addEventListener('end', () => this.setMoving(false));
+    // A wheel step fires start, change and end at once: wait a little before the full frame.
+    this.controls.addEventListener('start', () => {
+      clearTimeout(this.stopTimer);
+      this.setMoving(true);
+    });
+    this.controls.addEventListener('end', () => {
+      clearTimeout(this.stopTimer);
+      this.stopTimer = setTimeout(() => this.setMoving(false), STOP_DELAY_MS);
+    });
     this.moving = false;
     this.lastFrameMs = 0;
     this.slowFrameMs = SLOW_FRAME_MS;

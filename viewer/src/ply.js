@@ -35,7 +35,9 @@ export function parsePly(bytes) {
     if (t[0] === 'format') {
       format = t[1];
     } else if (t[0] === 'element') {
-      elements.push({ name: t[1], count: Number.parseInt(t[2], 10), props: [] });
+      const count = Number(t[2]);
+      if (!Number.isInteger(count) || count < 0) throw new Error(`PLY: bad element count in '${line}'`);
+      elements.push({ name: t[1], count, props: [] });
     } else if (t[0] === 'property') {
       const e = elements[elements.length - 1];
       if (!e) throw new Error(`PLY: property before any element: '${line}'`);
@@ -80,7 +82,7 @@ function findHeaderEnd(bytes) {
   const key = 'end_header';
   const limit = Math.min(bytes.length, 1 << 16);
   for (let i = 0; i + key.length <= limit; ++i) {
-    let match = true;
+    let match = i > 0 && bytes[i - 1] === 10;  // at the start of a line
     for (let k = 0; k < key.length && match; ++k) match = bytes[i + k] === key.charCodeAt(k);
     if (!match) continue;
     let j = i + key.length;

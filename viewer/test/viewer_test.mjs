@@ -129,7 +129,8 @@ function differing(a, b) {
 {
   const structure = JSON.parse(readFileSync(join(demo, 'structure.json'), 'utf8'));
   const faces = structure.mesh.faces;
-  const texels = [0, 1, 2, 3].map((i) => ({ id: i, faces: Array.from({ length: faces / 4 }, (_, k) => (i * faces) / 4 + k) }));
+  const band = Math.floor(faces / 4);
+  const texels = [0, 1, 2, 3].map((i) => ({ id: i, faces: Array.from({ length: band }, (_, k) => i * band + k) }));
   writeFileSync(join(demo, 'texels.json'), JSON.stringify({ texels }));
   execFileSync(nrg, ['--quiet', 'view', demo], { stdio: ['ignore', 'ignore', 'inherit'] });
   const { page, errors } = await open(join(demo, 'view.html'), { width: 960, height: 640 });
@@ -205,15 +206,18 @@ function binaryPly({ V, F }) {
     `frame, ${moving.toFixed(1)} ms per frame while the view moves (${tris.coarse} coarse triangles; software ` +
     'rendering by SwiftShader, no GPU)');
   check(tris.coarse > 0 && tris.coarse < 0.3 * tris.full, `a coarse stand-in of ${tris.coarse} triangles exists for ${tris.full}`);
-  await page.evaluate(() => window.nrgViewer.render());
-  const slow = await page.evaluate(() => window.nrgViewer.lastFrameMs > window.nrgViewer.slowFrameMs);
-  await page.mouse.move(800, 400);
-  await page.mouse.down();
-  await page.mouse.move(900, 420, { steps: 5 });
-  check((await page.evaluate(() => window.nrgViewer.usesCoarse())) === slow,
-    `dragging draws the ${slow ? 'coarse' : 'full'} surface (full frames ${slow ? 'are' : 'are not'} slow here)`);
-  await page.mouse.up();
-  check(!(await page.evaluate(() => window.nrgViewer.usesCoarse())), 'releasing the mouse draws the full surface again');
+  // Both renderer speeds, whatever this machine's is: a slow one goes coarse while dragging.
+  for (const slow of [true, false]) {
+    await page.evaluate((s) => { window.nrgViewer.slowFrameMs = s ? -1 : Infinity; }, slow);
+    await page.mouse.move(800, 400);
+    await page.mouse.down();
+    await page.mouse.move(900, 420, { steps: 5 });
+    check((await page.evaluate(() => window.nrgViewer.usesCoarse())) === slow,
+      `on a ${slow ? 'slow' : 'fast'} renderer dragging draws the ${slow ? 'coarse' : 'full'} surface`);
+    await page.mouse.up();
+    await page.waitForTimeout(400);
+    check(!(await page.evaluate(() => window.nrgViewer.usesCoarse())), 'after the drag the full surface is drawn again');
+  }
   await page.screenshot({ path: join(artifacts, 'view-large.png') });
   check(errors.length === 0, `no console errors on the large page${errors.length ? `: ${errors.join(' | ')}` : ''}`);
   await page.close();

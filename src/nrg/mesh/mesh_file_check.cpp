@@ -161,6 +161,20 @@ std::optional<FileCheck> checkCoordinates(const Line& l, std::size_t first, std:
 
 // ---------------------------------------------------------------------------------------- OFF
 
+/// CGAL takes three or four colour values as bytes when the first three are whole numbers, and
+/// otherwise as fractions that it scales by 255: in both readings each must fit in 0..255.
+bool offColourFits(const Line& l, std::size_t first, std::size_t count) {
+  if (count < 3) return true;
+  double c[3];
+  bool whole = true;
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (parseDouble(l.tokens[first + k], c[k]) != Num::Ok) return false;
+    whole = whole && std::floor(c[k]) == c[k];
+  }
+  const double top = whole ? 255 : 1;
+  return std::all_of(c, c + 3, [top](double x) { return x >= 0 && x <= top; });
+}
+
 FileCheck checkOff(std::string_view bytes) {
   // CGAL's OFF scanner is token-based and trusts the layout (it sizes per-vertex colour buffers
   // from the header), so this check insists on one record per line with a consistent layout.
@@ -247,6 +261,11 @@ FileCheck checkOff(std::string_view bytes) {
                     lineRef(l) + ": vertex " + std::to_string(v) + " has the bad value " + quoted(l.tokens[k]));
       }
     }
+    if (colour && !offColourFits(l, colourStart, n - base)) {
+      return fail(FileProblem::Garbage,
+                  lineRef(l) + ": vertex " + std::to_string(v) +
+                      " has a colour that is neither three bytes (0-255) nor three fractions (0-1)");
+    }
   }
   // In a COFF file CGAL's scanner reads a colour for every face after the first coloured one, so
   // from that face on each face must carry colour values.
@@ -289,6 +308,12 @@ FileCheck checkOff(std::string_view bytes) {
         if (parseDouble(t, x) != Num::Ok || x < 0 || x > 255) {
           return fail(FileProblem::Garbage,
                       lineRef(l) + ": face " + std::to_string(f) + " has the bad colour value " + quoted(t));
+        }
+        if (k == given && colour &&
+            !offColourFits(l, static_cast<std::size_t>(n) + 1, static_cast<std::size_t>(extra))) {
+          return fail(FileProblem::Garbage,
+                      lineRef(l) + ": face " + std::to_string(f) +
+                          " has a colour that is neither three bytes (0-255) nor three fractions (0-1)");
         }
         continue;
       }

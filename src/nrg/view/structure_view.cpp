@@ -35,14 +35,19 @@ std::string base64(std::string_view bytes) {
   return out;
 }
 
-/// JSON text that is safe inside a <script> element (no "</" can close it) and plain ASCII.
+/// JSON text that is safe inside a <script> element and plain ASCII: '<', '>' and '&' (which can
+/// only occur inside JSON strings) become \u escapes, so no "</script" or "<!--" can appear.
 std::string scriptSafeJson(const nlohmann::json& j) {
   const std::string text = j.dump(-1, ' ', true);
   std::string out;
   out.reserve(text.size());
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    out += text[i];
-    if (text[i] == '<' && i + 1 < text.size() && text[i + 1] == '/') out += '\\';
+  for (const char c : text) {
+    switch (c) {
+      case '<': out += "\\u003c"; break;
+      case '>': out += "\\u003e"; break;
+      case '&': out += "\\u0026"; break;
+      default: out += c;
+    }
   }
   return out;
 }

@@ -70,8 +70,11 @@ async function pixels(page) {
     c.height = src.height;
     const g = c.getContext('2d');
     g.drawImage(src, 0, 0);
-    return Array.from(g.getImageData(0, 0, c.width, c.height).data);
-  });
+    const data = g.getImageData(0, 0, c.width, c.height).data;
+    let text = '';  // base64: a typed array as JSON numbers is slow to pass over the protocol
+    for (let i = 0; i < data.length; i += 0x8000) text += String.fromCharCode.apply(null, data.subarray(i, i + 0x8000));
+    return btoa(text);
+  }).then((b64) => Buffer.from(b64, 'base64'));
 }
 
 function differing(a, b) {

@@ -148,10 +148,10 @@ function colouredGeometry(surface, faceColour) {
 
 /**
  * A coarse stand-in for the surface while the view moves on a slow renderer: vertex clustering
- * on a grid (Rossignac & Borrel 1993) down to about `target` triangles, each keeping its face's
- * colour. Returns null when the mesh is small enough already.
+ * on a grid (Rossignac & Borrel 1993) down to about `target` triangles. Built once; its colour
+ * attribute is filled by paintCoarse(). Returns null when the mesh is small enough already.
  */
-function coarseGeometry(surface, faceColour, target) {
+function coarseSurface(surface, target) {
   const { corners, faceOfTriangle, position, normal, sphere } = surface;
   const nt = faceOfTriangle.length;
   if (nt <= 2 * target) return null;
@@ -203,25 +203,31 @@ function coarseGeometry(surface, faceColour, target) {
   }
   if (!kept.length) return null;
   const pos = new Float32Array(9 * kept.length), nor = new Float32Array(9 * kept.length);
-  const col = new Float32Array(9 * kept.length);
   kept.forEach((t, i) => {
-    const f = faceOfTriangle[t];
     for (let j = 0; j < 3; ++j) {
       const acc = sum[cell[corners[3 * t + j]]];
       const l = Math.hypot(acc[3], acc[4], acc[5]) || 1;
       for (let d = 0; d < 3; ++d) {
         pos[9 * i + 3 * j + d] = acc[d] / acc[6];
         nor[9 * i + 3 * j + d] = acc[3 + d] / l;
-        col[9 * i + 3 * j + d] = faceColour[3 * f + d];
       }
     }
   });
   const g = new THREE.BufferGeometry();
   g.setAttribute('position', new THREE.BufferAttribute(pos, 3));
   g.setAttribute('normal', new THREE.BufferAttribute(nor, 3));
-  g.setAttribute('color', new THREE.BufferAttribute(col, 3));
+  g.setAttribute('color', new THREE.BufferAttribute(new Float32Array(9 * kept.length), 3));
   g.boundingSphere = sphere.clone();
-  return g;
+  return { geometry: g, faceOfTriangle: kept.map((t) => faceOfTriangle[t]) };
+}
+
+/** Gives each coarse triangle the colour of the file face it came from. */
+function paintCoarse(coarse, faceColour) {
+  const attr = coarse.geometry.getAttribute('color');
+  coarse.faceOfTriangle.forEach((f, i) => {
+    for (let j = 0; j < 3; ++j) attr.array.set(faceColour.subarray(3 * f, 3 * f + 3), 9 * i + 3 * j);
+  });
+  attr.needsUpdate = true;
 }
 
 function meanEdgeLength(surface) {
@@ -266,6 +272,8 @@ class Viewer {
       vertexColors: true, side: THREE.DoubleSide, polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1,
     });
     this.layers.surface = new THREE.Mesh(new THREE.BufferGeometry(), this.material);
+    this.coarseSurface = coarseSurface(this.surface, COARSE_TRIANGLES);
+    this.coarse = this.coarseSurface ? new THREE.Mesh(this.coarseSurface.geometry, this.material) : null;
     this.layers.curves = this.buildCurves();
     this.layers.samples = this.buildSamples();
     this.layers.locations = this.buildLocations();
@@ -327,9 +335,7 @@ class Viewer {
     const mesh = this.layers.surface;
     mesh.geometry.dispose();
     mesh.geometry = colouredGeometry(this.surface, colour);
-    if (this.coarse) this.coarse.geometry.dispose();
-    const coarse = coarseGeometry(this.surface, colour, COARSE_TRIANGLES);
-    this.coarse = coarse ? new THREE.Mesh(coarse, this.material) : null;
+    if (this.coarseSurface) paintCoarse(this.coarseSurface, colour);
   }
 
   buildCurves() {

@@ -132,8 +132,11 @@ StructureViewResult writeStructureView(const std::string& dir, const StructureVi
   }
 
   std::string title = options.title;
-  if (title.empty()) title = std::filesystem::absolute(d).lexically_normal().filename().string();
-  if (title.empty()) title = std::filesystem::absolute(d).lexically_normal().parent_path().filename().string();
+  if (title.empty()) {
+    // "out/" normalizes to "out/", whose last element is empty: take its parent's name then.
+    const auto folder = std::filesystem::absolute(d).lexically_normal();
+    title = (folder.has_filename() ? folder : folder.parent_path()).filename().string();
+  }
   std::string page = detail::viewerPageTemplate();
   replaceAll(page, "<!--NRG-TITLE-->", htmlEscape(title));
   replaceAll(page, "<!--NRG-DATA-->", data);

@@ -13,6 +13,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
   nodejs chromium chromium-driver
+  python3-dev pybind11-dev python3-numpy python3-pytest
 )
 
 missing=()

@@ -45,3 +45,7 @@ target_link_libraries(nrg
   PRIVATE CGAL::CGAL TBB::tbb Spectra::Spectra PkgConfig::NRG_CBC PkgConfig::NRG_CLP nanoflann::nanoflann)
 target_compile_definitions(nrg PUBLIC NRG_VERSION="${PROJECT_VERSION}")
 nrg_set_warnings(nrg)
+if(NRG_PYTHON_ENABLED)
+  # The static library also goes into the Python module, a shared object.
+  set_target_properties(nrg PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()

@@ -39,13 +39,6 @@ LoadedMesh demoMesh() {
   return m;
 }
 
-const char* modeName(SelectionMode m) {
-  return m == SelectionMode::Partial ? "partial" : "complete";
-}
-const char* patternName(PatternChoice p) {
-  return p == PatternChoice::Auto ? "auto" : p == PatternChoice::Triangle ? "tri" : "quad";
-}
-
 int runDetect(DetectSettings s, const GlobalOptions& g) {
   const Console console(g);
   LoadedMesh m;
@@ -63,17 +56,7 @@ int runDetect(DetectSettings s, const GlobalOptions& g) {
   const StructureResult r = detectStructure(m.mesh, s.options);
   console.endProgress();
 
-  const nlohmann::json parameters = {{"mesh", s.mesh.empty() ? "built-in demo" : s.mesh},
-                                     {"samples_file", s.samples},
-                                     {"pattern", patternName(s.options.pattern)},
-                                     {"mode", modeName(s.options.mode)},
-                                     {"max_distance_factor", s.options.maxDistanceFactor},
-                                     {"max_iterations", s.options.maxIterations},
-                                     {"exact", s.options.solve.exact},
-                                     {"max_corner_deviation", s.options.patch.maxCornerDeviation},
-                                     {"max_per_curve_side", s.options.patch.maxPerCurveSide},
-                                     {"lambda_v", s.options.program.lambdaV},
-                                     {"lambda_c", s.options.program.lambdaC}};
+  const nlohmann::json parameters = detectParameters(s.options, s.mesh.empty() ? "built-in demo" : s.mesh, s.samples);
   if (!s.out.empty()) {
     writeStructureFiles(s.out, r, m, parameters);
     if (structureViewAvailable()) {

@@ -32,21 +32,13 @@ std::string number(double x) {
   return buf;
 }
 
-int toMeshVertex(const LoadedMesh& m, int inputId, const std::string& what) {
-  for (std::size_t v = 0; v < m.inputVertex.size(); ++v) {
-    if (m.inputVertex[v] == inputId) return static_cast<int>(v);
-  }
-  throw InvalidInputError(what + " " + std::to_string(inputId) + " is not a vertex of " + m.report.source +
-                          " (ids are 0-based; isolated vertices have no distance)");
-}
-
 int runGeodesic(const GeodesicSettings& s, const GlobalOptions& g) {
   const Console console(g);
   const LoadedMesh m = loadMesh(s.mesh);
   for (const auto& f : m.report.findings) {
     if (f.severity == Severity::Warning) console.note("warning: " + s.mesh + ": " + f.message);
   }
-  const int source = toMeshVertex(m, s.source, "source vertex");
+  const int source = meshVertexOf(m, s.source, "source vertex");
   GeodesicPropagator prop(m.mesh);
   ExactGeodesicOptions o;
   o.maxDistance = s.maxDistance;
@@ -58,7 +50,7 @@ int runGeodesic(const GeodesicSettings& s, const GlobalOptions& g) {
                  std::to_string(prop.stats().seconds) + " s");
   std::ostringstream text;
   if (s.pathTo >= 0) {
-    const int target = toMeshVertex(m, s.pathTo, "target vertex");
+    const int target = meshVertexOf(m, s.pathTo, "target vertex");
     const GeodesicPath path = prop.pathTo(target);
     text << "# geodesic path from vertex " << s.source << " to vertex " << s.pathTo << ", length "
          << number(path.length) << (path.tie ? " (a distinct path has nearly the same length)" : "") << '\n'

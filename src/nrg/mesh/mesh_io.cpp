@@ -108,6 +108,18 @@ LoadedMesh loadMesh(const std::string& path, const MeshBuildOptions& options) {
           built.inputVertexCount};
 }
 
+int meshVertexOf(const LoadedMesh& mesh, std::int64_t inputId, const std::string& what) {
+  if (inputId >= 0 && inputId < mesh.inputVertexCount) {
+    // inputVertex is increasing (isolated vertices are skipped, the rest keep their order).
+    const auto it = std::lower_bound(mesh.inputVertex.begin(), mesh.inputVertex.end(), inputId);
+    if (it != mesh.inputVertex.end() && *it == inputId) return static_cast<int>(it - mesh.inputVertex.begin());
+    throw InvalidInputError(what + " " + std::to_string(inputId) + " of " + mesh.report.source +
+                            " is an isolated vertex (no face uses it, so it was dropped)");
+  }
+  throw InvalidInputError(what + " " + std::to_string(inputId) + " is not a vertex of " + mesh.report.source + " (" +
+                          std::to_string(mesh.inputVertexCount) + " vertices, ids are 0-based)");
+}
+
 std::vector<int> inputFaceIds(const LoadedMesh& mesh, const std::vector<int>& faces) {
   std::vector<int> out;
   out.reserve(faces.size());

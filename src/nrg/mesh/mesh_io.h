@@ -41,6 +41,11 @@ struct LoadedMesh {
 /// error finding in the message) when the file cannot give a valid mesh.
 [[nodiscard]] LoadedMesh loadMesh(const std::string& path, const MeshBuildOptions& options = {});
 
+/// The mesh vertex of the file's vertex `inputId`. Throws InvalidInputError, naming `what` (e.g.
+/// "source vertex"), when the id is outside the file or names an isolated vertex (dropped when the
+/// mesh was built).
+[[nodiscard]] int meshVertexOf(const LoadedMesh& mesh, std::int64_t inputId, const std::string& what);
+
 /// The file's face (polygon) ids of the given mesh faces, sorted and without repeats (a polygon
 /// triangulated on reading covers several mesh faces).
 [[nodiscard]] std::vector<int> inputFaceIds(const LoadedMesh& mesh, const std::vector<int>& faces);

@@ -37,6 +37,21 @@ Rgb patchColour(int i) {
 
 }  // namespace
 
+nlohmann::json detectParameters(const DetectOptions& o, const std::string& meshName, const std::string& samplesFile) {
+  const char* pattern = o.pattern == PatternChoice::Auto ? "auto" : o.pattern == PatternChoice::Triangle ? "tri" : "quad";
+  return {{"mesh", meshName},
+          {"samples_file", samplesFile},
+          {"pattern", pattern},
+          {"mode", o.mode == SelectionMode::Partial ? "partial" : "complete"},
+          {"max_distance_factor", o.maxDistanceFactor},
+          {"max_iterations", o.maxIterations},
+          {"exact", o.solve.exact},
+          {"max_corner_deviation", o.patch.maxCornerDeviation},
+          {"max_per_curve_side", o.patch.maxPerCurveSide},
+          {"lambda_v", o.program.lambdaV},
+          {"lambda_c", o.program.lambdaC}};
+}
+
 nlohmann::json structureToJson(const StructureResult& r, const LoadedMesh& m, const nlohmann::json& parameters) {
   auto iv = [&](int v) { return m.inputVertex[static_cast<std::size_t>(v)]; };
   nlohmann::json j;

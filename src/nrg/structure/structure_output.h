@@ -11,6 +11,12 @@
 
 namespace nrg {
 
+/// The `parameters` object of structure.json for a run of detectStructure() with these options:
+/// the input's name, the samples file ("" for HKS samples or samples given otherwise), and the
+/// options that shape the result. `nrg detect` and the Python module both write it.
+[[nodiscard]] nlohmann::json detectParameters(const DetectOptions& options, const std::string& meshName,
+                                              const std::string& samplesFile);
+
 /// structure.json as described in the README: mesh, pattern, location_points, curves, patches,
 /// samples, lp, iterations, timings, parameters. Vertex and face ids are those of the input file
 /// as read (`loaded` maps them); `parameters` is copied in as given.

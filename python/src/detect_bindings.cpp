@@ -1,0 +1,243 @@
+// The Python bindings of sample points (HKS extrema, Sec. 4.1) and structure detection (Sec. 3
+// and 4.1 of Huang, Guibas & Mitra 2014): samples(), detect(), Structure and their Options classes.
+#include "arrays.h"
+#include "bindings.h"
+#include "options.h"
+
+#include "nrg/structure/detect_structure.h"
+#include "nrg/structure/structure_output.h"
+#include "nrg/view/structure_view.h"
+
+#include <algorithm>
+#include <memory>
+#include <set>
+
+namespace nrg::python {
+
+namespace {
+
+/// A detected structure: the result, the mesh it refers to, and its structure.json.
+struct Structure {
+  std::shared_ptr<const LoadedMesh> mesh;
+  StructureResult result;
+  nlohmann::json parameters;
+  nlohmann::json json;
+};
+
+/// The keys of structure.json, each an attribute of Structure.
+const char* const kStructureKeys[] = {"mesh",    "pattern",    "location_points", "curves",     "patches",
+                                      "samples", "lp",         "iterations",      "converged",  "regularity",
+                                      "candidates", "timings", "parameters"};
+
+std::vector<int> toMeshSamples(const LoadedMesh& m, const py::handle& samples) {
+  std::vector<int> out;
+  std::set<int> seen;
+  for (const std::int64_t id : toIds(samples, "samples")) {
+    const int v = meshVertexOf(m, id, "sample");
+    if (!seen.insert(v).second) throw InvalidInputError("sample " + std::to_string(id) + " is listed twice");
+    out.push_back(v);
+  }
+  return out;
+}
+
+template <class T>
+T withOptions(const OptionsClass<T>& cls, const py::object& options, const py::kwargs& kwargs) {
+  T o = options.is_none() ? T{} : options.cast<T>();
+  cls.apply(o, kwargs);
+  return o;
+}
+
+}  // namespace
+
+void bindDetection(py::module_& m) {
+  OptionsClass<HksSampleOptions> hksSamples(m, "HksSampleOptions", "Options of samples(): HKS extrema as sample points.");
+  hksSamples
+      .choice("method", &HksSampleOptions::method, {{"eigen", HksMethod::Eigen}, {"probing", HksMethod::Probing}},
+              "How the HKS is computed: truncated eigen-expansion (fast; inaccurate at small t when tail_weight is "
+              "not small) or heat-kernel probing (within 1% of the full expansion at any t, slower).")
+      .field("spacing", &HksSampleOptions::spacing,
+             "Expected sample spacing d_s (absolute, mesh units). 0 starts from 10 x the mean edge length and "
+             "re-estimates d_s from the samples `refinements` times.")
+      .field("refinements", &HksSampleOptions::refinements, "Re-estimations of d_s (and the HKS time) when spacing = 0.")
+      .field("hks_length", &HksSampleOptions::hksLength,
+             "HKS time scale as a diffusion length sqrt(4t), relative to d_s: t = (hks_length * d_s)^2 / 4.")
+      .field("suppression_radius", &HksSampleOptions::suppressionRadius,
+             "Geodesic non-maximum suppression radius, relative to d_s.")
+      .field("minima", &HksSampleOptions::minima, "Also take local minima of the HKS.")
+      .field("eigenpairs", &HksSampleOptions::eigenpairs, "Eigenpairs of the HKS expansion (method 'eigen').")
+      .field("threads", &HksSampleOptions::threads, "Worker threads for the geodesic neighbourhoods; 0 = all cores.")
+      .finish();
+
+  OptionsClass<CandidatePatchOptions> patch(m, "CandidatePatchOptions",
+                                            "Options of the candidate patches (Sec. 3.1) that detect() builds.");
+  patch
+      .field("max_corner_deviation", &CandidatePatchOptions::maxCornerDeviation,
+             "Cycles with a corner angle farther than this from the regular angle (pi/3 or pi/2) are not "
+             "candidates (radians; pi or more keeps every cycle).")
+      .field("max_per_curve_side", &CandidatePatchOptions::maxPerCurveSide,
+             "Keep a candidate only when, on each of its curves, it is among this many best-scored candidates on "
+             "its side of the curve (ties kept); 0 keeps every candidate.")
+      .property<double>(
+          "score_sigma", [](const CandidatePatchOptions& o) { return o.scoreOptions.sigma; },
+          [](CandidatePatchOptions& o, double v) { o.scoreOptions.sigma = v; },
+          "Sigma of the shape score s_shape = exp(-a^2 / 2 sigma^2), a the largest corner deviation (radians).")
+      .field("threads", &CandidatePatchOptions::threads, "Worker threads; 0 uses every core.")
+      .finish();
+
+  OptionsClass<SelectionProgramOptions> program(
+      m, "SelectionProgramOptions",
+      "Options of the patch-selection programs (eq. 11 and 14). detect() sets the mode and the canonical valence "
+      "(6 for triangles, 4 for quads) per run.");
+  program
+      .field("lambda_v", &SelectionProgramOptions::lambdaV,
+             "lambda_v, weight of the vertex regularity term (0 turns the term off).")
+      .field("lambda_c", &SelectionProgramOptions::lambdaC, "lambda_c, weight of the curve term (partial mode).")
+      .field("uniqueness_fraction", &SelectionProgramOptions::uniquenessFraction,
+             "Fraction of the covered cells in the uniform sample F* of eq. 13 (partial mode).")
+      .field("sample_offset", &SelectionProgramOptions::sampleOffset,
+             "Offset of the stride sample F* (a seed, for reproducible variation).")
+      .choice("uniqueness", &SelectionProgramOptions::uniqueness,
+              {{"sample", UniquenessCells::Sample}, {"sample_and_overlaps", UniquenessCells::SampleAndOverlaps}},
+              "Cells with uniqueness rows in partial mode: the paper's sample F* only, or F* plus the first shared "
+              "cell of every overlapping pair (then no two overlapping patches are both selected).")
+      .finish();
+
+  OptionsClass<SelectionSolveOptions> solve(m, "SelectionSolveOptions",
+                                            "Options of the LP solves: Clp, rounding (Sec. 3.4), an exact Cbc run.");
+  solve
+      .choice("method", &SelectionSolveOptions::method,
+              {{"dual_simplex", LpMethod::DualSimplex}, {"barrier", LpMethod::Barrier}}, "Clp's LP algorithm.")
+      .field("integrality_tolerance", &SelectionSolveOptions::integralityTolerance,
+             "A value within this of 0 or 1 counts as integral.")
+      .field("round", &SelectionSolveOptions::round, "Round a fractional solution (Sec. 3.4).")
+      .field("max_rounding_steps", &SelectionSolveOptions::maxRoundingSteps, "A safety bound on rounding steps.")
+      .field("rounding_batch", &SelectionSolveOptions::roundingBatch,
+             "Fractional patches fixed per rounding re-solve (1 is the paper's procedure exactly).")
+      .field("exact", &SelectionSolveOptions::exact, "Also solve the integer program with Cbc and use its answer.")
+      .field("exact_time_limit", &SelectionSolveOptions::exactTimeLimit, "Seconds for Cbc.")
+      .finish();
+
+  OptionsClass<DetectOptions> detect(m, "DetectOptions",
+                                     "Options of detect(). Lengths are absolute (mesh units) unless stated.");
+  detect
+      .choice("pattern", &DetectOptions::pattern,
+              {{"auto", PatternChoice::Auto}, {"tri", PatternChoice::Triangle}, {"quad", PatternChoice::Quad}},
+              "Patch pattern: both, keeping per connected component the one with the higher regularity; or "
+              "triangles only; or quads only.")
+      .choice("mode", &DetectOptions::mode, {{"partial", SelectionMode::Partial}, {"complete", SelectionMode::Complete}},
+              "The program: partial (eq. 14) or complete (eq. 11: the structure must cover the surface).")
+      .field("spacing", &DetectOptions::spacing, "d_s; 0 estimates it from all samples.")
+      .field("max_distance_factor", &DetectOptions::maxDistanceFactor, "d_max = this x d_s (the paper's 3).")
+      .field("max_distance", &DetectOptions::maxDistance, "d_max; overrides the factor when > 0.")
+      .field("max_iterations", &DetectOptions::maxIterations, "Progressive refinement rounds (Sec. 4.1), at least 1.")
+      .field("initial_fraction", &DetectOptions::initialFraction,
+             "Fraction of the samples, most salient first, that the first round uses (1 = all).")
+      .field("neighbour_factor", &DetectOptions::neighbourFactor,
+             "Refinement adds the samples closer to the structure than this x its mean curve length (the paper's 2).")
+      .field("eigenpairs", &DetectOptions::eigenpairs, "Eigenpairs of the HKS descriptors of the edge score.")
+      .field("hks_lengths", &DetectOptions::hksLengths,
+             "Diffusion lengths sqrt(4t) of the HKS descriptors, relative to d_s.")
+      .field("threads", &DetectOptions::threads, "Worker threads; 0 uses every core.")
+      .nested("hks_samples", &DetectOptions::hksSamples, hksSamples, "How the HKS samples are found when none are given.")
+      .nested("patch", &DetectOptions::patch, patch, "Candidate patches: corner pruning and score.")
+      .nested("program", &DetectOptions::program, program, "The selection programs' weights and uniqueness cells.")
+      .nested("solve", &DetectOptions::solve, solve, "Rounding and the exact Cbc run.")
+      .finish();
+
+  m.def(
+      "samples",
+      [hksSamples](const py::handle& V, const py::handle& F, const py::object& options, const py::kwargs& kwargs) {
+        const HksSampleOptions o = withOptions(hksSamples, options, kwargs);
+        const LoadedMesh mesh = loadArrays(V, F);
+        HksSampleResult r;
+        {
+          py::gil_scoped_release release;
+          r = computeHksSamples(mesh.mesh, o);
+        }
+        const auto n = static_cast<py::ssize_t>(r.samples.size());
+        py::array_t<std::int64_t> ids(n);
+        py::array_t<bool> isMinimum(n);
+        for (py::ssize_t i = 0; i < n; ++i) {
+          ids.mutable_at(i) = mesh.inputVertex[static_cast<std::size_t>(r.samples[static_cast<std::size_t>(i)])];
+          isMinimum.mutable_at(i) = r.isMinimum[static_cast<std::size_t>(i)] != 0;
+        }
+        py::dict d;
+        d["samples"] = ids;
+        d["saliency"] = toNumpy(r.saliency.data(), {n});
+        d["is_minimum"] = isMinimum;
+        d["spacing"] = r.spacing;
+        d["hks_time"] = r.hksTime;
+        d["tail_weight"] = r.tailWeight;
+        d["hks"] = perInputVertex(mesh, r.hks, std::numeric_limits<double>::quiet_NaN());
+        d["eigen_converged"] = r.eigenConverged;
+        d["seconds"] = r.seconds;
+        return d;
+      },
+      py::arg("V"), py::arg("F"), py::kw_only(), py::arg("options") = py::none(),
+      ("Sample points: local maxima of the heat kernel signature by geodesic non-maximum suppression\n"
+       "(Sec. 4.1), the samples `nrg samples` writes. Returns a dict: samples (vertex ids by decreasing\n"
+       "saliency), saliency, is_minimum, spacing (d_s), hks_time, tail_weight (exp(-lambda_k t): near 0\n"
+       "when the eigenpairs resolve t), hks (#V,), eigen_converged, seconds.\n\n"
+       "options: a HksSampleOptions; any of its fields can also be given as a keyword argument:\n\n" +
+       hksSamples.doc())
+          .c_str());
+
+  py::class_<Structure, std::shared_ptr<Structure>> structure(
+      m, "Structure",
+      "A detected near-regular structure. Its attributes are the keys of structure.json (see the\n"
+      "README); each returns a fresh copy as Python lists and dicts. Vertex and face ids are those of\n"
+      "the (V, F) arrays given to detect().");
+  for (const char* key : kStructureKeys) {
+    const std::string k = key;
+    structure.def_property_readonly(
+        key, [k](const Structure& s) { return toPython(s.json.at(k)); }, ("structure.json's `" + k + "`").c_str());
+  }
+  structure
+      .def(
+          "to_json", [](const Structure& s, int indent) { return s.json.dump(indent); }, py::arg("indent") = 1,
+          "structure.json as a string; with the default indent, the text `nrg detect --out` writes (less its "
+          "final newline).")
+      .def(
+          "write",
+          [](const Structure& s, const std::string& dir) {
+            py::gil_scoped_release release;
+            writeStructureFiles(dir, s.result, *s.mesh, s.parameters);
+            if (structureViewAvailable()) (void)writeStructureView(dir);
+          },
+          py::arg("dir"),
+          "Writes the files `nrg detect --out DIR` writes: structure.json, structure.ply (faces coloured by "
+          "patch), curves.ply, samples.ply and, when built with the viewer, view.html.")
+      .def("__repr__", [](const Structure& s) {
+        return "<nrg.Structure " + s.result.pattern + ": " + std::to_string(s.result.patches.size()) + " patches, " +
+               std::to_string(s.result.locationPoints.size()) + " location points, " +
+               std::to_string(s.result.curves.size()) + " curves>";
+      });
+
+  m.def(
+      "detect",
+      [detect](const py::handle& V, const py::handle& F, const py::object& samples, const py::object& options,
+               const py::kwargs& kwargs) {
+        DetectOptions o = withOptions(detect, options, kwargs);
+        auto mesh = std::make_shared<LoadedMesh>(loadArrays(V, F));
+        if (!samples.is_none()) o.samples = toMeshSamples(*mesh, samples);
+        auto s = std::make_shared<Structure>();
+        s->mesh = mesh;
+        s->parameters = detectParameters(o, "(V, F) arrays", "");
+        {
+          py::gil_scoped_release release;
+          s->result = detectStructure(mesh->mesh, o);
+          s->json = structureToJson(s->result, *mesh, s->parameters);
+        }
+        return s;
+      },
+      py::arg("V"), py::arg("F"), py::arg("samples") = py::none(), py::kw_only(), py::arg("options") = py::none(),
+      ("Detects the near-regular structure (Sec. 3 and 4.1), as `nrg detect` does.\n\n"
+       "samples: vertex ids of the sample points, or None for the HKS extrema (see samples()).\n"
+       "Returns a Structure. An empty structure (pattern 'none') is a result, not an error. Raises\n"
+       "InvalidInputError for bad arrays, samples or options, SolverError when an LP fails.\n\n"
+       "options: a DetectOptions; any of its fields can also be given as a keyword argument:\n\n" +
+       detect.doc())
+          .c_str());
+}
+
+}  // namespace nrg::python

@@ -1,0 +1,368 @@
+// The `nrg` Python module: meshes, spectral analysis, exact geodesics and structure detection
+// (Huang, Guibas & Mitra 2014) on numpy arrays. This file holds the module, its exceptions, and
+// the mesh, HKS and geodesic functions; bindings.h lists the other parts.
+#include "arrays.h"
+#include "bindings.h"
+#include "options.h"
+
+#include "nrg/core/errors.h"
+#include "nrg/geodesic/exact_geodesic.h"
+#include "nrg/mesh/geometry.h"
+#include "nrg/mesh/mesh_summary.h"
+#include "nrg/mesh/procedural_shapes.h"
+#include "nrg/spectral/heat_kernel_diagonal.h"
+#include "nrg/spectral/heat_kernel_signature.h"
+
+#include <cmath>
+#include <limits>
+
+namespace nrg::python {
+
+namespace {
+
+// The exception classes, created once and kept for the life of the process (the interpreter
+// may call the translator until it shuts down, so they are never released).
+PyObject* gError = nullptr;
+PyObject* gInvalidInput = nullptr;
+PyObject* gTopology = nullptr;
+PyObject* gIo = nullptr;
+PyObject* gSolver = nullptr;
+
+PyObject* newException(py::module_& m, const char* name, const char* doc, py::object bases) {
+  const std::string full = std::string("nrg.") + name;
+  PyObject* e = PyErr_NewExceptionWithDoc(full.c_str(), doc, bases.ptr(), nullptr);
+  if (e == nullptr) throw py::error_already_set();
+  m.attr(name) = py::handle(e);  // the attribute takes a reference; `e` keeps ours
+  return e;
+}
+
+void bindErrors(py::module_& m) {
+  gError = newException(m, "Error", "Base class of every error nrg raises on purpose.",
+                        py::reinterpret_borrow<py::object>(PyExc_Exception));
+  gInvalidInput = newException(m, "InvalidInputError",
+                               "The input violates a precondition: bad arrays, NaN coordinates, bad ids, bad options.",
+                               py::make_tuple(py::handle(gError), py::handle(PyExc_ValueError)));
+  gTopology = newException(m, "TopologyError", "The mesh is non-manifold or non-orientable.",
+                           py::make_tuple(py::handle(gInvalidInput)));
+  gIo = newException(m, "IoError", "A file cannot be opened, read or written.",
+                     py::make_tuple(py::handle(gError), py::handle(PyExc_OSError)));
+  gSolver = newException(m, "SolverError", "A numerical solver (eigensolver, LP) failed.",
+                         py::make_tuple(py::handle(gError), py::handle(PyExc_RuntimeError)));
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const TopologyError& e) {
+      PyErr_SetString(gTopology, e.what());
+    } catch (const InvalidInputError& e) {
+      PyErr_SetString(gInvalidInput, e.what());
+    } catch (const IoError& e) {
+      PyErr_SetString(gIo, e.what());
+    } catch (const SolverError& e) {
+      PyErr_SetString(gSolver, e.what());
+    } catch (const Error& e) {
+      PyErr_SetString(gError, e.what());
+    }
+  });
+}
+
+py::tuple meshArrays(const Mesh& mesh) {
+  py::array_t<double> V = toNumpy(mesh.V().data(), {mesh.numVertices(), 3});
+  py::array_t<std::int32_t> F({mesh.numFaces(), 3});
+  std::copy_n(mesh.F().data(), F.size(), F.mutable_data());
+  return py::make_tuple(V, F);
+}
+
+std::vector<Rgb> toColors(const py::object& colors, const char* name) {
+  std::vector<Rgb> out;
+  if (colors.is_none()) return out;
+  const py::array a = py::array::ensure(colors);
+  if (!a || (a.dtype().kind() != 'u' && a.dtype().kind() != 'i')) {
+    throw py::type_error(std::string(name) + " must be an integer array of RGB values 0-255 (uint8)");
+  }
+  if (a.ndim() != 2 || a.shape(1) != 3) throw InvalidInputError(std::string(name) + " must have shape (n, 3)");
+  const auto d = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(a);
+  out.resize(static_cast<std::size_t>(d.shape(0)));
+  for (py::ssize_t i = 0; i < d.size(); ++i) {
+    const std::int64_t c = d.data()[i];
+    if (c < 0 || c > 255) throw InvalidInputError(std::string(name) + ": colour value " + std::to_string(c) + " is not in 0-255");
+    out[static_cast<std::size_t>(i / 3)][static_cast<std::size_t>(i % 3)] = static_cast<std::uint8_t>(c);
+  }
+  return out;
+}
+
+py::object hks(const py::handle& V, const py::handle& F, const py::object& t, int eigenpairs, const std::string& method,
+               const std::string& normalization) {
+  const LoadedMesh m = loadArrays(V, F);
+  const bool scalar = !py::isinstance<py::sequence>(t) && !py::isinstance<py::array>(t);
+  std::vector<double> times;
+  if (scalar) {
+    times.push_back(t.cast<double>());
+  } else {
+    times = t.cast<std::vector<double>>();
+  }
+  if (times.empty()) throw InvalidInputError("t is empty: give one diffusion time or a list of them");
+  if (method != "eigen" && method != "probing") throw InvalidInputError("method must be 'eigen' or 'probing'; got '" + method + "'");
+  if (normalization != "none" && normalization != "area") {
+    throw InvalidInputError("normalization must be 'none' or 'area'; got '" + normalization + "'");
+  }
+  if (eigenpairs < 1) throw InvalidInputError("eigenpairs must be at least 1");
+  Eigen::MatrixXd values;
+  double tail = 0;
+  {
+    py::gil_scoped_release release;
+    if (method == "eigen") {
+      const LaplaceEigensolver solver(m.mesh);
+      EigenpairOptions eo;
+      eo.count = std::min(eigenpairs, m.mesh.numVertices() - 1);
+      const Eigenbasis basis = solver.compute(eo);
+      if (!basis.converged) throw SolverError("the Laplace-Beltrami eigensolver did not converge");
+      values = computeHks(basis, times, normalization == "area" ? HksNormalization::Area : HksNormalization::None);
+      for (const double time : times) tail = std::max(tail, hksTailWeight(basis, time));
+    } else {
+      values = computeHeatKernelDiagonal(m.mesh, times).values;
+      if (normalization == "area") values *= totalArea(m.mesh);
+    }
+  }
+  if (tail > 1e-2) {
+    const std::string msg = "the HKS from " + std::to_string(eigenpairs) +
+                            " eigenpairs is truncated at this t (tail weight exp(-lambda_k t) = " + std::to_string(tail) +
+                            "); use method='probing' or more eigenpairs";
+    if (PyErr_WarnEx(PyExc_RuntimeWarning, msg.c_str(), 1) != 0) throw py::error_already_set();
+  }
+  // Rows of the mesh's vertices, spread to the input's ids (NaN at isolated vertices).
+  const auto cols = static_cast<py::ssize_t>(times.size());
+  py::array_t<double> out({static_cast<py::ssize_t>(m.inputVertexCount), cols});
+  double* p = out.mutable_data();
+  std::fill_n(p, out.size(), std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t v = 0; v < m.inputVertex.size(); ++v) {
+    for (py::ssize_t c = 0; c < cols; ++c) p[m.inputVertex[v] * cols + c] = values(static_cast<Eigen::Index>(v), c);
+  }
+  if (scalar) return out.attr("reshape")(m.inputVertexCount);
+  return out;
+}
+
+std::vector<SurfacePoint> toSources(const LoadedMesh& m, const py::handle& source) {
+  std::vector<SurfacePoint> sources;
+  for (const std::int64_t id : toIds(source, "source")) sources.push_back(SurfacePoint::atVertex(meshVertexOf(m, id, "source vertex")));
+  if (sources.empty()) throw InvalidInputError("source is empty: give a vertex id or a list of them");
+  return sources;
+}
+
+py::array_t<double> geodesicDistance(const py::handle& V, const py::handle& F, const py::handle& source,
+                                     const py::object& maxDistance, double tieTolerance, double tieSeparation) {
+  const LoadedMesh m = loadArrays(V, F);
+  const std::vector<SurfacePoint> sources = toSources(m, source);
+  ExactGeodesicOptions o;
+  if (!maxDistance.is_none()) o.maxDistance = maxDistance.cast<double>();
+  if (!(o.maxDistance > 0)) throw InvalidInputError("max_distance must be positive (or None for no bound)");
+  o.tieTolerance = tieTolerance;
+  o.tieSeparation = tieSeparation;
+  Eigen::VectorXd d;
+  {
+    py::gil_scoped_release release;
+    GeodesicPropagator prop(m.mesh);
+    prop.propagate(sources, o);
+    d = prop.distances();
+  }
+  return perInputVertex(m, d, std::numeric_limits<double>::infinity());
+}
+
+py::dict pathEnd(const PathEnd& e) {
+  py::dict d;
+  d["tangent"] = toNumpy(e.tangent.data(), {3});
+  d["polar_angle"] = e.polarAngle < 0 ? py::object(py::none()) : py::object(py::float_(e.polarAngle));
+  d["angle_sum"] = e.polarAngle < 0 ? py::object(py::none()) : py::object(py::float_(e.angleSum));
+  return d;
+}
+
+py::dict geodesicPath(const py::handle& V, const py::handle& F, std::int64_t a, std::int64_t b, const py::object& maxDistance) {
+  const LoadedMesh m = loadArrays(V, F);
+  const int source = meshVertexOf(m, a, "source vertex");
+  const int target = meshVertexOf(m, b, "target vertex");
+  ExactGeodesicOptions o;
+  if (!maxDistance.is_none()) o.maxDistance = maxDistance.cast<double>();
+  if (!(o.maxDistance > 0)) throw InvalidInputError("max_distance must be positive (or None for no bound)");
+  GeodesicPath path;
+  {
+    py::gil_scoped_release release;
+    GeodesicPropagator prop(m.mesh);
+    prop.propagate(source, o);
+    if (!std::isfinite(prop.distance(target))) {
+      throw InvalidInputError("vertex " + std::to_string(b) + " is not reachable from vertex " + std::to_string(a) +
+                              (std::isfinite(o.maxDistance) ? " within max_distance" : " (another component)"));
+    }
+    path = prop.pathTo(target);
+  }
+  const auto n = static_cast<py::ssize_t>(path.points.size());
+  py::array_t<double> points({n, static_cast<py::ssize_t>(3)});
+  py::array_t<double> t(n);
+  py::list kinds, elements;
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const SurfacePoint& p = path.points[static_cast<std::size_t>(i)];
+    const Eigen::Vector3d x = p.position(m.mesh);
+    for (int k = 0; k < 3; ++k) points.mutable_at(i, k) = x[k];
+    t.mutable_at(i) = std::numeric_limits<double>::quiet_NaN();
+    switch (p.kind) {
+      case SurfacePoint::Kind::Vertex:
+        kinds.append("vertex");
+        elements.append(m.inputVertex[static_cast<std::size_t>(p.element)]);
+        break;
+      case SurfacePoint::Kind::Edge: {
+        const auto [u, w] = m.mesh.edgeVertices(p.element);
+        kinds.append("edge");
+        elements.append(py::make_tuple(m.inputVertex[static_cast<std::size_t>(u)], m.inputVertex[static_cast<std::size_t>(w)]));
+        t.mutable_at(i) = p.t;
+        break;
+      }
+      case SurfacePoint::Kind::Face:
+        kinds.append("face");
+        elements.append(m.inputFace[static_cast<std::size_t>(p.element)]);
+        break;
+    }
+  }
+  py::dict d;
+  d["points"] = points;
+  d["kinds"] = kinds;
+  d["elements"] = elements;
+  d["t"] = t;
+  d["length"] = path.length;
+  d["tie"] = path.tie;
+  d["source"] = pathEnd(path.source);
+  d["target"] = pathEnd(path.target);
+  return d;
+}
+
+}  // namespace
+
+}  // namespace nrg::python
+
+PYBIND11_MODULE(nrg, m) {
+  using namespace nrg;
+  using namespace nrg::python;
+  m.doc() = "nrg: near-regular structure discovery on triangle meshes (Huang, Guibas & Mitra, TOG 2014).\n\n"
+            "Meshes are numpy arrays: V float64 (#V, 3), F int32 or int64 (#F, 3), 0-based. Every function\n"
+            "validates (V, F) as `nrg info` does (faces re-oriented, isolated vertices dropped) and gives\n"
+            "results in the ids of the arrays passed in.";
+  m.attr("__version__") = NRG_VERSION;
+  bindErrors(m);
+
+  m.def(
+      "read_mesh",
+      [](const std::string& path) {
+        LoadedMesh loaded;
+        {
+          py::gil_scoped_release release;
+          loaded = loadMesh(path);
+        }
+        return meshArrays(loaded.mesh);
+      },
+      py::arg("path"),
+      "Reads and validates a mesh file (.obj, .ply, .off, .stl) as `nrg info` does.\n\n"
+      "Returns (V, F): float64 (#V, 3) and int32 (#F, 3). Isolated vertices are dropped and faces\n"
+      "re-oriented consistently, so ids can differ from the file's when it had either. Raises IoError\n"
+      "when the file cannot be read, InvalidInputError or TopologyError when it gives no valid mesh.");
+
+  m.def(
+      "write_mesh",
+      [](const std::string& path, const py::handle& V, const py::handle& F, const py::object& vertexColors,
+         const py::object& faceColors, bool binary) {
+        MeshWriteOptions o;
+        o.vertexColors = toColors(vertexColors, "vertex_colors");
+        o.faceColors = toColors(faceColors, "face_colors");
+        o.binary = binary;
+        const Positions Vm = toPositions(V);
+        const Faces Fm = toFaces(F);
+        py::gil_scoped_release release;
+        writeMesh(path, Vm, Fm, o);
+      },
+      py::arg("path"), py::arg("V"), py::arg("F"), py::arg("vertex_colors") = py::none(),
+      py::arg("face_colors") = py::none(), py::arg("binary") = true,
+      "Writes (V, F) as .obj, .ply or .off (by the extension), atomically, with doubles that round-trip.\n\n"
+      "vertex_colors, face_colors: None or uint8 (n, 3) RGB (PLY only). binary: binary PLY (else ASCII).");
+
+  m.def(
+      "validate",
+      [](const py::handle& V, const py::handle& F) {
+        const Positions Vm = toPositions(V);
+        const Faces Fm = toFaces(F);
+        PolygonSoup soup;
+        for (Eigen::Index i = 0; i < Vm.rows(); ++i) soup.points.push_back({Vm(i, 0), Vm(i, 1), Vm(i, 2)});
+        for (Eigen::Index i = 0; i < Fm.rows(); ++i) soup.polygons.push_back({Fm(i, 0), Fm(i, 1), Fm(i, 2)});
+        nlohmann::json j;
+        {
+          py::gil_scoped_release release;
+          const MeshBuildResult built = buildMesh(soup, "the (V, F) arrays");
+          j = toJson(built.mesh ? summarizeMesh(*built.mesh, built.report) : summarizeInvalid(built.report));
+        }
+        return toPython(j);
+      },
+      py::arg("V"), py::arg("F"),
+      "Validates (V, F) and summarizes it: the report `nrg info --json` gives for a file, as a dict.\n\n"
+      "Keys: valid, source, vertices, edges, faces, components, boundary_loops, genus,\n"
+      "euler_characteristic, mean_edge_length, area, bbox, per_component, findings (each with code,\n"
+      "severity, message, count, elements). Problems of the mesh (NaN, bad ids, non-manifold parts)\n"
+      "are findings, not exceptions; only arrays of the wrong dtype (TypeError) or shape\n"
+      "(InvalidInputError) raise.");
+
+  m.def(
+      "bumpy_torus",
+      [](int bumpsAround, int bumpsAcross, int samplesPerBump, double majorRadius, double minorRadius,
+         double bumpHeight, double bumpWidth) {
+        BumpyTorusOptions o;
+        o.bumpsAround = bumpsAround;
+        o.bumpsAcross = bumpsAcross;
+        o.samplesPerBump = samplesPerBump;
+        o.majorRadius = majorRadius;
+        o.minorRadius = minorRadius;
+        o.bumpHeight = bumpHeight;
+        o.bumpWidth = bumpWidth;
+        const LatticeSurface s = makeBumpyTorus(o);
+        py::tuple vf = meshArrays(s.mesh);
+        py::array_t<std::int32_t> bumps(static_cast<py::ssize_t>(s.bumpVertices.size()));
+        std::copy(s.bumpVertices.begin(), s.bumpVertices.end(), bumps.mutable_data());
+        return py::make_tuple(vf[0], vf[1], bumps);
+      },
+      py::arg("bumps_around") = BumpyTorusOptions{}.bumpsAround, py::arg("bumps_across") = BumpyTorusOptions{}.bumpsAcross,
+      py::arg("samples_per_bump") = BumpyTorusOptions{}.samplesPerBump,
+      py::arg("major_radius") = BumpyTorusOptions{}.majorRadius, py::arg("minor_radius") = BumpyTorusOptions{}.minorRadius,
+      py::arg("bump_height") = BumpyTorusOptions{}.bumpHeight, py::arg("bump_width") = BumpyTorusOptions{}.bumpWidth,
+      "A torus with a quad lattice of Gaussian bumps; with the defaults, the built-in demo surface of\n"
+      "`nrg detect`. Returns (V, F, bumps): bumps holds the vertex at the top of each bump, bump (i, j)\n"
+      "at index i * bumps_across + j.\n\n"
+      "bumps_around: bumps around the z axis; bumps_across: bumps around the tube; samples_per_bump:\n"
+      "mesh vertices between adjacent bumps in each direction; major_radius, minor_radius: R and r\n"
+      "(absolute); bump_height: displacement at a bump's top along the normal (absolute); bump_width:\n"
+      "Gaussian sigma of a bump, relative to the local lattice spacing.");
+
+  m.def("hks", &hks, py::arg("V"), py::arg("F"), py::arg("t"), py::arg("eigenpairs") = 200,
+        py::arg("method") = "eigen", py::arg("normalization") = "none",
+        "The heat kernel signature k_t(x, x) = sum_i exp(-lambda_i t) phi_i(x)^2 (Sun et al. 2009).\n\n"
+        "t: one diffusion time (mesh units^2; the diffusion length is sqrt(4 t)) or a list of them.\n"
+        "Returns float64 (#V,) for one time, (#V, len(t)) for a list (NaN at isolated vertices).\n"
+        "method: 'eigen' (truncated expansion over `eigenpairs` Laplace-Beltrami eigenpairs; a\n"
+        "RuntimeWarning says when exp(-lambda_k t) > 0.01, i.e. the truncation shows) or 'probing'\n"
+        "(the heat kernel diagonal by Chebyshev probing, within 1% of the full expansion at any t).\n"
+        "normalization: 'none' (1 / mesh units^2) or 'area' (times the surface area: scale-invariant).");
+
+  m.def("geodesic_distance", &geodesicDistance, py::arg("V"), py::arg("F"), py::arg("source"),
+        py::arg("max_distance") = py::none(), py::arg("tie_tolerance") = ExactGeodesicOptions{}.tieTolerance,
+        py::arg("tie_separation") = ExactGeodesicOptions{}.tieSeparation,
+        "Exact polyhedral geodesic distances (window propagation) from a vertex or a list of vertices.\n\n"
+        "Returns float64 (#V,): the distance to the nearest source, inf beyond max_distance (mesh\n"
+        "units; None propagates over the whole component), on other components and at isolated\n"
+        "vertices. tie_tolerance (relative to the mean edge length): near-equal paths closer in length\n"
+        "are a tie; tie_separation (relative to the mean edge length): only when they are farther\n"
+        "apart than this.");
+
+  m.def("geodesic_path", &geodesicPath, py::arg("V"), py::arg("F"), py::arg("a"), py::arg("b"),
+        py::arg("max_distance") = py::none(),
+        "The shortest geodesic from vertex a to vertex b, as a dict:\n\n"
+        "points: float64 (n, 3) positions from a to b; kinds: 'vertex' or 'edge' per point;\n"
+        "elements: the vertex id, or the edge's two vertex ids; t: the position along the edge (0 at\n"
+        "its first vertex, NaN for vertices); length: equals the geodesic distance; tie: another\n"
+        "distinct path is nearly as short; source, target: dicts with the unit tangent at that end\n"
+        "(pointing along the path), and at a vertex its intrinsic polar angle and angle sum.\n"
+        "Raises InvalidInputError when b is not reachable (within max_distance).");
+
+  bindDetection(m);
+}

@@ -2,7 +2,7 @@
 # machine (as root, or with sudo): they install the Debian packages first.
 #
 #   make demo    install deps, build (Release), run the main job on the built-in demo
-#   make test    install deps, build, run every test: Release, ASan+UBSan, and a fuzz run
+#   make test    install deps, build, run every test: Release (with the Python module), ASan+UBSan, and a fuzz run
 #   make build   configure and build the Release tree only (no package install)
 #   make bench   build and run the benchmarks
 #   make format  clang-format the sources

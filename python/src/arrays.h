@@ -5,9 +5,9 @@
 
 #include "nrg/mesh/mesh_io.h"
 
-#include <nlohmann/json.hpp>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
+#include <nlohmann/json.hpp>
 
 #include <string>
 #include <vector>

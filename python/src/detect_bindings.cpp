@@ -25,8 +25,8 @@ struct Structure {
 };
 
 /// The keys of structure.json, each an attribute of Structure.
-const char* const kStructureKeys[] = {"mesh",    "pattern",    "location_points", "curves",     "patches",
-                                      "samples", "lp",         "iterations",      "converged",  "regularity",
+const char* const kStructureKeys[] = {"mesh",       "pattern", "location_points", "curves",    "patches",
+                                      "samples",    "lp",      "iterations",      "converged", "regularity",
                                       "candidates", "timings", "parameters"};
 
 std::vector<int> toMeshSamples(const LoadedMesh& m, const py::handle& samples) {
@@ -50,7 +50,8 @@ T withOptions(const OptionsClass<T>& cls, const py::object& options, const py::k
 }  // namespace
 
 void bindDetection(py::module_& m) {
-  OptionsClass<HksSampleOptions> hksSamples(m, "HksSampleOptions", "Options of samples(): HKS extrema as sample points.");
+  OptionsClass<HksSampleOptions> hksSamples(m, "HksSampleOptions",
+                                            "Options of samples(): HKS extrema as sample points.");
   hksSamples
       .choice("method", &HksSampleOptions::method, {{"eigen", HksMethod::Eigen}, {"probing", HksMethod::Probing}},
               "How the HKS is computed: truncated eigen-expansion (fast; inaccurate at small t when tail_weight is "
@@ -58,7 +59,8 @@ void bindDetection(py::module_& m) {
       .field("spacing", &HksSampleOptions::spacing,
              "Expected sample spacing d_s (absolute, mesh units). 0 starts from 10 x the mean edge length and "
              "re-estimates d_s from the samples `refinements` times.")
-      .field("refinements", &HksSampleOptions::refinements, "Re-estimations of d_s (and the HKS time) when spacing = 0.")
+      .field("refinements", &HksSampleOptions::refinements,
+             "Re-estimations of d_s (and the HKS time) when spacing = 0.")
       .field("hks_length", &HksSampleOptions::hksLength,
              "HKS time scale as a diffusion length sqrt(4t), relative to d_s: t = (hks_length * d_s)^2 / 4.")
       .field("suppression_radius", &HksSampleOptions::suppressionRadius,
@@ -124,7 +126,8 @@ void bindDetection(py::module_& m) {
               {{"auto", PatternChoice::Auto}, {"tri", PatternChoice::Triangle}, {"quad", PatternChoice::Quad}},
               "Patch pattern: both, keeping per connected component the one with the higher regularity; or "
               "triangles only; or quads only.")
-      .choice("mode", &DetectOptions::mode, {{"partial", SelectionMode::Partial}, {"complete", SelectionMode::Complete}},
+      .choice("mode", &DetectOptions::mode,
+              {{"partial", SelectionMode::Partial}, {"complete", SelectionMode::Complete}},
               "The program: partial (eq. 14) or complete (eq. 11: the structure must cover the surface).")
       .field("spacing", &DetectOptions::spacing, "d_s; 0 estimates it from all samples.")
       .field("max_distance_factor", &DetectOptions::maxDistanceFactor, "d_max = this x d_s (the paper's 3).")
@@ -138,7 +141,8 @@ void bindDetection(py::module_& m) {
       .field("hks_lengths", &DetectOptions::hksLengths,
              "Diffusion lengths sqrt(4t) of the HKS descriptors, relative to d_s.")
       .field("threads", &DetectOptions::threads, "Worker threads; 0 uses every core.")
-      .nested("hks_samples", &DetectOptions::hksSamples, hksSamples, "How the HKS samples are found when none are given.")
+      .nested("hks_samples", &DetectOptions::hksSamples, hksSamples,
+              "How the HKS samples are found when none are given.")
       .nested("patch", &DetectOptions::patch, patch, "Candidate patches: corner pruning and score.")
       .nested("program", &DetectOptions::program, program, "The selection programs' weights and uniqueness cells.")
       .nested("solve", &DetectOptions::solve, solve, "Rounding and the exact Cbc run.")

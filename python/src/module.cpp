@@ -84,7 +84,8 @@ std::vector<Rgb> toColors(const py::object& colors, const char* name) {
   out.resize(static_cast<std::size_t>(d.shape(0)));
   for (py::ssize_t i = 0; i < d.size(); ++i) {
     const std::int64_t c = d.data()[i];
-    if (c < 0 || c > 255) throw InvalidInputError(std::string(name) + ": colour value " + std::to_string(c) + " is not in 0-255");
+    if (c < 0 || c > 255)
+      throw InvalidInputError(std::string(name) + ": colour value " + std::to_string(c) + " is not in 0-255");
     out[static_cast<std::size_t>(i / 3)][static_cast<std::size_t>(i % 3)] = static_cast<std::uint8_t>(c);
   }
   return out;
@@ -101,7 +102,8 @@ py::object hks(const py::handle& V, const py::handle& F, const py::object& t, in
     times = t.cast<std::vector<double>>();
   }
   if (times.empty()) throw InvalidInputError("t is empty: give one diffusion time or a list of them");
-  if (method != "eigen" && method != "probing") throw InvalidInputError("method must be 'eigen' or 'probing'; got '" + method + "'");
+  if (method != "eigen" && method != "probing")
+    throw InvalidInputError("method must be 'eigen' or 'probing'; got '" + method + "'");
   if (normalization != "none" && normalization != "area") {
     throw InvalidInputError("normalization must be 'none' or 'area'; got '" + normalization + "'");
   }
@@ -124,9 +126,10 @@ py::object hks(const py::handle& V, const py::handle& F, const py::object& t, in
     }
   }
   if (tail > 1e-2) {
-    const std::string msg = "the HKS from " + std::to_string(eigenpairs) +
-                            " eigenpairs is truncated at this t (tail weight exp(-lambda_k t) = " + std::to_string(tail) +
-                            "); use method='probing' or more eigenpairs";
+    const std::string msg =
+        "the HKS from " + std::to_string(eigenpairs) +
+        " eigenpairs is truncated at this t (tail weight exp(-lambda_k t) = " + std::to_string(tail) +
+        "); use method='probing' or more eigenpairs";
     if (PyErr_WarnEx(PyExc_RuntimeWarning, msg.c_str(), 1) != 0) throw py::error_already_set();
   }
   // Rows of the mesh's vertices, spread to the input's ids (NaN at isolated vertices).
@@ -143,7 +146,8 @@ py::object hks(const py::handle& V, const py::handle& F, const py::object& t, in
 
 std::vector<SurfacePoint> toSources(const LoadedMesh& m, const py::handle& source) {
   std::vector<SurfacePoint> sources;
-  for (const std::int64_t id : toIds(source, "source")) sources.push_back(SurfacePoint::atVertex(meshVertexOf(m, id, "source vertex")));
+  for (const std::int64_t id : toIds(source, "source"))
+    sources.push_back(SurfacePoint::atVertex(meshVertexOf(m, id, "source vertex")));
   if (sources.empty()) throw InvalidInputError("source is empty: give a vertex id or a list of them");
   return sources;
 }
@@ -175,7 +179,8 @@ py::dict pathEnd(const PathEnd& e) {
   return d;
 }
 
-py::dict geodesicPath(const py::handle& V, const py::handle& F, std::int64_t a, std::int64_t b, const py::object& maxDistance) {
+py::dict geodesicPath(const py::handle& V, const py::handle& F, std::int64_t a, std::int64_t b,
+                      const py::object& maxDistance) {
   const LoadedMesh m = loadArrays(V, F);
   const int source = meshVertexOf(m, a, "source vertex");
   const int target = meshVertexOf(m, b, "target vertex");
@@ -210,7 +215,8 @@ py::dict geodesicPath(const py::handle& V, const py::handle& F, std::int64_t a, 
       case SurfacePoint::Kind::Edge: {
         const auto [u, w] = m.mesh.edgeVertices(p.element);
         kinds.append("edge");
-        elements.append(py::make_tuple(m.inputVertex[static_cast<std::size_t>(u)], m.inputVertex[static_cast<std::size_t>(w)]));
+        elements.append(
+            py::make_tuple(m.inputVertex[static_cast<std::size_t>(u)], m.inputVertex[static_cast<std::size_t>(w)]));
         t.mutable_at(i) = p.t;
         break;
       }
@@ -239,10 +245,11 @@ py::dict geodesicPath(const py::handle& V, const py::handle& F, std::int64_t a, 
 PYBIND11_MODULE(nrg, m) {
   using namespace nrg;
   using namespace nrg::python;
-  m.doc() = "nrg: near-regular structure discovery on triangle meshes (Huang, Guibas & Mitra, TOG 2014).\n\n"
-            "Meshes are numpy arrays: V float64 (#V, 3), F int32 or int64 (#F, 3), 0-based. Every function\n"
-            "validates (V, F) as `nrg info` does (faces re-oriented, isolated vertices dropped) and gives\n"
-            "results in the ids of the arrays passed in.";
+  m.doc() =
+      "nrg: near-regular structure discovery on triangle meshes (Huang, Guibas & Mitra, TOG 2014).\n\n"
+      "Meshes are numpy arrays: V float64 (#V, 3), F int32 or int64 (#F, 3), 0-based. Every function\n"
+      "validates (V, F) as `nrg info` does (faces re-oriented, isolated vertices dropped) and gives\n"
+      "results in the ids of the arrays passed in.";
   m.attr("__version__") = NRG_VERSION;
   bindErrors(m);
 
@@ -322,9 +329,11 @@ PYBIND11_MODULE(nrg, m) {
         std::copy(s.bumpVertices.begin(), s.bumpVertices.end(), bumps.mutable_data());
         return py::make_tuple(vf[0], vf[1], bumps);
       },
-      py::arg("bumps_around") = BumpyTorusOptions{}.bumpsAround, py::arg("bumps_across") = BumpyTorusOptions{}.bumpsAcross,
+      py::arg("bumps_around") = BumpyTorusOptions{}.bumpsAround,
+      py::arg("bumps_across") = BumpyTorusOptions{}.bumpsAcross,
       py::arg("samples_per_bump") = BumpyTorusOptions{}.samplesPerBump,
-      py::arg("major_radius") = BumpyTorusOptions{}.majorRadius, py::arg("minor_radius") = BumpyTorusOptions{}.minorRadius,
+      py::arg("major_radius") = BumpyTorusOptions{}.majorRadius,
+      py::arg("minor_radius") = BumpyTorusOptions{}.minorRadius,
       py::arg("bump_height") = BumpyTorusOptions{}.bumpHeight, py::arg("bump_width") = BumpyTorusOptions{}.bumpWidth,
       "A torus with a quad lattice of Gaussian bumps; with the defaults, the built-in demo surface of\n"
       "`nrg detect`. Returns (V, F, bumps): bumps holds the vertex at the top of each bump, bump (i, j)\n"
@@ -334,8 +343,8 @@ PYBIND11_MODULE(nrg, m) {
       "(absolute); bump_height: displacement at a bump's top along the normal (absolute); bump_width:\n"
       "Gaussian sigma of a bump, relative to the local lattice spacing.");
 
-  m.def("hks", &hks, py::arg("V"), py::arg("F"), py::arg("t"), py::arg("eigenpairs") = 200,
-        py::arg("method") = "eigen", py::arg("normalization") = "none",
+  m.def("hks", &hks, py::arg("V"), py::arg("F"), py::arg("t"), py::arg("eigenpairs") = 200, py::arg("method") = "eigen",
+        py::arg("normalization") = "none",
         "The heat kernel signature k_t(x, x) = sum_i exp(-lambda_i t) phi_i(x)^2 (Sun et al. 2009).\n\n"
         "t: one diffusion time (mesh units^2; the diffusion length is sqrt(4 t)) or a list of them.\n"
         "Returns float64 (#V,) for one time, (#V, len(t)) for a list (NaN at isolated vertices).\n"

@@ -38,7 +38,9 @@ Rgb patchColour(int i) {
 }  // namespace
 
 nlohmann::json detectParameters(const DetectOptions& o, const std::string& meshName, const std::string& samplesFile) {
-  const char* pattern = o.pattern == PatternChoice::Auto ? "auto" : o.pattern == PatternChoice::Triangle ? "tri" : "quad";
+  const char* pattern = o.pattern == PatternChoice::Auto       ? "auto"
+                        : o.pattern == PatternChoice::Triangle ? "tri"
+                                                               : "quad";
   return {{"mesh", meshName},
           {"samples_file", samplesFile},
           {"pattern", pattern},

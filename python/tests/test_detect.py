@@ -1,0 +1,115 @@
+"""detect() gives what `nrg detect` gives, releases the GIL, and runs in several threads at once."""
+import json
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import nrg
+
+KEYS = ["mesh", "pattern", "location_points", "curves", "patches", "samples", "lp", "iterations", "converged",
+        "regularity", "candidates", "timings", "parameters"]
+
+
+def comparable(j):
+    """structure.json without what differs between two runs: wall times, and the input's name."""
+    j = json.loads(json.dumps(j))
+    j.pop("timings")
+    j["lp"].pop("seconds")
+    j["parameters"].pop("mesh")
+    j["parameters"].pop("samples_file")
+    return j
+
+
+@pytest.fixture(scope="module")
+def small():
+    V, F, bumps = nrg.bumpy_torus(bumps_around=8, bumps_across=4, samples_per_bump=5)
+    return V, F, bumps
+
+
+def test_demo_is_identical_to_the_cli(tmp_path, cli):
+    cli("detect", "--out", tmp_path)  # no MESH: the built-in demo surface
+    expected = json.loads((tmp_path / "structure.json").read_text())
+    V, F, _ = nrg.bumpy_torus()
+    s = nrg.detect(V, F)
+    got = json.loads(s.to_json())
+    assert got["pattern"] == "quad" and len(got["patches"]) == 72
+    assert comparable(got) == comparable(expected)
+    assert expected["parameters"]["mesh"] == "built-in demo" and got["parameters"]["mesh"] == "(V, F) arrays"
+    for key in KEYS:
+        assert getattr(s, key) == got[key], key
+
+
+def test_given_samples_and_options_are_identical_to_the_cli(tmp_path, cli, small):
+    V, F, bumps = small
+    mesh = tmp_path / "t.obj"
+    nrg.write_mesh(str(mesh), V, F)
+    samples = tmp_path / "s.txt"
+    samples.write_text("# the bump tops\n" + "\n".join(map(str, bumps)) + "\n")
+    cli("detect", mesh, "--samples", samples, "--pattern", "tri", "--mode", "complete", "--max-iterations", 2,
+        "--out", tmp_path / "cli")
+    expected = json.loads((tmp_path / "cli" / "structure.json").read_text())
+    s = nrg.detect(V, F, samples=bumps, pattern="tri", mode="complete", max_iterations=2)
+    assert comparable(json.loads(s.to_json())) == comparable(expected)
+    # Structure.write() writes the files `nrg detect --out` writes.
+    s.write(str(tmp_path / "py"))
+    written = json.loads((tmp_path / "py" / "structure.json").read_text())
+    assert comparable(written) == comparable(expected)
+    for name in ("structure.ply", "curves.ply", "samples.ply"):
+        assert (tmp_path / "py" / name).stat().st_size > 0
+    assert (tmp_path / "py" / "structure.json").read_text() == s.to_json() + "\n"
+
+
+def test_options_object_and_keywords(small):
+    V, F, bumps = small
+    o = nrg.DetectOptions(pattern="quad", max_iterations=1)
+    o.patch.max_per_curve_side = 2  # nested options are live attributes
+    a = nrg.detect(V, F, samples=bumps, options=o)
+    b = nrg.detect(V, F, samples=bumps, pattern="quad", max_iterations=1, patch={"max_per_curve_side": 2})
+    assert comparable(json.loads(a.to_json())) == comparable(json.loads(b.to_json()))
+    assert a.parameters["max_per_curve_side"] == 2 and a.pattern == "quad"
+    assert nrg.DetectOptions().patch.max_per_curve_side == 4  # the C++ default
+    assert "max_corner_deviation" in nrg.CandidatePatchOptions.fields
+
+
+def test_empty_structure_is_a_result(small):
+    V, F, bumps = small
+    s = nrg.detect(V, F, samples=bumps[:3], max_iterations=1, max_distance=1e-3)
+    assert s.pattern == "none" and s.patches == [] and s.location_points == []
+
+
+def test_the_gil_is_released(small):
+    V, F, bumps = small
+    done = threading.Event()
+    ticks = 0
+
+    def run():
+        nrg.detect(V, F, samples=bumps, max_iterations=1)
+        done.set()
+
+    t = threading.Thread(target=run)
+    t.start()
+    while not done.is_set():
+        ticks += 1
+        time.sleep(0.001)
+    t.join()
+    # With the GIL held for the whole detection the loop could not run at all while it works.
+    assert ticks >= 10
+
+
+def test_detections_in_threads_agree(small):
+    V, F, bumps = small
+    sequential = [comparable(json.loads(nrg.detect(V, F, samples=bumps, pattern=p, threads=1).to_json()))
+                  for p in ("tri", "quad")]
+    results = [None, None]
+
+    def run(i, p):
+        results[i] = comparable(json.loads(nrg.detect(V, F, samples=bumps, pattern=p, threads=1).to_json()))
+
+    threads = [threading.Thread(target=run, args=(i, p)) for i, p in enumerate(("tri", "quad"))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert results == sequential

@@ -42,7 +42,7 @@ std::vector<int> toMeshSamples(const LoadedMesh& m, const py::handle& samples) {
 
 template <class T>
 T withOptions(const OptionsClass<T>& cls, const py::object& options, const py::kwargs& kwargs) {
-  T o = options.is_none() ? T{} : options.cast<T>();
+  T o = optionsFrom(cls, options);
   cls.apply(o, kwargs);
   return o;
 }
@@ -150,7 +150,7 @@ void bindDetection(py::module_& m) {
 
   m.def(
       "samples",
-      [hksSamples](const py::handle& V, const py::handle& F, const py::object& options, const py::kwargs& kwargs) {
+      [hksSamples](const py::array& V, const py::array& F, const py::object& options, const py::kwargs& kwargs) {
         const HksSampleOptions o = withOptions(hksSamples, options, kwargs);
         const LoadedMesh mesh = loadArrays(V, F);
         HksSampleResult r;
@@ -219,7 +219,7 @@ void bindDetection(py::module_& m) {
 
   m.def(
       "detect",
-      [detect](const py::handle& V, const py::handle& F, const py::object& samples, const py::object& options,
+      [detect](const py::array& V, const py::array& F, const py::object& samples, const py::object& options,
                const py::kwargs& kwargs) {
         DetectOptions o = withOptions(detect, options, kwargs);
         auto mesh = std::make_shared<LoadedMesh>(loadArrays(V, F));

@@ -91,8 +91,15 @@ std::vector<Rgb> toColors(const py::object& colors, const char* name) {
   return out;
 }
 
-py::object hks(const py::handle& V, const py::handle& F, const py::object& t, int eigenpairs, const std::string& method,
-               const std::string& normalization) {
+/// The Options classes of hks().
+struct HksClasses {
+  OptionsClass<EigenpairOptions> eigen;
+  OptionsClass<HeatKernelDiagonalOptions> probing;
+};
+
+py::object hks(const HksClasses& classes, const py::array& V, const py::array& F, const py::object& t,
+               const std::string& method, const std::string& normalization, int eigenpairs, const py::object& eigen,
+               const py::object& probing) {
   const LoadedMesh m = loadArrays(V, F);
   const bool scalar = !py::isinstance<py::sequence>(t) && !py::isinstance<py::array>(t);
   std::vector<double> times;
@@ -102,26 +109,28 @@ py::object hks(const py::handle& V, const py::handle& F, const py::object& t, in
     times = t.cast<std::vector<double>>();
   }
   if (times.empty()) throw InvalidInputError("t is empty: give one diffusion time or a list of them");
-  if (method != "eigen" && method != "probing")
+  if (method != "eigen" && method != "probing") {
     throw InvalidInputError("method must be 'eigen' or 'probing'; got '" + method + "'");
+  }
   if (normalization != "none" && normalization != "area") {
     throw InvalidInputError("normalization must be 'none' or 'area'; got '" + normalization + "'");
   }
   if (eigenpairs < 1) throw InvalidInputError("eigenpairs must be at least 1");
+  EigenpairOptions eo = optionsFrom(classes.eigen, eigen);
+  eo.count = std::min(eigenpairs, m.mesh.numVertices() - 1);
+  const HeatKernelDiagonalOptions po = optionsFrom(classes.probing, probing);
   Eigen::MatrixXd values;
   double tail = 0;
   {
     py::gil_scoped_release release;
     if (method == "eigen") {
-      const LaplaceEigensolver solver(m.mesh);
-      EigenpairOptions eo;
-      eo.count = std::min(eigenpairs, m.mesh.numVertices() - 1);
+      const LaplaceEigensolver solver(m.mesh, po.laplacian);
       const Eigenbasis basis = solver.compute(eo);
       if (!basis.converged) throw SolverError("the Laplace-Beltrami eigensolver did not converge");
       values = computeHks(basis, times, normalization == "area" ? HksNormalization::Area : HksNormalization::None);
       for (const double time : times) tail = std::max(tail, hksTailWeight(basis, time));
     } else {
-      values = computeHeatKernelDiagonal(m.mesh, times).values;
+      values = computeHeatKernelDiagonal(m.mesh, times, po).values;
       if (normalization == "area") values *= totalArea(m.mesh);
     }
   }
@@ -152,7 +161,7 @@ std::vector<SurfacePoint> toSources(const LoadedMesh& m, const py::handle& sourc
   return sources;
 }
 
-py::array_t<double> geodesicDistance(const py::handle& V, const py::handle& F, const py::handle& source,
+py::array_t<double> geodesicDistance(const py::array& V, const py::array& F, const py::handle& source,
                                      const py::object& maxDistance, double tieTolerance, double tieSeparation) {
   const LoadedMesh m = loadArrays(V, F);
   const std::vector<SurfacePoint> sources = toSources(m, source);
@@ -179,7 +188,7 @@ py::dict pathEnd(const PathEnd& e) {
   return d;
 }
 
-py::dict geodesicPath(const py::handle& V, const py::handle& F, std::int64_t a, std::int64_t b,
+py::dict geodesicPath(const py::array& V, const py::array& F, std::int64_t a, std::int64_t b,
                       const py::object& maxDistance) {
   const LoadedMesh m = loadArrays(V, F);
   const int source = meshVertexOf(m, a, "source vertex");
@@ -271,7 +280,7 @@ PYBIND11_MODULE(nrg, m) {
 
   m.def(
       "write_mesh",
-      [](const std::string& path, const py::handle& V, const py::handle& F, const py::object& vertexColors,
+      [](const std::string& path, const py::array& V, const py::array& F, const py::object& vertexColors,
          const py::object& faceColors, bool binary) {
         MeshWriteOptions o;
         o.vertexColors = toColors(vertexColors, "vertex_colors");
@@ -289,7 +298,7 @@ PYBIND11_MODULE(nrg, m) {
 
   m.def(
       "validate",
-      [](const py::handle& V, const py::handle& F) {
+      [](const py::array& V, const py::array& F) {
         const Positions Vm = toPositions(V);
         const Faces Fm = toFaces(F);
         PolygonSoup soup;
@@ -343,15 +352,59 @@ PYBIND11_MODULE(nrg, m) {
       "(absolute); bump_height: displacement at a bump's top along the normal (absolute); bump_width:\n"
       "Gaussian sigma of a bump, relative to the local lattice spacing.");
 
-  m.def("hks", &hks, py::arg("V"), py::arg("F"), py::arg("t"), py::arg("eigenpairs") = 200, py::arg("method") = "eigen",
-        py::arg("normalization") = "none",
-        "The heat kernel signature k_t(x, x) = sum_i exp(-lambda_i t) phi_i(x)^2 (Sun et al. 2009).\n\n"
-        "t: one diffusion time (mesh units^2; the diffusion length is sqrt(4 t)) or a list of them.\n"
-        "Returns float64 (#V,) for one time, (#V, len(t)) for a list (NaN at isolated vertices).\n"
-        "method: 'eigen' (truncated expansion over `eigenpairs` Laplace-Beltrami eigenpairs; a\n"
-        "RuntimeWarning says when exp(-lambda_k t) > 0.01, i.e. the truncation shows) or 'probing'\n"
-        "(the heat kernel diagonal by Chebyshev probing, within 1% of the full expansion at any t).\n"
-        "normalization: 'none' (1 / mesh units^2) or 'area' (times the surface area: scale-invariant).");
+  OptionsClass<EigenpairOptions> eigen(
+      m, "EigenpairOptions",
+      "Options of the Laplace-Beltrami eigensolver (Spectra, shift-and-invert) of hks(); "
+      "the number of eigenpairs is hks()'s `eigenpairs`.");
+  eigen.field("tolerance", &EigenpairOptions::tolerance, "Spectra's relative convergence tolerance.")
+      .field("lanczos_vectors", &EigenpairOptions::lanczosVectors,
+             "Krylov subspace size; 0 chooses max(2k' + 1, k' + 20) for the k' = k + max(8, k/4) pairs computed (the "
+             "extra ones guard against missing a copy of a repeated eigenvalue).")
+      .field("max_iterations", &EigenpairOptions::maxIterations, "Restarts of the implicitly restarted Lanczos method.")
+      .finish();
+  OptionsClass<HeatKernelDiagonalOptions> probing(
+      m, "HeatKernelDiagonalOptions",
+      "Options of the heat kernel diagonal by Chebyshev probing (hks(method='probing')), and of the Laplacian.");
+  probing
+      .field("separation", &HeatKernelDiagonalOptions::separation,
+             "Vertices probed together are at least this far apart (Euclidean), relative to the diffusion length "
+             "sqrt(4t) or to the mean edge length when that is longer; cross-talk is about exp(-separation^2).")
+      .field("tolerance", &HeatKernelDiagonalOptions::tolerance,
+             "Chebyshev coefficients are kept while they exceed this, relative to the first.")
+      .field("max_degree", &HeatKernelDiagonalOptions::maxDegree, "A safety bound on the polynomial degree.")
+      .field("block_columns", &HeatKernelDiagonalOptions::blockColumns,
+             "Probing vectors per block (memory: #V x 3 x block_columns doubles).")
+      .field("threads", &HeatKernelDiagonalOptions::threads,
+             "Blocks run in parallel on this many threads; 0 = all cores.")
+      .property<double>(
+          "max_cotangent", [](const HeatKernelDiagonalOptions& o) { return o.laplacian.maxCotangent; },
+          [](HeatKernelDiagonalOptions& o, double v) { o.laplacian.maxCotangent = v; },
+          "Each cotangent weight of the Laplacian is clamped to [-max_cotangent, max_cotangent] (both methods).")
+      .finish();
+  const HksClasses hksClasses{eigen, probing};
+  m.def(
+      "hks",
+      [hksClasses](const py::array& V, const py::array& F, const py::object& t, const std::string& method,
+                   const std::string& normalization, int eigenpairs, const py::object& eigenOptions,
+                   const py::object& probingOptions) {
+        return hks(hksClasses, V, F, t, method, normalization, eigenpairs, eigenOptions, probingOptions);
+      },
+      py::arg("V"), py::arg("F"), py::arg("t"), py::kw_only(), py::arg("method") = "eigen",
+      py::arg("normalization") = "none", py::arg("eigenpairs") = 200, py::arg("eigen") = py::none(),
+      py::arg("probing") = py::none(),
+      ("The heat kernel signature k_t(x, x) = sum_i exp(-lambda_i t) phi_i(x)^2 (Sun et al. 2009).\n\n"
+       "t: one diffusion time (mesh units^2; the diffusion length is sqrt(4 t)) or a list of them.\n"
+       "Returns float64 (#V,) for one time, (#V, len(t)) for a list (NaN at isolated vertices).\n"
+       "method: 'eigen' (truncated expansion over `eigenpairs` Laplace-Beltrami eigenpairs; a\n"
+       "RuntimeWarning says when exp(-lambda_k t) > 0.01, i.e. the truncation shows) or 'probing'\n"
+       "(the heat kernel diagonal by Chebyshev probing, within 1% of the full expansion at any t).\n"
+       "normalization: 'none' (1 / mesh units^2) or 'area' (times the surface area: scale-invariant).\n\n"
+       "eigen: an EigenpairOptions or a dict of its fields:\n\n" +
+       eigen.doc() +
+       "\nprobing: a HeatKernelDiagonalOptions or a dict of its fields (its max_cotangent applies to "
+       "both methods):\n\n" +
+       probing.doc())
+          .c_str());
 
   m.def("geodesic_distance", &geodesicDistance, py::arg("V"), py::arg("F"), py::arg("source"),
         py::arg("max_distance") = py::none(), py::arg("tie_tolerance") = ExactGeodesicOptions{}.tieTolerance,

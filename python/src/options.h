@@ -153,4 +153,17 @@ class OptionsClass {
   std::string name_;
 };
 
+/// Options from a function argument: None gives the defaults, a dict sets the fields it names on
+/// them, an instance of the class is copied.
+template <class T>
+[[nodiscard]] T optionsFrom(const OptionsClass<T>& cls, const py::object& value) {
+  T o;
+  if (value.is_none()) return o;
+  if (py::isinstance<py::dict>(value)) {
+    cls.apply(o, value.cast<py::dict>());
+    return o;
+  }
+  return value.cast<T>();
+}
+
 }  // namespace nrg::python

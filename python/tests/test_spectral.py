@@ -47,3 +47,13 @@ def test_sample_options_as_keywords_or_object():
     c = nrg.samples(V, F, suppression_radius=0.8, minima=True)
     np.testing.assert_array_equal(a["samples"], b["samples"])
     assert len(c["samples"]) > len(a["samples"]) and c["is_minimum"].any()  # minima too
+
+
+def test_hks_solver_options():
+    base = nrg.hks(V, F, 0.3, eigenpairs=300)
+    tight = nrg.hks(V, F, 0.3, eigenpairs=300, eigen={"tolerance": 1e-11})
+    np.testing.assert_allclose(tight, base, rtol=1e-6)
+    far = nrg.hks(V, F, 0.3, method="probing", probing=nrg.HeatKernelDiagonalOptions(separation=4.5))
+    np.testing.assert_allclose(far, base, rtol=0.01)
+    with pytest.raises(TypeError, match="unknown option 'sep'"):
+        nrg.hks(V, F, 0.3, method="probing", probing={"sep": 4})

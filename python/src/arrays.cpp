@@ -14,11 +14,20 @@ namespace {
 
 py::array asArray(const py::handle& obj, const char* name) {
   if (obj.is_none()) throw py::type_error(std::string(name) + " is None; expected a numpy array");
-  try {
-    return py::array::ensure(obj);
-  } catch (const py::error_already_set&) {
-    throw py::type_error(std::string(name) + " cannot be read as a numpy array");
+  py::array a = py::array::ensure(obj);  // null (error cleared) when numpy cannot convert it
+  if (!a) throw py::type_error(std::string(name) + " cannot be read as a numpy array (a ragged list?)");
+  return a;
+}
+
+// The array's values as int64. Unsigned values beyond int64 are refused, not wrapped.
+py::array_t<std::int64_t, py::array::c_style> asInt64(const py::array& a, const char* name) {
+  if (a.dtype().kind() == 'u' && a.size() > 0) {
+    const py::object max = a.attr("max")();
+    if (max.cast<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) {
+      throw InvalidInputError(std::string(name) + ": id " + py::str(max).cast<std::string>() + " is out of range");
+    }
   }
+  return py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(a);
 }
 
 std::string shapeText(const py::array& a) {
@@ -58,7 +67,7 @@ Faces toFaces(const py::handle& obj, const char* name) {
                          py::str(a.dtype()).cast<std::string>());
   }
   requireRowsBy3(a, name, "triangle");
-  const auto d = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(a);
+  const auto d = asInt64(a, name);
   Faces F(d.shape(0), 3);
   const std::int64_t* p = d.data();
   for (py::ssize_t i = 0; i < d.size(); ++i) {
@@ -72,26 +81,63 @@ Faces toFaces(const py::handle& obj, const char* name) {
 }
 
 std::vector<std::int64_t> toIds(const py::handle& obj, const char* name) {
-  if (py::isinstance<py::int_>(obj)) return {obj.cast<std::int64_t>()};
+  if (py::isinstance<py::bool_>(obj)) throw py::type_error(std::string(name) + " must be vertex ids, not a bool");
+  if (py::isinstance<py::int_>(obj)) return {toId(obj, name)};
   const py::array a = asArray(obj, name);
   if (a.size() > 0 && a.dtype().kind() != 'i' && a.dtype().kind() != 'u') {
     throw py::type_error(std::string(name) + " must be integer vertex ids; got dtype " +
                          py::str(a.dtype()).cast<std::string>());
   }
   if (a.ndim() > 1) throw InvalidInputError(std::string(name) + " must be one-dimensional; got shape " + shapeText(a));
-  const auto d = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(a);
+  const auto d = asInt64(a, name);
   return {d.data(), d.data() + d.size()};
 }
 
-LoadedMesh loadArrays(const py::handle& Vobj, const py::handle& Fobj) {
-  const Positions V = toPositions(Vobj);
-  const Faces F = toFaces(Fobj);
+std::int64_t toId(const py::handle& obj, const char* name) {
+  const bool integer = py::isinstance<py::int_>(obj) ||
+                       (py::isinstance<py::array>(obj) && py::array::ensure(obj).ndim() == 0 &&
+                        std::string("iu").find(py::array::ensure(obj).dtype().kind()) != std::string::npos);
+  if (py::isinstance<py::bool_>(obj) || !integer) {
+    throw py::type_error(std::string(name) + " must be an integer vertex id; got " +
+                         py::str(py::type::of(obj)).cast<std::string>());
+  }
+  try {
+    return py::int_(py::reinterpret_borrow<py::object>(obj)).cast<std::int64_t>();
+  } catch (const py::cast_error&) {
+    throw InvalidInputError(std::string(name) + " " + py::str(obj).cast<std::string>() + " is out of range");
+  }
+}
+
+double toBound(const py::handle& value, const char* name) {
+  if (value.is_none()) return std::numeric_limits<double>::infinity();
+  if (py::isinstance<py::bool_>(value) || !PyNumber_Check(value.ptr())) {
+    throw py::type_error(std::string(name) + " must be a number or None; got " +
+                         py::str(py::type::of(value)).cast<std::string>());
+  }
+  const double d = py::float_(py::reinterpret_borrow<py::object>(value)).cast<double>();
+  if (!(d > 0)) throw InvalidInputError(std::string(name) + " must be positive (or None for no bound)");
+  return d;
+}
+
+ArrayMesh readArrays(const py::handle& V, const py::handle& F) {
+  return {toPositions(V, "V"), toFaces(F, "F")};
+}
+
+PolygonSoup toSoup(const ArrayMesh& a) {
   PolygonSoup soup;
-  soup.points.resize(static_cast<std::size_t>(V.rows()));
-  for (Eigen::Index i = 0; i < V.rows(); ++i) soup.points[static_cast<std::size_t>(i)] = {V(i, 0), V(i, 1), V(i, 2)};
-  soup.polygons.resize(static_cast<std::size_t>(F.rows()));
-  for (Eigen::Index i = 0; i < F.rows(); ++i) soup.polygons[static_cast<std::size_t>(i)] = {F(i, 0), F(i, 1), F(i, 2)};
-  MeshBuildResult built = buildMesh(soup, "the (V, F) arrays");
+  soup.points.resize(static_cast<std::size_t>(a.V.rows()));
+  for (Eigen::Index i = 0; i < a.V.rows(); ++i) {
+    soup.points[static_cast<std::size_t>(i)] = {a.V(i, 0), a.V(i, 1), a.V(i, 2)};
+  }
+  soup.polygons.resize(static_cast<std::size_t>(a.F.rows()));
+  for (Eigen::Index i = 0; i < a.F.rows(); ++i) {
+    soup.polygons[static_cast<std::size_t>(i)] = {a.F(i, 0), a.F(i, 1), a.F(i, 2)};
+  }
+  return soup;
+}
+
+LoadedMesh buildArrayMesh(const ArrayMesh& a) {
+  MeshBuildResult built = buildMesh(toSoup(a), "the (V, F) arrays");
   built.report.throwIfError();
   return {std::move(*built.mesh), std::move(built.report), std::move(built.inputVertex), std::move(built.inputFace),
           built.inputVertexCount};

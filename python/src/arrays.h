@@ -16,19 +16,38 @@ namespace nrg::python {
 
 namespace py = pybind11;
 
-/// V as #V×3 float64 (any real or integer dtype converts; others raise TypeError).
+/// V as #V×3 float64 (any real or integer dtype converts; others raise TypeError). Lists and
+/// other sequences convert as numpy.asarray() would.
 [[nodiscard]] Positions toPositions(const py::handle& V, const char* name = "V");
 
 /// F as #F×3 int (any integer dtype; others raise TypeError; ids must fit in int).
 [[nodiscard]] Faces toFaces(const py::handle& F, const char* name = "F");
 
-/// A 1-D list of integer ids (an int, a sequence or an integer array).
+/// Integer ids from an int, a sequence or a 1-D integer array (bools are not ids: TypeError).
 [[nodiscard]] std::vector<std::int64_t> toIds(const py::handle& ids, const char* name);
 
-/// Validates (V, F) as `nrg info` validates a file (buildMesh with the default options: faces
+/// One integer id (TypeError for a bool, a float or anything else).
+[[nodiscard]] std::int64_t toId(const py::handle& id, const char* name);
+
+/// A positive length or None (for no bound: +inf). TypeError for a non-number.
+[[nodiscard]] double toBound(const py::handle& value, const char* name);
+
+/// (V, F) copied out of Python objects (GIL held); build the mesh from it with the GIL released.
+struct ArrayMesh {
+  Positions V;
+  Faces F;
+};
+
+/// Reads V and F (see toPositions, toFaces). Call with the GIL held.
+[[nodiscard]] ArrayMesh readArrays(const py::handle& V, const py::handle& F);
+
+/// The arrays as a polygon soup (validation still to do).
+[[nodiscard]] PolygonSoup toSoup(const ArrayMesh& a);
+
+/// Validates the arrays as `nrg info` validates a file (buildMesh with the default options: faces
 /// re-oriented, isolated vertices dropped) and throws the error findings as
-/// InvalidInputError/TopologyError. Call with the GIL held: it reads the arrays.
-[[nodiscard]] LoadedMesh loadArrays(const py::handle& V, const py::handle& F);
+/// InvalidInputError/TopologyError. Touches no Python object: call it with the GIL released.
+[[nodiscard]] LoadedMesh buildArrayMesh(const ArrayMesh& a);
 
 /// A float64 numpy array of the given shape that owns a copy of `data` (row-major).
 [[nodiscard]] py::array_t<double> toNumpy(const double* data, std::vector<py::ssize_t> shape);

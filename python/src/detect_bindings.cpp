@@ -29,10 +29,10 @@ const char* const kStructureKeys[] = {"mesh",       "pattern", "location_points"
                                       "samples",    "lp",      "iterations",      "converged", "regularity",
                                       "candidates", "timings", "parameters"};
 
-std::vector<int> toMeshSamples(const LoadedMesh& m, const py::handle& samples) {
+std::vector<int> toMeshSamples(const LoadedMesh& m, const std::vector<std::int64_t>& ids) {
   std::vector<int> out;
   std::set<int> seen;
-  for (const std::int64_t id : toIds(samples, "samples")) {
+  for (const std::int64_t id : ids) {
     const int v = meshVertexOf(m, id, "sample");
     if (!seen.insert(v).second) throw InvalidInputError("sample " + std::to_string(id) + " is listed twice");
     out.push_back(v);
@@ -42,7 +42,7 @@ std::vector<int> toMeshSamples(const LoadedMesh& m, const py::handle& samples) {
 
 template <class T>
 T withOptions(const OptionsClass<T>& cls, const py::object& options, const py::kwargs& kwargs) {
-  T o = optionsFrom(cls, options);
+  T o = optionsFrom(cls, options, "options");
   cls.apply(o, kwargs);
   return o;
 }
@@ -67,7 +67,8 @@ void bindDetection(py::module_& m) {
              "Geodesic non-maximum suppression radius, relative to d_s.")
       .field("minima", &HksSampleOptions::minima, "Also take local minima of the HKS.")
       .field("eigenpairs", &HksSampleOptions::eigenpairs, "Eigenpairs of the HKS expansion (method 'eigen').")
-      .field("threads", &HksSampleOptions::threads, "Worker threads for the geodesic neighbourhoods; 0 = all cores.")
+      .field("threads", &HksSampleOptions::threads,
+             "Worker threads for the geodesic neighbourhoods; 0 = all cores (within detect(): detect's threads).")
       .finish();
 
   OptionsClass<CandidatePatchOptions> patch(m, "CandidatePatchOptions",
@@ -83,7 +84,7 @@ void bindDetection(py::module_& m) {
           "score_sigma", [](const CandidatePatchOptions& o) { return o.scoreOptions.sigma; },
           [](CandidatePatchOptions& o, double v) { o.scoreOptions.sigma = v; },
           "Sigma of the shape score s_shape = exp(-a^2 / 2 sigma^2), a the largest corner deviation (radians).")
-      .field("threads", &CandidatePatchOptions::threads, "Worker threads; 0 uses every core.")
+      .field("threads", &CandidatePatchOptions::threads, "Worker threads; 0 uses detect's `threads`.")
       .finish();
 
   OptionsClass<SelectionProgramOptions> program(
@@ -92,16 +93,18 @@ void bindDetection(py::module_& m) {
       "(6 for triangles, 4 for quads) per run.");
   program
       .field("lambda_v", &SelectionProgramOptions::lambdaV,
-             "lambda_v, weight of the vertex regularity term (0 turns the term off).")
+             "lambda_v, weight of the vertex regularity term (0 turns the term and the x_v variables off).")
       .field("lambda_c", &SelectionProgramOptions::lambdaC, "lambda_c, weight of the curve term (partial mode).")
       .field("uniqueness_fraction", &SelectionProgramOptions::uniquenessFraction,
              "Fraction of the covered cells in the uniform sample F* of eq. 13 (partial mode).")
       .field("sample_offset", &SelectionProgramOptions::sampleOffset,
              "Offset of the stride sample F* (a seed, for reproducible variation).")
-      .choice("uniqueness", &SelectionProgramOptions::uniqueness,
-              {{"sample", UniquenessCells::Sample}, {"sample_and_overlaps", UniquenessCells::SampleAndOverlaps}},
-              "Cells with uniqueness rows in partial mode: the paper's sample F* only, or F* plus the first shared "
-              "cell of every overlapping pair (then no two overlapping patches are both selected).")
+      .choice(
+          "uniqueness", &SelectionProgramOptions::uniqueness,
+          {{"sample", UniquenessCells::Sample}, {"sample_and_overlaps", UniquenessCells::SampleAndOverlaps}},
+          "Cells with uniqueness rows in partial mode: the paper's sample F* only, or F* plus the first shared "
+          "cell of every overlapping pair (then no two overlapping patches are both selected). Complete mode always "
+          "uses the first covered cell of each cell group.")
       .finish();
 
   OptionsClass<SelectionSolveOptions> solve(m, "SelectionSolveOptions",
@@ -115,7 +118,9 @@ void bindDetection(py::module_& m) {
       .field("max_rounding_steps", &SelectionSolveOptions::maxRoundingSteps, "A safety bound on rounding steps.")
       .field("rounding_batch", &SelectionSolveOptions::roundingBatch,
              "Fractional patches fixed per rounding re-solve (1 is the paper's procedure exactly).")
-      .field("exact", &SelectionSolveOptions::exact, "Also solve the integer program with Cbc and use its answer.")
+      .field("exact", &SelectionSolveOptions::exact,
+             "Also solve the integer program with Cbc, and use its selection when it finds one (else the rounded "
+             "LP's); lp['exact'] and lp['integrality_gap'] report it.")
       .field("exact_time_limit", &SelectionSolveOptions::exactTimeLimit, "Seconds for Cbc.")
       .finish();
 
@@ -134,7 +139,8 @@ void bindDetection(py::module_& m) {
       .field("max_distance", &DetectOptions::maxDistance, "d_max; overrides the factor when > 0.")
       .field("max_iterations", &DetectOptions::maxIterations, "Progressive refinement rounds (Sec. 4.1), at least 1.")
       .field("initial_fraction", &DetectOptions::initialFraction,
-             "Fraction of the samples, most salient first, that the first round uses (1 = all).")
+             "Fraction of the samples that the first round uses (1 = all): the most salient HKS samples, or the "
+             "first of the given samples in their order.")
       .field("neighbour_factor", &DetectOptions::neighbourFactor,
              "Refinement adds the samples closer to the structure than this x its mean curve length (the paper's 2).")
       .field("eigenpairs", &DetectOptions::eigenpairs, "Eigenpairs of the HKS descriptors of the edge score.")
@@ -150,12 +156,14 @@ void bindDetection(py::module_& m) {
 
   m.def(
       "samples",
-      [hksSamples](const py::array& V, const py::array& F, const py::object& options, const py::kwargs& kwargs) {
+      [hksSamples](const py::object& V, const py::object& F, const py::object& options, const py::kwargs& kwargs) {
         const HksSampleOptions o = withOptions(hksSamples, options, kwargs);
-        const LoadedMesh mesh = loadArrays(V, F);
+        const ArrayMesh arrays = readArrays(V, F);
+        LoadedMesh mesh;
         HksSampleResult r;
         {
           py::gil_scoped_release release;
+          mesh = buildArrayMesh(arrays);
           r = computeHksSamples(mesh.mesh, o);
         }
         const auto n = static_cast<py::ssize_t>(r.samples.size());
@@ -198,9 +206,13 @@ void bindDetection(py::module_& m) {
   }
   structure
       .def(
-          "to_json", [](const Structure& s, int indent) { return s.json.dump(indent); }, py::arg("indent") = 1,
+          "to_json",
+          [](const Structure& s, const py::object& indent) {
+            return s.json.dump(indent.is_none() ? -1 : indent.cast<int>());
+          },
+          py::arg("indent") = 1,
           "structure.json as a string; with the default indent, the text `nrg detect --out` writes (less its "
-          "final newline).")
+          "final newline); indent=None gives it on one line.")
       .def(
           "write",
           [](const Structure& s, const std::string& dir) {
@@ -219,16 +231,22 @@ void bindDetection(py::module_& m) {
 
   m.def(
       "detect",
-      [detect](const py::array& V, const py::array& F, const py::object& samples, const py::object& options,
+      [detect](const py::object& V, const py::object& F, const py::object& samples, const py::object& options,
                const py::kwargs& kwargs) {
         DetectOptions o = withOptions(detect, options, kwargs);
-        auto mesh = std::make_shared<LoadedMesh>(loadArrays(V, F));
-        if (!samples.is_none()) o.samples = toMeshSamples(*mesh, samples);
+        const ArrayMesh arrays = readArrays(V, F);
+        std::vector<std::int64_t> ids;
+        if (!samples.is_none()) {
+          ids = toIds(samples, "samples");
+          if (ids.empty()) throw InvalidInputError("samples is empty: give sample vertex ids, or None for HKS samples");
+        }
         auto s = std::make_shared<Structure>();
-        s->mesh = mesh;
         s->parameters = detectParameters(o, "(V, F) arrays", "");
         {
           py::gil_scoped_release release;
+          auto mesh = std::make_shared<LoadedMesh>(buildArrayMesh(arrays));
+          s->mesh = mesh;
+          o.samples = toMeshSamples(*mesh, ids);
           s->result = detectStructure(mesh->mesh, o);
           s->json = structureToJson(s->result, *mesh, s->parameters);
         }
@@ -239,7 +257,10 @@ void bindDetection(py::module_& m) {
        "samples: vertex ids of the sample points, or None for the HKS extrema (see samples()).\n"
        "Returns a Structure. An empty structure (pattern 'none') is a result, not an error. Raises\n"
        "InvalidInputError for bad arrays, samples or options, SolverError when an LP fails.\n\n"
-       "options: a DetectOptions; any of its fields can also be given as a keyword argument:\n\n" +
+       "options: a DetectOptions; any of its fields can also be given as a keyword argument\n"
+       "(nested ones as an options object or a dict; assign lists such as hks_lengths whole, since\n"
+       "the attribute returns a copy). Not exposed: the progress callback and the kept LP programs\n"
+       "(`nrg detect --export-lp` writes those).\n\n" +
        detect.doc())
           .c_str());
 }

@@ -97,17 +97,24 @@ struct HksClasses {
   OptionsClass<HeatKernelDiagonalOptions> probing;
 };
 
-py::object hks(const HksClasses& classes, const py::array& V, const py::array& F, const py::object& t,
+std::vector<double> toTimes(const py::object& t) {
+  try {
+    const py::array a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(t);
+    if (!a || py::isinstance<py::str>(t) || py::isinstance<py::bool_>(t)) throw py::cast_error();
+    if (a.ndim() > 1) throw InvalidInputError("t must be one time or a 1-D list of times");
+    const auto d = py::array_t<double, py::array::c_style>::ensure(a);
+    return {d.data(), d.data() + d.size()};
+  } catch (const py::cast_error&) {
+    throw py::type_error("t must be a number or a list of numbers (diffusion times, mesh units^2)");
+  }
+}
+
+py::object hks(const HksClasses& classes, const py::object& V, const py::object& F, const py::object& t,
                const std::string& method, const std::string& normalization, int eigenpairs, const py::object& eigen,
                const py::object& probing) {
-  const LoadedMesh m = loadArrays(V, F);
-  const bool scalar = !py::isinstance<py::sequence>(t) && !py::isinstance<py::array>(t);
-  std::vector<double> times;
-  if (scalar) {
-    times.push_back(t.cast<double>());
-  } else {
-    times = t.cast<std::vector<double>>();
-  }
+  const ArrayMesh arrays = readArrays(V, F);
+  const bool scalar = py::array::ensure(t) && py::array::ensure(t).ndim() == 0;
+  const std::vector<double> times = toTimes(t);
   if (times.empty()) throw InvalidInputError("t is empty: give one diffusion time or a list of them");
   if (method != "eigen" && method != "probing") {
     throw InvalidInputError("method must be 'eigen' or 'probing'; got '" + method + "'");
@@ -116,14 +123,16 @@ py::object hks(const HksClasses& classes, const py::array& V, const py::array& F
     throw InvalidInputError("normalization must be 'none' or 'area'; got '" + normalization + "'");
   }
   if (eigenpairs < 1) throw InvalidInputError("eigenpairs must be at least 1");
-  EigenpairOptions eo = optionsFrom(classes.eigen, eigen);
-  eo.count = std::min(eigenpairs, m.mesh.numVertices() - 1);
-  const HeatKernelDiagonalOptions po = optionsFrom(classes.probing, probing);
+  EigenpairOptions eo = optionsFrom(classes.eigen, eigen, "eigen");
+  const HeatKernelDiagonalOptions po = optionsFrom(classes.probing, probing, "probing");
   Eigen::MatrixXd values;
   double tail = 0;
+  LoadedMesh m;
   {
     py::gil_scoped_release release;
+    m = buildArrayMesh(arrays);
     if (method == "eigen") {
+      eo.count = std::min(eigenpairs, m.mesh.numVertices() - 1);
       const LaplaceEigensolver solver(m.mesh, po.laplacian);
       const Eigenbasis basis = solver.compute(eo);
       if (!basis.converged) throw SolverError("the Laplace-Beltrami eigensolver did not converge");
@@ -136,7 +145,7 @@ py::object hks(const HksClasses& classes, const py::array& V, const py::array& F
   }
   if (tail > 1e-2) {
     const std::string msg =
-        "the HKS from " + std::to_string(eigenpairs) +
+        "the HKS from " + std::to_string(eo.count) +
         " eigenpairs is truncated at this t (tail weight exp(-lambda_k t) = " + std::to_string(tail) +
         "); use method='probing' or more eigenpairs";
     if (PyErr_WarnEx(PyExc_RuntimeWarning, msg.c_str(), 1) != 0) throw py::error_already_set();
@@ -153,26 +162,20 @@ py::object hks(const HksClasses& classes, const py::array& V, const py::array& F
   return out;
 }
 
-std::vector<SurfacePoint> toSources(const LoadedMesh& m, const py::handle& source) {
-  std::vector<SurfacePoint> sources;
-  for (const std::int64_t id : toIds(source, "source"))
-    sources.push_back(SurfacePoint::atVertex(meshVertexOf(m, id, "source vertex")));
-  if (sources.empty()) throw InvalidInputError("source is empty: give a vertex id or a list of them");
-  return sources;
-}
-
-py::array_t<double> geodesicDistance(const py::array& V, const py::array& F, const py::handle& source,
-                                     const py::object& maxDistance, double tieTolerance, double tieSeparation) {
-  const LoadedMesh m = loadArrays(V, F);
-  const std::vector<SurfacePoint> sources = toSources(m, source);
+py::array_t<double> geodesicDistance(const py::object& V, const py::object& F, const py::object& source,
+                                     const py::object& maxDistance) {
+  const ArrayMesh arrays = readArrays(V, F);
+  const std::vector<std::int64_t> ids = toIds(source, "source");
+  if (ids.empty()) throw InvalidInputError("source is empty: give a vertex id or a list of them");
   ExactGeodesicOptions o;
-  if (!maxDistance.is_none()) o.maxDistance = maxDistance.cast<double>();
-  if (!(o.maxDistance > 0)) throw InvalidInputError("max_distance must be positive (or None for no bound)");
-  o.tieTolerance = tieTolerance;
-  o.tieSeparation = tieSeparation;
+  o.maxDistance = toBound(maxDistance, "max_distance");
   Eigen::VectorXd d;
+  LoadedMesh m;
   {
     py::gil_scoped_release release;
+    m = buildArrayMesh(arrays);
+    std::vector<SurfacePoint> sources;
+    for (const std::int64_t id : ids) sources.push_back(SurfacePoint::atVertex(meshVertexOf(m, id, "source vertex")));
     GeodesicPropagator prop(m.mesh);
     prop.propagate(sources, o);
     d = prop.distances();
@@ -188,17 +191,22 @@ py::dict pathEnd(const PathEnd& e) {
   return d;
 }
 
-py::dict geodesicPath(const py::array& V, const py::array& F, std::int64_t a, std::int64_t b,
-                      const py::object& maxDistance) {
-  const LoadedMesh m = loadArrays(V, F);
-  const int source = meshVertexOf(m, a, "source vertex");
-  const int target = meshVertexOf(m, b, "target vertex");
+py::dict geodesicPath(const py::object& V, const py::object& F, const py::object& aObj, const py::object& bObj,
+                      const py::object& maxDistance, double tieTolerance, double tieSeparation) {
+  const ArrayMesh arrays = readArrays(V, F);
+  const std::int64_t a = toId(aObj, "a");
+  const std::int64_t b = toId(bObj, "b");
   ExactGeodesicOptions o;
-  if (!maxDistance.is_none()) o.maxDistance = maxDistance.cast<double>();
-  if (!(o.maxDistance > 0)) throw InvalidInputError("max_distance must be positive (or None for no bound)");
+  o.maxDistance = toBound(maxDistance, "max_distance");
+  o.tieTolerance = tieTolerance;
+  o.tieSeparation = tieSeparation;
   GeodesicPath path;
+  LoadedMesh m;
   {
     py::gil_scoped_release release;
+    m = buildArrayMesh(arrays);
+    const int source = meshVertexOf(m, a, "source vertex");
+    const int target = meshVertexOf(m, b, "target vertex");
     GeodesicPropagator prop(m.mesh);
     prop.propagate(source, o);
     if (!std::isfinite(prop.distance(target))) {
@@ -280,34 +288,37 @@ PYBIND11_MODULE(nrg, m) {
 
   m.def(
       "write_mesh",
-      [](const std::string& path, const py::array& V, const py::array& F, const py::object& vertexColors,
+      [](const std::string& path, const py::object& V, const py::object& F, const py::object& vertexColors,
          const py::object& faceColors, bool binary) {
         MeshWriteOptions o;
         o.vertexColors = toColors(vertexColors, "vertex_colors");
         o.faceColors = toColors(faceColors, "face_colors");
         o.binary = binary;
-        const Positions Vm = toPositions(V);
-        const Faces Fm = toFaces(F);
+        const ArrayMesh a = readArrays(V, F);
         py::gil_scoped_release release;
-        writeMesh(path, Vm, Fm, o);
+        if (!a.V.allFinite())
+          throw InvalidInputError("V has NaN or infinite coordinates; the file would not read back");
+        if (a.F.size() > 0 && (a.F.minCoeff() < 0 || a.F.maxCoeff() >= a.V.rows())) {
+          throw InvalidInputError("F has vertex ids outside [0, " + std::to_string(a.V.rows()) +
+                                  "); the file would not read back");
+        }
+        writeMesh(path, a.V, a.F, o);
       },
       py::arg("path"), py::arg("V"), py::arg("F"), py::arg("vertex_colors") = py::none(),
       py::arg("face_colors") = py::none(), py::arg("binary") = true,
       "Writes (V, F) as .obj, .ply or .off (by the extension), atomically, with doubles that round-trip.\n\n"
-      "vertex_colors, face_colors: None or uint8 (n, 3) RGB (PLY only). binary: binary PLY (else ASCII).");
+      "vertex_colors, face_colors: None or uint8 (n, 3) RGB (PLY only). binary: binary PLY (else ASCII).\n"
+      "Raises InvalidInputError for non-finite coordinates or ids outside [0, #V), IoError when the file\n"
+      "cannot be written.");
 
   m.def(
       "validate",
-      [](const py::array& V, const py::array& F) {
-        const Positions Vm = toPositions(V);
-        const Faces Fm = toFaces(F);
-        PolygonSoup soup;
-        for (Eigen::Index i = 0; i < Vm.rows(); ++i) soup.points.push_back({Vm(i, 0), Vm(i, 1), Vm(i, 2)});
-        for (Eigen::Index i = 0; i < Fm.rows(); ++i) soup.polygons.push_back({Fm(i, 0), Fm(i, 1), Fm(i, 2)});
+      [](const py::object& V, const py::object& F) {
+        const ArrayMesh a = readArrays(V, F);
         nlohmann::json j;
         {
           py::gil_scoped_release release;
-          const MeshBuildResult built = buildMesh(soup, "the (V, F) arrays");
+          const MeshBuildResult built = buildMesh(toSoup(a), "the (V, F) arrays");
           j = toJson(built.mesh ? summarizeMesh(*built.mesh, built.report) : summarizeInvalid(built.report));
         }
         return toPython(j);
@@ -317,8 +328,8 @@ PYBIND11_MODULE(nrg, m) {
       "Keys: valid, source, vertices, edges, faces, components, boundary_loops, genus,\n"
       "euler_characteristic, mean_edge_length, area, bbox, per_component, findings (each with code,\n"
       "severity, message, count, elements). Problems of the mesh (NaN, bad ids, non-manifold parts)\n"
-      "are findings, not exceptions; only arrays of the wrong dtype (TypeError) or shape\n"
-      "(InvalidInputError) raise.");
+      "are findings, not exceptions. Raises TypeError for arrays of the wrong dtype, and\n"
+      "InvalidInputError for the wrong shape or ids beyond the int32 range.");
 
   m.def(
       "bumpy_torus",
@@ -384,7 +395,7 @@ PYBIND11_MODULE(nrg, m) {
   const HksClasses hksClasses{eigen, probing};
   m.def(
       "hks",
-      [hksClasses](const py::array& V, const py::array& F, const py::object& t, const std::string& method,
+      [hksClasses](const py::object& V, const py::object& F, const py::object& t, const std::string& method,
                    const std::string& normalization, int eigenpairs, const py::object& eigenOptions,
                    const py::object& probingOptions) {
         return hks(hksClasses, V, F, t, method, normalization, eigenpairs, eigenOptions, probingOptions);
@@ -407,24 +418,27 @@ PYBIND11_MODULE(nrg, m) {
           .c_str());
 
   m.def("geodesic_distance", &geodesicDistance, py::arg("V"), py::arg("F"), py::arg("source"),
-        py::arg("max_distance") = py::none(), py::arg("tie_tolerance") = ExactGeodesicOptions{}.tieTolerance,
-        py::arg("tie_separation") = ExactGeodesicOptions{}.tieSeparation,
+        py::arg("max_distance") = py::none(),
         "Exact polyhedral geodesic distances (window propagation) from a vertex or a list of vertices.\n\n"
         "Returns float64 (#V,): the distance to the nearest source, inf beyond max_distance (mesh\n"
         "units; None propagates over the whole component), on other components and at isolated\n"
-        "vertices. tie_tolerance (relative to the mean edge length): near-equal paths closer in length\n"
-        "are a tie; tie_separation (relative to the mean edge length): only when they are farther\n"
-        "apart than this.");
+        "vertices.");
 
   m.def("geodesic_path", &geodesicPath, py::arg("V"), py::arg("F"), py::arg("a"), py::arg("b"),
-        py::arg("max_distance") = py::none(),
+        py::arg("max_distance") = py::none(), py::kw_only(),
+        py::arg("tie_tolerance") = ExactGeodesicOptions{}.tieTolerance,
+        py::arg("tie_separation") = ExactGeodesicOptions{}.tieSeparation,
         "The shortest geodesic from vertex a to vertex b, as a dict:\n\n"
-        "points: float64 (n, 3) positions from a to b; kinds: 'vertex' or 'edge' per point;\n"
-        "elements: the vertex id, or the edge's two vertex ids; t: the position along the edge (0 at\n"
-        "its first vertex, NaN for vertices); length: equals the geodesic distance; tie: another\n"
-        "distinct path is nearly as short; source, target: dicts with the unit tangent at that end\n"
-        "(pointing along the path), and at a vertex its intrinsic polar angle and angle sum.\n"
-        "Raises InvalidInputError when b is not reachable (within max_distance).");
+        "points: float64 (n, 3) positions from a to b; kinds: 'vertex' or 'edge' per point (paths\n"
+        "between vertices cross faces only on edges); elements: the vertex id, or the edge's two\n"
+        "vertex ids; t: the position along the edge (0 at its first vertex, NaN for vertices);\n"
+        "length: equals the geodesic distance; tie: another distinct path is nearly as short;\n"
+        "source, target: dicts with the unit tangent at that end (pointing along the path), and at a\n"
+        "vertex its intrinsic polar angle (radians, clockwise seen from the outward normal) and angle\n"
+        "sum. Raises InvalidInputError when b is not reachable (within max_distance).\n\n"
+        "tie_tolerance (relative to the mean edge length): two distinct paths whose lengths differ by\n"
+        "less are a tie; tie_separation (relative to the mean edge length): only when they are\n"
+        "farther apart than this somewhere (Hausdorff distance).");
 
   bindDetection(m);
 }

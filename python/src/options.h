@@ -72,13 +72,17 @@ class OptionsClass {
   template <class U>
   OptionsClass& nested(const char* name, U T::*member, const OptionsClass<U>& inner, const char* doc) {
     auto get = [member](T& self) -> U& { return self.*member; };
-    auto set = [member, inner](T& self, const py::object& value) {
+    const std::string attr = name;
+    auto set = [member, inner, attr](T& self, const py::object& value) {
       if (py::isinstance<py::dict>(value)) {
         U copy = self.*member;
         inner.apply(copy, value.cast<py::dict>());
         self.*member = std::move(copy);
-      } else {
+      } else if (py::isinstance(value, py::type::of<U>())) {
         self.*member = value.cast<U>();
+      } else {
+        throw py::type_error(attr + " must be a " + inner.name() + " or a dict of its fields; got " +
+                             py::str(py::type::of(value)).template cast<std::string>());
       }
     };
     cls_.def_property(name, py::cpp_function(get, py::return_value_policy::reference_internal), set, doc);
@@ -86,7 +90,8 @@ class OptionsClass {
     return *this;
   }
 
-  /// Adds the keyword constructor, __repr__, equality and the `fields` tuple; call after the fields.
+  /// Adds the keyword constructor, __repr__, ==, copy support and the `fields` tuple; call after
+  /// the fields.
   OptionsClass& finish() {
     auto fields = fields_;
     const OptionsClass self = *this;
@@ -105,6 +110,16 @@ class OptionsClass {
       }
       return s + ")";
     });
+    cls_.def("__eq__", [self](const py::object& a, const py::object& b) {
+      if (!py::isinstance(b, py::type::of<T>())) return false;
+      for (const Field& f : *self.fields_) {
+        if (!a.attr(f.name.c_str()).equal(b.attr(f.name.c_str()))) return false;
+      }
+      return true;
+    });
+    cls_.def("__copy__", [](const T& t) { return T(t); });
+    cls_.def(
+        "__deepcopy__", [](const T& t, const py::object&) { return T(t); }, py::arg("memo"));
     py::list names;
     for (const Field& f : *fields) names.append(f.name);
     cls_.attr("fields") = py::tuple(names);
@@ -121,7 +136,16 @@ class OptionsClass {
         for (const Field& f : *fields_) valid += (valid.empty() ? "" : ", ") + f.name;
         throw py::type_error("unknown option '" + k + "' of " + name_ + "; the options are: " + valid);
       }
-      py::setattr(obj, key, value);
+      try {
+        py::setattr(obj, key, value);
+      } catch (py::error_already_set& e) {
+        if (!e.matches(PyExc_TypeError)) throw;
+        // Messages of nested options already name the option; pybind11's own do not.
+        const auto msg = py::str(e.value()).template cast<std::string>();
+        if (msg.find("option '") != std::string::npos || msg.find(" must be a ") != std::string::npos) throw;
+        throw py::type_error("option '" + k + "' of " + name_ + ": " + py::repr(value).template cast<std::string>() +
+                             " has the wrong type (the default is " + defaultOf(k) + ")");
+      }
     }
   }
 
@@ -133,6 +157,12 @@ class OptionsClass {
   }
 
   [[nodiscard]] const std::string& name() const { return name_; }
+  [[nodiscard]] std::string defaultOf(const std::string& field) const {
+    for (const Field& f : *fields_) {
+      if (f.name == field) return f.defaultRepr;
+    }
+    return "?";
+  }
   [[nodiscard]] bool has(const std::string& field) const {
     for (const Field& f : *fields_) {
       if (f.name == field) return true;
@@ -153,15 +183,19 @@ class OptionsClass {
   std::string name_;
 };
 
-/// Options from a function argument: None gives the defaults, a dict sets the fields it names on
-/// them, an instance of the class is copied.
+/// Options from the function argument `argument`: None gives the defaults, a dict sets the fields
+/// it names on them, an instance of the class is copied; anything else is a TypeError.
 template <class T>
-[[nodiscard]] T optionsFrom(const OptionsClass<T>& cls, const py::object& value) {
+[[nodiscard]] T optionsFrom(const OptionsClass<T>& cls, const py::object& value, const char* argument) {
   T o;
   if (value.is_none()) return o;
   if (py::isinstance<py::dict>(value)) {
     cls.apply(o, value.cast<py::dict>());
     return o;
+  }
+  if (!py::isinstance(value, py::type::of<T>())) {
+    throw py::type_error(std::string(argument) + " must be a " + cls.name() + " or a dict of its fields; got " +
+                         py::str(py::type::of(value)).template cast<std::string>());
   }
   return value.cast<T>();
 }

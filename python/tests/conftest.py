@@ -7,10 +7,13 @@ import subprocess
 import pytest
 
 
+REPO = pathlib.Path(__file__).resolve().parents[2]
+
+
 def _cli():
-    path = os.environ.get("NRG_CLI")
-    if not path or not os.access(path, os.X_OK):
-        pytest.skip("NRG_CLI does not name the nrg binary (ctest sets it)")
+    path = os.environ.get("NRG_CLI") or str(REPO / "build" / "release" / "bin" / "nrg")
+    if not os.access(path, os.X_OK):
+        pytest.skip(f"no nrg binary at {path} (set NRG_CLI; ctest does)")
     return path
 
 
@@ -35,7 +38,7 @@ def cli_json(cli):
 @pytest.fixture(scope="session")
 def data_dir():
     """../shared/data, the real meshes; tests that need it skip when it is absent."""
-    d = pathlib.Path(os.environ.get("NRG_DATA_DIR", ""))
+    d = pathlib.Path(os.environ.get("NRG_DATA_DIR") or REPO.parent / "shared" / "data")
     if not d.is_dir():
         pytest.skip(f"the real-mesh folder {d} is absent")
     return d

@@ -1,4 +1,5 @@
 """detect() gives what `nrg detect` gives, releases the GIL, and runs in several threads at once."""
+import copy
 import json
 import threading
 import time
@@ -17,6 +18,7 @@ def comparable(j):
     j = json.loads(json.dumps(j))
     j.pop("timings")
     j["lp"].pop("seconds")
+    j["lp"].pop("relaxation_seconds", None)
     j["parameters"].pop("mesh")
     j["parameters"].pop("samples_file")
     return j
@@ -37,8 +39,10 @@ def test_demo_is_identical_to_the_cli(tmp_path, cli):
     assert got["pattern"] == "quad" and len(got["patches"]) == 72
     assert comparable(got) == comparable(expected)
     assert expected["parameters"]["mesh"] == "built-in demo" and got["parameters"]["mesh"] == "(V, F) arrays"
+    assert set(KEYS) == set(got)  # every key of structure.json is an attribute
     for key in KEYS:
         assert getattr(s, key) == got[key], key
+    assert json.loads(s.to_json(indent=None)) == got and "\n" not in s.to_json(indent=None)
 
 
 def test_given_samples_and_options_are_identical_to_the_cli(tmp_path, cli, small):
@@ -70,6 +74,18 @@ def test_options_object_and_keywords(small):
     assert comparable(json.loads(a.to_json())) == comparable(json.loads(b.to_json()))
     assert a.parameters["max_per_curve_side"] == 2 and a.pattern == "quad"
     assert nrg.DetectOptions().patch.max_per_curve_side == 4  # the C++ default
+    assert nrg.DetectOptions(pattern="quad") == nrg.DetectOptions(pattern="quad") != nrg.DetectOptions()
+    c = copy.deepcopy(o)
+    c.patch.max_per_curve_side = 3
+    assert o.patch.max_per_curve_side == 2 and c != o
+    with pytest.raises(TypeError, match="option 'max_iterations' of DetectOptions"):
+        nrg.DetectOptions(max_iterations="three")
+    with pytest.raises(TypeError, match="options must be a DetectOptions"):
+        nrg.detect(V, F, samples=bumps, options=nrg.HksSampleOptions())
+    with pytest.raises(TypeError, match="patch must be a CandidatePatchOptions or a dict"):
+        nrg.DetectOptions(patch=nrg.SelectionSolveOptions())
+    with pytest.raises(TypeError, match="patch must be a CandidatePatchOptions or a dict"):
+        o.patch = nrg.SelectionSolveOptions()
     assert "max_corner_deviation" in nrg.CandidatePatchOptions.fields
 
 
@@ -79,23 +95,36 @@ def test_empty_structure_is_a_result(small):
     assert s.pattern == "none" and s.patches == [] and s.location_points == []
 
 
-def test_the_gil_is_released(small):
-    V, F, bumps = small
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")  # hks from 10 eigenpairs is truncated: not the point
+@pytest.mark.parametrize("work", ["detect", "geodesic", "hks", "samples"])
+def test_the_gil_is_released(work):
+    # A mesh where building and validating the arrays alone takes a while.
+    V, F, bumps = nrg.bumpy_torus(bumps_around=24, bumps_across=12, samples_per_bump=6)
+    calls = {
+        "detect": lambda: nrg.detect(V, F, samples=bumps, max_iterations=1),
+        "geodesic": lambda: [nrg.geodesic_distance(V, F, s, max_distance=0.05) for s in range(5)],
+        "hks": lambda: nrg.hks(V, F, 0.5, eigenpairs=10),
+        "samples": lambda: nrg.samples(V, F, refinements=0, eigenpairs=20),
+    }
+    def ticks_while(busy):
+        """Wake-ups of 1 ms sleeps that this (main) thread gets while busy() is true."""
+        ticks = 0
+        while busy():
+            ticks += 1
+            time.sleep(0.001)
+        return ticks
+
+    start = time.perf_counter()
+    idle_rate = ticks_while(lambda: time.perf_counter() - start < 0.2) / (time.perf_counter() - start)
     done = threading.Event()
-    ticks = 0
-
-    def run():
-        nrg.detect(V, F, samples=bumps, max_iterations=1)
-        done.set()
-
-    t = threading.Thread(target=run)
+    t = threading.Thread(target=lambda: (calls[work](), done.set()))
+    start = time.perf_counter()
     t.start()
-    while not done.is_set():
-        ticks += 1
-        time.sleep(0.001)
+    ticks = ticks_while(lambda: not done.is_set())
+    elapsed = time.perf_counter() - start
     t.join()
-    # With the GIL held for the whole detection the loop could not run at all while it works.
-    assert ticks >= 10
+    # Holding the GIL through the C++ work would starve this thread for most of `elapsed`.
+    assert ticks >= 0.5 * idle_rate * elapsed, (ticks, idle_rate, elapsed)
 
 
 def test_detections_in_threads_agree(small):

@@ -130,3 +130,67 @@ def test_errors_in_threads_are_raised_in_their_thread():
     for t in threads:
         t.join()
     assert len(errors) == 4
+
+
+def test_array_like_inputs():
+    # Lists, Fortran order, non-contiguous views and unsigned ids are all arrays.
+    ref = nrg.geodesic_distance(V, F, 0, max_distance=0.3)
+    np.testing.assert_array_equal(nrg.geodesic_distance(V.tolist(), F.tolist(), 0, max_distance=0.3), ref)
+    np.testing.assert_array_equal(nrg.geodesic_distance(np.asfortranarray(V), F.astype(np.uint32), 0, max_distance=0.3), ref)
+    strided = np.hstack([V, np.zeros_like(V)])[:, :3]  # a non-contiguous view of the same numbers
+    assert not strided.flags["C_CONTIGUOUS"]
+    np.testing.assert_array_equal(nrg.geodesic_distance(strided, F, 0, max_distance=0.3), ref)
+    np.testing.assert_array_equal(nrg.geodesic_distance(V, F, np.int64(0), max_distance=0.3), ref)
+
+
+def test_bad_ids_and_ragged_input():
+    with pytest.raises(TypeError, match="ragged"):
+        nrg.geodesic_distance(V, F, [[0, 1], [2]])
+    with pytest.raises(TypeError, match="ragged"):
+        nrg.detect(V, F, samples=[[0, 1], [2]])
+    with pytest.raises(TypeError):
+        nrg.geodesic_distance([[0, 0, 0], [1, 0]], F, 0)
+    with pytest.raises(TypeError, match="not a bool"):
+        nrg.geodesic_distance(V, F, True)
+    with pytest.raises(TypeError, match="integer vertex id"):
+        nrg.geodesic_path(V, F, 0, 1.0)
+    with pytest.raises(nrg.InvalidInputError, match="out of range"):
+        nrg.geodesic_distance(V, F, 2**70)
+    with pytest.raises(nrg.InvalidInputError, match="out of range"):
+        nrg.geodesic_distance(V, F, np.array([2**64 - 1], dtype=np.uint64))
+    big = F.astype(np.uint64)
+    big[0, 0] = 2**64 - 5
+    with pytest.raises(nrg.InvalidInputError, match="id 18446744073709551611 is out of range"):
+        nrg.validate(V, big)
+    with pytest.raises(nrg.InvalidInputError, match="samples is empty"):
+        nrg.detect(V, F, samples=[])
+    with pytest.raises(nrg.InvalidInputError, match="must be one-dimensional"):
+        nrg.detect(V, F, samples=np.array([BUMPS, BUMPS]))
+    with pytest.raises(nrg.InvalidInputError, match="shape"):
+        nrg.validate(np.zeros((0, 2)), F)
+
+
+def test_bad_scalars():
+    with pytest.raises(TypeError, match="max_distance must be a number"):
+        nrg.geodesic_distance(V, F, 0, max_distance="1")
+    with pytest.raises(TypeError, match="t must be a number"):
+        nrg.hks(V, F, "abc")
+    with pytest.raises(nrg.InvalidInputError, match="1-D"):
+        nrg.hks(V, F, [[0.1, 0.2]])
+    assert nrg.hks(V, F, np.array(0.3), eigenpairs=300).shape == (V.shape[0],)  # a 0-d array is one time
+    with pytest.raises(TypeError, match="eigen must be a EigenpairOptions"):
+        nrg.hks(V, F, 0.3, eigen=nrg.HeatKernelDiagonalOptions())
+    with pytest.raises(nrg.InvalidInputError, match="tie tolerance"):
+        nrg.geodesic_path(V, F, 0, 5, tie_tolerance=-1.0)
+
+
+def test_write_mesh_refuses_what_would_not_read_back(tmp_path):
+    bad = F.copy()
+    bad[0, 0] = V.shape[0]
+    with pytest.raises(nrg.InvalidInputError, match="outside"):
+        nrg.write_mesh(str(tmp_path / "x.obj"), V, bad)
+    nanV = V.copy()
+    nanV[0, 0] = np.nan
+    with pytest.raises(nrg.InvalidInputError, match="NaN"):
+        nrg.write_mesh(str(tmp_path / "x.obj"), nanV, F)
+    assert not (tmp_path / "x.obj").exists()

@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -320,6 +321,13 @@ TEST(ExactGeodesic, BadInputsAreRefused) {
   o.maxDistance = 0.2;
   g.propagate(0, o);
   EXPECT_THROW((void)g.pathTo(15), InvalidInputError);
+  // A negative tie tolerance would reject true improvements (wrong distances): refused.
+  ExactGeodesicOptions tie;
+  tie.tieTolerance = -1;
+  EXPECT_THROW(g.propagate(0, tie), InvalidInputError);
+  tie.tieTolerance = 0;
+  tie.tieSeparation = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(g.propagate(0, tie), InvalidInputError);
 }
 
 }  // namespace

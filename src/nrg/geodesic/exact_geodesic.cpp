@@ -487,6 +487,11 @@ void GeodesicPropagator::propagate(const std::vector<SurfacePoint>& sources, con
   if (!(options.maxDistance > 0) || std::isnan(options.maxDistance)) {
     throw InvalidInputError("the geodesic distance bound must be positive, got " + std::to_string(options.maxDistance));
   }
+  if (!(options.tieTolerance >= 0) || !std::isfinite(options.tieTolerance) || !(options.tieSeparation >= 0) ||
+      !std::isfinite(options.tieSeparation)) {
+    throw InvalidInputError("the geodesic tie tolerance and separation must be finite and non-negative, got " +
+                            std::to_string(options.tieTolerance) + " and " + std::to_string(options.tieSeparation));
+  }
   reset();
   if (options.stopAtNearest && options.stopAtNearest->size() != static_cast<std::size_t>(mesh_.numVertices())) {
     throw InvalidInputError("the stop mask of a geodesic propagation needs one entry per vertex");

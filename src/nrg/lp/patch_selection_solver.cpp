@@ -61,6 +61,7 @@ SelectionResult solveSelection(const SelectionProgram& sp, const PatchCollection
                       (status == 1 ? " (the candidate patches cannot satisfy the constraints; try partial mode)" : ""));
   }
   r.iterations = model.numberIterations();
+  r.relaxationSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.objective = model.objectiveValue();
   auto patchValues = [&] {
     std::vector<double> z(static_cast<std::size_t>(np));

@@ -47,6 +47,7 @@ struct SelectionResult {
   double finalObjective = 0;       ///< after rounding (equals objective when integral)
   int iterations = 0;              ///< simplex or barrier iterations of the first solve
   double seconds = 0;              ///< wall time of all LP solves
+  double relaxationSeconds = 0;    ///< wall time of the first solve (the rest is rounding)
   int fractional = 0;              ///< fractional patch variables in the first relaxation
   bool integral = false;           ///< the first relaxation was integral (within tolerance)
   std::vector<RoundingStep> rounding;

@@ -190,6 +190,8 @@ StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
     LpSummary lp;
     lp.seconds = out.lp.seconds;
     lp.solves = out.lp.solves;
+    lp.relaxationSeconds = out.lp.relaxationSeconds;
+    lp.roundingSteps = out.lp.roundingSteps;
     lp.status = "optimal";
     out.programs.clear();
     out.candidates = 0;
@@ -211,6 +213,8 @@ StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
       lp.integral = lp.integral && sr.integral;
       lp.fractional += sr.fractional;
       lp.seconds += sr.seconds + sr.exactSeconds;
+      lp.relaxationSeconds += sr.relaxationSeconds;
+      lp.roundingSteps += static_cast<int>(sr.rounding.size());
       ++lp.solves;
       if (sr.exactRun) {
         lp.exactRun = true;

@@ -99,11 +99,18 @@ nlohmann::json structureToJson(const StructureResult& r, const LoadedMesh& m, co
   for (const int v : r.inputSamples) input.push_back(iv(v));
   for (const int v : r.activeSamples) active.push_back(iv(v));
   j["samples"] = {{"input", std::move(input)}, {"active", std::move(active)}};
-  j["lp"] = {{"variables", r.lp.variables}, {"constraints", r.lp.constraints},
-             {"objective", r.lp.objective}, {"status", r.lp.status},
-             {"integral", r.lp.integral},   {"fractional", r.lp.fractional},
-             {"seconds", r.lp.seconds},     {"solves", r.lp.solves},
-             {"exact", r.lp.exactRun},      {"integrality_gap", r.lp.integralityGap}};
+  j["lp"] = {{"variables", r.lp.variables},
+             {"constraints", r.lp.constraints},
+             {"objective", r.lp.objective},
+             {"status", r.lp.status},
+             {"integral", r.lp.integral},
+             {"fractional", r.lp.fractional},
+             {"seconds", r.lp.seconds},
+             {"solves", r.lp.solves},
+             {"exact", r.lp.exactRun},
+             {"integrality_gap", r.lp.integralityGap},
+             {"relaxation_seconds", r.lp.relaxationSeconds},
+             {"rounding_steps", r.lp.roundingSteps}};
   j["iterations"] = r.iterations;
   j["converged"] = r.converged;
   j["regularity"] = r.regularity;

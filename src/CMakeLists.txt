@@ -32,6 +32,10 @@ add_library(nrg STATIC
   nrg/spectral/laplacian.cpp
   nrg/structure/detect_structure.cpp
   nrg/structure/structure_output.cpp
+  nrg/texel/geodesic_voronoi.cpp
+  nrg/texel/similarity_icp.cpp
+  nrg/texel/texel_extraction.cpp
+  nrg/texel/transform_sync.cpp
   nrg/view/structure_view.cpp
   ${NRG_VIEWER_PAGE_SOURCE}
 )

@@ -71,3 +71,5 @@ if(NRG_BUILD_VIEWER AND NOT NRG_SANITIZE)
                    --data ${NRG_DATA_DIR})
   set_tests_properties(viewer_browser PROPERTIES SKIP_RETURN_CODE 77 LABELS viewer TIMEOUT 600)
 endif()
+
+nrg_add_test_suite(test_texel texel/texel_test.cpp)

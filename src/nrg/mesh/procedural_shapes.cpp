@@ -257,6 +257,44 @@ Mesh makeGenusSurface(int genus, int resolution) {
   return fromLists(pts, tris);
 }
 
+LatticeSurface makeBumpyPlane(const BumpyPlaneOptions& o) {
+  require(o.rows >= 1 && o.columns >= 1, "bumpy plane: needs at least one row and one column of bumps");
+  require(o.samplesPerBump >= 2 && o.samplesPerBump % 2 == 0, "bumpy plane: samplesPerBump must be even and >= 2");
+  require(o.spacing > 0 && o.bumpWidth > 0, "bumpy plane: spacing and bumpWidth must be positive");
+  const std::size_t count = static_cast<std::size_t>(o.rows) * static_cast<std::size_t>(o.columns);
+  require(o.scales.empty() || o.scales.size() == count, "bumpy plane: give one scale per bump, or none");
+  for (const double s : o.scales) require(s > 0, "bumpy plane: scales must be positive");
+  const int nx = o.columns * o.samplesPerBump, ny = o.rows * o.samplesPerBump;
+  const double h = o.spacing / o.samplesPerBump, sigma = o.bumpWidth * o.spacing;
+  std::vector<Eigen::Vector3d> pts;
+  std::vector<Eigen::Vector3i> tris;
+  for (int j = 0; j <= ny; ++j) {
+    for (int i = 0; i <= nx; ++i) {
+      const double x = i * h, y = j * h;
+      double z = 0;
+      for (int r = 0; r < o.rows; ++r) {
+        for (int c = 0; c < o.columns; ++c) {
+          const double s = o.scales.empty() ? 1.0 : o.scales[static_cast<std::size_t>(r * o.columns + c)];
+          const double dx = x - (c + 0.5) * o.spacing, dy = y - (r + 0.5) * o.spacing;
+          z += s * o.bumpHeight * std::exp(-0.5 * (dx * dx + dy * dy) / (s * s * sigma * sigma));
+        }
+      }
+      pts.emplace_back(x, y, z);
+    }
+  }
+  auto id = [&](int i, int j) { return j * (nx + 1) + i; };
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) addQuad(tris, id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+  }
+  LatticeSurface s{fromLists(pts, tris), {}, o.rows, o.columns};
+  const int half = o.samplesPerBump / 2;
+  for (int r = 0; r < o.rows; ++r) {
+    for (int c = 0; c < o.columns; ++c)
+      s.bumpVertices.push_back(id(c * o.samplesPerBump + half, r * o.samplesPerBump + half));
+  }
+  return s;
+}
+
 LatticeSurface makeBumpyTorus(const BumpyTorusOptions& o) {
   require(o.bumpsAround >= 3 && o.bumpsAcross >= 3, "bumpy torus: needs at least 3 bumps in each direction");
   require(o.samplesPerBump >= 2, "bumpy torus: needs samplesPerBump >= 2");

@@ -58,4 +58,21 @@ struct BumpyTorusOptions {
 /// pattern). Bump (i, j) sits at major angle 2π i / bumpsAround and minor angle 2π j / bumpsAcross.
 [[nodiscard]] LatticeSurface makeBumpyTorus(const BumpyTorusOptions& options = {});
 
+/// Options of makeBumpyPlane().
+struct BumpyPlaneOptions {
+  int rows = 5, columns = 5;  ///< bumps along y and along x
+  int samplesPerBump = 12;    ///< grid cells between adjacent bumps, in each direction
+  double spacing = 1.0;       ///< distance between adjacent bumps (absolute); half of it is margin
+  double bumpHeight = 0.25;   ///< height of a bump of scale 1 (absolute)
+  double bumpWidth = 0.15;    ///< Gaussian σ of a bump of scale 1, relative to the spacing
+  /// Empty, or one factor per bump (row-major): bump k is the scale-1 bump scaled by scales[k]
+  /// about its foot point, in height and width alike (a similarity image of it).
+  std::vector<double> scales;
+};
+
+/// A flat square grid in the z = 0 plane with a rows × columns lattice of Gaussian bumps, each a
+/// similar copy of one element; bump (i, j) has its foot at ((j + ½) spacing, (i + ½) spacing).
+/// The grid has samplesPerBump cells per spacing, so every bump top is a vertex.
+[[nodiscard]] LatticeSurface makeBumpyPlane(const BumpyPlaneOptions& options = {});
+
 }  // namespace nrg

@@ -1,0 +1,400 @@
+// Texel extraction of Huang, Guibas & Mitra 2014, Sec. 4.1: geodesic Voronoi texels, pairwise
+// similarity ICP (Chen & Medioni 1992), synchronization (eq. 15; Krishnan et al. 2005), and the
+// alternating refinement of the base texel and the per-texel transforms.
+#include "nrg/texel/texel_extraction.h"
+
+#include "nrg/core/errors.h"
+#include "nrg/mesh/geometry.h"
+#include "nrg/mesh/point_kd_tree.h"
+#include "nrg/texel/geodesic_voronoi.h"
+#include "nrg/texel/transform_sync.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <set>
+
+namespace nrg {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+struct PointSet {
+  Positions P, N;
+};
+
+// The vertices of the given faces, with the mesh's vertex normals.
+PointSet regionPoints(const Mesh& mesh, const Positions& normals, const std::vector<int>& faces) {
+  std::set<int> ids;
+  for (const int f : faces) {
+    for (int c = 0; c < 3; ++c) ids.insert(mesh.F()(f, c));
+  }
+  PointSet s;
+  s.P.resize(static_cast<Eigen::Index>(ids.size()), 3);
+  s.N.resize(static_cast<Eigen::Index>(ids.size()), 3);
+  Eigen::Index i = 0;
+  for (const int v : ids) {
+    s.P.row(i) = mesh.V().row(v);
+    s.N.row(i) = normals.row(v);
+    ++i;
+  }
+  return s;
+}
+
+// Area-weighted vertex normals of a triangle soup (the trimmed base texel need not be manifold).
+Positions soupNormals(const Positions& V, const Faces& F) {
+  Positions N = Positions::Zero(V.rows(), 3);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    for (int k = 0; k < 3; ++k) N.row(F(f, k)) += n.transpose();
+  }
+  for (Eigen::Index v = 0; v < N.rows(); ++v) {
+    const double len = N.row(v).norm();
+    if (len > 0) N.row(v) /= len;
+  }
+  return N;
+}
+
+Eigen::Matrix<double, 3, 4> block(const Similarity& T, double L) {
+  Eigen::Matrix<double, 3, 4> M;
+  M.leftCols<3>() = T.s * T.R;
+  M.col(3) = T.t / L;
+  return M;
+}
+
+// Runs body(i) for i in [0, n) on the requested number of threads.
+void parallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& body) {
+  auto run = [&] { tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) { body(i); }); };
+  if (threads > 0) {
+    tbb::task_arena arena(threads);
+    arena.execute(run);
+  } else {
+    run();
+  }
+}
+
+// The reference texel's submesh with compact vertex ids; `local` maps mesh vertex → base vertex.
+void submesh(const Mesh& mesh, const std::vector<int>& faces, Positions& V, Faces& F, std::map<int, int>& local) {
+  local.clear();
+  for (const int f : faces) {
+    for (int c = 0; c < 3; ++c) local.emplace(mesh.F()(f, c), 0);
+  }
+  int next = 0;
+  for (auto& [v, id] : local) id = next++;
+  V.resize(next, 3);
+  for (const auto& [v, id] : local) V.row(id) = mesh.V().row(v);
+  F.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (std::size_t i = 0; i < faces.size(); ++i) {
+    for (int c = 0; c < 3; ++c) F(static_cast<Eigen::Index>(i), c) = local.at(mesh.F()(faces[i], c));
+  }
+}
+
+// Trims the planar regions reached from the boundary (Sec. 4.1: "removing boundary planar
+// regions to retain only the characteristic geometry"). Keeps everything when the trim would
+// leave less than a tenth of the faces (a texel without characteristic relief).
+void trimPlanarBoundary(Positions& V, Faces& F, double tolerance, std::vector<int>& kept) {
+  const auto nv = static_cast<int>(V.rows());
+  std::map<std::pair<int, int>, int> edgeUse;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = F(f, k), b = F(f, (k + 1) % 3);
+      ++edgeUse[{std::min(a, b), std::max(a, b)}];
+    }
+  }
+  std::vector<char> boundary(static_cast<std::size_t>(nv), 0);
+  std::vector<std::vector<int>> adj(static_cast<std::size_t>(nv));
+  for (const auto& [e, n] : edgeUse) {
+    adj[static_cast<std::size_t>(e.first)].push_back(e.second);
+    adj[static_cast<std::size_t>(e.second)].push_back(e.first);
+    if (n == 1) boundary[static_cast<std::size_t>(e.first)] = boundary[static_cast<std::size_t>(e.second)] = 1;
+  }
+  kept.resize(static_cast<std::size_t>(nv));
+  std::iota(kept.begin(), kept.end(), 0);
+  std::vector<int> bnd;
+  for (int v = 0; v < nv; ++v) {
+    if (boundary[static_cast<std::size_t>(v)]) bnd.push_back(v);
+  }
+  if (bnd.size() < 3) return;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const int v : bnd) c += V.row(v).transpose();
+  c /= static_cast<double>(bnd.size());
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  for (const int v : bnd) {
+    const Eigen::Vector3d d = V.row(v).transpose() - c;
+    C += d * d.transpose();
+  }
+  const Eigen::Vector3d n = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvectors().col(0);
+  std::vector<char> planar(static_cast<std::size_t>(nv), 0), flooded(static_cast<std::size_t>(nv), 0);
+  for (int v = 0; v < nv; ++v)
+    planar[static_cast<std::size_t>(v)] = std::abs((V.row(v).transpose() - c).dot(n)) < tolerance;
+  std::vector<int> stack;
+  for (const int v : bnd) {
+    if (planar[static_cast<std::size_t>(v)]) {
+      flooded[static_cast<std::size_t>(v)] = 1;
+      stack.push_back(v);
+    }
+  }
+  while (!stack.empty()) {
+    const int v = stack.back();
+    stack.pop_back();
+    for (const int w : adj[static_cast<std::size_t>(v)]) {
+      if (planar[static_cast<std::size_t>(w)] && !flooded[static_cast<std::size_t>(w)]) {
+        flooded[static_cast<std::size_t>(w)] = 1;
+        stack.push_back(w);
+      }
+    }
+  }
+  std::vector<Eigen::Index> keepFaces;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    if (!(flooded[static_cast<std::size_t>(F(f, 0))] && flooded[static_cast<std::size_t>(F(f, 1))] &&
+          flooded[static_cast<std::size_t>(F(f, 2))]))
+      keepFaces.push_back(f);
+  }
+  if (keepFaces.size() * 10 < static_cast<std::size_t>(F.rows())) return;
+  std::vector<int> newId(static_cast<std::size_t>(nv), -1);
+  kept.clear();
+  Faces F2(static_cast<Eigen::Index>(keepFaces.size()), 3);
+  for (std::size_t i = 0; i < keepFaces.size(); ++i) {
+    for (int k = 0; k < 3; ++k) {
+      const int v = F(keepFaces[i], k);
+      if (newId[static_cast<std::size_t>(v)] < 0) {
+        newId[static_cast<std::size_t>(v)] = static_cast<int>(kept.size());
+        kept.push_back(v);
+      }
+      F2(static_cast<Eigen::Index>(i), k) = newId[static_cast<std::size_t>(v)];
+    }
+  }
+  Positions V2(static_cast<Eigen::Index>(kept.size()), 3);
+  for (std::size_t i = 0; i < kept.size(); ++i) V2.row(static_cast<Eigen::Index>(i)) = V.row(kept[i]);
+  V = std::move(V2);
+  F = std::move(F2);
+}
+
+}  // namespace
+
+TexelResult extractTexels(const Mesh& mesh, const std::vector<int>& centresIn,
+                          const std::vector<std::pair<int, int>>& neighbours, const TexelOptions& o) {
+  const auto start = Clock::now();
+  const auto n = static_cast<int>(centresIn.size());
+  if (n < 2) throw InvalidInputError("texel extraction needs at least two location points");
+  if (neighbours.empty()) throw InvalidInputError("texel extraction needs neighbouring location points (curves)");
+  {
+    std::set<int> seen;
+    for (const int c : centresIn) {
+      if (c < 0 || c >= mesh.numVertices())
+        throw InvalidInputError("texel centre " + std::to_string(c) + " is not a vertex");
+      if (!seen.insert(c).second) throw InvalidInputError("texel centre " + std::to_string(c) + " is listed twice");
+    }
+  }
+  for (const auto& [a, b] : neighbours) {
+    if (a < 0 || a >= n || b < 0 || b >= n || a == b)
+      throw InvalidInputError("texel neighbours: bad location point index");
+  }
+  if (!(o.regionRadius > 0) || o.maxIterations < 1 || !(o.tolerance > 0) || !(o.planarTolerance >= 0)) {
+    throw InvalidInputError("texel options: need a positive region radius and tolerance, and at least one round");
+  }
+  TexelResult out;
+  out.neighbours = neighbours;
+  std::map<std::string, double> timing;
+  std::vector<std::string> order;
+  auto addTime = [&](const std::string& stage, double s) {
+    if (!timing.count(stage)) order.push_back(stage);
+    timing[stage] += s;
+  };
+
+  std::vector<int> centres = centresIn;
+  double spacing = 0;
+  for (const auto& [a, b] : neighbours) spacing += (mesh.position(centres[a]) - mesh.position(centres[b])).norm();
+  spacing /= static_cast<double>(neighbours.size());
+  if (!(spacing > 0)) throw InvalidInputError("texel extraction: the neighbouring location points coincide");
+  out.spacing = spacing;
+  // The reference: the texel with the most neighbours (the lowest index among ties).
+  std::vector<int> degree(static_cast<std::size_t>(n), 0);
+  for (const auto& [a, b] : neighbours) ++degree[static_cast<std::size_t>(a)], ++degree[static_cast<std::size_t>(b)];
+  const int ref = static_cast<int>(std::max_element(degree.begin(), degree.end()) - degree.begin());
+  out.reference = ref;
+  // Node order of the synchronization: the reference first.
+  std::vector<int> node(static_cast<std::size_t>(n)), texelOf(static_cast<std::size_t>(n));
+  for (int i = 0, k = 1; i < n; ++i) {
+    node[static_cast<std::size_t>(i)] = i == ref ? 0 : k++;
+    texelOf[static_cast<std::size_t>(node[static_cast<std::size_t>(i)])] = i;
+  }
+
+  const Positions normals = vertexNormals(mesh);
+  const detail::PositionCloud meshCloud{mesh.V()};
+  detail::PositionTree meshTree(3, meshCloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  meshTree.buildIndex();
+  GeodesicVoronoiOptions vo;
+  vo.maxDistance = o.regionRadius * spacing;
+  vo.threads = o.threads;
+
+  std::vector<Similarity> T(static_cast<std::size_t>(n));
+  std::vector<double> residual(static_cast<std::size_t>(n), 0.0);
+  bool haveT = false;
+  GeodesicVoronoi vor;
+  for (int round = 1; round <= o.maxIterations; ++round) {
+    out.iterations = round;
+    auto t = Clock::now();
+    vor = computeGeodesicVoronoi(mesh, centres, vo);
+    std::vector<PointSet> regions(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) {
+      if (vor.regionFaces[static_cast<std::size_t>(i)].empty()) {
+        throw InvalidInputError("texel " + std::to_string(i) + " has no faces within the region radius");
+      }
+      regions[static_cast<std::size_t>(i)] = regionPoints(mesh, normals, vor.regionFaces[static_cast<std::size_t>(i)]);
+    }
+    addTime("regions", since(t));
+
+    // Pairwise alignments T̄_a→b.
+    t = Clock::now();
+    std::vector<RelativeSimilarity> pairs(neighbours.size());
+    parallelFor(neighbours.size(), o.threads, [&](std::size_t k) {
+      const auto [a, b] = neighbours[k];
+      Similarity guess;
+      if (haveT) {
+        guess = T[static_cast<std::size_t>(b)] * T[static_cast<std::size_t>(a)].inverse();
+      } else {  // move centre a onto centre b, turning its normal onto b's
+        const Eigen::Vector3d na = normals.row(centres[static_cast<std::size_t>(a)]).transpose();
+        const Eigen::Vector3d nb = normals.row(centres[static_cast<std::size_t>(b)]).transpose();
+        guess.R = Eigen::Quaterniond::FromTwoVectors(na, nb).toRotationMatrix();
+        guess.t = mesh.position(centres[static_cast<std::size_t>(b)]) -
+                  guess.R * mesh.position(centres[static_cast<std::size_t>(a)]);
+      }
+      const PointSet& A = regions[static_cast<std::size_t>(a)];
+      const PointSet& B = regions[static_cast<std::size_t>(b)];
+      const SimilarityIcpResult r = alignSimilarity(A.P, A.N, B.P, B.N, guess, o.icp);
+      pairs[k] = {node[static_cast<std::size_t>(a)], node[static_cast<std::size_t>(b)], r.transform, 1.0};
+    });
+    addTime("pairwise ICP", since(t));
+
+    t = Clock::now();
+    SimilaritySyncOptions so;
+    so.lengthScale = spacing;
+    const SimilaritySyncResult sync = synchronizeSimilarities(n, pairs, so);
+    out.syncResidual = sync.residual;
+    for (int k = 0; k < n; ++k) {
+      if (!sync.reached[static_cast<std::size_t>(k)]) {
+        throw InvalidInputError("texel " + std::to_string(texelOf[static_cast<std::size_t>(k)]) +
+                                " is not connected to the others by curves of the structure");
+      }
+    }
+    std::vector<Similarity> Tsync(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i)
+      Tsync[static_cast<std::size_t>(i)] = sync.transforms[static_cast<std::size_t>(node[static_cast<std::size_t>(i)])];
+    addTime("synchronization", since(t));
+
+    // Base texel: the reference texel's submesh, each vertex moved to the mean of the nearest
+    // points of every texel brought into the reference frame by T_i⁻¹; then trimmed.
+    t = Clock::now();
+    Positions baseV;
+    Faces baseF;
+    std::map<int, int> local;
+    submesh(mesh, vor.regionFaces[static_cast<std::size_t>(ref)], baseV, baseF, local);
+    Positions sum = baseV;
+    Eigen::VectorXd count = Eigen::VectorXd::Ones(baseV.rows());
+    const double near2 = std::pow(0.05 * spacing, 2);
+    for (int i = 0; i < n; ++i) {
+      if (i == ref) continue;
+      const Similarity inv = Tsync[static_cast<std::size_t>(i)].inverse();
+      Positions Q(regions[static_cast<std::size_t>(i)].P.rows(), 3);
+      for (Eigen::Index k = 0; k < Q.rows(); ++k)
+        Q.row(k) = inv.apply(regions[static_cast<std::size_t>(i)].P.row(k).transpose()).transpose();
+      const detail::PositionCloud cloud{Q};
+      detail::PositionTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+      tree.buildIndex();
+      for (Eigen::Index v = 0; v < baseV.rows(); ++v) {
+        const double q[3] = {baseV(v, 0), baseV(v, 1), baseV(v, 2)};
+        std::size_t id = 0;
+        double d2 = 0;
+        if (tree.knnSearch(q, 1, &id, &d2) == 1 && d2 < near2) {
+          sum.row(v) += Q.row(static_cast<Eigen::Index>(id));
+          count[v] += 1;
+        }
+      }
+    }
+    for (Eigen::Index v = 0; v < baseV.rows(); ++v) baseV.row(v) = sum.row(v) / count[v];
+    std::vector<int> keptVertex;
+    trimPlanarBoundary(baseV, baseF, o.planarTolerance * spacing, keptVertex);
+    // The base texel's centre: the reference centre's vertex if it survived the trim.
+    Eigen::Vector3d baseCentre = baseV.colwise().mean().transpose();
+    {
+      const int centreLocal = local.at(centres[static_cast<std::size_t>(ref)]);
+      const auto it = std::find(keptVertex.begin(), keptVertex.end(), centreLocal);
+      if (it != keptVertex.end()) baseCentre = baseV.row(it - keptVertex.begin()).transpose();
+    }
+    const Positions baseN = soupNormals(baseV, baseF);
+    addTime("base texel", since(t));
+
+    // Re-estimate every texel: the base texel moved by T_i, aligned to the surface around it.
+    t = Clock::now();
+    std::vector<Similarity> Tnew(static_cast<std::size_t>(n));
+    std::vector<double> resNew(static_cast<std::size_t>(n));
+    parallelFor(static_cast<std::size_t>(n), o.threads, [&](std::size_t i) {
+      const PointSet& R = regions[i];
+      SimilarityIcpOptions io = o.icp;
+      if (static_cast<int>(i) == ref) io.maxIterations = 1;  // the reference frame stays: measure only
+      const SimilarityIcpResult r = alignSimilarity(baseV, baseN, R.P, R.N, Tsync[i], io);
+      Tnew[i] = static_cast<int>(i) == ref ? Similarity{} : r.transform;
+      resNew[i] = r.residual;
+    });
+    double change = haveT ? 0.0 : std::numeric_limits<double>::infinity();
+    if (haveT) {
+      for (int i = 0; i < n; ++i) {
+        change = std::max(
+            change, (block(Tnew[static_cast<std::size_t>(i)], spacing) - block(T[static_cast<std::size_t>(i)], spacing))
+                        .norm());
+      }
+    }
+    T = Tnew;
+    residual = resNew;
+    haveT = true;
+    // New centres: the mesh vertex nearest to the moved base centre (kept when two would meet).
+    std::vector<int> moved = centres;
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d x = T[static_cast<std::size_t>(i)].apply(baseCentre);
+      const double q[3] = {x.x(), x.y(), x.z()};
+      std::size_t id = 0;
+      double d2 = 0;
+      if (meshTree.knnSearch(q, 1, &id, &d2) == 1) moved[static_cast<std::size_t>(i)] = static_cast<int>(id);
+    }
+    if (std::set<int>(moved.begin(), moved.end()).size() == moved.size()) centres = moved;
+    out.baseV = baseV;
+    out.baseF = baseF;
+    addTime("re-estimation", since(t));
+    if (change < o.tolerance) {
+      out.converged = true;
+      break;
+    }
+  }
+  // The regions of the final centres.
+  auto t = Clock::now();
+  vor = computeGeodesicVoronoi(mesh, centres, vo);
+  addTime("regions", since(t));
+  out.texels.resize(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    Texel& x = out.texels[static_cast<std::size_t>(i)];
+    x.centre = centres[static_cast<std::size_t>(i)];
+    x.locationPoint = i;
+    x.faces = vor.regionFaces[static_cast<std::size_t>(i)];
+    x.transform = T[static_cast<std::size_t>(i)];
+    x.icpResidual = residual[static_cast<std::size_t>(i)];
+  }
+  for (const auto& s : order) out.timings.emplace_back(s, timing[s]);
+  out.timings.emplace_back("total", since(start));
+  return out;
+}
+
+}  // namespace nrg

@@ -6,6 +6,7 @@ add_executable(nrg_cli
   nrg/cmd_candidates.cpp
   nrg/cmd_detect.cpp
   nrg/cmd_samples.cpp
+  nrg/cmd_texels.cpp
   nrg/cmd_view.cpp
 )
 set_target_properties(nrg_cli PROPERTIES OUTPUT_NAME nrg RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -35,6 +35,7 @@ add_library(nrg STATIC
   nrg/texel/geodesic_voronoi.cpp
   nrg/texel/similarity_icp.cpp
   nrg/texel/texel_extraction.cpp
+  nrg/texel/texel_output.cpp
   nrg/texel/transform_sync.cpp
   nrg/view/structure_view.cpp
   ${NRG_VIEWER_PAGE_SOURCE}

@@ -15,7 +15,6 @@
 #include <iostream>
 #include <map>
 #include <memory>
-#include <numeric>
 
 namespace nrg::cli {
 
@@ -27,18 +26,6 @@ struct DetectSettings {
   DetectOptions options;
 };
 
-LoadedMesh demoMesh() {
-  LatticeSurface s = makeBumpyTorus();
-  LoadedMesh m;
-  m.inputVertex.resize(static_cast<std::size_t>(s.mesh.numVertices()));
-  std::iota(m.inputVertex.begin(), m.inputVertex.end(), 0);
-  m.inputFace.resize(static_cast<std::size_t>(s.mesh.numFaces()));
-  std::iota(m.inputFace.begin(), m.inputFace.end(), 0);
-  m.inputVertexCount = s.mesh.numVertices();
-  m.mesh = std::move(s.mesh);
-  return m;
-}
-
 int runDetect(DetectSettings s, const GlobalOptions& g) {
   const Console console(g);
   LoadedMesh m;
@@ -46,7 +33,7 @@ int runDetect(DetectSettings s, const GlobalOptions& g) {
     const BumpyTorusOptions demo;
     console.note("nrg detect: no MESH given, so this runs on the built-in demo surface (a torus with a " +
                  std::to_string(demo.bumpsAround) + " x " + std::to_string(demo.bumpsAcross) + " lattice of bumps)");
-    m = demoMesh();
+    m = loadedFromMesh(makeBumpyTorus().mesh, "built-in demo");
   } else {
     m = loadMesh(s.mesh);
   }

@@ -21,6 +21,9 @@ void registerDetect(CLI::App& app, const GlobalOptions& global, Command* selecte
 /// `nrg geodesic MESH --source V [--max-distance D] [--path-to W] [--out FILE]`.
 void registerGeodesic(CLI::App& app, const GlobalOptions& global, Command* selected);
 
+/// `nrg texels [MESH] --structure FILE [--out DIR] [--json]`.
+void registerTexels(CLI::App& app, const GlobalOptions& global, Command* selected);
+
 /// `nrg view DIR [--title T]`.
 void registerView(CLI::App& app, const GlobalOptions& global, Command* selected);
 

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   registerSamples(app, global, &selected);
   registerCandidates(app, global, &selected);
   registerDetect(app, global, &selected);
+  registerTexels(app, global, &selected);
   registerView(app, global, &selected);
 
   try {

@@ -234,6 +234,41 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   EXPECT_EQ(nlohmann::json::parse(page.substr(start, page.find("</script>", start) - start)), j);
 }
 
+TEST(Cli, TexelsOfADetectedLattice) {
+  test::TempDir dir;
+  BumpyPlaneOptions po;
+  po.rows = 3, po.columns = 4, po.samplesPerBump = 10;
+  const LatticeSurface s = makeBumpyPlane(po);
+  const std::string mesh = dir.file("plane.obj"), samples = dir.file("s.txt"), out = dir.file("d");
+  writeMesh(mesh, s.mesh);
+  std::string ids;
+  for (const int v : s.bumpVertices) ids += std::to_string(v) + "\n";
+  writeTextFileAtomically(samples, ids);
+  ASSERT_EQ(run("detect " + mesh + " --samples " + samples + " --pattern quad --out " + out).code, 0);
+  const CliRun r = run("texels " + mesh + " --structure " + out + "/structure.json --out " + out + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(r.out);
+  EXPECT_EQ(summary["counts"]["texels"].get<int>(), 12);
+  const auto j = nlohmann::json::parse(readFileBytes(out + "/texels.json"));
+  ASSERT_EQ(j["texels"].size(), 12u);
+  for (const auto& t : j["texels"]) {
+    EXPECT_FALSE(t["faces"].empty());
+    EXPECT_EQ(t["transform"].size(), 4u);
+    EXPECT_NEAR(t["scale"].get<double>(), 1.0, 0.01);
+    EXPECT_LT(t["icp_residual"].get<double>(), 0.01 * j["spacing"].get<double>());
+  }
+  for (const char* f : {"texels.ply", "base_texel.ply"}) EXPECT_TRUE(std::ifstream(out + "/" + f).good()) << f;
+  EXPECT_NE(readFileBytes(out + "/texels.ply").find("property int texel"), std::string::npos);
+  // The mesh is optional when structure.json names it; a different mesh is refused.
+  EXPECT_EQ(run("texels --structure " + out + "/structure.json").code, 0);
+  const std::string other = dir.file("other.obj");
+  writeMesh(other, makeBumpyPlane().mesh);
+  const CliRun bad = run("texels " + other + " --structure " + out + "/structure.json");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("was detected on a mesh of"), std::string::npos) << bad.err;
+  EXPECT_EQ(run("texels " + mesh + " --structure " + dir.file("missing.json")).code, 2);
+}
+
 TEST(Cli, ViewWritesThePageAndRejectsFoldersWithoutAStructure) {
   if (!structureViewAvailable()) GTEST_SKIP() << "this build has no viewer (NRG_BUILD_VIEWER=OFF)";
   // A small folder by hand (the demo's page is checked in DetectOnTheDemoWritesEveryOutput).

@@ -14,9 +14,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <numeric>
 #include <sstream>
 
 namespace nrg {
@@ -106,6 +108,34 @@ LoadedMesh loadMesh(const std::string& path, const MeshBuildOptions& options) {
   built.report.throwIfError();
   return {std::move(*built.mesh), std::move(built.report), std::move(built.inputVertex), std::move(built.inputFace),
           built.inputVertexCount};
+}
+
+Rgb labelColour(int i) {
+  const double h = std::fmod(0.618033988749895 * i, 1.0) * 6;
+  const double s = 0.65, v = 0.95, c = v * s, x = c * (1 - std::abs(std::fmod(h, 2) - 1)), mm = v - c;
+  double r = 0, g = 0, b = 0;
+  switch (static_cast<int>(h)) {
+    case 0: r = c, g = x; break;
+    case 1: r = x, g = c; break;
+    case 2: g = c, b = x; break;
+    case 3: g = x, b = c; break;
+    case 4: r = x, b = c; break;
+    default: r = c, b = x; break;
+  }
+  auto q = [&](double t) { return static_cast<std::uint8_t>(std::lround(255 * (t + mm))); };
+  return {q(r), q(g), q(b)};
+}
+
+LoadedMesh loadedFromMesh(Mesh mesh, const std::string& source) {
+  LoadedMesh m;
+  m.inputVertex.resize(static_cast<std::size_t>(mesh.numVertices()));
+  std::iota(m.inputVertex.begin(), m.inputVertex.end(), 0);
+  m.inputFace.resize(static_cast<std::size_t>(mesh.numFaces()));
+  std::iota(m.inputFace.begin(), m.inputFace.end(), 0);
+  m.inputVertexCount = mesh.numVertices();
+  m.report.source = source;
+  m.mesh = std::move(mesh);
+  return m;
 }
 
 int meshVertexOf(const LoadedMesh& mesh, std::int64_t inputId, const std::string& what) {

@@ -41,6 +41,9 @@ struct LoadedMesh {
 /// error finding in the message) when the file cannot give a valid mesh.
 [[nodiscard]] LoadedMesh loadMesh(const std::string& path, const MeshBuildOptions& options = {});
 
+/// A LoadedMesh for a mesh made in code: identity id maps, an empty report naming `source`.
+[[nodiscard]] LoadedMesh loadedFromMesh(Mesh mesh, const std::string& source);
+
 /// The mesh vertex of the file's vertex `inputId`. Throws InvalidInputError, naming `what` (e.g.
 /// "source vertex"), when the id is outside the file or names an isolated vertex (dropped when the
 /// mesh was built).
@@ -52,6 +55,9 @@ struct LoadedMesh {
 
 /// An RGB colour, 0–255 per channel.
 using Rgb = std::array<std::uint8_t, 3>;
+
+/// A distinct colour for label i ≥ 0 (golden-ratio steps of hue, for patches, texels and the like).
+[[nodiscard]] Rgb labelColour(int i);
 
 /// Options of writeMesh().
 struct MeshWriteOptions {

@@ -18,23 +18,6 @@ std::string number(double x) {
   return buf;
 }
 
-// A distinct colour per patch: golden-angle hues.
-Rgb patchColour(int i) {
-  const double h = std::fmod(0.618033988749895 * i, 1.0) * 6;
-  const double s = 0.65, v = 0.95, c = v * s, x = c * (1 - std::abs(std::fmod(h, 2) - 1)), mm = v - c;
-  double r = 0, g = 0, b = 0;
-  switch (static_cast<int>(h)) {
-    case 0: r = c, g = x; break;
-    case 1: r = x, g = c; break;
-    case 2: g = c, b = x; break;
-    case 3: g = x, b = c; break;
-    case 4: r = x, b = c; break;
-    default: r = c, b = x; break;
-  }
-  auto q = [&](double t) { return static_cast<std::uint8_t>(std::lround(255 * (t + mm))); };
-  return {q(r), q(g), q(b)};
-}
-
 }  // namespace
 
 nlohmann::json detectParameters(const DetectOptions& o, const std::string& meshName, const std::string& samplesFile) {
@@ -139,7 +122,7 @@ void writeStructureFiles(const std::string& dir, const StructureResult& r, const
   wo.faceColors.assign(static_cast<std::size_t>(m.mesh.numFaces()), Rgb{200, 200, 200});
   for (std::size_t i = 0; i < r.patches.size(); ++i) {
     for (const int f : r.patches[i].faces)
-      wo.faceColors[static_cast<std::size_t>(f)] = patchColour(static_cast<int>(i));
+      wo.faceColors[static_cast<std::size_t>(f)] = labelColour(static_cast<int>(i));
   }
   wo.faceLabels = m.inputFace;  // the input face id of each face, so input ids map back to these faces
   wo.faceLabelName = "input_face";

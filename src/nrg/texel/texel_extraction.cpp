@@ -183,6 +183,30 @@ void trimPlanarBoundary(Positions& V, Faces& F, double tolerance, std::vector<in
   F = std::move(F2);
 }
 
+// The similarity alignment, checked against the rigid one from the same start. A one-sided
+// closest-point energy is also lowered by shrinking the source onto a smooth part of the target;
+// the scale stands only when the similarity run neither trips alignSimilarity's scale guard nor
+// fails to fit clearly better than the rigid run (residual below `gain` × the rigid residual).
+// Otherwise the rigid result stands and `scaled` is false.
+SimilarityIcpResult alignRigidOrSimilar(const Positions& P, const Positions& PN, const Positions& Q,
+                                        const Positions& QN, const Similarity& start, const SimilarityIcpOptions& o,
+                                        double gain, bool& scaled) {
+  SimilarityIcpOptions rigid = o;
+  rigid.scale = false;
+  const SimilarityIcpResult r = alignSimilarity(P, PN, Q, QN, start, rigid);
+  scaled = false;
+  if (!o.scale) return r;
+  try {
+    SimilarityIcpResult s = alignSimilarity(P, PN, Q, QN, start, o);
+    if (s.residual < gain * r.residual) {
+      scaled = true;
+      return s;
+    }
+  } catch (const SolverError&) {
+  }
+  return r;
+}
+
 }  // namespace
 
 TexelResult extractTexels(const Mesh& mesh, const std::vector<int>& centresIn,
@@ -243,6 +267,7 @@ TexelResult extractTexels(const Mesh& mesh, const std::vector<int>& centresIn,
 
   std::vector<Similarity> T(static_cast<std::size_t>(n));
   std::vector<double> residual(static_cast<std::size_t>(n), 0.0);
+  std::vector<char> scaleEstimated(static_cast<std::size_t>(n), 1);
   bool haveT = false;
   GeodesicVoronoi vor;
   for (int round = 1; round <= o.maxIterations; ++round) {
@@ -261,6 +286,7 @@ TexelResult extractTexels(const Mesh& mesh, const std::vector<int>& centresIn,
     // Pairwise alignments T̄_a→b.
     t = Clock::now();
     std::vector<RelativeSimilarity> pairs(neighbours.size());
+    std::vector<char> pairScaled(neighbours.size(), 1);
     parallelFor(neighbours.size(), o.threads, [&](std::size_t k) {
       const auto [a, b] = neighbours[k];
       Similarity guess;
@@ -275,9 +301,12 @@ TexelResult extractTexels(const Mesh& mesh, const std::vector<int>& centresIn,
       }
       const PointSet& A = regions[static_cast<std::size_t>(a)];
       const PointSet& B = regions[static_cast<std::size_t>(b)];
-      const SimilarityIcpResult r = alignSimilarity(A.P, A.N, B.P, B.N, guess, o.icp);
+      bool scaled = true;
+      const SimilarityIcpResult r = alignRigidOrSimilar(A.P, A.N, B.P, B.N, guess, o.icp, o.scaleGain, scaled);
       pairs[k] = {node[static_cast<std::size_t>(a)], node[static_cast<std::size_t>(b)], r.transform, 1.0};
+      pairScaled[k] = scaled;
     });
+    out.rigidPairs = static_cast<int>(std::count(pairScaled.begin(), pairScaled.end(), 0));
     addTime("pairwise ICP", since(t));
 
     t = Clock::now();
@@ -342,13 +371,22 @@ TexelResult extractTexels(const Mesh& mesh, const std::vector<int>& centresIn,
     t = Clock::now();
     std::vector<Similarity> Tnew(static_cast<std::size_t>(n));
     std::vector<double> resNew(static_cast<std::size_t>(n));
+    std::vector<char> scaledNew(static_cast<std::size_t>(n), 1);
     parallelFor(static_cast<std::size_t>(n), o.threads, [&](std::size_t i) {
       const PointSet& R = regions[i];
       SimilarityIcpOptions io = o.icp;
-      if (static_cast<int>(i) == ref) io.maxIterations = 1;  // the reference frame stays: measure only
-      const SimilarityIcpResult r = alignSimilarity(baseV, baseN, R.P, R.N, Tsync[i], io);
-      Tnew[i] = static_cast<int>(i) == ref ? Similarity{} : r.transform;
+      bool scaled = true;
+      SimilarityIcpResult r;
+      if (static_cast<int>(i) == ref) {  // the reference frame stays: measure only
+        io.maxIterations = 1;
+        r = alignSimilarity(baseV, baseN, R.P, R.N, Similarity{}, io);
+        r.transform = Similarity{};
+      } else {
+        r = alignRigidOrSimilar(baseV, baseN, R.P, R.N, Tsync[i], io, o.scaleGain, scaled);
+      }
+      Tnew[i] = r.transform;
       resNew[i] = r.residual;
+      scaledNew[i] = scaled;
     });
     double change = haveT ? 0.0 : std::numeric_limits<double>::infinity();
     if (haveT) {
@@ -360,6 +398,7 @@ TexelResult extractTexels(const Mesh& mesh, const std::vector<int>& centresIn,
     }
     T = Tnew;
     residual = resNew;
+    scaleEstimated = scaledNew;
     haveT = true;
     // New centres: the mesh vertex nearest to the moved base centre (kept when two would meet).
     std::vector<int> moved = centres;
@@ -391,6 +430,7 @@ TexelResult extractTexels(const Mesh& mesh, const std::vector<int>& centresIn,
     x.faces = vor.regionFaces[static_cast<std::size_t>(i)];
     x.transform = T[static_cast<std::size_t>(i)];
     x.icpResidual = residual[static_cast<std::size_t>(i)];
+    x.scaleEstimated = scaleEstimated[static_cast<std::size_t>(i)] != 0;
   }
   for (const auto& s : order) out.timings.emplace_back(s, timing[s]);
   out.timings.emplace_back("total", since(start));

@@ -26,8 +26,13 @@ struct TexelOptions {
   /// base texel's boundary (relative to the spacing). Planar regions reached from the boundary
   /// are trimmed; the rest is the characteristic geometry.
   double planarTolerance = 0.02;
-  SimilarityIcpOptions icp;  ///< the pairwise and the base-to-surface alignments
-  int threads = 0;           ///< worker threads; 0 uses every core
+  /// The pairwise and the base-to-surface alignments. Each runs rigid and, unless icp.scale is
+  /// off, with the scale, from the same start; see scaleGain.
+  SimilarityIcpOptions icp;
+  /// The scale is kept only when the similarity alignment's residual is below this fraction of
+  /// the rigid one's (and its scale guard did not trip); otherwise the texel is aligned rigidly.
+  double scaleGain = 0.8;
+  int threads = 0;  ///< worker threads; 0 uses every core
 };
 
 /// One texel.
@@ -39,6 +44,10 @@ struct Texel {
   /// RMS point-to-plane distance between the base texel mapped by `transform` and the surface,
   /// over the closest `icp.trimFraction` of its points (mesh units).
   double icpResidual = 0;
+  /// False when the transform is rigid (scale 1): the similarity alignment did not fit clearly
+  /// better, or drifted towards shrinking the base texel onto smooth surface, which a closest-point
+  /// energy also rewards (texels with little relief on a curved surface).
+  bool scaleEstimated = true;
 };
 
 /// The texels with their diagnostics.
@@ -50,6 +59,7 @@ struct TexelResult {
   Faces baseF;
   double spacing = 0;       ///< mean Euclidean distance between neighbouring centres (mesh units)
   double syncResidual = 0;  ///< of the last synchronization (eq. 15; see SimilaritySyncResult)
+  int rigidPairs = 0;       ///< neighbour pairs of the last round aligned rigidly (see Texel::scaleEstimated)
   int iterations = 0;       ///< refinement rounds run
   bool converged = false;   ///< the last round moved no transform by more than the tolerance
   std::vector<std::pair<std::string, double>> timings;  ///< stage → seconds

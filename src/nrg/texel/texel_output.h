@@ -1,0 +1,26 @@
+// The files `nrg texels` writes: texels.json, texels.ply (faces coloured by texel) and
+// base_texel.ply.
+#pragma once
+
+#include "nrg/mesh/mesh_io.h"
+#include "nrg/texel/texel_extraction.h"
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace nrg {
+
+/// texels.json: `texels` [{id, location_point, centre, faces, transform (4×4, row-major rows),
+/// scale, icp_residual}], `reference`, `neighbours`, `spacing`, `sync_residual`, `iterations`,
+/// `converged`, `base_texel` {vertices, faces}, `timings` and `parameters` (copied in as given).
+/// Vertex and face ids are those of the input file as read (`loaded` maps them). The viewer reads
+/// `texels[].faces`.
+[[nodiscard]] nlohmann::json texelsToJson(const TexelResult& result, const LoadedMesh& loaded,
+                                          const nlohmann::json& parameters);
+
+/// Writes texels.json, texels.ply and base_texel.ply into `dir` (created if missing), each
+/// atomically. Throws IoError when the folder or a file cannot be written.
+void writeTexelFiles(const std::string& dir, const TexelResult& result, const LoadedMesh& loaded,
+                     const nlohmann::json& parameters);
+
+}  // namespace nrg

@@ -5,7 +5,7 @@
 
 namespace nrg::python {
 
-/// samples(), detect(), the Structure class and the Options classes they take.
+/// samples(), detect(), texels(), the Structure class and the Options classes they take.
 void bindDetection(pybind11::module_& m);
 
 }  // namespace nrg::python

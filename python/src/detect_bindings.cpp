@@ -6,6 +6,7 @@
 
 #include "nrg/structure/detect_structure.h"
 #include "nrg/structure/structure_output.h"
+#include "nrg/texel/texel_output.h"
 #include "nrg/view/structure_view.h"
 
 #include <algorithm>
@@ -262,6 +263,78 @@ void bindDetection(py::module_& m) {
        "the attribute returns a copy). Not exposed: the progress callback and the kept LP programs\n"
        "(`nrg detect --export-lp` writes those).\n\n" +
        detect.doc())
+          .c_str());
+
+  OptionsClass<SimilarityIcpOptions> icp(m, "SimilarityIcpOptions",
+                                         "Options of the trimmed point-to-plane similarity ICP of texels().");
+  icp.field("max_iterations", &SimilarityIcpOptions::maxIterations, "ICP iterations at most.")
+      .field("trim_fraction", &SimilarityIcpOptions::trimFraction,
+             "Each iteration keeps this fraction of the correspondences, the closest: the overlap assumed (0, 1].")
+      .field("max_normal_angle", &SimilarityIcpOptions::maxNormalAngle,
+             "Pairs whose normals differ by more than this are not correspondences (radians).")
+      .field("tolerance", &SimilarityIcpOptions::tolerance,
+             "Stop when an update moves the source by less than this, relative to its RMS radius.")
+      .field("scale", &SimilarityIcpOptions::scale, "Estimate the uniform scale (else rigid motions only).")
+      .field("max_step_rotation", &SimilarityIcpOptions::maxStepRotation,
+             "Trust region of one step: rotation (radians).")
+      .field("max_step_log_scale", &SimilarityIcpOptions::maxStepLogScale,
+             "Trust region of one step: |log scale change|.")
+      .field("max_scale_change", &SimilarityIcpOptions::maxScaleChange,
+             "A run whose scale changes by more than this factor from its start fails (a collapsing source).")
+      .finish();
+  OptionsClass<TexelOptions> texel(m, "TexelOptions",
+                                   "Options of texels(). Lengths are relative to the spacing (the mean distance "
+                                   "between neighbouring texel centres).");
+  texel
+      .field("region_radius", &TexelOptions::regionRadius,
+             "Texel regions end at this geodesic distance from their centre (relative to the spacing).")
+      .field("max_iterations", &TexelOptions::maxIterations, "Refinement rounds (the paper: steady after 3-5).")
+      .field("tolerance", &TexelOptions::tolerance,
+             "Rounds stop when no transform moves by more than this (Frobenius norm of the 3x4 change, "
+             "translations relative to the spacing).")
+      .field("planar_tolerance", &TexelOptions::planarTolerance,
+             "Base-texel trimming: planar within this of the boundary's plane (relative to the spacing).")
+      .field("scale_gain", &TexelOptions::scaleGain,
+             "A texel's scale is kept only when the similarity fit's residual is below this fraction of the "
+             "rigid fit's; else it is aligned rigidly.")
+      .field("threads", &TexelOptions::threads, "Worker threads; 0 uses every core.")
+      .nested("icp", &TexelOptions::icp, icp, "The pairwise and base-to-surface alignments.")
+      .finish();
+  m.def(
+      "texels",
+      [texel](const Structure& s, const py::object& options, const py::kwargs& kwargs) {
+        const TexelOptions o = withOptions(texel, options, kwargs);
+        TexelResult r;
+        nlohmann::json j;
+        {
+          py::gil_scoped_release release;
+          std::vector<int> centres = s.result.locationPoints;
+          std::vector<std::pair<int, int>> neighbours;
+          for (const StructureCurve& c : s.result.curves) {
+            const auto a = std::lower_bound(centres.begin(), centres.end(), c.a) - centres.begin();
+            const auto b = std::lower_bound(centres.begin(), centres.end(), c.b) - centres.begin();
+            neighbours.emplace_back(static_cast<int>(a), static_cast<int>(b));
+          }
+          if (centres.size() < 2 || neighbours.empty()) {
+            throw InvalidInputError("texels need a structure: at least two location points joined by a curve");
+          }
+          r = extractTexels(s.mesh->mesh, centres, neighbours, o);
+          j = texelsToJson(r, *s.mesh, nlohmann::json::object());
+        }
+        py::dict d = toPython(j);
+        d["base_V"] = toNumpy(r.baseV.data(), {r.baseV.rows(), 3});
+        py::array_t<std::int32_t> F({r.baseF.rows(), static_cast<Eigen::Index>(3)});
+        std::copy_n(r.baseF.data(), F.size(), F.mutable_data());
+        d["base_F"] = F;
+        return d;
+      },
+      py::arg("structure"), py::kw_only(), py::arg("options") = py::none(),
+      ("The texels of a detected structure (Sec. 4.1), as `nrg texels` finds them: a dict with the keys\n"
+       "of texels.json (texels with faces, 4x4 transform, scale, scale_estimated, icp_residual;\n"
+       "reference, neighbours, spacing, sync_residual, iterations, converged, ...) plus base_V, base_F\n"
+       "(the trimmed base texel in the reference texel's frame).\n\n"
+       "options: a TexelOptions; any of its fields can also be given as a keyword argument:\n\n" +
+       texel.doc())
           .c_str());
 }
 

@@ -363,6 +363,34 @@ PYBIND11_MODULE(nrg, m) {
       "(absolute); bump_height: displacement at a bump's top along the normal (absolute); bump_width:\n"
       "Gaussian sigma of a bump, relative to the local lattice spacing.");
 
+  m.def(
+      "bumpy_plane",
+      [](int rows, int columns, int samplesPerBump, double spacing, double bumpHeight, double bumpWidth,
+         const std::vector<double>& scales) {
+        BumpyPlaneOptions o;
+        o.rows = rows;
+        o.columns = columns;
+        o.samplesPerBump = samplesPerBump;
+        o.spacing = spacing;
+        o.bumpHeight = bumpHeight;
+        o.bumpWidth = bumpWidth;
+        o.scales = scales;
+        const LatticeSurface s = makeBumpyPlane(o);
+        py::tuple vf = meshArrays(s.mesh);
+        py::array_t<std::int32_t> bumps(static_cast<py::ssize_t>(s.bumpVertices.size()));
+        std::copy(s.bumpVertices.begin(), s.bumpVertices.end(), bumps.mutable_data());
+        return py::make_tuple(vf[0], vf[1], bumps);
+      },
+      py::arg("rows") = BumpyPlaneOptions{}.rows, py::arg("columns") = BumpyPlaneOptions{}.columns,
+      py::arg("samples_per_bump") = BumpyPlaneOptions{}.samplesPerBump,
+      py::arg("spacing") = BumpyPlaneOptions{}.spacing, py::arg("bump_height") = BumpyPlaneOptions{}.bumpHeight,
+      py::arg("bump_width") = BumpyPlaneOptions{}.bumpWidth, py::arg("scales") = std::vector<double>{},
+      "A flat grid with a rows x columns lattice of similar Gaussian bumps. Returns (V, F, bumps), bump\n"
+      "(i, j) at index i * columns + j with its foot at ((j + 1/2) spacing, (i + 1/2) spacing).\n\n"
+      "samples_per_bump: grid cells per spacing (even); spacing, bump_height: absolute; bump_width:\n"
+      "Gaussian sigma relative to the spacing; scales: empty, or one factor per bump (row-major), each\n"
+      "bump scaled about its foot in height and width alike.");
+
   OptionsClass<EigenpairOptions> eigen(
       m, "EigenpairOptions",
       "Options of the Laplace-Beltrami eigensolver (Spectra, shift-and-invert) of hks(); "

@@ -323,6 +323,9 @@ TexelResult extractTexels(const Mesh& mesh, const std::vector<int>& centresIn,
     std::vector<Similarity> Tsync(static_cast<std::size_t>(n));
     for (int i = 0; i < n; ++i)
       Tsync[static_cast<std::size_t>(i)] = sync.transforms[static_cast<std::size_t>(node[static_cast<std::size_t>(i)])];
+    if (!o.icp.scale) {
+      for (Similarity& x : Tsync) x.s = 1;  // rigid texels: the synchronization's scales are round-off
+    }
     addTime("synchronization", since(t));
 
     // Base texel: the reference texel's submesh, each vertex moved to the mean of the nearest
@@ -381,6 +384,7 @@ TexelResult extractTexels(const Mesh& mesh, const std::vector<int>& centresIn,
         io.maxIterations = 1;
         r = alignSimilarity(baseV, baseN, R.P, R.N, Similarity{}, io);
         r.transform = Similarity{};
+        scaled = o.icp.scale;  // its scale is 1 by definition; "estimated" when scales are
       } else {
         r = alignRigidOrSimilar(baseV, baseN, R.P, R.N, Tsync[i], io, o.scaleGain, scaled);
       }

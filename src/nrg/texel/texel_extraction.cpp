@@ -267,7 +267,7 @@ TexelResult extractTexels(const Mesh& mesh, const std::vector<int>& centresIn,
 
   std::vector<Similarity> T(static_cast<std::size_t>(n));
   std::vector<double> residual(static_cast<std::size_t>(n), 0.0);
-  std::vector<char> scaleEstimated(static_cast<std::size_t>(n), 1);
+  std::vector<char> scaleEstimated(static_cast<std::size_t>(n), 1), alignedOk(static_cast<std::size_t>(n), 1);
   bool haveT = false;
   GeodesicVoronoi vor;
   for (int round = 1; round <= o.maxIterations; ++round) {
@@ -286,38 +286,64 @@ TexelResult extractTexels(const Mesh& mesh, const std::vector<int>& centresIn,
     // Pairwise alignments T̄_a→b.
     t = Clock::now();
     std::vector<RelativeSimilarity> pairs(neighbours.size());
-    std::vector<char> pairScaled(neighbours.size(), 1);
+    std::vector<char> pairScaled(neighbours.size(), 1), pairFailed(neighbours.size(), 0);
     parallelFor(neighbours.size(), o.threads, [&](std::size_t k) {
       const auto [a, b] = neighbours[k];
       Similarity guess;
       if (haveT) {
         guess = T[static_cast<std::size_t>(b)] * T[static_cast<std::size_t>(a)].inverse();
-      } else {  // move centre a onto centre b, turning its normal onto b's
+      } else {
+        // Move centre a onto centre b, turning a's frame (normal, chord direction in its tangent
+        // plane) onto b's: exact for a pair mirrored about the bisector of its chord, as lattice
+        // neighbours are on a surface of revolution.
         const Eigen::Vector3d na = normals.row(centres[static_cast<std::size_t>(a)]).transpose();
         const Eigen::Vector3d nb = normals.row(centres[static_cast<std::size_t>(b)]).transpose();
-        guess.R = Eigen::Quaterniond::FromTwoVectors(na, nb).toRotationMatrix();
+        const Eigen::Vector3d d =
+            mesh.position(centres[static_cast<std::size_t>(b)]) - mesh.position(centres[static_cast<std::size_t>(a)]);
+        const Eigen::Vector3d ta = d - d.dot(na) * na, tb = d - d.dot(nb) * nb;
+        if (ta.norm() > 1e-9 * d.norm() && tb.norm() > 1e-9 * d.norm()) {
+          Eigen::Matrix3d Fa, Fb;
+          Fa << ta.normalized(), na.cross(ta).normalized(), na;
+          Fb << tb.normalized(), nb.cross(tb).normalized(), nb;
+          guess.R = Fb * Fa.transpose();
+        } else {
+          guess.R = Eigen::Quaterniond::FromTwoVectors(na, nb).toRotationMatrix();
+        }
         guess.t = mesh.position(centres[static_cast<std::size_t>(b)]) -
                   guess.R * mesh.position(centres[static_cast<std::size_t>(a)]);
       }
       const PointSet& A = regions[static_cast<std::size_t>(a)];
       const PointSet& B = regions[static_cast<std::size_t>(b)];
       bool scaled = true;
-      const SimilarityIcpResult r = alignRigidOrSimilar(A.P, A.N, B.P, B.N, guess, o.icp, o.scaleGain, scaled);
-      pairs[k] = {node[static_cast<std::size_t>(a)], node[static_cast<std::size_t>(b)], r.transform, 1.0};
+      pairs[k] = {node[static_cast<std::size_t>(a)], node[static_cast<std::size_t>(b)], guess, 0.0};
+      try {
+        pairs[k].T = alignRigidOrSimilar(A.P, A.N, B.P, B.N, guess, o.icp, o.scaleGain, scaled).transform;
+        pairs[k].weight = 1.0;
+      } catch (const SolverError&) {
+        pairFailed[k] = 1;  // left out of the synchronization (weight 0)
+      }
       pairScaled[k] = scaled;
     });
     out.rigidPairs = static_cast<int>(std::count(pairScaled.begin(), pairScaled.end(), 0));
+    out.failedPairs = static_cast<int>(std::count(pairFailed.begin(), pairFailed.end(), 1));
+    if (out.failedPairs == static_cast<int>(neighbours.size())) {
+      throw SolverError("texel extraction: no pair of neighbouring texels could be aligned");
+    }
     addTime("pairwise ICP", since(t));
 
     t = Clock::now();
     SimilaritySyncOptions so;
     so.lengthScale = spacing;
-    const SimilaritySyncResult sync = synchronizeSimilarities(n, pairs, so);
+    std::vector<RelativeSimilarity> aligned;
+    for (const RelativeSimilarity& p : pairs) {
+      if (p.weight > 0) aligned.push_back(p);
+    }
+    const SimilaritySyncResult sync = synchronizeSimilarities(n, aligned, so);
     out.syncResidual = sync.residual;
     for (int k = 0; k < n; ++k) {
       if (!sync.reached[static_cast<std::size_t>(k)]) {
-        throw InvalidInputError("texel " + std::to_string(texelOf[static_cast<std::size_t>(k)]) +
-                                " is not connected to the others by curves of the structure");
+        throw SolverError("texel " + std::to_string(texelOf[static_cast<std::size_t>(k)]) +
+                          " is not connected to the others by curves of the structure whose texels could be aligned");
       }
     }
     std::vector<Similarity> Tsync(static_cast<std::size_t>(n));
@@ -374,7 +400,7 @@ TexelResult extractTexels(const Mesh& mesh, const std::vector<int>& centresIn,
     t = Clock::now();
     std::vector<Similarity> Tnew(static_cast<std::size_t>(n));
     std::vector<double> resNew(static_cast<std::size_t>(n));
-    std::vector<char> scaledNew(static_cast<std::size_t>(n), 1);
+    std::vector<char> scaledNew(static_cast<std::size_t>(n), 1), alignedNew(static_cast<std::size_t>(n), 1);
     parallelFor(static_cast<std::size_t>(n), o.threads, [&](std::size_t i) {
       const PointSet& R = regions[i];
       SimilarityIcpOptions io = o.icp;
@@ -386,7 +412,14 @@ TexelResult extractTexels(const Mesh& mesh, const std::vector<int>& centresIn,
         r.transform = Similarity{};
         scaled = o.icp.scale;  // its scale is 1 by definition; "estimated" when scales are
       } else {
-        r = alignRigidOrSimilar(baseV, baseN, R.P, R.N, Tsync[i], io, o.scaleGain, scaled);
+        try {
+          r = alignRigidOrSimilar(baseV, baseN, R.P, R.N, Tsync[i], io, o.scaleGain, scaled);
+        } catch (const SolverError&) {  // the synchronized transform stands, unrefined
+          r.transform = Tsync[i];
+          r.residual = std::numeric_limits<double>::quiet_NaN();
+          scaled = false;
+          alignedNew[i] = 0;
+        }
       }
       Tnew[i] = r.transform;
       resNew[i] = r.residual;
@@ -403,6 +436,7 @@ TexelResult extractTexels(const Mesh& mesh, const std::vector<int>& centresIn,
     T = Tnew;
     residual = resNew;
     scaleEstimated = scaledNew;
+    alignedOk = alignedNew;
     haveT = true;
     // New centres: the mesh vertex nearest to the moved base centre (kept when two would meet).
     std::vector<int> moved = centres;
@@ -435,6 +469,7 @@ TexelResult extractTexels(const Mesh& mesh, const std::vector<int>& centresIn,
     x.transform = T[static_cast<std::size_t>(i)];
     x.icpResidual = residual[static_cast<std::size_t>(i)];
     x.scaleEstimated = scaleEstimated[static_cast<std::size_t>(i)] != 0;
+    x.aligned = alignedOk[static_cast<std::size_t>(i)] != 0;
   }
   for (const auto& s : order) out.timings.emplace_back(s, timing[s]);
   out.timings.emplace_back("total", since(start));

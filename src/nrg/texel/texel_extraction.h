@@ -48,6 +48,9 @@ struct Texel {
   /// better, or drifted towards shrinking the base texel onto smooth surface, which a closest-point
   /// energy also rewards (texels with little relief on a curved surface).
   bool scaleEstimated = true;
+  /// False when the last alignment of the base texel to this texel failed (too few
+  /// correspondences): the synchronized transform stands and icpResidual is NaN.
+  bool aligned = true;
 };
 
 /// The texels with their diagnostics.
@@ -59,6 +62,7 @@ struct TexelResult {
   Faces baseF;
   double spacing = 0;       ///< mean Euclidean distance between neighbouring centres (mesh units)
   double syncResidual = 0;  ///< of the last synchronization (eq. 15; see SimilaritySyncResult)
+  int failedPairs = 0;      ///< neighbour pairs of the last round whose alignment failed (left out of the sync)
   int rigidPairs = 0;       ///< neighbour pairs of the last round aligned rigidly (see Texel::scaleEstimated)
   int iterations = 0;       ///< refinement rounds run
   bool converged = false;   ///< the last round moved no transform by more than the tolerance
@@ -67,8 +71,9 @@ struct TexelResult {
 
 /// Extracts the texels around the given centres (mesh vertices: the location points), with
 /// `neighbours` the pairs of centre indices that a curve of the structure joins. Throws
-/// InvalidInputError for bad ids, fewer than two centres or no neighbours, and SolverError when
-/// an alignment fails (texels that do not overlap their neighbours at all).
+/// InvalidInputError for bad ids, fewer than two centres or no neighbours, and SolverError when no
+/// neighbour pair can be aligned or a texel is left unconnected by the pairs that could. A failed
+/// alignment of one pair or texel is reported (failedPairs, Texel::aligned), not thrown.
 [[nodiscard]] TexelResult extractTexels(const Mesh& mesh, const std::vector<int>& centres,
                                         const std::vector<std::pair<int, int>>& neighbours,
                                         const TexelOptions& options = {});

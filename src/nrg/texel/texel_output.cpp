@@ -22,6 +22,7 @@ nlohmann::json texelsToJson(const TexelResult& r, const LoadedMesh& m, const nlo
                       {"transform", std::move(rows)},
                       {"scale", x.transform.s},
                       {"scale_estimated", x.scaleEstimated},
+                      {"aligned", x.aligned},
                       {"icp_residual", x.icpResidual}});
   }
   nlohmann::json neighbours = nlohmann::json::array();
@@ -34,6 +35,7 @@ nlohmann::json texelsToJson(const TexelResult& r, const LoadedMesh& m, const nlo
           {"spacing", r.spacing},
           {"sync_residual", r.syncResidual},
           {"rigid_pairs", r.rigidPairs},
+          {"failed_pairs", r.failedPairs},
           {"iterations", r.iterations},
           {"converged", r.converged},
           {"base_texel", {{"vertices", r.baseV.rows()}, {"faces", r.baseF.rows()}}},

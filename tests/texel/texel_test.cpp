@@ -208,6 +208,25 @@ TEST(TexelExtraction, ScaledBumpsGiveTheirScales) {
   }
 }
 
+TEST(TexelExtraction, TexelsComeFromTheLargestConnectedPart) {
+  BumpyPlaneOptions po;
+  po.rows = 3, po.columns = 4, po.samplesPerBump = 10;
+  const LatticeSurface s = makeBumpyPlane(po);
+  std::vector<std::pair<int, int>> split;
+  for (const auto& [a, b] : gridNeighbours(po.rows, po.columns)) {
+    if ((a < 4) == (b < 4)) split.emplace_back(a, b);  // row 0 apart from rows 1-2
+  }
+  const TexelResult r = extractTexels(s.mesh, s.bumpVertices, split);
+  ASSERT_EQ(r.texels.size(), 8u);
+  EXPECT_EQ(r.skippedLocationPoints, 4);
+  for (std::size_t i = 0; i < r.texels.size(); ++i) {
+    EXPECT_EQ(r.texels[i].locationPoint, static_cast<int>(i) + 4);
+    EXPECT_EQ(r.texels[i].centre, s.bumpVertices[i + 4]);
+  }
+  EXPECT_GE(r.reference, 4);
+  for (const auto& [a, b] : r.neighbours) EXPECT_TRUE(a >= 4 && b >= 4);
+}
+
 TEST(TexelExtraction, BadInputsAreRefused) {
   const LatticeSurface s = makeBumpyPlane();
   EXPECT_THROW((void)extractTexels(s.mesh, {s.bumpVertices[0]}, {}), InvalidInputError);

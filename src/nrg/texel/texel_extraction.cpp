@@ -207,10 +207,82 @@ SimilarityIcpResult alignRigidOrSimilar(const Positions& P, const Positions& PN,
   return r;
 }
 
+TexelResult extractConnected(const Mesh& mesh, const std::vector<int>& centresIn,
+                             const std::vector<std::pair<int, int>>& neighbours, const TexelOptions& o);
+
+// Thrown by extractConnected when failed pair alignments cut texels off the reference's part.
+struct Unconnected {
+  std::vector<int> texels;  // their indices in the centres given
+};
+
 }  // namespace
 
-TexelResult extractTexels(const Mesh& mesh, const std::vector<int>& centresIn,
+TexelResult extractTexels(const Mesh& mesh, const std::vector<int>& centres,
                           const std::vector<std::pair<int, int>>& neighbours, const TexelOptions& o) {
+  const auto n = static_cast<int>(centres.size());
+  for (const auto& [a, b] : neighbours) {
+    if (a < 0 || a >= n || b < 0 || b >= n || a == b)
+      throw InvalidInputError("texel neighbours: bad location point index");
+  }
+  // Texels come from the largest connected part of the structure (the lowest first index among
+  // ties); location points that failed pair alignments cut off are dropped and the part redone.
+  std::vector<char> removed(static_cast<std::size_t>(n), 0);
+  for (int attempt = 0;; ++attempt) {
+    std::vector<int> part(static_cast<std::size_t>(n), -1);
+    std::vector<std::vector<int>> adj(static_cast<std::size_t>(n));
+    for (const auto& [a, b] : neighbours) {
+      if (removed[static_cast<std::size_t>(a)] || removed[static_cast<std::size_t>(b)]) continue;
+      adj[static_cast<std::size_t>(a)].push_back(b);
+      adj[static_cast<std::size_t>(b)].push_back(a);
+    }
+    std::vector<int> members, best;
+    for (int s = 0; s < n; ++s) {
+      if (part[static_cast<std::size_t>(s)] >= 0 || removed[static_cast<std::size_t>(s)]) continue;
+      members.assign(1, s);
+      part[static_cast<std::size_t>(s)] = s;
+      for (std::size_t k = 0; k < members.size(); ++k) {
+        for (const int w : adj[static_cast<std::size_t>(members[k])]) {
+          if (part[static_cast<std::size_t>(w)] < 0) {
+            part[static_cast<std::size_t>(w)] = s;
+            members.push_back(w);
+          }
+        }
+      }
+      if (members.size() > best.size()) best = members;
+    }
+    std::sort(best.begin(), best.end());
+    std::vector<int> local(static_cast<std::size_t>(n), -1), sub;
+    for (const int v : best) {
+      local[static_cast<std::size_t>(v)] = static_cast<int>(sub.size());
+      sub.push_back(centres[static_cast<std::size_t>(v)]);
+    }
+    std::vector<std::pair<int, int>> subNeighbours;
+    for (const auto& [a, b] : neighbours) {
+      if (local[static_cast<std::size_t>(a)] >= 0 && local[static_cast<std::size_t>(b)] >= 0) {
+        subNeighbours.emplace_back(local[static_cast<std::size_t>(a)], local[static_cast<std::size_t>(b)]);
+      }
+    }
+    try {
+      TexelResult r = extractConnected(mesh, sub, subNeighbours, o);
+      for (Texel& x : r.texels) x.locationPoint = best[static_cast<std::size_t>(x.locationPoint)];
+      for (auto& [a, b] : r.neighbours) a = best[static_cast<std::size_t>(a)], b = best[static_cast<std::size_t>(b)];
+      r.reference = best[static_cast<std::size_t>(r.reference)];
+      r.skippedLocationPoints = n - static_cast<int>(best.size());
+      return r;
+    } catch (const Unconnected& u) {
+      if (attempt >= 8) {
+        throw SolverError("texel extraction: pair alignments keep failing (" + std::to_string(u.texels.size()) +
+                          " texels cut off after " + std::to_string(attempt + 1) + " attempts)");
+      }
+      for (const int k : u.texels) removed[static_cast<std::size_t>(best[static_cast<std::size_t>(k)])] = 1;
+    }
+  }
+}
+
+namespace {
+
+TexelResult extractConnected(const Mesh& mesh, const std::vector<int>& centresIn,
+                             const std::vector<std::pair<int, int>>& neighbours, const TexelOptions& o) {
   const auto start = Clock::now();
   const auto n = static_cast<int>(centresIn.size());
   if (n < 2) throw InvalidInputError("texel extraction needs at least two location points");
@@ -340,12 +412,11 @@ TexelResult extractTexels(const Mesh& mesh, const std::vector<int>& centresIn,
     }
     const SimilaritySyncResult sync = synchronizeSimilarities(n, aligned, so);
     out.syncResidual = sync.residual;
+    Unconnected lost;
     for (int k = 0; k < n; ++k) {
-      if (!sync.reached[static_cast<std::size_t>(k)]) {
-        throw SolverError("texel " + std::to_string(texelOf[static_cast<std::size_t>(k)]) +
-                          " is not connected to the others by curves of the structure whose texels could be aligned");
-      }
+      if (!sync.reached[static_cast<std::size_t>(k)]) lost.texels.push_back(texelOf[static_cast<std::size_t>(k)]);
     }
+    if (!lost.texels.empty()) throw lost;
     std::vector<Similarity> Tsync(static_cast<std::size_t>(n));
     for (int i = 0; i < n; ++i)
       Tsync[static_cast<std::size_t>(i)] = sync.transforms[static_cast<std::size_t>(node[static_cast<std::size_t>(i)])];
@@ -475,5 +546,7 @@ TexelResult extractTexels(const Mesh& mesh, const std::vector<int>& centresIn,
   out.timings.emplace_back("total", since(start));
   return out;
 }
+
+}  // namespace
 
 }  // namespace nrg

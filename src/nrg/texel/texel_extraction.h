@@ -55,9 +55,13 @@ struct Texel {
 
 /// The texels with their diagnostics.
 struct TexelResult {
-  std::vector<Texel> texels;                    ///< one per location point, in their order
+  /// One per location point of the structure's largest connected part, in their order.
+  std::vector<Texel> texels;
+  /// Location points without a texel: those of the structure's other connected parts, and those
+  /// that failed pair alignments cut off from the reference.
+  int skippedLocationPoints = 0;                ///< location points of the other parts (no texel: not related to these)
   std::vector<std::pair<int, int>> neighbours;  ///< texel pairs whose location points a curve joins
-  int reference = 0;  ///< the texel whose frame the base texel is in (T = identity): the best connected
+  int reference = 0;  ///< location point of the texel whose frame the base texel is in (T = I): the best connected
   Positions baseV;    ///< the base texel (trimmed), in the reference texel's frame
   Faces baseF;
   double spacing = 0;       ///< mean Euclidean distance between neighbouring centres (mesh units)

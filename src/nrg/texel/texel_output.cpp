@@ -31,6 +31,7 @@ nlohmann::json texelsToJson(const TexelResult& r, const LoadedMesh& m, const nlo
   for (const auto& [stage, s] : r.timings) timings[stage] = s;
   return {{"texels", std::move(texels)},
           {"reference", r.reference},
+          {"skipped_location_points", r.skippedLocationPoints},
           {"neighbours", std::move(neighbours)},
           {"spacing", r.spacing},
           {"sync_residual", r.syncResidual},

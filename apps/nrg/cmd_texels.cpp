@@ -35,31 +35,38 @@ int runTexels(TexelSettings s, const GlobalOptions& g) {
   if (!st.contains("location_points") || !st.contains("curves") || !st.contains("mesh")) {
     throw InvalidInputError(s.structure + ": not a structure.json of nrg detect (no location_points, curves or mesh)");
   }
-  // The mesh: as given, else the one the structure names (the built-in demo, or its path).
+  // Every field of the wrong type or shape is bad input (exit 2), not an internal failure.
   std::string meshName = s.mesh;
-  if (meshName.empty()) meshName = st.value("/parameters/mesh"_json_pointer, std::string());
-  if (meshName.empty()) throw InvalidInputError("give the MESH that " + s.structure + " was detected on");
-  const LoadedMesh m =
-      meshName == "built-in demo" ? loadedFromMesh(makeBumpyTorus().mesh, "built-in demo") : loadMesh(meshName);
-  if (st["mesh"].value("vertices", -1) != m.inputVertexCount || st["mesh"].value("faces", -1) != m.mesh.numFaces()) {
-    throw InvalidInputError(s.structure + " was detected on a mesh of " + st["mesh"].dump() + ", not on " + meshName +
-                            " (" + std::to_string(m.inputVertexCount) + " vertices, " +
-                            std::to_string(m.mesh.numFaces()) + " faces)");
-  }
+  LoadedMesh m;
   std::vector<int> centres;
   std::map<int, int> pointOf;  // mesh vertex → location point index
-  for (const auto& p : st["location_points"]) {
-    const int v = meshVertexOf(m, p.at("vertex").get<std::int64_t>(), "location point vertex");
-    pointOf[v] = static_cast<int>(centres.size());
-    centres.push_back(v);
-  }
   std::vector<std::pair<int, int>> neighbours;
-  for (const auto& c : st["curves"]) {
-    const int a = meshVertexOf(m, c.at("ends").at(0).get<std::int64_t>(), "curve end");
-    const int b = meshVertexOf(m, c.at("ends").at(1).get<std::int64_t>(), "curve end");
-    if (!pointOf.count(a) || !pointOf.count(b))
-      throw InvalidInputError(s.structure + ": a curve ends off the location points");
-    neighbours.emplace_back(pointOf[a], pointOf[b]);
+  try {
+    // The mesh: as given, else the one the structure names (the built-in demo, or its path).
+    if (meshName.empty()) meshName = st.value("/parameters/mesh"_json_pointer, std::string());
+    if (meshName.empty()) throw InvalidInputError("give the MESH that " + s.structure + " was detected on");
+    m = meshName == "built-in demo" ? loadedFromMesh(makeBumpyTorus().mesh, "built-in demo") : loadMesh(meshName);
+    const nlohmann::json& size = st.at("mesh");
+    if (size.value("vertices", -1) != m.inputVertexCount || size.value("faces", -1) != m.mesh.numFaces()) {
+      throw InvalidInputError(s.structure + " was detected on a mesh of " + size.dump() + ", not on " + meshName +
+                              " (" + std::to_string(m.inputVertexCount) + " vertices, " +
+                              std::to_string(m.mesh.numFaces()) + " faces)");
+    }
+    for (const auto& p : st.at("location_points")) {
+      const int v = meshVertexOf(m, p.at("vertex").get<std::int64_t>(), "location point vertex");
+      pointOf[v] = static_cast<int>(centres.size());
+      centres.push_back(v);
+    }
+    for (const auto& c : st.at("curves")) {
+      const int a = meshVertexOf(m, c.at("ends").at(0).get<std::int64_t>(), "curve end");
+      const int b = meshVertexOf(m, c.at("ends").at(1).get<std::int64_t>(), "curve end");
+      if (!pointOf.count(a) || !pointOf.count(b)) {
+        throw InvalidInputError(s.structure + ": a curve ends off the location points");
+      }
+      neighbours.emplace_back(pointOf[a], pointOf[b]);
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw InvalidInputError(s.structure + ": not a structure.json of nrg detect (" + e.what() + ")");
   }
   if (centres.size() < 2 || neighbours.empty()) {
     throw InvalidInputError(s.structure + " has " + std::to_string(centres.size()) + " location points and " +

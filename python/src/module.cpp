@@ -72,6 +72,14 @@ py::tuple meshArrays(const Mesh& mesh) {
   return py::make_tuple(V, F);
 }
 
+// (V, F, bumps) of a procedural lattice surface.
+py::tuple latticeArrays(const LatticeSurface& s) {
+  py::tuple vf = meshArrays(s.mesh);
+  py::array_t<std::int32_t> bumps(static_cast<py::ssize_t>(s.bumpVertices.size()));
+  std::copy(s.bumpVertices.begin(), s.bumpVertices.end(), bumps.mutable_data());
+  return py::make_tuple(vf[0], vf[1], bumps);
+}
+
 std::vector<Rgb> toColors(const py::object& colors, const char* name) {
   std::vector<Rgb> out;
   if (colors.is_none()) return out;
@@ -343,11 +351,7 @@ PYBIND11_MODULE(nrg, m) {
         o.minorRadius = minorRadius;
         o.bumpHeight = bumpHeight;
         o.bumpWidth = bumpWidth;
-        const LatticeSurface s = makeBumpyTorus(o);
-        py::tuple vf = meshArrays(s.mesh);
-        py::array_t<std::int32_t> bumps(static_cast<py::ssize_t>(s.bumpVertices.size()));
-        std::copy(s.bumpVertices.begin(), s.bumpVertices.end(), bumps.mutable_data());
-        return py::make_tuple(vf[0], vf[1], bumps);
+        return latticeArrays(makeBumpyTorus(o));
       },
       py::arg("bumps_around") = BumpyTorusOptions{}.bumpsAround,
       py::arg("bumps_across") = BumpyTorusOptions{}.bumpsAcross,
@@ -375,11 +379,7 @@ PYBIND11_MODULE(nrg, m) {
         o.bumpHeight = bumpHeight;
         o.bumpWidth = bumpWidth;
         o.scales = scales;
-        const LatticeSurface s = makeBumpyPlane(o);
-        py::tuple vf = meshArrays(s.mesh);
-        py::array_t<std::int32_t> bumps(static_cast<py::ssize_t>(s.bumpVertices.size()));
-        std::copy(s.bumpVertices.begin(), s.bumpVertices.end(), bumps.mutable_data());
-        return py::make_tuple(vf[0], vf[1], bumps);
+        return latticeArrays(makeBumpyPlane(o));
       },
       py::arg("rows") = BumpyPlaneOptions{}.rows, py::arg("columns") = BumpyPlaneOptions{}.columns,
       py::arg("samples_per_bump") = BumpyPlaneOptions{}.samplesPerBump,

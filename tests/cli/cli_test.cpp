@@ -267,6 +267,13 @@ TEST(Cli, TexelsOfADetectedLattice) {
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("was detected on a mesh of"), std::string::npos) << bad.err;
   EXPECT_EQ(run("texels " + mesh + " --structure " + dir.file("missing.json")).code, 2);
+  // A structure.json with a field of the wrong type is bad input, not an internal failure.
+  auto broken = nlohmann::json::parse(readFileBytes(out + "/structure.json"));
+  broken["location_points"][0]["vertex"] = "x";
+  writeTextFileAtomically(dir.file("broken.json"), broken.dump());
+  const CliRun malformed = run("texels " + mesh + " --structure " + dir.file("broken.json"));
+  EXPECT_EQ(malformed.code, 2) << malformed.err;
+  EXPECT_NE(malformed.err.find("not a structure.json"), std::string::npos) << malformed.err;
 }
 
 TEST(Cli, ViewWritesThePageAndRejectsFoldersWithoutAStructure) {

@@ -9,10 +9,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <vector>
 
 namespace nrg::cli {
 
@@ -94,22 +97,44 @@ int runTexels(TexelSettings s, const GlobalOptions& g) {
     std::cout << j.dump(2) << '\n';
     return kOk;
   }
-  double worst = 0, smin = 1e300, smax = 0;
+  std::vector<double> fits;
+  double smin = 1e300, smax = 0;
+  int scaled = 0;
   for (const Texel& x : r.texels) {
-    worst = std::max(worst, x.icpResidual);
+    if (x.aligned) fits.push_back(x.icpResidual);
     smin = std::min(smin, x.transform.s);
     smax = std::max(smax, x.transform.s);
+    scaled += x.scaleEstimated ? 1 : 0;
   }
-  char buf[512];
+  std::sort(fits.begin(), fits.end());
+  const double median = fits.empty() ? 0.0 : fits[fits.size() / 2], worst = fits.empty() ? 0.0 : fits.back();
+  const int aligned = static_cast<int>(r.neighbours.size()) - r.failedPairs;
+  char change[64] = "";
+  if (std::isfinite(r.change))
+    std::snprintf(change, sizeof change, ", last change %.2g%% of the spacing", 100 * r.change);
+  char buf[1024];
   std::snprintf(buf, sizeof buf,
-                "texels:    %zu (reference %d), %zu neighbour pairs, spacing %.6g\n"
-                "base:      %lld vertices, %lld faces\n"
-                "fit:       ICP residual at most %.3g (%.2f%% of the spacing); scales %.3g to %.3g\n"
-                "sync:      residual %.3g; %d rounds%s\n",
-                r.texels.size(), r.reference, r.neighbours.size(), r.spacing, static_cast<long long>(r.baseV.rows()),
-                static_cast<long long>(r.baseF.rows()), worst, 100 * worst / r.spacing, smin, smax, r.syncResidual,
-                r.iterations, r.converged ? " (converged)" : " (not converged)");
+                "texels:    %zu (reference %d; %d location points skipped), spacing %.6g\n"
+                "base:      %lld vertices, %lld faces, relief %.3g (%.2f%% of the spacing)\n"
+                "fit:       ICP residual median %.2f%%, max %.2f%% of the spacing; %d of %zu texels fit the base\n"
+                "scales:    %.3g to %.3g (%d texels scaled, the rest rigid)\n"
+                "pairs:     %d of %zu aligned (%d rigid); synchronization residual %.3g, %d outlier pairs\n"
+                "rounds:    %d%s (%s)\n",
+                r.texels.size(), r.reference, r.skippedLocationPoints, r.spacing,
+                static_cast<long long>(r.baseV.rows()), static_cast<long long>(r.baseF.rows()), r.relief,
+                100 * r.relief / r.spacing, 100 * median / r.spacing, 100 * worst / r.spacing, r.fittedTexels,
+                r.texels.size(), smin, smax, scaled, aligned, r.neighbours.size(), r.rigidPairs, r.syncResidual,
+                r.outlierPairs, r.iterations, change, r.converged ? "converged" : "not converged");
   std::cout << buf;
+  if (!r.consistent) {
+    console.note(
+        "warning: the texels are not similar copies of one base texel: " + std::to_string(r.outlierPairs) + " of " +
+        std::to_string(aligned) + " aligned pairs disagree with the cycles they lie on, and " +
+        std::to_string(r.texels.size() - static_cast<std::size_t>(r.fittedTexels)) + " of " +
+        std::to_string(r.texels.size()) + " texels do not fit the base texel (ICP residual above " +
+        std::to_string(100 * s.options.fitTolerance).substr(0, 4) +
+        "% of its relief, or no alignment); their transforms are unreliable (see texels.json: aligned, icp_residual)");
+  }
   return kOk;
 }
 

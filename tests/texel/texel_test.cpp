@@ -2,11 +2,14 @@
 // and the refined texels on lattices of identical and of scaled bumps.
 #include "nrg/core/errors.h"
 #include "nrg/mesh/geometry.h"
+#include "nrg/mesh/mesh_io.h"
 #include "nrg/mesh/procedural_shapes.h"
 #include "nrg/texel/geodesic_voronoi.h"
 #include "nrg/texel/similarity_icp.h"
 #include "nrg/texel/texel_extraction.h"
 #include "nrg/texel/transform_sync.h"
+
+#include "test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -84,6 +87,129 @@ TEST(SimilaritySync, RecoversConsistentTransformsOnANoisyCycle) {
   for (int k = 0; k < n; ++k) EXPECT_LT(distance(exact.transforms[k], truth[k]), 1e-9) << k;
   EXPECT_LT(exact.residual, 1e-9);
   EXPECT_THROW((void)synchronizeSimilarities(n, {{0, 9, Similarity{}, 1}}), InvalidInputError);
+}
+
+// A 6×6 lattice of nodes in the plane (spacing 1) with one diagonal per cell, so that every pair
+// lies on a 3-cycle; truth T_k moves node 0's element onto node k's, turned about the normal and
+// scaled. Measurements carry noise local to node j; `corrupt` of them are replaced by wrong ones.
+struct SyncLattice {
+  std::vector<Eigen::Vector3d> positions;
+  std::vector<Similarity> truth;
+  std::vector<RelativeSimilarity> pairs;
+  std::vector<char> corrupted;
+};
+
+Similarity atPoint(const Similarity& local, const Eigen::Vector3d& x) {  // Tr(x) local Tr(−x)
+  const Similarity to{Eigen::Matrix3d::Identity(), x, 1}, from{Eigen::Matrix3d::Identity(), -x, 1};
+  return to * local * from;
+}
+
+// Zero-mean noise of standard deviation sigma in each rotation, translation and log-scale component.
+Similarity noisySimilarity(std::mt19937& rng, double sigma) {
+  std::normal_distribution<double> g(0, sigma);
+  return Similarity::fromIncrement(Eigen::Vector3d(g(rng), g(rng), g(rng)), g(rng),
+                                   Eigen::Vector3d(g(rng), g(rng), g(rng)));
+}
+
+SyncLattice makeSyncLattice(unsigned seed, double noise, double corruptFraction) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> angle(-0.6, 0.6), logScale(-0.3, 0.3), u(0, 1);
+  SyncLattice L;
+  const int side = 6;
+  for (int r = 0; r < side; ++r) {
+    for (int c = 0; c < side; ++c) L.positions.emplace_back(c, r, 0.0);
+  }
+  for (std::size_t k = 0; k < L.positions.size(); ++k) {
+    Similarity T;
+    if (k > 0) {
+      T.R = Eigen::AngleAxisd(angle(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      T.s = std::exp(logScale(rng));
+    }
+    T.t = L.positions[k] - T.s * (T.R * L.positions[0]);  // node 0's point onto node k's
+    L.truth.push_back(T);
+  }
+  std::vector<std::pair<int, int>> edges = gridNeighbours(side, side);
+  for (int r = 0; r + 1 < side; ++r) {
+    for (int c = 0; c + 1 < side; ++c) {
+      edges.emplace_back(r * side + c, (r + 1) * side + c + 1);
+      edges.emplace_back(r * side + c + 1, (r + 1) * side + c);
+    }
+  }
+  // Wrong pairs are drawn so that every node keeps at least three right ones: a node whose
+  // pairs are mostly wrong cannot be told from one whose neighbours are.
+  std::vector<int> degree(L.positions.size(), 0), wrong(L.positions.size(), 0);
+  for (const auto& [i, j] : edges) ++degree[static_cast<std::size_t>(i)], ++degree[static_cast<std::size_t>(j)];
+  for (const auto& [i, j] : edges) {
+    const auto a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(j);
+    const bool bad = u(rng) < corruptFraction && degree[a] - wrong[a] > 3 && degree[b] - wrong[b] > 3;
+    if (bad) ++wrong[a], ++wrong[b];
+    const Eigen::Vector3d& x = L.positions[b];
+    const Similarity error =
+        bad ? randomSimilarity(rng, 0.5 + 0.5 * u(rng), 0.3 + 0.2 * u(rng), u(rng) < 0.5 ? -0.3 : 0.3)
+            : noisySimilarity(rng, noise);
+    L.pairs.push_back({i, j, atPoint(error, x) * L.truth[b] * L.truth[a].inverse(), 1.0});
+    L.corrupted.push_back(bad ? 1 : 0);
+  }
+  return L;
+}
+
+// How far T places node 0's element from where the truth does: the largest displacement of four
+// points of it (node 0's point and three at half the spacing), in units of the spacing.
+double placementError(const SyncLattice& L, const Similarity& T, std::size_t k) {
+  double worst = 0;
+  const Eigen::Vector3d p = L.positions[0];
+  for (const Eigen::Vector3d& x :
+       {p, Eigen::Vector3d(p + Eigen::Vector3d(0.5, 0, 0)), Eigen::Vector3d(p + Eigen::Vector3d(0, 0.5, 0)),
+        Eigen::Vector3d(p + Eigen::Vector3d(0, 0, 0.5))}) {
+    worst = std::max(worst, (T.apply(x) - L.truth[k].apply(x)).norm());
+  }
+  return worst;
+}
+
+TEST(SimilaritySync, WrongPairsAreFlaggedAndDoNotPullTheTransforms) {
+  const SyncLattice L = makeSyncLattice(21, 0.005, 0.12);
+  const int corrupt = static_cast<int>(std::count(L.corrupted.begin(), L.corrupted.end(), 1));
+  ASSERT_GE(corrupt, 6);  // the seed gives a fair share of wrong pairs
+  SimilaritySyncOptions o;
+  o.positions = L.positions;
+  const SimilaritySyncResult r = synchronizeSimilarities(static_cast<int>(L.positions.size()), L.pairs, o);
+  EXPECT_TRUE(r.converged);
+  for (std::size_t k = 0; k < L.positions.size(); ++k) EXPECT_LT(placementError(L, r.transforms[k], k), 0.03) << k;
+  for (std::size_t e = 0; e < L.pairs.size(); ++e) EXPECT_EQ(r.outliers[e], L.corrupted[e]) << "pair " << e;
+  EXPECT_EQ(r.outlierPairs, corrupt);
+  EXPECT_LT(r.residual, 0.03);
+  // Plain least squares (eq. 15 as written) is pulled off by the same wrong pairs.
+  o.robustScale = 0;
+  const SimilaritySyncResult plain = synchronizeSimilarities(static_cast<int>(L.positions.size()), L.pairs, o);
+  double worstPlain = 0;
+  for (std::size_t k = 0; k < L.positions.size(); ++k)
+    worstPlain = std::max(worstPlain, placementError(L, plain.transforms[k], k));
+  EXPECT_GT(worstPlain, 0.05);
+}
+
+TEST(SimilaritySync, NoisyScalesAreNotBiasedTowardsShrinking) {
+  // With noisy, unbiased measurements the scales come out unbiased. Eq. 15 as written lowers its
+  // residual by shrinking every transform but T_0: on these lattices its mean log-scale error
+  // was −0.17 to −0.34 (measured with the former solver); this one's is within ±0.07.
+  double meanBias = 0;
+  for (const unsigned seed : {5U, 6U, 7U, 8U}) {
+    const SyncLattice L = makeSyncLattice(seed, 0.05, 0.0);
+    SimilaritySyncOptions o;
+    o.positions = L.positions;
+    o.robustScale = 0;
+    const SimilaritySyncResult r = synchronizeSimilarities(static_cast<int>(L.positions.size()), L.pairs, o);
+    EXPECT_TRUE(r.converged);
+    double bias = 0, worst = 0;
+    for (std::size_t k = 1; k < L.positions.size(); ++k) {
+      bias += std::log(r.transforms[k].s / L.truth[k].s);
+      worst = std::max(worst, placementError(L, r.transforms[k], k));
+    }
+    bias /= static_cast<double>(L.positions.size() - 1);
+    EXPECT_GT(bias, -0.1) << "seed " << seed;
+    EXPECT_LT(worst, 0.25) << "seed " << seed;
+    meanBias += bias / 4;
+  }
+  EXPECT_LT(std::abs(meanBias), 0.06);
 }
 
 TEST(SimilarityIcp, RecoversAKnownSimilarityWithPartialOverlap) {
@@ -187,6 +313,8 @@ TEST(TexelExtraction, IdenticalBumpsAreTranslatesOfTheReference) {
     EXPECT_LE(x.icpResidual, 0.01 * r.spacing) << i;  // the 1% of the spacing the issue asks
   }
   EXPECT_LT(r.syncResidual, 0.01);
+  EXPECT_TRUE(r.consistent);
+  EXPECT_EQ(r.fittedTexels, static_cast<int>(r.texels.size()));
   EXPECT_GT(r.baseF.rows(), 0);
   // The trimmed base texel is the bump, not the flat ground around it.
   EXPECT_GT(r.baseV.col(2).minCoeff(), 0.0);
@@ -206,6 +334,7 @@ TEST(TexelExtraction, ScaledBumpsGiveTheirScales) {
     const double expected = po.scales[i] / ref;
     EXPECT_NEAR(r.texels[i].transform.s, expected, 0.05 * expected) << "texel " << i;
   }
+  EXPECT_TRUE(r.consistent);
 }
 
 TEST(TexelExtraction, TexelsComeFromTheLargestConnectedPart) {
@@ -225,6 +354,71 @@ TEST(TexelExtraction, TexelsComeFromTheLargestConnectedPart) {
   }
   EXPECT_GE(r.reference, 4);
   for (const auto& [a, b] : r.neighbours) EXPECT_TRUE(a >= 4 && b >= 4);
+}
+
+// bumpy.off (../shared/data) is a rounded cube with a bump on each face, symmetric about the
+// coordinate planes: the bump tips are vertices 276, 285 (±x), 249, 267 (±y), 240, 258 (±z);
+// the cube's corners are vertices 15, 27, 3, 39, 12, 24, 0, 36.
+TEST(TexelExtraction, BumpsOfARealMeshAreCongruentAndCornersAreNotBumps) {
+  const std::string dir = test::sharedDataDir();
+  if (dir.empty()) GTEST_SKIP() << "the shared data folder " << NRG_DATA_DIR << " is absent; skipping bumpy.off";
+  const Mesh mesh = loadMesh(dir + "/bumpy.off").mesh;
+  const std::vector<int> tips = {276, 285, 249, 267, 240, 258};
+  const std::vector<int> corners = {15, 27, 3, 39, 12, 24, 0, 36};
+  auto axisOf = [&](int v) {  // the axis a tip lies on
+    const Eigen::Vector3d p = mesh.position(v);
+    int a = 0;
+    p.cwiseAbs().maxCoeff(&a);
+    return a;
+  };
+  std::vector<std::pair<int, int>> octahedron;  // tips on different axes are neighbours
+  for (int i = 0; i < 6; ++i) {
+    for (int j = i + 1; j < 6; ++j) {
+      if (axisOf(tips[static_cast<std::size_t>(i)]) != axisOf(tips[static_cast<std::size_t>(j)]))
+        octahedron.emplace_back(i, j);
+    }
+  }
+  ASSERT_EQ(octahedron.size(), 12U);
+  const TexelResult r = extractTexels(mesh, tips, octahedron);
+  ASSERT_EQ(r.texels.size(), 6U);
+  EXPECT_TRUE(r.consistent);
+  EXPECT_EQ(r.fittedTexels, 6);
+  EXPECT_EQ(r.outlierPairs, 0);
+  EXPECT_EQ(r.failedPairs, 0);
+  EXPECT_TRUE(r.converged);
+  const Eigen::Vector3d top = mesh.position(tips[static_cast<std::size_t>(r.reference)]);
+  for (std::size_t i = 0; i < 6; ++i) {
+    const Texel& x = r.texels[i];
+    EXPECT_TRUE(x.aligned) << i;
+    EXPECT_NEAR(x.transform.s, 1.0, 0.02) << i;  // congruent bumps
+    EXPECT_LT((x.transform.apply(top) - mesh.position(tips[i])).norm(), 0.02 * r.spacing) << i;
+    EXPECT_LE(x.icpResidual, 0.01 * r.spacing) << i;
+  }
+  // Bumps and corners joined as the detected structure joins them (each bump to the four corners
+  // of its face) are not copies of one element: the result says so rather than fit them anyway.
+  std::vector<int> both = tips;
+  both.insert(both.end(), corners.begin(), corners.end());
+  std::vector<std::pair<int, int>> faces;
+  for (int i = 0; i < 6; ++i) {
+    const Eigen::Vector3d t = mesh.position(tips[static_cast<std::size_t>(i)]);
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d c = mesh.position(corners[static_cast<std::size_t>(k)]);
+      if (c[axisOf(tips[static_cast<std::size_t>(i)])] * t[axisOf(tips[static_cast<std::size_t>(i)])] > 0)
+        faces.emplace_back(i, 6 + k);
+    }
+  }
+  ASSERT_EQ(faces.size(), 24U);
+  const TexelResult mixed = extractTexels(mesh, both, faces);
+  EXPECT_EQ(mixed.texels.size(), 14U);
+  EXPECT_FALSE(mixed.consistent);
+  // The base texel is a bump (bumps have four neighbours, corners three): the corners do not fit it.
+  EXPECT_LT(mixed.reference, 6);
+  for (std::size_t i = 0; i < 14; ++i) {
+    const Texel& x = mixed.texels[i];
+    EXPECT_EQ(x.aligned && x.icpResidual <= TexelOptions{}.fitTolerance * mixed.relief, i < 6) << i;
+  }
+  EXPECT_EQ(mixed.fittedTexels, 6);
+  EXPECT_GT(mixed.outlierPairs, 0);
 }
 
 TEST(TexelExtraction, BadInputsAreRefused) {

@@ -23,7 +23,7 @@ SimilarityIcpResult alignSimilarity(const Positions& source, const Positions& so
     throw InvalidInputError("ICP needs one normal per point");
   }
   if (!(o.trimFraction > 0 && o.trimFraction <= 1) || o.maxIterations < 1 || !(o.tolerance > 0) ||
-      !(o.maxStepRotation > 0) || !(o.maxStepLogScale > 0) || !(o.maxScaleChange > 1)) {
+      !(o.maxStepRotation > 0) || !(o.maxStepLogScale > 0) || !(o.maxScaleChange > 1) || o.stallIterations < 1) {
     throw InvalidInputError(
         "ICP options: need a trim fraction in (0, 1], at least one iteration, a positive tolerance");
   }
@@ -41,6 +41,8 @@ SimilarityIcpResult alignSimilarity(const Positions& source, const Positions& so
   };
   std::vector<Pair> pairs;
   pairs.reserve(static_cast<std::size_t>(source.rows()));
+  SimilarityIcpResult best;  // the iterate with the lowest residual so far
+  int stalled = 0;
   for (int it = 0; it < o.maxIterations; ++it) {
     r.iterations = it + 1;
     pairs.clear();
@@ -88,6 +90,16 @@ SimilarityIcpResult alignSimilarity(const Positions& source, const Positions& so
     }
     r.residual = std::sqrt(sum2 / static_cast<double>(pairs.size()));
     r.pairs = static_cast<int>(pairs.size());
+    if (it == 0 || r.residual < (1 - 1e-4) * best.residual) {
+      best = r;
+      stalled = 0;
+    } else if (++stalled >= o.stallIterations) {
+      const int iterations = r.iterations;
+      r = best;
+      r.iterations = iterations;
+      r.converged = true;
+      return r;
+    }
     if (!o.scale) {
       A.row(6).setZero();
       A.col(6).setZero();
@@ -109,9 +121,13 @@ SimilarityIcpResult alignSimilarity(const Positions& source, const Positions& so
     }
     if (x.norm() < o.tolerance) {
       r.converged = true;
-      break;
+      return r;
     }
   }
+  const int iterations = r.iterations;  // out of iterations: the best iterate
+  r = best;
+  r.iterations = iterations;
+  r.converged = false;
   return r;
 }
 

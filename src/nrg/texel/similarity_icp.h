@@ -29,16 +29,21 @@ struct SimilarityIcpOptions {
   /// closest-point energy is also minimized by shrinking the source to a point on the target;
   /// a run that drifts that far throws SolverError rather than return a collapsed transform.
   double maxScaleChange = 3;
+  /// Stop when the residual has not fallen by a relative 1e-4 below its best for this many
+  /// iterations, and return the best iterate. Trimmed correspondences switch from step to step,
+  /// so ICP may circle a minimum rather than settle on it; the best iterate is then its answer.
+  int stallIterations = 8;
 };
 
 /// The alignment with its diagnostics.
 struct SimilarityIcpResult {
   Similarity transform;  ///< maps the source onto the target
-  /// RMS point-to-plane distance of the kept correspondences at the last iteration (mesh units).
+  /// RMS point-to-plane distance of the kept correspondences at `transform` (mesh units).
   double residual = 0;
-  int pairs = 0;  ///< kept correspondences in the last step
+  int pairs = 0;  ///< kept correspondences at `transform`
   int iterations = 0;
-  bool converged = false;  ///< the last update was below the tolerance
+  /// The last update was below the tolerance, or the residual stopped improving (stallIterations).
+  bool converged = false;
 };
 
 /// Aligns the source points (#S×3, with unit normals) to the target points (#T×3, with unit

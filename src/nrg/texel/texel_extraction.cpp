@@ -68,13 +68,6 @@ Positions soupNormals(const Positions& V, const Faces& F) {
   return N;
 }
 
-Eigen::Matrix<double, 3, 4> block(const Similarity& T, double L) {
-  Eigen::Matrix<double, 3, 4> M;
-  M.leftCols<3>() = T.s * T.R;
-  M.col(3) = T.t / L;
-  return M;
-}
-
 // Runs body(i) for i in [0, n) on the requested number of threads.
 void parallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& body) {
   auto run = [&] { tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) { body(i); }); };
@@ -187,10 +180,11 @@ void trimPlanarBoundary(Positions& V, Faces& F, double tolerance, std::vector<in
 // closest-point energy is also lowered by shrinking the source onto a smooth part of the target;
 // the scale stands only when the similarity run neither trips alignSimilarity's scale guard nor
 // fails to fit clearly better than the rigid run (residual below `gain` × the rigid residual).
-// Otherwise the rigid result stands and `scaled` is false.
+// Otherwise the rigid result stands and `scaled` is false. The scale must also stay within a
+// factor `maxFactor` of `anchorScale` (either way), so that it cannot drift over rounds.
 SimilarityIcpResult alignRigidOrSimilar(const Positions& P, const Positions& PN, const Positions& Q,
                                         const Positions& QN, const Similarity& start, const SimilarityIcpOptions& o,
-                                        double gain, bool& scaled) {
+                                        double gain, double anchorScale, double maxFactor, bool& scaled) {
   SimilarityIcpOptions rigid = o;
   rigid.scale = false;
   const SimilarityIcpResult r = alignSimilarity(P, PN, Q, QN, start, rigid);
@@ -198,7 +192,8 @@ SimilarityIcpResult alignRigidOrSimilar(const Positions& P, const Positions& PN,
   if (!o.scale) return r;
   try {
     SimilarityIcpResult s = alignSimilarity(P, PN, Q, QN, start, o);
-    if (s.residual < gain * r.residual) {
+    const double drift = s.transform.s / anchorScale;
+    if (s.residual < gain * r.residual && drift <= maxFactor && drift >= 1 / maxFactor) {
       scaled = true;
       return s;
     }
@@ -299,7 +294,8 @@ TexelResult extractConnected(const Mesh& mesh, const std::vector<int>& centresIn
     if (a < 0 || a >= n || b < 0 || b >= n || a == b)
       throw InvalidInputError("texel neighbours: bad location point index");
   }
-  if (!(o.regionRadius > 0) || o.maxIterations < 1 || !(o.tolerance > 0) || !(o.planarTolerance >= 0)) {
+  if (!(o.regionRadius > 0) || o.maxIterations < 1 || !(o.tolerance > 0) || !(o.planarTolerance >= 0) ||
+      !(o.maxCentreShift > 0) || !(o.targetRadius > 0) || !(o.maxScaleRefinement >= 1) || !(o.fitTolerance > 0)) {
     throw InvalidInputError("texel options: need a positive region radius and tolerance, and at least one round");
   }
   TexelResult out;
@@ -312,6 +308,8 @@ TexelResult extractConnected(const Mesh& mesh, const std::vector<int>& centresIn
   };
 
   std::vector<int> centres = centresIn;
+  std::vector<Eigen::Vector3d> anchor;  // the location points
+  for (const int c : centresIn) anchor.push_back(mesh.position(c));
   double spacing = 0;
   for (const auto& [a, b] : neighbours) spacing += (mesh.position(centres[a]) - mesh.position(centres[b])).norm();
   spacing /= static_cast<double>(neighbours.size());
@@ -340,6 +338,7 @@ TexelResult extractConnected(const Mesh& mesh, const std::vector<int>& centresIn
   std::vector<Similarity> T(static_cast<std::size_t>(n));
   std::vector<double> residual(static_cast<std::size_t>(n), 0.0);
   std::vector<char> scaleEstimated(static_cast<std::size_t>(n), 1), alignedOk(static_cast<std::size_t>(n), 1);
+  std::vector<double> firstScale(static_cast<std::size_t>(n), 1.0);  // of the first round's synchronization
   bool haveT = false;
   GeodesicVoronoi vor;
   for (int round = 1; round <= o.maxIterations; ++round) {
@@ -353,21 +352,37 @@ TexelResult extractConnected(const Mesh& mesh, const std::vector<int>& centresIn
       }
       regions[static_cast<std::size_t>(i)] = regionPoints(mesh, normals, vor.regionFaces[static_cast<std::size_t>(i)]);
     }
+    // Alignment targets: the surface around each centre, past its region, so that a texel moved
+    // onto it finds its closest points on the surface rather than being pulled into the region.
+    std::vector<PointSet> around(static_cast<std::size_t>(n));
+    parallelFor(static_cast<std::size_t>(n), o.threads, [&](std::size_t i) {
+      const Eigen::Vector3d c = mesh.position(centres[i]);
+      const double q[3] = {c.x(), c.y(), c.z()};
+      std::vector<std::pair<std::size_t, double>> found;
+      nanoflann::SearchParams params;
+      params.sorted = false;
+      meshTree.radiusSearch(q, std::pow(o.targetRadius * spacing, 2), found, params);
+      std::sort(found.begin(), found.end());
+      around[i].P.resize(static_cast<Eigen::Index>(found.size()), 3);
+      around[i].N.resize(static_cast<Eigen::Index>(found.size()), 3);
+      for (std::size_t k = 0; k < found.size(); ++k) {
+        around[i].P.row(static_cast<Eigen::Index>(k)) = mesh.V().row(static_cast<Eigen::Index>(found[k].first));
+        around[i].N.row(static_cast<Eigen::Index>(k)) = normals.row(static_cast<Eigen::Index>(found[k].first));
+      }
+    });
     addTime("regions", since(t));
 
-    // Pairwise alignments T̄_a→b.
-    t = Clock::now();
-    std::vector<RelativeSimilarity> pairs(neighbours.size());
-    std::vector<char> pairScaled(neighbours.size(), 1), pairFailed(neighbours.size(), 0);
-    parallelFor(neighbours.size(), o.threads, [&](std::size_t k) {
-      const auto [a, b] = neighbours[k];
-      Similarity guess;
-      if (haveT) {
-        guess = T[static_cast<std::size_t>(b)] * T[static_cast<std::size_t>(a)].inverse();
-      } else {
-        // Move centre a onto centre b, turning a's frame (normal, chord direction in its tangent
-        // plane) onto b's: exact for a pair mirrored about the bisector of its chord, as lattice
-        // neighbours are on a surface of revolution.
+    // The first round: pairwise alignments T̄_a→b of neighbouring texels, synchronized (eq. 15).
+    // Later rounds refine the transforms against the base texel (below), starting from the
+    // previous round's: redoing the pairs would re-open the choices the synchronization settled.
+    std::vector<Similarity> Tsync = T;
+    if (!haveT) {
+      t = Clock::now();
+      // Moves centre a onto centre b, turning a's frame (normal, chord direction in its tangent
+      // plane) onto b's: exact for a pair mirrored about the bisector of its chord, as lattice
+      // neighbours are on a surface of revolution.
+      auto frameGuess = [&](int a, int b) {
+        Similarity guess;
         const Eigen::Vector3d na = normals.row(centres[static_cast<std::size_t>(a)]).transpose();
         const Eigen::Vector3d nb = normals.row(centres[static_cast<std::size_t>(b)]).transpose();
         const Eigen::Vector3d d =
@@ -383,78 +398,128 @@ TexelResult extractConnected(const Mesh& mesh, const std::vector<int>& centresIn
         }
         guess.t = mesh.position(centres[static_cast<std::size_t>(b)]) -
                   guess.R * mesh.position(centres[static_cast<std::size_t>(a)]);
-      }
-      const PointSet& A = regions[static_cast<std::size_t>(a)];
-      const PointSet& B = regions[static_cast<std::size_t>(b)];
-      bool scaled = true;
-      pairs[k] = {node[static_cast<std::size_t>(a)], node[static_cast<std::size_t>(b)], guess, 0.0};
-      try {
-        pairs[k].T = alignRigidOrSimilar(A.P, A.N, B.P, B.N, guess, o.icp, o.scaleGain, scaled).transform;
+        return guess;
+      };
+      std::vector<RelativeSimilarity> pairs(neighbours.size());
+      std::vector<char> pairScaled(neighbours.size(), 0), pairFailed(neighbours.size(), 1);
+      parallelFor(neighbours.size(), o.threads, [&](std::size_t k) {
+        const auto [a, b] = neighbours[k];
+        const PointSet& A = regions[static_cast<std::size_t>(a)];
+        const PointSet& B = around[static_cast<std::size_t>(b)];
+        const Similarity guess = frameGuess(a, b);
+        pairs[k] = {node[static_cast<std::size_t>(a)], node[static_cast<std::size_t>(b)], guess, 0.0};
+        bool scaled = true;
+        try {
+          pairs[k].T =
+              alignRigidOrSimilar(A.P, A.N, B.P, B.N, guess, o.icp, o.scaleGain, 1.0, o.icp.maxScaleChange, scaled)
+                  .transform;
+        } catch (const SolverError&) {
+          return;  // a failed pair is left out of the synchronization (weight 0)
+        }
         pairs[k].weight = 1.0;
-      } catch (const SolverError&) {
-        pairFailed[k] = 1;  // left out of the synchronization (weight 0)
+        pairFailed[k] = 0;
+        pairScaled[k] = scaled;
+      });
+      out.failedPairs = static_cast<int>(std::count(pairFailed.begin(), pairFailed.end(), 1));
+      out.rigidPairs = static_cast<int>(neighbours.size()) - out.failedPairs -
+                       static_cast<int>(std::count(pairScaled.begin(), pairScaled.end(), 1));
+      if (out.failedPairs == static_cast<int>(neighbours.size())) {
+        throw SolverError("texel extraction: no pair of neighbouring texels could be aligned");
       }
-      pairScaled[k] = scaled;
-    });
-    out.rigidPairs = static_cast<int>(std::count(pairScaled.begin(), pairScaled.end(), 0));
-    out.failedPairs = static_cast<int>(std::count(pairFailed.begin(), pairFailed.end(), 1));
-    if (out.failedPairs == static_cast<int>(neighbours.size())) {
-      throw SolverError("texel extraction: no pair of neighbouring texels could be aligned");
-    }
-    addTime("pairwise ICP", since(t));
+      addTime("pairwise ICP", since(t));
 
-    t = Clock::now();
-    SimilaritySyncOptions so;
-    so.lengthScale = spacing;
-    std::vector<RelativeSimilarity> aligned;
-    for (const RelativeSimilarity& p : pairs) {
-      if (p.weight > 0) aligned.push_back(p);
+      t = Clock::now();
+      SimilaritySyncOptions so;
+      so.lengthScale = spacing;
+      for (int k = 0; k < n; ++k) {
+        const int v = centres[static_cast<std::size_t>(texelOf[static_cast<std::size_t>(k)])];
+        so.positions.push_back(mesh.position(v));
+        so.normals.push_back(normals.row(v).transpose());
+      }
+      std::vector<RelativeSimilarity> aligned;
+      for (const RelativeSimilarity& p : pairs) {
+        if (p.weight > 0) aligned.push_back(p);
+      }
+      const SimilaritySyncResult sync = synchronizeSimilarities(n, aligned, so);
+      out.syncResidual = sync.residual;
+      out.outlierPairs = sync.outlierPairs;
+      // Texels the aligned pairs do not reach are cut off: the caller drops them and redoes the part.
+      Unconnected lost;
+      for (int k = 0; k < n; ++k) {
+        if (!sync.reached[static_cast<std::size_t>(k)]) lost.texels.push_back(texelOf[static_cast<std::size_t>(k)]);
+      }
+      if (!lost.texels.empty()) throw lost;
+      Tsync.assign(static_cast<std::size_t>(n), Similarity{});
+      for (int i = 0; i < n; ++i) {
+        const auto k = static_cast<std::size_t>(node[static_cast<std::size_t>(i)]);
+        Tsync[static_cast<std::size_t>(i)] = sync.transforms[k];
+      }
+      if (!o.icp.scale) {
+        for (Similarity& x : Tsync) x.s = 1;  // rigid texels: the synchronization's scales are round-off
+      }
+      for (int i = 0; i < n; ++i) firstScale[static_cast<std::size_t>(i)] = Tsync[static_cast<std::size_t>(i)].s;
+      addTime("synchronization", since(t));
     }
-    const SimilaritySyncResult sync = synchronizeSimilarities(n, aligned, so);
-    out.syncResidual = sync.residual;
-    Unconnected lost;
-    for (int k = 0; k < n; ++k) {
-      if (!sync.reached[static_cast<std::size_t>(k)]) lost.texels.push_back(texelOf[static_cast<std::size_t>(k)]);
-    }
-    if (!lost.texels.empty()) throw lost;
-    std::vector<Similarity> Tsync(static_cast<std::size_t>(n));
-    for (int i = 0; i < n; ++i)
-      Tsync[static_cast<std::size_t>(i)] = sync.transforms[static_cast<std::size_t>(node[static_cast<std::size_t>(i)])];
-    if (!o.icp.scale) {
-      for (Similarity& x : Tsync) x.s = 1;  // rigid texels: the synchronization's scales are round-off
-    }
-    addTime("synchronization", since(t));
 
-    // Base texel: the reference texel's submesh, each vertex moved to the mean of the nearest
-    // points of every texel brought into the reference frame by T_i⁻¹; then trimmed.
+    // Base texel: the reference texel's submesh, each vertex moved along its normal by the median
+    // of its offsets to the tangent planes of the nearest points of the well-fitted texels,
+    // brought into the reference frame by T_i⁻¹ (a normal displacement: moving to the nearest
+    // points themselves would drift tangentially towards the sparser samples and cut across the
+    // relief; the median keeps a poorly fitted texel from deforming the base); then trimmed.
     t = Clock::now();
     Positions baseV;
     Faces baseF;
     std::map<int, int> local;
     submesh(mesh, vor.regionFaces[static_cast<std::size_t>(ref)], baseV, baseF, local);
-    Positions sum = baseV;
-    Eigen::VectorXd count = Eigen::VectorXd::Ones(baseV.rows());
-    const double near2 = std::pow(0.05 * spacing, 2);
-    for (int i = 0; i < n; ++i) {
-      if (i == ref) continue;
-      const Similarity inv = Tsync[static_cast<std::size_t>(i)].inverse();
-      Positions Q(regions[static_cast<std::size_t>(i)].P.rows(), 3);
-      for (Eigen::Index k = 0; k < Q.rows(); ++k)
-        Q.row(k) = inv.apply(regions[static_cast<std::size_t>(i)].P.row(k).transpose()).transpose();
-      const detail::PositionCloud cloud{Q};
-      detail::PositionTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-      tree.buildIndex();
-      for (Eigen::Index v = 0; v < baseV.rows(); ++v) {
-        const double q[3] = {baseV(v, 0), baseV(v, 1), baseV(v, 2)};
-        std::size_t id = 0;
-        double d2 = 0;
-        if (tree.knnSearch(q, 1, &id, &d2) == 1 && d2 < near2) {
-          sum.row(v) += Q.row(static_cast<Eigen::Index>(id));
-          count[v] += 1;
+    {
+      // Offsets along the base's own normals, one list per base vertex (the reference's is 0).
+      const Positions ownN = soupNormals(baseV, baseF);
+      std::vector<std::vector<double>> offsets(static_cast<std::size_t>(baseV.rows()), std::vector<double>{0.0});
+      // Texels merge only when the last round fitted them well (within twice the median residual).
+      double fitBound = std::numeric_limits<double>::infinity();
+      if (haveT) {
+        std::vector<double> fits;
+        for (const double x : residual) {
+          if (std::isfinite(x)) fits.push_back(x);
+        }
+        if (!fits.empty()) {
+          std::nth_element(fits.begin(), fits.begin() + static_cast<std::ptrdiff_t>(fits.size() / 2), fits.end());
+          fitBound = 2 * fits[fits.size() / 2];
         }
       }
+      const double near2 = std::pow(0.05 * spacing, 2);
+      for (int i = 0; i < n; ++i) {
+        if (i == ref || !alignedOk[static_cast<std::size_t>(i)] || !(residual[static_cast<std::size_t>(i)] <= fitBound))
+          continue;
+        const Similarity inv = Tsync[static_cast<std::size_t>(i)].inverse();
+        const PointSet& Ri = regions[static_cast<std::size_t>(i)];
+        Positions Q(Ri.P.rows(), 3);
+        for (Eigen::Index k = 0; k < Q.rows(); ++k) Q.row(k) = inv.apply(Ri.P.row(k).transpose()).transpose();
+        const detail::PositionCloud cloud{Q};
+        detail::PositionTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+        tree.buildIndex();
+        for (Eigen::Index v = 0; v < baseV.rows(); ++v) {
+          const double q[3] = {baseV(v, 0), baseV(v, 1), baseV(v, 2)};
+          std::size_t id = 0;
+          double d2 = 0;
+          if (tree.knnSearch(q, 1, &id, &d2) == 1 && d2 < near2) {
+            const auto k = static_cast<Eigen::Index>(id);
+            const Eigen::Vector3d nq = inv.rotate(Ri.N.row(k).transpose());
+            const Eigen::Vector3d nx = ownN.row(v).transpose();
+            const double cosine = nq.dot(nx);
+            if (cosine < 0.5) continue;
+            // Where the line x + t n_x meets the tangent plane of the nearest point.
+            offsets[static_cast<std::size_t>(v)].push_back((Q.row(k).transpose() - baseV.row(v).transpose()).dot(nq) /
+                                                           cosine);
+          }
+        }
+      }
+      for (Eigen::Index v = 0; v < baseV.rows(); ++v) {
+        std::vector<double>& d = offsets[static_cast<std::size_t>(v)];
+        std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+        baseV.row(v) += d[d.size() / 2] * ownN.row(v);
+      }
     }
-    for (Eigen::Index v = 0; v < baseV.rows(); ++v) baseV.row(v) = sum.row(v) / count[v];
     std::vector<int> keptVertex;
     trimPlanarBoundary(baseV, baseF, o.planarTolerance * spacing, keptVertex);
     // The base texel's centre: the reference centre's vertex if it survived the trim.
@@ -473,7 +538,7 @@ TexelResult extractConnected(const Mesh& mesh, const std::vector<int>& centresIn
     std::vector<double> resNew(static_cast<std::size_t>(n));
     std::vector<char> scaledNew(static_cast<std::size_t>(n), 1), alignedNew(static_cast<std::size_t>(n), 1);
     parallelFor(static_cast<std::size_t>(n), o.threads, [&](std::size_t i) {
-      const PointSet& R = regions[i];
+      const PointSet& R = around[i];
       SimilarityIcpOptions io = o.icp;
       bool scaled = true;
       SimilarityIcpResult r;
@@ -484,7 +549,10 @@ TexelResult extractConnected(const Mesh& mesh, const std::vector<int>& centresIn
         scaled = o.icp.scale;  // its scale is 1 by definition; "estimated" when scales are
       } else {
         try {
-          r = alignRigidOrSimilar(baseV, baseN, R.P, R.N, Tsync[i], io, o.scaleGain, scaled);
+          r = alignRigidOrSimilar(baseV, baseN, R.P, R.N, Tsync[i], io, o.scaleGain, firstScale[i],
+                                  o.maxScaleRefinement, scaled);
+          if ((r.transform.apply(baseCentre) - anchor[i]).norm() > o.maxCentreShift * spacing)
+            throw SolverError("the texel slid off its location point");
         } catch (const SolverError&) {  // the synchronized transform stands, unrefined
           r.transform = Tsync[i];
           r.residual = std::numeric_limits<double>::quiet_NaN();
@@ -496,23 +564,39 @@ TexelResult extractConnected(const Mesh& mesh, const std::vector<int>& centresIn
       resNew[i] = r.residual;
       scaledNew[i] = scaled;
     });
-    double change = haveT ? 0.0 : std::numeric_limits<double>::infinity();
+    // The change: how far any point of the base texel, placed on any texel, moved off its
+    // previous placement along the placed normal (relative to the spacing). Motion within the
+    // placed surface, such as a turn about the axis of a round bump, which the geometry does not
+    // fix and ICP may drift along, does not count.
+    double change = std::numeric_limits<double>::infinity();
     if (haveT) {
+      change = 0;
       for (int i = 0; i < n; ++i) {
-        change = std::max(
-            change, (block(Tnew[static_cast<std::size_t>(i)], spacing) - block(T[static_cast<std::size_t>(i)], spacing))
-                        .norm());
+        const Similarity& a = T[static_cast<std::size_t>(i)];
+        const Similarity& b = Tnew[static_cast<std::size_t>(i)];
+        for (Eigen::Index v = 0; v < baseV.rows(); ++v) {
+          const Eigen::Vector3d x = baseV.row(v).transpose();
+          const Eigen::Vector3d nrm = b.rotate(baseN.row(v).transpose());
+          change = std::max(change, std::abs((b.apply(x) - a.apply(x)).dot(nrm)));
+        }
       }
+      change /= spacing;
     }
+    out.change = change;
     T = Tnew;
     residual = resNew;
     scaleEstimated = scaledNew;
     alignedOk = alignedNew;
     haveT = true;
-    // New centres: the mesh vertex nearest to the moved base centre (kept when two would meet).
+    // New centres: the mesh vertex nearest to the moved base centre. A centre stays where it is
+    // when it is within a tenth of the spacing of the moved base centre already (so that it does
+    // not flip between two vertices from round to round), when two would meet, or when the moved
+    // base centre is farther than maxCentreShift from the location point.
     std::vector<int> moved = centres;
     for (int i = 0; i < n; ++i) {
       const Eigen::Vector3d x = T[static_cast<std::size_t>(i)].apply(baseCentre);
+      if ((x - anchor[static_cast<std::size_t>(i)]).norm() > o.maxCentreShift * spacing) continue;
+      if ((x - mesh.position(centres[static_cast<std::size_t>(i)])).norm() < 0.1 * spacing) continue;
       const double q[3] = {x.x(), x.y(), x.z()};
       std::size_t id = 0;
       double d2 = 0;
@@ -542,6 +626,22 @@ TexelResult extractConnected(const Mesh& mesh, const std::vector<int>& centresIn
     x.scaleEstimated = scaleEstimated[static_cast<std::size_t>(i)] != 0;
     x.aligned = alignedOk[static_cast<std::size_t>(i)] != 0;
   }
+  {
+    Eigen::Vector3d mean = out.baseV.colwise().mean().transpose();
+    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+    for (Eigen::Index v = 0; v < out.baseV.rows(); ++v) {
+      const Eigen::Vector3d d = out.baseV.row(v).transpose() - mean;
+      C += d * d.transpose();
+    }
+    const double smallest = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvalues()[0];
+    out.relief =
+        out.baseV.rows() > 0 ? std::sqrt(std::max(0.0, smallest) / static_cast<double>(out.baseV.rows())) : 0.0;
+  }
+  out.fittedTexels = static_cast<int>(std::count_if(out.texels.begin(), out.texels.end(), [&](const Texel& x) {
+    return x.aligned && x.icpResidual <= o.fitTolerance * out.relief;
+  }));
+  const int alignedPairs = static_cast<int>(neighbours.size()) - out.failedPairs;
+  out.consistent = 4 * out.outlierPairs <= alignedPairs && 4 * out.fittedTexels >= 3 * n;
   for (const auto& s : order) out.timings.emplace_back(s, timing[s]);
   out.timings.emplace_back("total", since(start));
   return out;

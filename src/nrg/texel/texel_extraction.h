@@ -19,8 +19,10 @@ struct TexelOptions {
   /// A lattice cell's farthest point is at 0.58 (triangles) or 0.71 (squares) of the spacing.
   double regionRadius = 0.75;
   int maxIterations = 5;  ///< refinement rounds (the paper finds the transforms steady after 3–5)
-  /// Rounds stop when no transform moves by more than this: the Frobenius norm of the change of
-  /// its 3×4 block, translations relative to the spacing (dimensionless).
+  /// Rounds stop when no point of the base texel, placed on any texel, moves off its previous
+  /// placement by more than this along the placed normal between two rounds (relative to the
+  /// spacing). Motion within the placed surface (a turn about the axis of a round bump, which
+  /// the geometry does not fix) does not count.
   double tolerance = 1e-3;
   /// Base-texel trimming: a vertex is planar when it lies within this of the plane fitted to the
   /// base texel's boundary (relative to the spacing). Planar regions reached from the boundary
@@ -32,6 +34,23 @@ struct TexelOptions {
   /// The scale is kept only when the similarity alignment's residual is below this fraction of
   /// the rigid one's (and its scale guard did not trip); otherwise the texel is aligned rigidly.
   double scaleGain = 0.8;
+  /// The refinement rounds keep each texel's scale within this factor (either way) of the scale
+  /// the synchronization of the pairwise alignments gave it; a larger change is refused and the
+  /// texel aligned rigidly. Fitting the base texel to the surface alone is also rewarded by
+  /// shrinking it onto smooth surface (dimensionless, ≥ 1).
+  double maxScaleRefinement = 1.25;
+  /// Alignments move a texel (or the base texel) onto the surface within this Euclidean distance
+  /// of the target texel's centre (relative to the spacing), not onto the target's region only:
+  /// closest points then lie on the surface itself, which a region's border would cut off.
+  double targetRadius = 1.0;
+  /// A texel's centre stays within this of its location point (relative to the spacing): an
+  /// alignment that would place the base texel's centre farther away is refused (the
+  /// synchronized transform stands and the texel is marked not aligned), so that texels cannot
+  /// slide onto their neighbours over the rounds.
+  double maxCentreShift = 0.25;
+  /// A texel fits the base texel when its ICP residual is at most this fraction of the base
+  /// texel's relief (TexelResult::relief); see TexelResult::consistent.
+  double fitTolerance = 0.1;
   int threads = 0;  ///< worker threads; 0 uses every core
 };
 
@@ -49,7 +68,8 @@ struct Texel {
   /// energy also rewards (texels with little relief on a curved surface).
   bool scaleEstimated = true;
   /// False when the last alignment of the base texel to this texel failed (too few
-  /// correspondences): the synchronized transform stands and icpResidual is NaN.
+  /// correspondences, or it would move the centre more than maxCentreShift from the location
+  /// point): the previous transform stands and icpResidual is NaN.
   bool aligned = true;
 };
 
@@ -64,12 +84,28 @@ struct TexelResult {
   int reference = 0;  ///< location point of the texel whose frame the base texel is in (T = I): the best connected
   Positions baseV;    ///< the base texel (trimmed), in the reference texel's frame
   Faces baseF;
-  double spacing = 0;       ///< mean Euclidean distance between neighbouring centres (mesh units)
-  double syncResidual = 0;  ///< of the last synchronization (eq. 15; see SimilaritySyncResult)
-  int failedPairs = 0;      ///< neighbour pairs of the last round whose alignment failed (left out of the sync)
-  int rigidPairs = 0;       ///< neighbour pairs of the last round aligned rigidly (see Texel::scaleEstimated)
-  int iterations = 0;       ///< refinement rounds run
-  bool converged = false;   ///< the last round moved no transform by more than the tolerance
+  double spacing = 0;  ///< mean Euclidean distance between neighbouring centres (mesh units)
+  /// Of the first round's synchronization of the pairwise alignments (eq. 15; see
+  /// SimilaritySyncResult::residual).
+  double syncResidual = 0;
+  /// Aligned neighbour pairs that the synchronization found inconsistent with the cycles they
+  /// lie on (SimilaritySyncResult::outliers): they barely shaped the transforms.
+  int outlierPairs = 0;
+  int failedPairs = 0;  ///< neighbour pairs whose alignment failed (left out of the synchronization)
+  int rigidPairs = 0;   ///< neighbour pairs aligned rigidly (see Texel::scaleEstimated)
+  /// The base texel's relief: the RMS distance of its vertices from their least-squares plane
+  /// (mesh units). ICP residuals are small or large against this.
+  double relief = 0;
+  int fittedTexels = 0;  ///< texels aligned with an ICP residual of at most fitTolerance × relief
+  /// The texels are similar copies of one base texel, as far as the alignments can tell: at most a
+  /// quarter of the aligned pairs are outliers and at least three quarters of the texels fit.
+  /// False for a structure whose elements differ (or that the alignments could not resolve).
+  bool consistent = false;
+  int iterations = 0;  ///< refinement rounds run
+  /// The last round's change: the farthest any point of the base texel, placed on any texel,
+  /// moved along the placed normal (relative to the spacing; infinite after a single round).
+  double change = 0;
+  bool converged = false;                               ///< the last round's change was below the tolerance
   std::vector<std::pair<std::string, double>> timings;  ///< stage → seconds
 };
 

@@ -4,6 +4,7 @@
 #include "nrg/core/atomic_file.h"
 #include "nrg/core/errors.h"
 
+#include <cmath>
 #include <filesystem>
 
 namespace nrg {
@@ -37,7 +38,12 @@ nlohmann::json texelsToJson(const TexelResult& r, const LoadedMesh& m, const nlo
           {"sync_residual", r.syncResidual},
           {"rigid_pairs", r.rigidPairs},
           {"failed_pairs", r.failedPairs},
+          {"outlier_pairs", r.outlierPairs},
+          {"relief", r.relief},
+          {"fitted_texels", r.fittedTexels},
+          {"consistent", r.consistent},
           {"iterations", r.iterations},
+          {"change", std::isfinite(r.change) ? nlohmann::json(r.change) : nlohmann::json(nullptr)},
           {"converged", r.converged},
           {"base_texel", {{"vertices", r.baseV.rows()}, {"faces", r.baseF.rows()}}},
           {"timings", std::move(timings)},

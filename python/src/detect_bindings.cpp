@@ -281,6 +281,8 @@ void bindDetection(py::module_& m) {
              "Trust region of one step: |log scale change|.")
       .field("max_scale_change", &SimilarityIcpOptions::maxScaleChange,
              "A run whose scale changes by more than this factor from its start fails (a collapsing source).")
+      .field("stall_iterations", &SimilarityIcpOptions::stallIterations,
+             "Stop when the residual has not improved for this many iterations; the best iterate is the answer.")
       .finish();
   OptionsClass<TexelOptions> texel(m, "TexelOptions",
                                    "Options of texels(). Lengths are relative to the spacing (the mean distance "
@@ -290,13 +292,21 @@ void bindDetection(py::module_& m) {
              "Texel regions end at this geodesic distance from their centre (relative to the spacing).")
       .field("max_iterations", &TexelOptions::maxIterations, "Refinement rounds (the paper: steady after 3-5).")
       .field("tolerance", &TexelOptions::tolerance,
-             "Rounds stop when no transform moves by more than this (Frobenius norm of the 3x4 change, "
-             "translations relative to the spacing).")
+             "Rounds stop when no point of the placed base texel moves off its previous placement by more than "
+             "this along the normal (relative to the spacing).")
       .field("planar_tolerance", &TexelOptions::planarTolerance,
              "Base-texel trimming: planar within this of the boundary's plane (relative to the spacing).")
       .field("scale_gain", &TexelOptions::scaleGain,
              "A texel's scale is kept only when the similarity fit's residual is below this fraction of the "
              "rigid fit's; else it is aligned rigidly.")
+      .field("max_scale_refinement", &TexelOptions::maxScaleRefinement,
+             "Refinement keeps each scale within this factor of the synchronized one (>= 1).")
+      .field("target_radius", &TexelOptions::targetRadius,
+             "Alignments target the surface within this distance of the texel centre (relative to the spacing).")
+      .field("max_centre_shift", &TexelOptions::maxCentreShift,
+             "A texel centre stays within this of its location point (relative to the spacing).")
+      .field("fit_tolerance", &TexelOptions::fitTolerance,
+             "A texel fits the base when its ICP residual is at most this fraction of the base's relief.")
       .field("threads", &TexelOptions::threads, "Worker threads; 0 uses every core.")
       .nested("icp", &TexelOptions::icp, icp, "The pairwise and base-to-surface alignments.")
       .finish();

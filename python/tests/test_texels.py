@@ -11,7 +11,8 @@ def test_texels_of_a_bump_lattice_match_the_cli(tmp_path, cli):
     V, F, bumps = nrg.bumpy_plane(rows=3, columns=4, samples_per_bump=10)
     s = nrg.detect(V, F, samples=bumps, pattern="quad")
     t = nrg.texels(s)
-    assert len(t["texels"]) == 12 and t["converged"]
+    assert len(t["texels"]) == 12 and t["converged"] and t["consistent"]
+    assert t["fitted_texels"] == 12 and t["outlier_pairs"] == 0 and t["relief"] > 0
     for x in t["texels"]:
         assert x["faces"] and x["scale"] == pytest.approx(1.0, abs=0.01)
         assert x["icp_residual"] < 0.01 * t["spacing"]
@@ -24,7 +25,7 @@ def test_texels_of_a_bump_lattice_match_the_cli(tmp_path, cli):
     s.write(str(tmp_path / "d"))
     cli("texels", mesh, "--structure", tmp_path / "d" / "structure.json", "--out", tmp_path / "d")
     expected = json.loads((tmp_path / "d" / "texels.json").read_text())
-    for key in ("reference", "neighbours", "iterations", "converged", "base_texel"):
+    for key in ("reference", "neighbours", "iterations", "converged", "consistent", "fitted_texels", "base_texel"):
         assert t[key] == expected[key], key
     for a, b in zip(t["texels"], expected["texels"]):
         assert a["faces"] == b["faces"] and a["centre"] == b["centre"]
@@ -36,6 +37,9 @@ def test_texel_options_and_errors():
     s = nrg.detect(V, F, samples=bumps, pattern="quad")
     rigid = nrg.texels(s, icp={"scale": False}, max_iterations=2)
     assert all(x["scale"] == 1.0 and not x["scale_estimated"] for x in rigid["texels"])
+    assert nrg.TexelOptions().fit_tolerance == 0.1 and nrg.SimilarityIcpOptions().stall_iterations == 8
+    with pytest.raises(nrg.InvalidInputError):
+        nrg.texels(s, fit_tolerance=0.0)
     with pytest.raises(TypeError, match="unknown option 'radius'"):
         nrg.texels(s, radius=1.0)
     empty = nrg.detect(V, F, samples=bumps[:3], max_distance=1e-3, max_iterations=1)

@@ -249,6 +249,8 @@ TEST(Cli, TexelsOfADetectedLattice) {
   ASSERT_EQ(r.code, 0) << r.err;
   const auto summary = nlohmann::json::parse(r.out);
   EXPECT_EQ(summary["counts"]["texels"].get<int>(), 12);
+  EXPECT_TRUE(summary["consistent"].get<bool>());
+  EXPECT_EQ(summary["fitted_texels"].get<int>(), 12);
   const auto j = nlohmann::json::parse(readFileBytes(out + "/texels.json"));
   ASSERT_EQ(j["texels"].size(), 12u);
   for (const auto& t : j["texels"]) {
@@ -259,8 +261,12 @@ TEST(Cli, TexelsOfADetectedLattice) {
   }
   for (const char* f : {"texels.ply", "base_texel.ply"}) EXPECT_TRUE(std::ifstream(out + "/" + f).good()) << f;
   EXPECT_NE(readFileBytes(out + "/texels.ply").find("property int texel"), std::string::npos);
-  // The mesh is optional when structure.json names it; a different mesh is refused.
-  EXPECT_EQ(run("texels --structure " + out + "/structure.json").code, 0);
+  // The mesh is optional when structure.json names it; a different mesh is refused. Similar
+  // copies draw no warning.
+  const CliRun text = run("texels --structure " + out + "/structure.json");
+  EXPECT_EQ(text.code, 0);
+  EXPECT_NE(text.out.find("12 of 12 texels fit the base"), std::string::npos) << text.out;
+  EXPECT_EQ(text.err.find("warning"), std::string::npos) << text.err;
   const std::string other = dir.file("other.obj");
   writeMesh(other, makeBumpyPlane().mesh);
   const CliRun bad = run("texels " + other + " --structure " + out + "/structure.json");

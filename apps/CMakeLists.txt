@@ -5,7 +5,9 @@ add_executable(nrg_cli
   nrg/cmd_info.cpp
   nrg/cmd_candidates.cpp
   nrg/cmd_detect.cpp
+  nrg/cmd_eval.cpp
   nrg/cmd_samples.cpp
+  nrg/cmd_synth.cpp
   nrg/cmd_texels.cpp
   nrg/cmd_view.cpp
 )

@@ -2,6 +2,9 @@
 # and parameterization .cpp files).
 add_library(nrg STATIC
   nrg/core/atomic_file.cpp
+  nrg/eval/detection_score.cpp
+  nrg/eval/plot_canvas.cpp
+  nrg/eval/synthetic_study.cpp
   nrg/geodesic/boundary_curve.cpp
   nrg/geodesic/exact_geodesic.cpp
   nrg/geodesic/geodesic_batch.cpp
@@ -32,6 +35,8 @@ add_library(nrg STATIC
   nrg/spectral/laplacian.cpp
   nrg/structure/detect_structure.cpp
   nrg/structure/structure_output.cpp
+  nrg/synth/synthetic_output.cpp
+  nrg/synth/synthetic_pattern.cpp
   nrg/texel/geodesic_voronoi.cpp
   nrg/texel/similarity_icp.cpp
   nrg/texel/texel_extraction.cpp

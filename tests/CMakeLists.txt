@@ -73,3 +73,5 @@ if(NRG_BUILD_VIEWER AND NOT NRG_SANITIZE)
 endif()
 
 nrg_add_test_suite(test_texel texel/texel_test.cpp)
+nrg_add_test_suite(test_synth synth/synthetic_pattern_test.cpp)
+nrg_add_test_suite(test_eval eval/synthetic_study_test.cpp)

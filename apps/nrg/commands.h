@@ -24,6 +24,12 @@ void registerGeodesic(CLI::App& app, const GlobalOptions& global, Command* selec
 /// `nrg texels [MESH] --structure FILE [--out DIR] [--json]`.
 void registerTexels(CLI::App& app, const GlobalOptions& global, Command* selected);
 
+/// `nrg synth --genus G --pattern tri|quad [--extra F] [--delta D] ... --out DIR`.
+void registerSynth(CLI::App& app, const GlobalOptions& global, Command* selected);
+
+/// `nrg eval synthetic [--quick] [--out DIR] [--jobs N] ...`.
+void registerEval(CLI::App& app, const GlobalOptions& global, Command* selected);
+
 /// `nrg view DIR [--title T]`.
 void registerView(CLI::App& app, const GlobalOptions& global, Command* selected);
 

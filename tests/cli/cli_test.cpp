@@ -376,5 +376,40 @@ TEST(Cli, GeodesicDistancesAndPaths) {
   EXPECT_EQ(run("geodesic " + dir.file("g.off")).code, 2);
 }
 
+TEST(Cli, SynthWritesASurfaceWithItsTruth) {
+  test::TempDir dir;
+  const std::string out = dir.file("s");
+  const CliRun r = run("synth --genus 2 --pattern tri --extra 1 --delta 0.1 --refinement 6 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("genus 2"), std::string::npos) << r.out;
+  const auto truth = nlohmann::json::parse(readFileBytes(out + "/truth.json"));
+  for (const char* key : {"location_points", "patches", "spacing", "pattern"}) EXPECT_TRUE(truth.contains(key)) << key;
+  EXPECT_EQ(truth["pattern"], "tri");
+  // The samples file is what detect reads.
+  const CliRun info = run("info " + out + "/mesh.obj --json");
+  ASSERT_EQ(info.code, 0) << info.err;
+  EXPECT_EQ(nlohmann::json::parse(info.out)["genus"].get<int>(), 2);
+  EXPECT_EQ(run("synth --genus 5 --out " + dir.file("bad")).code, 2);
+  EXPECT_EQ(run("synth --genus 1 --smin 0 --out " + dir.file("bad")).code, 2);
+  EXPECT_EQ(run("synth --genus 1").code, 2);  // --out is required
+}
+
+TEST(Cli, EvalSyntheticWritesTheTableAndThePlots) {
+  test::TempDir dir;
+  const std::string out = dir.file("e");
+  const CliRun r = run("eval synthetic --genus 1 --pattern quad --tests a --deltas 0 --patterns 1 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("quad  (a)"), std::string::npos) << r.out;
+  const std::string csv = readFileBytes(out + "/runs.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2);
+  const auto summary = nlohmann::json::parse(readFileBytes(out + "/summary.json"));
+  EXPECT_EQ(summary["runs"].get<int>(), 1);
+  EXPECT_TRUE(summary["mean_ratio"]["quad"]["a"][0].is_number());
+  EXPECT_EQ(readFileBytes(out + "/fig14.png").substr(1, 3), "PNG");
+  EXPECT_EQ(readFileBytes(out + "/fig14.svg").rfind("<svg", 0), 0U);
+  EXPECT_EQ(run("eval synthetic --tests z --deltas 0 --genus 1").code, 2);
+  EXPECT_EQ(run("eval").code, 2);
+}
+
 }  // namespace
 }  // namespace nrg

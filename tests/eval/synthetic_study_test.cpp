@@ -1,0 +1,86 @@
+// The detection score of Sec. 5 and the synthetic study's runner, table and plots.
+#include "nrg/eval/synthetic_study.h"
+#include "nrg/core/errors.h"
+#include "nrg/eval/detection_score.h"
+#include "nrg/mesh/procedural_shapes.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace nrg {
+namespace {
+
+TEST(DetectionScore, CountsSnapsOneToOneAndMatchesPatchesByCorners) {
+  const Mesh grid = makeGrid(10, 10, 10.0, 10.0);  // vertex (i, j) = j * 11 + i at (i, j)
+  auto v = [](int i, int j) { return j * 11 + i; };
+  const GroundTruth truth{{v(2, 2), v(4, 2), v(4, 4), v(2, 4)}, {{v(2, 2), v(4, 2), v(4, 4), v(2, 4)}}, 2.0};
+  // Exact detection: ratio 1, the patch found.
+  DetectionScore s = scoreDetection(grid, truth, truth.locationPoints, truth.patches);
+  EXPECT_EQ(s.correct, 4);
+  EXPECT_EQ(s.incorrect, 0);
+  EXPECT_DOUBLE_EQ(s.ratio, 1.0);
+  EXPECT_EQ(s.matchedPatches, 1);
+  EXPECT_DOUBLE_EQ(s.patchPrecision, 1.0);
+  EXPECT_DOUBLE_EQ(s.patchRecall, 1.0);
+  // Points within 0.5 s snap (one per true element); farther ones and a second point near the
+  // same element are incorrect: (3 − 3) / 4.
+  const std::vector<int> detected = {v(3, 2) /* 1 from (2,2) and (4,2) */, v(4, 4), v(2, 5), v(2, 4), v(8, 8), v(9, 9)};
+  s = scoreDetection(grid, truth, detected, {{v(3, 2), v(4, 4), v(2, 4), v(8, 8)}});
+  EXPECT_EQ(s.detected, 6);
+  EXPECT_EQ(s.correct, 3);  // v(3,2) → one of the two, v(4,4), v(2,4); v(2,5) loses to v(2,4)
+  EXPECT_EQ(s.incorrect, 3);
+  EXPECT_DOUBLE_EQ(s.ratio, 0.0);
+  EXPECT_EQ(s.matchedPatches, 0);
+  EXPECT_DOUBLE_EQ(s.patchRecall, 0.0);
+  EXPECT_THROW((void)scoreDetection(grid, {{1000}, {}, 1.0}, {}, {}), InvalidInputError);
+  EXPECT_THROW((void)scoreDetection(grid, {{1}, {}, 0.0}, {}, {}), InvalidInputError);
+}
+
+TEST(SyntheticStudy, RunsScoresAndPlots) {
+  SyntheticStudyOptions o;
+  o.genera = {1};
+  o.lattices = {SyntheticLattice::Quad};
+  o.tests = "a";
+  o.deltas = {0.0, 0.2};
+  o.patterns = 1;
+  o.refinement = 8;
+  int calls = 0;
+  o.progress = [&](int done, int total) {
+    ++calls;
+    EXPECT_LE(done, total);
+  };
+  const SyntheticStudy study = runSyntheticStudy(o);
+  ASSERT_EQ(study.runs.size(), 2U);
+  EXPECT_EQ(calls, 2);
+  for (const SyntheticRunRecord& r : study.runs) {
+    EXPECT_TRUE(r.error.empty()) << r.error;
+    EXPECT_EQ(r.score.truth, 72);
+    EXPECT_EQ(r.samples, 144);
+    EXPECT_GT(r.score.detected, 0);
+    EXPECT_LE(r.score.ratio, 1.0);
+    EXPECT_EQ(r.score.correct + r.score.incorrect, r.score.detected);
+  }
+  const std::vector<double> m = meanRatios(study, SyntheticLattice::Quad, 'a', o.deltas);
+  EXPECT_DOUBLE_EQ(m[0], study.runs[0].score.ratio);
+  EXPECT_TRUE(std::isnan(meanRatios(study, SyntheticLattice::Tri, 'a', o.deltas)[0]));
+  const std::string csv = syntheticStudyCsv(study);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3);
+  EXPECT_EQ(csv.rfind("genus,pattern,test,delta", 0), 0U);
+  const std::string svg = syntheticStudySvg(study, o.deltas);
+  EXPECT_EQ(svg.rfind("<svg", 0), 0U);
+  EXPECT_NE(svg.find(">quad</text>"), std::string::npos);
+  const std::string png = syntheticStudyPng(study, o.deltas);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  EXPECT_NE(png.find("IEND"), std::string::npos);
+  o.tests = "z";
+  EXPECT_THROW((void)runSyntheticStudy(o), InvalidInputError);
+  EXPECT_THROW((void)syntheticTest('f'), InvalidInputError);
+  EXPECT_DOUBLE_EQ(syntheticTest('e').crop, 0.5);
+  EXPECT_DOUBLE_EQ(syntheticTest('d').noise, 0.01);
+  EXPECT_DOUBLE_EQ(syntheticTest('c').minScale, 0.5);
+  EXPECT_DOUBLE_EQ(syntheticTest('b').extra, 2.0);
+}
+
+}  // namespace
+}  // namespace nrg

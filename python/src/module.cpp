@@ -12,6 +12,7 @@
 #include "nrg/mesh/procedural_shapes.h"
 #include "nrg/spectral/heat_kernel_diagonal.h"
 #include "nrg/spectral/heat_kernel_signature.h"
+#include "nrg/synth/synthetic_output.h"
 
 #include <cmath>
 #include <limits>
@@ -390,6 +391,44 @@ PYBIND11_MODULE(nrg, m) {
       "samples_per_bump: grid cells per spacing (even); spacing, bump_height: absolute; bump_width:\n"
       "Gaussian sigma relative to the spacing; scales: empty, or one factor per bump (row-major), each\n"
       "bump scaled about its foot in height and width alike.");
+
+  m.def(
+      "synthetic_pattern",
+      [](int genus, const std::string& pattern, double extra, double delta, double minScale, double noise, double crop,
+         unsigned seed, int refinement) {
+        SyntheticPatternOptions o;
+        o.genus = genus;
+        if (pattern != "tri" && pattern != "quad")
+          throw InvalidInputError("synthetic_pattern: pattern must be 'tri' or 'quad', not '" + pattern + "'");
+        o.lattice = pattern == "tri" ? SyntheticLattice::Tri : SyntheticLattice::Quad;
+        o.extra = extra, o.delta = delta, o.minScale = minScale, o.noise = noise, o.crop = crop, o.seed = seed;
+        o.refinement = refinement;
+        SyntheticPattern p;
+        {
+          py::gil_scoped_release release;
+          p = makeSyntheticPattern(o);
+        }
+        py::dict d = toPython(syntheticTruthJson(p, o));
+        py::tuple vf = meshArrays(p.mesh);
+        d["V"] = vf[0];
+        d["F"] = vf[1];
+        d["samples"] = py::cast(p.samples);
+        d["scales"] = py::cast(p.scales);
+        return d;
+      },
+      py::arg("genus") = SyntheticPatternOptions{}.genus, py::arg("pattern") = "quad",
+      py::arg("extra") = SyntheticPatternOptions{}.extra, py::arg("delta") = SyntheticPatternOptions{}.delta,
+      py::arg("min_scale") = SyntheticPatternOptions{}.minScale, py::arg("noise") = SyntheticPatternOptions{}.noise,
+      py::arg("crop") = SyntheticPatternOptions{}.crop, py::arg("seed") = SyntheticPatternOptions{}.seed,
+      py::arg("refinement") = SyntheticPatternOptions{}.refinement,
+      "A surface of genus 0-3 with a tri or quad pattern of bumps and its ground truth, as `nrg synth`\n"
+      "makes it. Returns a dict with the keys of truth.json (location_points, patches, spacing,\n"
+      "pattern, genus, extra_points, vertices, faces, options) plus V, F, samples (every element,\n"
+      "true and extra, shuffled) and scales (one per sample).\n\n"
+      "extra: (i) extra elements, a fraction of the true ones; delta: (ii) moves of up to delta\n"
+      "spacings; min_scale: (iii) scales in [min_scale, 1]; noise: (iv) normal noise as a fraction of\n"
+      "the bounding-box diagonal; crop: (v) a contiguous fraction removed; refinement: mesh cells per\n"
+      "lattice edge.");
 
   OptionsClass<EigenpairOptions> eigen(
       m, "EigenpairOptions",

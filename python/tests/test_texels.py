@@ -45,3 +45,18 @@ def test_texel_options_and_errors():
     empty = nrg.detect(V, F, samples=bumps[:3], max_distance=1e-3, max_iterations=1)
     with pytest.raises(nrg.InvalidInputError, match="need a structure"):
         nrg.texels(empty)
+
+
+def test_synthetic_pattern_gives_its_truth_and_detects():
+    p = nrg.synthetic_pattern(genus=1, pattern="quad", refinement=8, seed=3)
+    assert p["pattern"] == "quad" and p["genus"] == 1 and len(p["location_points"]) == 72
+    assert p["V"].shape == (p["vertices"], 3) and p["F"].shape == (p["faces"], 3)
+    assert sorted(p["samples"]) == sorted(p["location_points"])
+    s = nrg.detect(p["V"], p["F"], samples=p["samples"], pattern="quad")
+    found = {tuple(sorted(x["corners"])) for x in s.patches}
+    truth = {tuple(sorted(c)) for c in p["patches"]}
+    assert len(found & truth) >= 0.95 * len(truth)
+    with pytest.raises(nrg.InvalidInputError, match="genus"):
+        nrg.synthetic_pattern(genus=4)
+    with pytest.raises(nrg.InvalidInputError, match="pattern"):
+        nrg.synthetic_pattern(pattern="hex")

@@ -49,7 +49,7 @@ test-asan:
 test-fuzz:
 	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNRG_BUILD_FUZZ=ON \
 	  -DNRG_BUILD_TESTS=OFF -DNRG_BUILD_BENCH=OFF -DNRG_BUILD_VIEWER=OFF -DNRG_FUZZ_SECONDS=$(FUZZ_SECONDS) $(CMAKE_FLAGS)
-	cmake --build $(FUZZ_DIR) -j $(JOBS)
+	cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_obj fuzz_off fuzz_ply fuzz_stl  # the mesh core only
 	ctest --test-dir $(FUZZ_DIR) --output-on-failure -j $(JOBS)
 
 bench: build

@@ -1,7 +1,26 @@
-# The nrg library. One static library; CGAL stays inside mesh_io.cpp (and, later, the oracle
-# and parameterization .cpp files).
-add_library(nrg STATIC
+# The nrg library, as two static libraries: nrg_mesh (below) and nrg, which links it. CGAL stays
+# inside mesh_io.cpp (and the test oracles).
+# The mesh core (errors, atomic files, mesh, I/O, validation, topology, procedural shapes): all the
+# fuzz targets need, so that the fuzz tree builds only this.
+add_library(nrg_mesh STATIC
   nrg/core/atomic_file.cpp
+  nrg/mesh/geometry.cpp
+  nrg/mesh/mesh.cpp
+  nrg/mesh/mesh_file_check.cpp
+  nrg/mesh/mesh_io.cpp
+  nrg/mesh/mesh_summary.cpp
+  nrg/mesh/procedural_shapes.cpp
+  nrg/mesh/topology.cpp
+  nrg/mesh/validation.cpp
+  nrg/mesh/vertex_list_file.cpp
+)
+add_library(nrg::mesh ALIAS nrg_mesh)
+target_include_directories(nrg_mesh PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nrg_mesh PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE CGAL::CGAL nanoflann::nanoflann)
+target_compile_definitions(nrg_mesh PUBLIC NRG_VERSION="${PROJECT_VERSION}")
+nrg_set_warnings(nrg_mesh)
+
+add_library(nrg STATIC
   nrg/eval/detection_score.cpp
   nrg/eval/plot_canvas.cpp
   nrg/eval/synthetic_study.cpp
@@ -12,15 +31,6 @@ add_library(nrg STATIC
   nrg/lp/integer_program.cpp
   nrg/lp/patch_selection_program.cpp
   nrg/lp/patch_selection_solver.cpp
-  nrg/mesh/geometry.cpp
-  nrg/mesh/mesh.cpp
-  nrg/mesh/mesh_file_check.cpp
-  nrg/mesh/mesh_io.cpp
-  nrg/mesh/mesh_summary.cpp
-  nrg/mesh/procedural_shapes.cpp
-  nrg/mesh/topology.cpp
-  nrg/mesh/validation.cpp
-  nrg/mesh/vertex_list_file.cpp
   nrg/patch/candidate_curves.cpp
   nrg/patch/candidate_patches.cpp
   nrg/patch/candidate_stage.cpp
@@ -51,11 +61,10 @@ if(TARGET nrg_viewer_page)
 endif()
 target_include_directories(nrg PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nrg
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PUBLIC nrg_mesh Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE CGAL::CGAL TBB::tbb Spectra::Spectra PkgConfig::NRG_CBC PkgConfig::NRG_CLP nanoflann::nanoflann)
-target_compile_definitions(nrg PUBLIC NRG_VERSION="${PROJECT_VERSION}")
 nrg_set_warnings(nrg)
 if(NRG_PYTHON_ENABLED)
   # The static library also goes into the Python module, a shared object.
-  set_target_properties(nrg PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  set_target_properties(nrg nrg_mesh PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endif()

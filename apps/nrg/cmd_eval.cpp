@@ -21,7 +21,7 @@ struct EvalSyntheticSettings {
   bool quick = false;
   std::string out;
   int jobs = 0;
-  int patterns = 0;  // 0: the study's default
+  int patterns = 0;  // 0: not given, the study's default
   std::vector<int> genera;
   std::string tests;
   std::vector<double> deltas;
@@ -42,6 +42,11 @@ int runEvalSynthetic(const EvalSyntheticSettings& s, const GlobalOptions& global
   o.progress = [&console](int done, int total) {
     console.progress("run " + std::to_string(done) + " of " + std::to_string(total));
   };
+  if (!s.out.empty()) {  // before the study: a bad folder should not cost its runs
+    std::error_code ec;
+    std::filesystem::create_directories(s.out, ec);
+    if (ec || !std::filesystem::is_directory(s.out)) throw IoError("cannot create the folder " + s.out);
+  }
   const SyntheticStudy study = runSyntheticStudy(o);
   console.endProgress();
   int failed = 0;
@@ -58,9 +63,6 @@ int runEvalSynthetic(const EvalSyntheticSettings& s, const GlobalOptions& global
     }
   }
   if (!s.out.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(s.out, ec);
-    if (ec || !std::filesystem::is_directory(s.out)) throw IoError("cannot create the folder " + s.out);
     writeTextFileAtomically(s.out + "/runs.csv", syntheticStudyCsv(study));
     writeTextFileAtomically(s.out + "/summary.json", summary.dump(1) + '\n');
     writeTextFileAtomically(s.out + "/fig14.svg", syntheticStudySvg(study, o.deltas));
@@ -98,8 +100,9 @@ void registerEval(CLI::App& app, const GlobalOptions& global, Command* selected)
                            "(tests a-e), detected and scored");
   sub->add_flag("--quick", s->quick, "The torus only, delta in {0, 0.1, 0.2, 0.3}, one pattern per setting");
   sub->add_option("--out", s->out, "Write runs.csv, summary.json, fig14.svg and fig14.png into this folder");
-  sub->add_option("--jobs", s->jobs, "Runs in parallel (default: every core)");
-  sub->add_option("--patterns", s->patterns, "Random patterns per setting (default 20; 1 with --quick)");
+  sub->add_option("--jobs", s->jobs, "Runs in parallel (default: every core)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--patterns", s->patterns, "Random patterns per setting (default 20; 1 with --quick)")
+      ->check(CLI::PositiveNumber);
   sub->add_option("--genus", s->genera, "Genera to run (default 0 1 2 3; 1 with --quick)")->check(CLI::Range(0, 3));
   sub->add_option("--tests", s->tests, "Tests to run, as letters (default abcde)");
   sub->add_option("--deltas", s->deltas,

@@ -408,6 +408,12 @@ TEST(Cli, EvalSyntheticWritesTheTableAndThePlots) {
   EXPECT_EQ(readFileBytes(out + "/fig14.png").substr(1, 3), "PNG");
   EXPECT_EQ(readFileBytes(out + "/fig14.svg").rfind("<svg", 0), 0U);
   EXPECT_EQ(run("eval synthetic --tests z --deltas 0 --genus 1").code, 2);
+  EXPECT_EQ(run("eval synthetic --patterns 0 --deltas 0 --genus 1").code, 2);
+  EXPECT_EQ(run("eval synthetic --jobs -1 --deltas 0 --genus 1").code, 2);
+  // A folder that cannot be made is refused before any run (this would take minutes otherwise).
+  const CliRun file = run("eval synthetic --genus 0 1 2 3 --out " + out + "/runs.csv");
+  EXPECT_EQ(file.code, 2);
+  EXPECT_NE(file.err.find("cannot create the folder"), std::string::npos) << file.err;
   EXPECT_EQ(run("eval").code, 2);
 }
 

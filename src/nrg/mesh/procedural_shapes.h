@@ -18,7 +18,8 @@ namespace nrg {
 
 /// Cube sphere: the cube [−1,1]³ with each face split into n × n quads (2 triangles each),
 /// projected onto the sphere of the given radius. Its 8 cube corners are vertices, so it carries
-/// the 6-quad lattice of the cube exactly. 6n² + 2 vertices.
+/// the 6-quad lattice of the cube exactly. 6n² + 2 vertices. Triangles 2k and 2k + 1 are the
+/// halves (a, b, c) and (a, c, d) of grid quad (a, b, c, d), counter-clockwise from outside.
 [[nodiscard]] Mesh makeCubeSphere(int n, double radius = 1.0);
 /// Torus around the z axis: `majorSegments` ≥ 3 around the axis, `minorSegments` ≥ 3 around the
 /// tube, major radius R and tube radius r (R > r > 0).

@@ -36,30 +36,12 @@ struct Lattice {
 };
 
 Lattice sphereQuads() {  // the cube [−1, 1]³ with 3 × 3 quads per face, on the unit sphere
-  const int n = 3;
+  const Mesh cube = makeCubeSphere(3);
   Lattice L;
   L.shape = Shape::Sphere;
-  std::map<std::array<int, 3>, int> ids;
-  auto id = [&](const Eigen::Vector3i& q) {
-    const std::array<int, 3> key{q.x(), q.y(), q.z()};
-    const auto it = ids.find(key);
-    if (it != ids.end()) return it->second;
-    L.V.push_back((q.cast<double>() / n - Eigen::Vector3d::Ones()).normalized());
-    ids.emplace(key, static_cast<int>(L.V.size()) - 1);
-    return static_cast<int>(L.V.size()) - 1;
-  };
-  for (int d = 0; d < 3; ++d) {
-    for (const int side : {0, 1}) {
-      Eigen::Vector3i u = Eigen::Vector3i::Unit((d + 1) % 3), w = Eigen::Vector3i::Unit((d + 2) % 3);
-      if (side == 0) std::swap(u, w);
-      const Eigen::Vector3i origin = Eigen::Vector3i::Unit(d) * (2 * n * side);
-      for (int a = 0; a < n; ++a) {
-        for (int b = 0; b < n; ++b) {
-          auto at = [&](int i, int j) { return id(origin + 2 * i * u + 2 * j * w); };
-          L.F.push_back({at(a, b), at(a + 1, b), at(a + 1, b + 1), at(a, b + 1)});
-        }
-      }
-    }
+  for (int v = 0; v < cube.numVertices(); ++v) L.V.push_back(cube.position(v));
+  for (int f = 0; f + 1 < cube.numFaces(); f += 2) {  // triangles 2k, 2k + 1 are quad k: (a, b, c), (a, c, d)
+    L.F.push_back({cube.F()(f, 0), cube.F()(f, 1), cube.F()(f, 2), cube.F()(f + 1, 2)});
   }
   return L;
 }

@@ -273,5 +273,55 @@ TEST(PatchSelection, WithoutTheVertexTermThereAreNoVertexColumns) {
   expectExactly(solveSelection(sp, pc), truth);
 }
 
+/// A unit square (corners 0–3, cells 0–3 around its centre 4) as one quad of score 0.9, or as the
+/// four triangles of its centre, of score 0.8 each.
+PatchCollection splitSquare() {
+  PatchCollection pc;
+  pc.vertices = {{0, true}, {1, true}, {2, true}, {3, true}, {4, false}};
+  pc.curves = {{0, 1, true}, {1, 2, true}, {2, 3, true}, {0, 3, true}, {0, 4}, {1, 4}, {2, 4}, {3, 4}};
+  pc.numCells = 4;
+  pc.patches.push_back({{0, 1, 2, 3}, {{0, 1}, {1, 1}, {2, 1}, {3, -1}}, {0, 1, 2, 3}, 1.0, 0.9});
+  for (int k = 0; k < 4; ++k) {  // triangle k, n, 4 with the side k → n
+    const int n = (k + 1) % 4;
+    const std::pair<int, int> side = k == 3 ? std::pair{3, -1} : std::pair{k, 1};
+    pc.patches.push_back({{k, n, 4}, {side, {4 + n, 1}, {4 + k, -1}}, {k}, 0.25, 0.8});
+  }
+  pc.buildIncidences();
+  return pc;
+}
+
+TEST(PatchSelection, AreaRewardMakesSplittingAPatchUnprofitable) {
+  const PatchCollection pc = splitSquare();
+  SelectionProgramOptions o;
+  o.lambdaV = 0;
+  o.reward = PatchReward::Score;  // the paper's: four triangles earn 3.2 against 0.9
+  EXPECT_EQ(solveSelection(buildSelectionProgram(pc, o), pc).selected, (std::vector<int>{1, 2, 3, 4}));
+  o.reward = PatchReward::ScoreTimesArea;  // regular area: 0.8 (1 + 4γ)/(1 + γ) against 0.9
+  const SelectionProgram sp = buildSelectionProgram(pc, o);
+  EXPECT_EQ(solveSelection(sp, pc).selected, (std::vector<int>{0}));
+  // The median candidate area is 0.25, so the triangles earn their score (1 + γ)/(1 + γ).
+  EXPECT_NEAR(sp.patchReward[1], 0.8, 1e-12);
+  EXPECT_NEAR(sp.patchReward[0], 0.9 * (4 + o.countWeight) / (1 + o.countWeight), 1e-12);
+}
+
+TEST(PatchSelection, CountWeightPrefersTheFinerOfTwoEqualLattices) {
+  // Two unit squares side by side (cells 0, 1) or the 2 × 1 rectangle around both, all right
+  // angled (score 1): equal regular area, so only γ decides.
+  PatchCollection pc;
+  pc.vertices = {{0, true}, {1, true}, {2, true}, {3, true}, {4, true}, {5, true}};  // 0 1 2 / 3 4 5
+  pc.curves = {{0, 1, true}, {1, 2, true}, {2, 5, true}, {4, 5, true}, {3, 4, true},
+               {0, 3, true}, {1, 4},       {0, 2, true}, {3, 5, true}};
+  pc.numCells = 2;
+  pc.patches.push_back({{0, 1, 4, 3}, {{0, 1}, {6, 1}, {4, -1}, {5, -1}}, {0}, 1.0, 1.0});
+  pc.patches.push_back({{1, 2, 5, 4}, {{1, 1}, {2, 1}, {3, -1}, {6, -1}}, {1}, 1.0, 1.0});
+  pc.patches.push_back({{0, 2, 5, 3}, {{7, 1}, {2, 1}, {8, -1}, {5, -1}}, {0, 1}, 2.0, 1.0});
+  pc.buildIncidences();
+  SelectionProgramOptions o;
+  o.lambdaV = 0;
+  EXPECT_EQ(solveSelection(buildSelectionProgram(pc, o), pc).selected, (std::vector<int>{0, 1}));
+  o.countWeight = -0.1;
+  EXPECT_THROW((void)buildSelectionProgram(pc, o), InvalidInputError);
+}
+
 }  // namespace
 }  // namespace nrg

@@ -25,8 +25,9 @@ SelectionProgram buildSelectionProgram(const PatchCollection& pc, const Selectio
     throw InvalidInputError("the patch collection's incidences are not built (call buildIncidences())");
   }
   if (!(o.lambdaV >= 0) || !(o.lambdaC >= 0) || !(o.eta > 0) ||
-      !(o.uniquenessFraction > 0 && o.uniquenessFraction <= 1)) {
-    throw InvalidInputError("selection program: need λ_v ≥ 0, λ_c ≥ 0, η > 0 and a uniqueness fraction in (0, 1]");
+      !(o.uniquenessFraction > 0 && o.uniquenessFraction <= 1) || !(o.countWeight >= 0)) {
+    throw InvalidInputError(
+        "selection program: need λ_v ≥ 0, λ_c ≥ 0, η > 0, γ ≥ 0 and a uniqueness fraction in (0, 1]");
   }
   SelectionProgram sp;
   sp.mode = o.mode;
@@ -35,11 +36,26 @@ SelectionProgram buildSelectionProgram(const PatchCollection& pc, const Selectio
   const auto np = static_cast<int>(pc.patches.size()), nv = static_cast<int>(pc.vertices.size()),
              nc = static_cast<int>(pc.curves.size());
 
-  // z_P: cost −w_P.
+  // z_P: cost −w_P, or −w_P (area_P / Ā + γ) / (1 + γ).
+  double areaScale = 0;
+  if (o.reward == PatchReward::ScoreTimesArea) {
+    std::vector<double> areas;
+    for (const auto& p : pc.patches) {
+      if (p.area > 0) areas.push_back(p.area);
+    }
+    if (!areas.empty()) {
+      std::nth_element(areas.begin(), areas.begin() + static_cast<std::ptrdiff_t>(areas.size() / 2), areas.end());
+      areaScale = 1.0 / areas[areas.size() / 2];
+    }
+  }
   sp.patchColumn.resize(static_cast<std::size_t>(np));
+  sp.patchReward.resize(static_cast<std::size_t>(np));
   for (int p = 0; p < np; ++p) {
-    sp.patchColumn[static_cast<std::size_t>(p)] =
-        ip.addColumn(0, 1, -pc.patches[static_cast<std::size_t>(p)].score, true, tag("z", p));
+    const auto& patch = pc.patches[static_cast<std::size_t>(p)];
+    const double reward =
+        areaScale > 0 ? patch.score * (patch.area * areaScale + o.countWeight) / (1 + o.countWeight) : patch.score;
+    sp.patchReward[static_cast<std::size_t>(p)] = reward;
+    sp.patchColumn[static_cast<std::size_t>(p)] = ip.addColumn(0, 1, -reward, true, tag("z", p));
   }
 
   // Curve weights: w_c = min(max_L w_P, max_R w_P) (partial), used for interior curves only.

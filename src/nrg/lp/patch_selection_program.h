@@ -25,7 +25,21 @@ enum class UniquenessCells {
   SampleAndOverlaps,
 };
 
-/// Options of buildSelectionProgram(). Defaults are the paper's, except `uniqueness`.
+/// The reward of selecting a patch, the −cost of its z_P.
+enum class PatchReward {
+  /// The paper's w_P. Then k small patches earn k times one large one, so a distractor inside a
+  /// true patch (splitting it) pays.
+  Score,
+  /// w_P · (area_P / Ā + γ) / (1 + γ), with Ā the median candidate area and γ = `countWeight`:
+  /// mostly the regular area covered, so that distractors splitting a patch gain nothing; the
+  /// small count term γ breaks the tie between a lattice and its coarser super-lattice (a 2×1
+  /// quad of right angles) in favour of the finer one. A patch of median area earns w_P, so the
+  /// vertex and curve terms keep their scale. Falls back to Score when no candidate has a
+  /// positive area.
+  ScoreTimesArea,
+};
+
+/// Options of buildSelectionProgram(). Defaults are the paper's, except `uniqueness` and `reward`.
 struct SelectionProgramOptions {
   SelectionMode mode = SelectionMode::Partial;
   double lambdaV = 1.0;  ///< λ_v, weight of the vertex regularity term (0 turns the term and x_v off)
@@ -37,6 +51,10 @@ struct SelectionProgramOptions {
   int sampleOffset = 0;  ///< offset of the stride sample (a seed, for reproducible variation)
   /// Cells with uniqueness rows in partial mode (complete mode always uses f_0 per cell group).
   UniquenessCells uniqueness = UniquenessCells::SampleAndOverlaps;
+  PatchReward reward = PatchReward::ScoreTimesArea;  ///< the patch term of eq. 11 / eq. 14
+  /// γ of PatchReward::ScoreTimesArea (≥ 0). Splitting a patch into k parts of score w' pays
+  /// only when w' (1 + kγ) > w (1 + γ).
+  double countWeight = 0.05;
 };
 
 /// A built program and the meaning of its columns.
@@ -44,6 +62,7 @@ struct SelectionProgram {
   IntegerProgram program;
   SelectionMode mode = SelectionMode::Partial;
   std::vector<int> patchColumn;      ///< z_P column of each patch
+  std::vector<double> patchReward;   ///< −cost of each z_P (w_P, or w_P · area_P / median area)
   std::vector<int> vertexColumn;     ///< x_v column of each vertex, or -1 (vertex term off or unused vertex)
   std::vector<double> vertexWeight;  ///< resolved w_v
   std::vector<double> curveWeight;   ///< resolved w_c (partial) or 1 (complete, interior curves)

@@ -21,6 +21,7 @@ target_compile_definitions(nrg_mesh PUBLIC NRG_VERSION="${PROJECT_VERSION}")
 nrg_set_warnings(nrg_mesh)
 
 add_library(nrg STATIC
+  nrg/edit/laplacian_editing.cpp
   nrg/eval/detection_score.cpp
   nrg/eval/plot_canvas.cpp
   nrg/eval/synthetic_study.cpp

@@ -71,14 +71,19 @@ LaplacianEditResult computeLaplacianEdit(const Mesh& mesh, const LaplacianEditOp
 
   const Eigen::SparseMatrix<double> L = cotanLaplacian(mesh, o.laplacian);
   const Positions& V = mesh.V();
-  Eigen::MatrixXd rhs = own ? Eigen::MatrixXd(Eigen::MatrixXd::Zero(nf, 3)) : o.targetCoordinates;
+  // δ' at the free vertices (the mesh's own when none is given); rhs = δ' − L_FB x_B.
+  Eigen::MatrixXd target = o.targetCoordinates;
+  if (own) {
+    const Eigen::MatrixXd delta = L * V;
+    target.resize(nf, 3);
+    for (int i = 0; i < nf; ++i) target.row(i) = delta.row(o.freeVertices[static_cast<std::size_t>(i)]);
+  }
+  Eigen::MatrixXd rhs = target;
   std::vector<Eigen::Triplet<double>> trip;
   for (int i = 0; i < nf; ++i) {
-    const int v = o.freeVertices[static_cast<std::size_t>(i)];
     // L is symmetric: column v holds row v.
-    for (Eigen::SparseMatrix<double>::InnerIterator it(L, v); it; ++it) {
+    for (Eigen::SparseMatrix<double>::InnerIterator it(L, o.freeVertices[static_cast<std::size_t>(i)]); it; ++it) {
       const auto w = static_cast<int>(it.row());
-      if (own) rhs.row(i) += it.value() * V.row(w);
       const int j = slot[static_cast<std::size_t>(w)];
       if (j >= 0) {
         trip.emplace_back(i, j, it.value());
@@ -101,11 +106,9 @@ LaplacianEditResult computeLaplacianEdit(const Mesh& mesh, const LaplacianEditOp
   for (int i = 0; i < nf; ++i) r.V.row(o.freeVertices[static_cast<std::size_t>(i)]) = x.row(i);
   r.freeCount = nf;
   const Eigen::MatrixXd achieved = L * r.V;
-  const Eigen::MatrixXd original = own ? Eigen::MatrixXd(L * V) : Eigen::MatrixXd();
   for (int i = 0; i < nf; ++i) {
-    const int v = o.freeVertices[static_cast<std::size_t>(i)];
-    const Eigen::RowVector3d want = own ? original.row(v) : o.targetCoordinates.row(i);
-    r.residual = std::max(r.residual, (achieved.row(v) - want).norm());
+    r.residual =
+        std::max(r.residual, (achieved.row(o.freeVertices[static_cast<std::size_t>(i)]) - target.row(i)).norm());
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;

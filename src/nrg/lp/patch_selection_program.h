@@ -62,7 +62,7 @@ struct SelectionProgram {
   IntegerProgram program;
   SelectionMode mode = SelectionMode::Partial;
   std::vector<int> patchColumn;      ///< z_P column of each patch
-  std::vector<double> patchReward;   ///< −cost of each z_P (w_P, or w_P · area_P / median area)
+  std::vector<double> patchReward;   ///< −cost of each z_P (see PatchReward)
   std::vector<int> vertexColumn;     ///< x_v column of each vertex, or -1 (vertex term off or unused vertex)
   std::vector<double> vertexWeight;  ///< resolved w_v
   std::vector<double> curveWeight;   ///< resolved w_c (partial) or 1 (complete, interior curves)

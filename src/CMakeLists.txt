@@ -4,6 +4,7 @@
 # fuzz targets need, so that the fuzz tree builds only this.
 add_library(nrg_mesh STATIC
   nrg/core/atomic_file.cpp
+  nrg/mesh/closest_point.cpp
   nrg/mesh/geometry.cpp
   nrg/mesh/mesh.cpp
   nrg/mesh/mesh_file_check.cpp
@@ -22,6 +23,8 @@ nrg_set_warnings(nrg_mesh)
 
 add_library(nrg STATIC
   nrg/edit/laplacian_editing.cpp
+  nrg/edit/texel_correspondence.cpp
+  nrg/edit/texel_replacement.cpp
   nrg/eval/detection_score.cpp
   nrg/eval/plot_canvas.cpp
   nrg/eval/synthetic_study.cpp

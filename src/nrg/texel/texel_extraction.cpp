@@ -4,13 +4,12 @@
 #include "nrg/texel/texel_extraction.h"
 
 #include "nrg/core/errors.h"
+#include "nrg/core/parallel_for.h"
 #include "nrg/mesh/geometry.h"
 #include "nrg/mesh/point_kd_tree.h"
 #include "nrg/texel/geodesic_voronoi.h"
 #include "nrg/texel/transform_sync.h"
 
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
@@ -69,15 +68,6 @@ Positions soupNormals(const Positions& V, const Faces& F) {
 }
 
 // Runs body(i) for i in [0, n) on the requested number of threads.
-void parallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& body) {
-  auto run = [&] { tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) { body(i); }); };
-  if (threads > 0) {
-    tbb::task_arena arena(threads);
-    arena.execute(run);
-  } else {
-    run();
-  }
-}
 
 // The reference texel's submesh with compact vertex ids; `local` maps mesh vertex → base vertex.
 void submesh(const Mesh& mesh, const std::vector<int>& faces, Positions& V, Faces& F, std::map<int, int>& local) {
@@ -355,7 +345,7 @@ TexelResult extractConnected(const Mesh& mesh, const std::vector<int>& centresIn
     // Alignment targets: the surface around each centre, past its region, so that a texel moved
     // onto it finds its closest points on the surface rather than being pulled into the region.
     std::vector<PointSet> around(static_cast<std::size_t>(n));
-    parallelFor(static_cast<std::size_t>(n), o.threads, [&](std::size_t i) {
+    detail::parallelFor(static_cast<std::size_t>(n), o.threads, [&](std::size_t i) {
       const Eigen::Vector3d c = mesh.position(centres[i]);
       const double q[3] = {c.x(), c.y(), c.z()};
       std::vector<std::pair<std::size_t, double>> found;
@@ -402,7 +392,7 @@ TexelResult extractConnected(const Mesh& mesh, const std::vector<int>& centresIn
       };
       std::vector<RelativeSimilarity> pairs(neighbours.size());
       std::vector<char> pairScaled(neighbours.size(), 0), pairFailed(neighbours.size(), 1);
-      parallelFor(neighbours.size(), o.threads, [&](std::size_t k) {
+      detail::parallelFor(neighbours.size(), o.threads, [&](std::size_t k) {
         const auto [a, b] = neighbours[k];
         const PointSet& A = regions[static_cast<std::size_t>(a)];
         const PointSet& B = around[static_cast<std::size_t>(b)];
@@ -537,7 +527,7 @@ TexelResult extractConnected(const Mesh& mesh, const std::vector<int>& centresIn
     std::vector<Similarity> Tnew(static_cast<std::size_t>(n));
     std::vector<double> resNew(static_cast<std::size_t>(n));
     std::vector<char> scaledNew(static_cast<std::size_t>(n), 1), alignedNew(static_cast<std::size_t>(n), 1);
-    parallelFor(static_cast<std::size_t>(n), o.threads, [&](std::size_t i) {
+    detail::parallelFor(static_cast<std::size_t>(n), o.threads, [&](std::size_t i) {
       const PointSet& R = around[i];
       SimilarityIcpOptions io = o.icp;
       bool scaled = true;

@@ -22,9 +22,11 @@ target_compile_definitions(nrg_mesh PUBLIC NRG_VERSION="${PROJECT_VERSION}")
 nrg_set_warnings(nrg_mesh)
 
 add_library(nrg STATIC
+  nrg/edit/disc_parameterization.cpp
   nrg/edit/laplacian_editing.cpp
   nrg/edit/texel_correspondence.cpp
   nrg/edit/texel_replacement.cpp
+  nrg/edit/texel_swap.cpp
   nrg/eval/detection_score.cpp
   nrg/eval/plot_canvas.cpp
   nrg/eval/synthetic_study.cpp
@@ -72,3 +74,5 @@ if(NRG_PYTHON_ENABLED)
   # The static library also goes into the Python module, a shared object.
   set_target_properties(nrg nrg_mesh PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endif()
+# CGAL's parameterization solves with Eigen.
+set_source_files_properties(nrg/edit/disc_parameterization.cpp PROPERTIES COMPILE_DEFINITIONS CGAL_EIGEN3_ENABLED)

@@ -5,6 +5,7 @@ add_executable(nrg_cli
   nrg/cmd_info.cpp
   nrg/cmd_candidates.cpp
   nrg/cmd_detect.cpp
+  nrg/cmd_edit.cpp
   nrg/cmd_eval.cpp
   nrg/cmd_samples.cpp
   nrg/cmd_synth.cpp

@@ -23,6 +23,7 @@ nrg_set_warnings(nrg_mesh)
 
 add_library(nrg STATIC
   nrg/edit/disc_parameterization.cpp
+  nrg/edit/edit_check.cpp
   nrg/edit/laplacian_editing.cpp
   nrg/edit/texel_correspondence.cpp
   nrg/edit/texel_replacement.cpp
@@ -30,6 +31,7 @@ add_library(nrg STATIC
   nrg/eval/detection_score.cpp
   nrg/eval/plot_canvas.cpp
   nrg/eval/synthetic_study.cpp
+  nrg/mesh/self_intersection.cpp
   nrg/geodesic/boundary_curve.cpp
   nrg/geodesic/exact_geodesic.cpp
   nrg/geodesic/geodesic_batch.cpp

@@ -24,6 +24,9 @@ void registerGeodesic(CLI::App& app, const GlobalOptions& global, Command* selec
 /// `nrg texels [MESH] --structure FILE [--out DIR] [--json]`.
 void registerTexels(CLI::App& app, const GlobalOptions& global, Command* selected);
 
+/// `nrg edit replace MESH --texels DIR --with NEW --out OUT` and `nrg edit swap A B ...`.
+void registerEdit(CLI::App& app, const GlobalOptions& global, Command* selected);
+
 /// `nrg synth --genus G --pattern tri|quad [--extra F] [--delta D] ... --out DIR`.
 void registerSynth(CLI::App& app, const GlobalOptions& global, Command* selected);
 

@@ -10,6 +10,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -232,6 +233,96 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   }
   const auto start = page.find('>', page.find("id=\"nrg-structure\"")) + 1;
   EXPECT_EQ(nlohmann::json::parse(page.substr(start, page.find("</script>", start) - start)), j);
+}
+
+// Detects a bump plane's lattice from its true samples and extracts its texels into DIR.
+LatticeSurface planeWithTexels(const test::TempDir& dir, const std::string& name, const BumpyPlaneOptions& po) {
+  const LatticeSurface s = makeBumpyPlane(po);
+  const std::string mesh = dir.file(name + ".obj"), samples = dir.file(name + ".txt"), out = dir.file(name);
+  writeMesh(mesh, s.mesh);
+  std::string ids;
+  for (const int v : s.bumpVertices) ids += std::to_string(v) + "\n";
+  writeTextFileAtomically(samples, ids);
+  EXPECT_EQ(run("detect " + mesh + " --samples " + samples + " --pattern quad --out " + out).code, 0);
+  EXPECT_EQ(run("texels " + mesh + " --structure " + out + "/structure.json --out " + out).code, 0);
+  return s;
+}
+
+TEST(Cli, EditReplaceAndSwap) {
+  test::TempDir dir;
+  BumpyPlaneOptions pa, pb;
+  pa.rows = 3, pa.columns = 4, pa.samplesPerBump = 10;
+  pb.rows = 3, pb.columns = 4, pb.samplesPerBump = 10, pb.spacing = 1.2, pb.bumpHeight = 0.144, pb.bumpWidth = 0.2;
+  const LatticeSurface a = planeWithTexels(dir, "a", pa), b = planeWithTexels(dir, "b", pb);
+  const std::string meshA = dir.file("a.obj"), texA = dir.file("a");
+  // An edit of base_texel.ply: the part above its boundary's height twice as tall.
+  const LoadedMesh base = loadMesh(texA + "/base_texel.ply");
+  double z0 = 0;
+  for (int v = 0; v < base.mesh.numVertices(); ++v) {
+    if (base.mesh.isBoundaryVertex(v)) z0 = std::max(z0, base.mesh.V()(v, 2));
+  }
+  Positions taller = base.mesh.V();
+  for (Eigen::Index v = 0; v < taller.rows(); ++v) taller(v, 2) += std::max(0.0, taller(v, 2) - z0);
+  writeMesh(dir.file("taller.obj"), taller, base.mesh.F());
+  const CliRun r = run("edit replace " + meshA + " --texels " + texA + " --with " + dir.file("taller.obj") +
+                       " --out " + dir.file("ea.ply") + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["edited_texels"].get<int>(), 12);
+  EXPECT_FALSE(j["resampled"].get<bool>());
+  EXPECT_EQ(j["self_intersections"]["output"].get<int>(), 0);
+  const LoadedMesh edited = loadMesh(dir.file("ea.ply"));
+  ASSERT_EQ(edited.mesh.numVertices(), a.mesh.numVertices());
+  EXPECT_EQ(edited.mesh.F(), a.mesh.F());
+  for (const int top : a.bumpVertices) EXPECT_NEAR(edited.mesh.V()(top, 2), 0.5 - z0, 0.01) << top;
+  // The plane's margin, outside every texel's interior, does not move.
+  for (int v = 0; v < a.mesh.numVertices(); ++v) {
+    if (a.mesh.isBoundaryVertex(v)) {
+      EXPECT_EQ(edited.mesh.V().row(v), a.mesh.V().row(v)) << v;
+    }
+  }
+  // Text summary; the identity edit moves nothing.
+  const CliRun same = run("edit replace " + meshA + " --texels " + texA + " --with " + texA + "/base_texel.ply --out " +
+                          dir.file("same.obj"));
+  ASSERT_EQ(same.code, 0) << same.err;
+  EXPECT_NE(same.out.find("12 of 12 texels"), std::string::npos) << same.out;
+  EXPECT_LT((loadMesh(dir.file("same.obj")).mesh.V() - a.mesh.V()).cwiseAbs().maxCoeff(), 1e-9);
+  // An element whose cap spreads over its neighbours' makes the surface intersect itself: refused,
+  // and nothing is written.
+  Positions folded = base.mesh.V();
+  const double zt = folded.col(2).maxCoeff();
+  Eigen::Index topV = 0;
+  folded.col(2).maxCoeff(&topV);
+  const Eigen::RowVector3d c = folded.row(topV);
+  for (Eigen::Index v = 0; v < folded.rows(); ++v) {
+    if (folded(v, 2) > 0.5 * zt) {
+      folded.row(v).head<2>() = c.head<2>() + 8 * (folded.row(v).head<2>() - c.head<2>());
+      folded(v, 2) += 0.3;
+    }
+  }
+  writeMesh(dir.file("folded.obj"), folded, base.mesh.F());
+  const CliRun fold = run("edit replace " + meshA + " --texels " + texA + " --with " + dir.file("folded.obj") +
+                          " --out " + dir.file("fold.ply"));
+  EXPECT_EQ(fold.code, 2) << fold.out;
+  EXPECT_NE(fold.err.find("intersect itself"), std::string::npos) << fold.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("fold.ply")));
+  // Texels of another mesh are refused.
+  writeMesh(dir.file("other.obj"), makeBumpyPlane().mesh);
+  const CliRun wrong = run("edit replace " + dir.file("other.obj") + " --texels " + texA + " --with " +
+                           dir.file("taller.obj") + " --out " + dir.file("x.ply"));
+  EXPECT_EQ(wrong.code, 2);
+  EXPECT_NE(wrong.err.find("was made on a mesh of"), std::string::npos) << wrong.err;
+  // Swap: A gets B's wide low bump (0.12 of B's spacing, less B's border height, ~0.005), B gets
+  // A's at 1.2 times the size, on its border.
+  const CliRun sw = run("edit swap " + meshA + " " + dir.file("b.obj") + " --texels-a " + texA + " --texels-b " +
+                        dir.file("b") + " --out-a " + dir.file("sa.ply") + " --out-b " + dir.file("sb.ply") + " --json");
+  ASSERT_EQ(sw.code, 0) << sw.err;
+  const LoadedMesh sa = loadMesh(dir.file("sa.ply")), sb = loadMesh(dir.file("sb.ply"));
+  for (const int top : a.bumpVertices) EXPECT_NEAR(sa.mesh.V()(top, 2), 0.116, 0.005) << top;
+  for (const int top : b.bumpVertices) EXPECT_NEAR(sb.mesh.V()(top, 2), 0.303, 0.006) << top;
+  const auto js = nlohmann::json::parse(sw.out);
+  EXPECT_EQ(js["a"]["edited_texels"].get<int>(), 12);
+  EXPECT_EQ(js["b"]["self_intersections"]["output"].get<int>(), 0);
 }
 
 TEST(Cli, TexelsOfADetectedLattice) {

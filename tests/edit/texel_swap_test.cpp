@@ -3,6 +3,7 @@
 #include "nrg/edit/texel_swap.h"
 #include "nrg/core/errors.h"
 #include "nrg/mesh/procedural_shapes.h"
+#include "nrg/mesh/self_intersection.h"
 
 #include <gtest/gtest.h>
 
@@ -59,7 +60,7 @@ struct Plane {
 
 Plane plane(int rows, int cols, double spacing, double height, double width) {
   Plane p;
-  p.options.rows = rows, p.options.columns = cols, p.options.samplesPerBump = 12;
+  p.options.rows = rows, p.options.columns = cols, p.options.samplesPerBump = 10;
   p.options.spacing = spacing, p.options.bumpHeight = height, p.options.bumpWidth = width;
   p.s = makeBumpyPlane(p.options);
   p.texels = extractTexels(p.s.mesh, p.s.bumpVertices, gridNeighbours(rows, cols));
@@ -114,6 +115,8 @@ TEST(TexelSwap, EachLatticeGetsTheOthersBumpAtItsOwnScale) {
   const auto [aErr, aTops] = profileError(a, r.a.V, r.a, aGetsB, 0.3);
   const auto [bErr, bTops] = profileError(b, r.b.V, r.b, bGetsA, 0.3);
   std::printf("swap: A profile error %.4f (tops %.4f), B %.4f (tops %.4f)\n", aErr, aTops, bErr, bTops);
+  EXPECT_EQ(countSelfIntersections(r.a.V, a.s.mesh.F()), 0);
+  EXPECT_EQ(countSelfIntersections(r.b.V, b.s.mesh.F()), 0);
   EXPECT_LT(aTops, 0.003);
   EXPECT_LT(bTops, 0.008);
   EXPECT_LT(aErr, 0.005);

@@ -85,6 +85,89 @@ void submesh(const Mesh& mesh, const std::vector<int>& faces, Positions& V, Face
   }
 }
 
+// Drops faces of `keep` (ids into F, a subset of a manifold mesh's faces) until the set is a
+// manifold with one edge-connected part: at a vertex where several fans of kept faces meet, only
+// the largest fan stays (repeated, as a removal can pinch another vertex); then only the largest
+// part stays.
+void keepManifoldPart(const Faces& F, std::vector<Eigen::Index>& keep) {
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::map<int, std::vector<std::size_t>> around;  // vertex → positions in keep
+    for (std::size_t i = 0; i < keep.size(); ++i) {
+      for (int k = 0; k < 3; ++k) around[F(keep[i], k)].push_back(i);
+    }
+    std::vector<char> drop(keep.size(), 0);
+    for (const auto& [v, faces] : around) {
+      // Fans: faces joined through an edge (v, w), by union-find on positions in `faces`.
+      std::vector<std::size_t> parent(faces.size());
+      std::iota(parent.begin(), parent.end(), std::size_t{0});
+      auto find = [&](std::size_t x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+      };
+      std::map<int, std::size_t> firstWith;  // other vertex w → a face with edge (v, w)
+      for (std::size_t j = 0; j < faces.size(); ++j) {
+        for (int k = 0; k < 3; ++k) {
+          const int w = F(keep[faces[j]], k);
+          if (w == v) continue;
+          const auto [it, fresh] = firstWith.emplace(w, j);
+          if (!fresh) parent[find(j)] = find(it->second);
+        }
+      }
+      std::map<std::size_t, int> size;
+      for (std::size_t j = 0; j < faces.size(); ++j) ++size[find(j)];
+      if (size.size() < 2) continue;
+      std::size_t largest = size.begin()->first;
+      for (const auto& [root, n] : size) {
+        if (n > size[largest]) largest = root;
+      }
+      for (std::size_t j = 0; j < faces.size(); ++j) {
+        if (find(j) != largest && !drop[faces[j]]) drop[faces[j]] = 1, changed = true;
+      }
+    }
+    std::vector<Eigen::Index> next;
+    for (std::size_t i = 0; i < keep.size(); ++i) {
+      if (!drop[i]) next.push_back(keep[i]);
+    }
+    keep = std::move(next);
+  }
+  // The largest edge-connected part.
+  std::map<std::pair<int, int>, std::vector<std::size_t>> byEdge;
+  for (std::size_t i = 0; i < keep.size(); ++i) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = F(keep[i], k), b = F(keep[i], (k + 1) % 3);
+      byEdge[{std::min(a, b), std::max(a, b)}].push_back(i);
+    }
+  }
+  std::vector<int> part(keep.size(), -1);
+  std::vector<std::size_t> partSize;
+  for (std::size_t s0 = 0; s0 < keep.size(); ++s0) {
+    if (part[s0] >= 0) continue;
+    const int id = static_cast<int>(partSize.size());
+    partSize.push_back(0);
+    std::vector<std::size_t> stack{s0};
+    part[s0] = id;
+    while (!stack.empty()) {
+      const std::size_t i = stack.back();
+      stack.pop_back();
+      ++partSize.back();
+      for (int k = 0; k < 3; ++k) {
+        const int a = F(keep[i], k), b = F(keep[i], (k + 1) % 3);
+        for (const std::size_t j : byEdge[{std::min(a, b), std::max(a, b)}]) {
+          if (part[j] < 0) part[j] = id, stack.push_back(j);
+        }
+      }
+    }
+  }
+  if (partSize.size() < 2) return;
+  const int best = static_cast<int>(std::max_element(partSize.begin(), partSize.end()) - partSize.begin());
+  std::vector<Eigen::Index> next;
+  for (std::size_t i = 0; i < keep.size(); ++i) {
+    if (part[i] == best) next.push_back(keep[i]);
+  }
+  keep = std::move(next);
+}
+
 // Trims the planar regions reached from the boundary (Sec. 4.1: "removing boundary planar
 // regions to retain only the characteristic geometry"). Keeps everything when the trim would
 // leave less than a tenth of the faces (a texel without characteristic relief).
@@ -146,6 +229,7 @@ void trimPlanarBoundary(Positions& V, Faces& F, double tolerance, std::vector<in
           flooded[static_cast<std::size_t>(F(f, 2))]))
       keepFaces.push_back(f);
   }
+  keepManifoldPart(F, keepFaces);
   if (keepFaces.size() * 10 < static_cast<std::size_t>(F.rows())) return;
   std::vector<int> newId(static_cast<std::size_t>(nv), -1);
   kept.clear();

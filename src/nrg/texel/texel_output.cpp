@@ -4,7 +4,10 @@
 #include "nrg/core/atomic_file.h"
 #include "nrg/core/errors.h"
 
+#include <algorithm>
 #include <cmath>
+#include <map>
+#include <vector>
 #include <filesystem>
 
 namespace nrg {
@@ -30,7 +33,8 @@ nlohmann::json texelsToJson(const TexelResult& r, const LoadedMesh& m, const nlo
   for (const auto& [a, b] : r.neighbours) neighbours.push_back({a, b});
   nlohmann::json timings = nlohmann::json::object();
   for (const auto& [stage, s] : r.timings) timings[stage] = s;
-  return {{"texels", std::move(texels)},
+  return {{"mesh", {{"vertices", m.inputVertexCount}, {"faces", m.mesh.numFaces()}}},
+          {"texels", std::move(texels)},
           {"reference", r.reference},
           {"skipped_location_points", r.skippedLocationPoints},
           {"neighbours", std::move(neighbours)},
@@ -71,6 +75,75 @@ void writeTexelFiles(const std::string& dir, const TexelResult& r, const LoadedM
   wo.faceLabelName = "texel";
   writeMesh((d / "texels.ply").string(), m.mesh, wo);
   writeMesh((d / "base_texel.ply").string(), r.baseV, r.baseF);
+}
+
+TexelResult readTexelFiles(const std::string& dir, const LoadedMesh& m) {
+  const std::filesystem::path d(dir);
+  const std::string jsonPath = (d / "texels.json").string(), basePath = (d / "base_texel.ply").string();
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(readFileBytes(jsonPath));
+  } catch (const nlohmann::json::exception& e) {
+    throw InvalidInputError(jsonPath + ": not a texels.json (" + e.what() + ")");
+  }
+  TexelResult r;
+  try {
+    if (j.contains("mesh")) {
+      const auto& size = j.at("mesh");
+      if (size.at("vertices").get<int>() != m.inputVertexCount || size.at("faces").get<int>() != m.mesh.numFaces()) {
+        throw InvalidInputError(jsonPath + " was made on a mesh of " + size.dump() + ", not on this one (" +
+                                std::to_string(m.inputVertexCount) + " vertices, " +
+                                std::to_string(m.mesh.numFaces()) + " faces)");
+      }
+    }
+    std::map<int, std::vector<int>> facesOf;  // input face → mesh faces
+    for (std::size_t f = 0; f < m.inputFace.size(); ++f) facesOf[m.inputFace[f]].push_back(static_cast<int>(f));
+    for (const auto& t : j.at("texels")) {
+      Texel x;
+      x.locationPoint = t.at("location_point").get<int>();
+      x.centre = meshVertexOf(m, t.at("centre").get<std::int64_t>(), "texel centre");
+      for (const auto& f : t.at("faces")) {
+        const auto it = facesOf.find(f.get<int>());
+        if (it == facesOf.end()) throw InvalidInputError(jsonPath + ": texel face " + f.dump() + " is not in the mesh");
+        x.faces.insert(x.faces.end(), it->second.begin(), it->second.end());
+      }
+      std::sort(x.faces.begin(), x.faces.end());
+      const auto& rows = t.at("transform");
+      Eigen::Matrix4d M;
+      for (int a = 0; a < 4; ++a) {
+        for (int b = 0; b < 4; ++b) M(a, b) = rows.at(static_cast<std::size_t>(a)).at(static_cast<std::size_t>(b)).get<double>();
+      }
+      x.transform.s = std::cbrt(M.topLeftCorner<3, 3>().determinant());
+      if (!(x.transform.s > 0) || !M.allFinite()) throw InvalidInputError(jsonPath + ": a texel transform is not a similarity");
+      x.transform.R = M.topLeftCorner<3, 3>() / x.transform.s;
+      x.transform.t = M.topRightCorner<3, 1>();
+      x.scaleEstimated = t.value("scale_estimated", true);
+      x.aligned = t.value("aligned", true);
+      const auto residual = t.find("icp_residual");  // null when the alignment failed (NaN)
+      x.icpResidual = residual != t.end() && residual->is_number() ? residual->get<double>() : std::nan("");
+      r.texels.push_back(std::move(x));
+    }
+    r.reference = j.at("reference").get<int>();
+    for (const auto& p : j.at("neighbours")) r.neighbours.emplace_back(p.at(0).get<int>(), p.at(1).get<int>());
+    r.spacing = j.at("spacing").get<double>();
+    r.skippedLocationPoints = j.value("skipped_location_points", 0);
+    r.syncResidual = j.value("sync_residual", 0.0);
+    r.outlierPairs = j.value("outlier_pairs", 0);
+    r.failedPairs = j.value("failed_pairs", 0);
+    r.rigidPairs = j.value("rigid_pairs", 0);
+    r.relief = j.value("relief", 0.0);
+    r.fittedTexels = j.value("fitted_texels", 0);
+    r.consistent = j.value("consistent", false);
+    r.iterations = j.value("iterations", 0);
+    r.converged = j.value("converged", false);
+  } catch (const nlohmann::json::exception& e) {
+    throw InvalidInputError(jsonPath + ": not a texels.json of nrg texels (" + e.what() + ")");
+  }
+  if (!(r.spacing > 0)) throw InvalidInputError(jsonPath + ": the spacing is not positive");
+  const LoadedMesh base = loadMesh(basePath);
+  r.baseV = base.mesh.V();
+  r.baseF = base.mesh.F();
+  return r;
 }
 
 }  // namespace nrg

@@ -25,6 +25,7 @@ add_library(nrg STATIC
   nrg/edit/disc_parameterization.cpp
   nrg/edit/edit_check.cpp
   nrg/edit/laplacian_editing.cpp
+  nrg/edit/row_removal.cpp
   nrg/edit/texel_correspondence.cpp
   nrg/edit/texel_replacement.cpp
   nrg/edit/texel_swap.cpp

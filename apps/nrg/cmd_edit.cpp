@@ -4,6 +4,7 @@
 
 #include "nrg/core/errors.h"
 #include "nrg/edit/edit_check.h"
+#include "nrg/edit/row_removal.h"
 #include "nrg/edit/texel_swap.h"
 #include "nrg/mesh/mesh_io.h"
 #include "nrg/texel/texel_output.h"
@@ -23,6 +24,12 @@ struct ReplaceSettings {
   std::string mesh, texels, with, out;
   bool json = false;
   TexelReplaceOptions options;
+};
+
+struct RemoveRowSettings {
+  std::string mesh, texels, out;
+  bool json = false;
+  RowRemovalOptions options;
 };
 
 struct SwapSettings {
@@ -119,6 +126,47 @@ int runSwap(const SwapSettings& s, const GlobalOptions& g) {
   return kOk;
 }
 
+int runRemoveRow(const RemoveRowSettings& s, const GlobalOptions& g) {
+  const Console console(g);
+  const LoadedMesh m = loadMesh(s.mesh);
+  const TexelResult t = readTexelFiles(s.texels, m);
+  const RowRemovalResult r = removeTexelRow(m.mesh, t, s.options);
+  const EditCheck c = checkEditedSurface(m.mesh, r.V, r.F, s.out);
+  if (!c.ok) throw InvalidInputError(c.message + " (nothing was written)");
+  writeMesh(s.out, r.V, r.F);
+  std::string row;
+  for (const int p : r.row) row += (row.empty() ? "" : " ") + std::to_string(p);
+  if (s.json) {
+    nlohmann::json j = {{"out", s.out},
+                        {"row", r.row},
+                        {"closure", r.closure},
+                        {"step", {{"angle", r.stepAngle}, {"length", r.stepLength}}},
+                        {"removed_faces", r.removedFaces},
+                        {"seam_faces", r.seamFaces},
+                        {"vertices", r.V.rows()},
+                        {"faces", r.F.rows()},
+                        {"self_intersections", {{"input", c.inputIntersections}, {"output", c.outputIntersections}}},
+                        {"seconds", r.seconds}};
+    std::cout << j.dump(2) << '\n';
+    return kOk;
+  }
+  char buf[768];
+  std::snprintf(buf, sizeof buf,
+                "removed:   the row of %zu texels through location points %s\n"
+                "closed:    %s (step %.4g, turning %.3g degrees); %d faces cut, %d seam faces\n"
+                "surface:   %lld vertices, %lld faces; valid; %lld self-intersecting face pairs (input %lld)\n"
+                "wrote:     %s\n",
+                r.row.size(), row.c_str(),
+                r.closure == "moved" ? "the shorter side moved by one lattice step"
+                                     : "the rest bent by fractions of one lattice step",
+                r.stepLength, r.stepAngle * 180 / 3.14159265358979323846, r.removedFaces, r.seamFaces,
+                static_cast<long long>(r.V.rows()), static_cast<long long>(r.F.rows()),
+                static_cast<long long>(c.outputIntersections), static_cast<long long>(c.inputIntersections),
+                s.out.c_str());
+  std::cout << buf;
+  return kOk;
+}
+
 void addCorrespondenceOptions(CLI::App* sub, TexelCorrespondenceOptions& o) {
   sub->add_option("--max-distance", o.maxDistance,
                   "Texel vertices farther than this from the registered base texel keep their place, relative to "
@@ -131,7 +179,7 @@ void addCorrespondenceOptions(CLI::App* sub, TexelCorrespondenceOptions& o) {
 }  // namespace
 
 void registerEdit(CLI::App& app, const GlobalOptions& global, Command* selected) {
-  CLI::App* edit = app.add_subcommand("edit", "Edit a structure's elements, keeping the structure (replace, swap)");
+  CLI::App* edit = app.add_subcommand("edit", "Edit a structure's elements, keeping the structure (replace, swap, remove-row)");
   edit->require_subcommand(1);
 
   auto r = std::make_shared<ReplaceSettings>();
@@ -147,6 +195,19 @@ void registerEdit(CLI::App& app, const GlobalOptions& global, Command* selected)
   rep->add_flag("--json", r->json, "Print the summary as JSON instead of text");
   addCorrespondenceOptions(rep, r->options.correspondence);
   rep->callback([r, &global, selected] { *selected = [r, &global] { return runReplace(*r, global); }; });
+
+  auto d = std::make_shared<RemoveRowSettings>();
+  CLI::App* rr = edit->add_subcommand(
+      "remove-row", "Cut out one closed row of texels (around a cylinder or a torus's tube) and close the gap");
+  rr->add_option("MESH", d->mesh, "The mesh the texels were extracted from")->required();
+  rr->add_option("--texels", d->texels, "The folder nrg texels wrote (texels.json)")->required();
+  rr->add_option("--through", d->options.throughPoint, "A location point of the row (texels.json: location_point)")
+      ->required();
+  rr->add_option("--towards", d->options.towardsPoint, "Its neighbour along the row (the row's direction)")
+      ->required();
+  rr->add_option("--out", d->out, "The shortened surface (OBJ, PLY or OFF)")->required();
+  rr->add_flag("--json", d->json, "Print the summary as JSON instead of text");
+  rr->callback([d, &global, selected] { *selected = [d, &global] { return runRemoveRow(*d, global); }; });
 
   auto w = std::make_shared<SwapSettings>();
   CLI::App* swap =

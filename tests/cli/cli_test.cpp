@@ -325,6 +325,47 @@ TEST(Cli, EditReplaceAndSwap) {
   EXPECT_EQ(js["b"]["self_intersections"]["output"].get<int>(), 0);
 }
 
+TEST(Cli, EditRemoveRow) {
+  test::TempDir dir;
+  const LatticeSurface s = makeBumpyTorus();
+  const std::string mesh = dir.file("torus.obj"), samples = dir.file("s.txt"), out = dir.file("d");
+  writeMesh(mesh, s.mesh);
+  std::string ids;
+  for (const int v : s.bumpVertices) ids += std::to_string(v) + "\n";
+  writeTextFileAtomically(samples, ids);
+  ASSERT_EQ(run("detect " + mesh + " --samples " + samples + " --pattern quad --out " + out).code, 0);
+  ASSERT_EQ(run("texels " + mesh + " --structure " + out + "/structure.json --out " + out).code, 0);
+  const auto t = nlohmann::json::parse(readFileBytes(out + "/texels.json"));
+  // Of location point 0's four neighbours, two lie on its ring around the tube (removable) and
+  // two on its ring around the axis (refused: the rings beside it differ in radius).
+  int removed = 0, refused = 0;
+  for (const auto& p : t["neighbours"]) {
+    const int a = p[0].get<int>(), b = p[1].get<int>();
+    if (a != 0 && b != 0) continue;
+    const int q = a == 0 ? b : a;
+    const std::string result = dir.file("cut" + std::to_string(q) + ".ply");
+    const CliRun r = run("edit remove-row " + mesh + " --texels " + out + " --through 0 --towards " + std::to_string(q) +
+                         " --out " + result + " --json");
+    if (r.code == 0) {
+      ++removed;
+      const auto j = nlohmann::json::parse(r.out);
+      EXPECT_EQ(j["row"].size(), 6u);
+      EXPECT_EQ(j["closure"].get<std::string>(), "bent");
+      EXPECT_EQ(j["self_intersections"]["output"].get<int>(), 0);
+      const LoadedMesh cut = loadMesh(result);
+      EXPECT_LT(cut.mesh.numVertices(), s.mesh.numVertices());
+      EXPECT_EQ(cut.mesh.numVertices() - cut.mesh.numEdges() + cut.mesh.numFaces(), 0);  // a torus
+    } else {
+      ++refused;
+      EXPECT_EQ(r.code, 2);
+      EXPECT_NE(r.err.find("does not repeat"), std::string::npos) << r.err;
+      EXPECT_FALSE(std::filesystem::exists(result));
+    }
+  }
+  EXPECT_EQ(removed, 2);
+  EXPECT_EQ(refused, 2);
+}
+
 TEST(Cli, TexelsOfADetectedLattice) {
   test::TempDir dir;
   BumpyPlaneOptions po;

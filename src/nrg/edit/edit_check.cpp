@@ -7,16 +7,20 @@
 namespace nrg {
 
 EditCheck checkEditedSurface(const Mesh& input, const Positions& V, const std::string& name) {
+  return checkEditedSurface(input, V, input.F(), name);
+}
+
+EditCheck checkEditedSurface(const Mesh& input, const Positions& V, const Faces& F, const std::string& name) {
   EditCheck c;
   PolygonSoup soup;
   soup.points.reserve(static_cast<std::size_t>(V.rows()));
   for (Eigen::Index v = 0; v < V.rows(); ++v) soup.points.push_back({V(v, 0), V(v, 1), V(v, 2)});
-  for (int f = 0; f < input.numFaces(); ++f) soup.polygons.push_back({input.F()(f, 0), input.F()(f, 1), input.F()(f, 2)});
+  for (Eigen::Index f = 0; f < F.rows(); ++f) soup.polygons.push_back({F(f, 0), F(f, 1), F(f, 2)});
   MeshBuildOptions o;
   o.orient = false;
   c.report = buildMesh(soup, name, o).report;
   c.inputIntersections = countSelfIntersections(input.V(), input.F());
-  c.outputIntersections = countSelfIntersections(V, input.F());
+  if (c.report.ok()) c.outputIntersections = countSelfIntersections(V, F);
   if (!c.report.ok()) {
     c.message = c.report.errorMessage();
   } else if (c.outputIntersections > c.inputIntersections) {

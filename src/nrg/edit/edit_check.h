@@ -25,4 +25,8 @@ struct EditCheck {
 /// (no re-orientation), and CGAL's self-intersection test on both.
 [[nodiscard]] EditCheck checkEditedSurface(const Mesh& input, const Positions& V, const std::string& name);
 
+/// The same for an edit that changes the connectivity: the edited surface is (V, F).
+[[nodiscard]] EditCheck checkEditedSurface(const Mesh& input, const Positions& V, const Faces& F,
+                                           const std::string& name);
+
 }  // namespace nrg

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace nrg::test {
 
@@ -33,6 +35,20 @@ class TempDir {
 inline void writeBytes(const std::string& path, const std::string& bytes) {
   std::ofstream out(path, std::ios::binary);
   out << bytes;
+}
+
+/// The edges of a rows × cols grid of points (point r · cols + c): each point to its right and
+/// upper neighbour, across the last column or row too when that direction wraps around.
+inline std::vector<std::pair<int, int>> gridNeighbours(int rows, int cols, bool wrapColumns = false,
+                                                       bool wrapRows = false) {
+  std::vector<std::pair<int, int>> out;
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      if (c + 1 < cols || wrapColumns) out.emplace_back(r * cols + c, r * cols + (c + 1) % cols);
+      if (r + 1 < rows || wrapRows) out.emplace_back(r * cols + c, ((r + 1) % rows) * cols + c);
+    }
+  }
+  return out;
 }
 
 /// The shared real-mesh folder (../shared/data), or empty when it is absent.

@@ -87,10 +87,12 @@ int runReplace(const ReplaceSettings& s, const GlobalOptions& g) {
   const TexelResult t = readTexelFiles(s.texels, m);
   const LoadedMesh fresh = loadMesh(s.with);
   // The same connectivity as base_texel.ply: new positions as they are; otherwise resampled.
-  const bool same = fresh.mesh.F().rows() == t.baseF.rows() && fresh.mesh.V().rows() == t.baseV.rows() &&
-                    fresh.mesh.F() == t.baseF;
-  if (!same) console.note(s.with + " has another connectivity than the base texel: resampling it along the base texel's normal");
-  const Positions newBase = same ? Positions(fresh.mesh.V()) : resampleBaseTexel(t.baseV, t.baseF, fresh.mesh.V(), fresh.mesh.F());
+  const bool same =
+      fresh.mesh.F().rows() == t.baseF.rows() && fresh.mesh.V().rows() == t.baseV.rows() && fresh.mesh.F() == t.baseF;
+  if (!same)
+    console.note(s.with + " has another connectivity than the base texel: resampling it along the base texel's normal");
+  const Positions newBase =
+      same ? Positions(fresh.mesh.V()) : resampleBaseTexel(t.baseV, t.baseF, fresh.mesh.V(), fresh.mesh.F());
   console.progress("replacing the base texel of " + std::to_string(t.texels.size()) + " texels ...");
   const TexelReplaceResult r = replaceBaseTexel(m.mesh, t, t.baseV, t.baseF, newBase, s.options);
   console.endProgress();
@@ -117,7 +119,8 @@ int runSwap(const SwapSettings& s, const GlobalOptions& g) {
   writeMesh(s.outA, r.a.V, a.mesh.F());
   writeMesh(s.outB, r.b.V, b.mesh.F());
   if (s.json) {
-    std::cout << nlohmann::json{{"a", summaryJson(r.a, ca, ta, s.outA)}, {"b", summaryJson(r.b, cb, tb, s.outB)}}.dump(2)
+    std::cout << nlohmann::json{{"a", summaryJson(r.a, ca, ta, s.outA)}, {"b", summaryJson(r.b, cb, tb, s.outB)}}.dump(
+                     2)
               << '\n';
   } else {
     std::cout << "A (" << s.a << ", with B's element):\n" << summaryText(r.a, ca, ta, s.outA);
@@ -179,7 +182,8 @@ void addCorrespondenceOptions(CLI::App* sub, TexelCorrespondenceOptions& o) {
 }  // namespace
 
 void registerEdit(CLI::App& app, const GlobalOptions& global, Command* selected) {
-  CLI::App* edit = app.add_subcommand("edit", "Edit a structure's elements, keeping the structure (replace, swap, remove-row)");
+  CLI::App* edit =
+      app.add_subcommand("edit", "Edit a structure's elements, keeping the structure (replace, swap, remove-row)");
   edit->require_subcommand(1);
 
   auto r = std::make_shared<ReplaceSettings>();
@@ -203,8 +207,7 @@ void registerEdit(CLI::App& app, const GlobalOptions& global, Command* selected)
   rr->add_option("--texels", d->texels, "The folder nrg texels wrote (texels.json)")->required();
   rr->add_option("--through", d->options.throughPoint, "A location point of the row (texels.json: location_point)")
       ->required();
-  rr->add_option("--towards", d->options.towardsPoint, "Its neighbour along the row (the row's direction)")
-      ->required();
+  rr->add_option("--towards", d->options.towardsPoint, "Its neighbour along the row (the row's direction)")->required();
   rr->add_option("--out", d->out, "The shortened surface (OBJ, PLY or OFF)")->required();
   rr->add_flag("--json", d->json, "Print the summary as JSON instead of text");
   rr->callback([d, &global, selected] { *selected = [d, &global] { return runRemoveRow(*d, global); }; });

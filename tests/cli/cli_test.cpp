@@ -235,9 +235,9 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   EXPECT_EQ(nlohmann::json::parse(page.substr(start, page.find("</script>", start) - start)), j);
 }
 
-// Detects a bump plane's lattice from its true samples and extracts its texels into DIR.
-LatticeSurface planeWithTexels(const test::TempDir& dir, const std::string& name, const BumpyPlaneOptions& po) {
-  const LatticeSurface s = makeBumpyPlane(po);
+// Writes a lattice surface to DIR/NAME.obj, detects its quad lattice from its true samples and
+// extracts its texels into DIR/NAME.
+LatticeSurface withTexels(const test::TempDir& dir, const std::string& name, const LatticeSurface& s) {
   const std::string mesh = dir.file(name + ".obj"), samples = dir.file(name + ".txt"), out = dir.file(name);
   writeMesh(mesh, s.mesh);
   std::string ids;
@@ -253,7 +253,7 @@ TEST(Cli, EditReplaceAndSwap) {
   BumpyPlaneOptions pa, pb;
   pa.rows = 3, pa.columns = 4, pa.samplesPerBump = 10;
   pb.rows = 3, pb.columns = 4, pb.samplesPerBump = 10, pb.spacing = 1.2, pb.bumpHeight = 0.144, pb.bumpWidth = 0.2;
-  const LatticeSurface a = planeWithTexels(dir, "a", pa), b = planeWithTexels(dir, "b", pb);
+  const LatticeSurface a = withTexels(dir, "a", makeBumpyPlane(pa)), b = withTexels(dir, "b", makeBumpyPlane(pb));
   const std::string meshA = dir.file("a.obj"), texA = dir.file("a");
   // An edit of base_texel.ply: the part above its boundary's height twice as tall.
   const LoadedMesh base = loadMesh(texA + "/base_texel.ply");
@@ -264,8 +264,8 @@ TEST(Cli, EditReplaceAndSwap) {
   Positions taller = base.mesh.V();
   for (Eigen::Index v = 0; v < taller.rows(); ++v) taller(v, 2) += std::max(0.0, taller(v, 2) - z0);
   writeMesh(dir.file("taller.obj"), taller, base.mesh.F());
-  const CliRun r = run("edit replace " + meshA + " --texels " + texA + " --with " + dir.file("taller.obj") +
-                       " --out " + dir.file("ea.ply") + " --json");
+  const CliRun r = run("edit replace " + meshA + " --texels " + texA + " --with " + dir.file("taller.obj") + " --out " +
+                       dir.file("ea.ply") + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["edited_texels"].get<int>(), 12);
@@ -314,8 +314,9 @@ TEST(Cli, EditReplaceAndSwap) {
   EXPECT_NE(wrong.err.find("was made on a mesh of"), std::string::npos) << wrong.err;
   // Swap: A gets B's wide low bump (0.12 of B's spacing, less B's border height, ~0.005), B gets
   // A's at 1.2 times the size, on its border.
-  const CliRun sw = run("edit swap " + meshA + " " + dir.file("b.obj") + " --texels-a " + texA + " --texels-b " +
-                        dir.file("b") + " --out-a " + dir.file("sa.ply") + " --out-b " + dir.file("sb.ply") + " --json");
+  const CliRun sw =
+      run("edit swap " + meshA + " " + dir.file("b.obj") + " --texels-a " + texA + " --texels-b " + dir.file("b") +
+          " --out-a " + dir.file("sa.ply") + " --out-b " + dir.file("sb.ply") + " --json");
   ASSERT_EQ(sw.code, 0) << sw.err;
   const LoadedMesh sa = loadMesh(dir.file("sa.ply")), sb = loadMesh(dir.file("sb.ply"));
   for (const int top : a.bumpVertices) EXPECT_NEAR(sa.mesh.V()(top, 2), 0.116, 0.005) << top;
@@ -327,14 +328,8 @@ TEST(Cli, EditReplaceAndSwap) {
 
 TEST(Cli, EditRemoveRow) {
   test::TempDir dir;
-  const LatticeSurface s = makeBumpyTorus();
-  const std::string mesh = dir.file("torus.obj"), samples = dir.file("s.txt"), out = dir.file("d");
-  writeMesh(mesh, s.mesh);
-  std::string ids;
-  for (const int v : s.bumpVertices) ids += std::to_string(v) + "\n";
-  writeTextFileAtomically(samples, ids);
-  ASSERT_EQ(run("detect " + mesh + " --samples " + samples + " --pattern quad --out " + out).code, 0);
-  ASSERT_EQ(run("texels " + mesh + " --structure " + out + "/structure.json --out " + out).code, 0);
+  const LatticeSurface s = withTexels(dir, "torus", makeBumpyTorus());
+  const std::string mesh = dir.file("torus.obj"), out = dir.file("torus");
   const auto t = nlohmann::json::parse(readFileBytes(out + "/texels.json"));
   // Of location point 0's four neighbours, two lie on its ring around the tube (removable) and
   // two on its ring around the axis (refused: the rings beside it differ in radius).
@@ -344,8 +339,8 @@ TEST(Cli, EditRemoveRow) {
     if (a != 0 && b != 0) continue;
     const int q = a == 0 ? b : a;
     const std::string result = dir.file("cut" + std::to_string(q) + ".ply");
-    const CliRun r = run("edit remove-row " + mesh + " --texels " + out + " --through 0 --towards " + std::to_string(q) +
-                         " --out " + result + " --json");
+    const CliRun r = run("edit remove-row " + mesh + " --texels " + out + " --through 0 --towards " +
+                         std::to_string(q) + " --out " + result + " --json");
     if (r.code == 0) {
       ++removed;
       const auto j = nlohmann::json::parse(r.out);

@@ -6,6 +6,8 @@
 #include "nrg/edit/edit_check.h"
 #include "nrg/mesh/procedural_shapes.h"
 
+#include "test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -56,12 +58,7 @@ BumpyCylinder bumpyCylinder(int around, int along) {
     }
     b.tops.push_back(best);
   }
-  for (int j = 0; j < along; ++j) {
-    for (int i = 0; i < around; ++i) {
-      b.neighbours.emplace_back(j * around + i, j * around + (i + 1) % around);
-      if (j + 1 < along) b.neighbours.emplace_back(j * around + i, (j + 1) * around + i);
-    }
-  }
+  b.neighbours = test::gridNeighbours(along, around, true);
   return b;
 }
 
@@ -92,8 +89,8 @@ TEST(RowRemoval, ARingAroundACylinderMovesTheShorterSideOneStep) {
       continue;
     }
     ASSERT_GE(w, 0) << k;
-    const Eigen::Vector3d want =
-        b.mesh.position(b.tops[static_cast<std::size_t>(k)]) + (k / 12 == 0 ? b.spacing : 0.0) * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d want = b.mesh.position(b.tops[static_cast<std::size_t>(k)]) +
+                                 (k / 12 == 0 ? b.spacing : 0.0) * Eigen::Vector3d::UnitZ();
     EXPECT_LT((r.V.row(w).transpose() - want).norm(), 1e-6) << k;
   }
   // One spacing shorter, with its two ends.
@@ -105,14 +102,7 @@ TEST(RowRemoval, ARingAroundACylinderMovesTheShorterSideOneStep) {
 
 TEST(RowRemoval, ARingAroundATorusTubeBendsTheRestToClose) {
   const LatticeSurface s = makeBumpyTorus();  // 12 around the axis × 6 around the tube
-  std::vector<std::pair<int, int>> nb;
-  for (int i = 0; i < s.rows; ++i) {
-    for (int j = 0; j < s.columns; ++j) {
-      nb.emplace_back(i * s.columns + j, i * s.columns + (j + 1) % s.columns);
-      nb.emplace_back(i * s.columns + j, ((i + 1) % s.rows) * s.columns + j);
-    }
-  }
-  const TexelResult t = extractTexels(s.mesh, s.bumpVertices, nb);
+  const TexelResult t = extractTexels(s.mesh, s.bumpVertices, test::gridNeighbours(s.rows, s.columns, true, true));
   RowRemovalOptions o;
   o.throughPoint = 0, o.towardsPoint = 1;  // ring i = 0, around the tube
   const RowRemovalResult r = removeTexelRow(s.mesh, t, o);
@@ -147,14 +137,7 @@ TEST(RowRemoval, ARingAroundATorusAxisIsRefused) {
   // Across a ring around the axis the rings on either side differ in radius: no one step repeats
   // the structure there, and closing the gap would squash the tube.
   const LatticeSurface s = makeBumpyTorus();
-  std::vector<std::pair<int, int>> nb;
-  for (int i = 0; i < s.rows; ++i) {
-    for (int j = 0; j < s.columns; ++j) {
-      nb.emplace_back(i * s.columns + j, i * s.columns + (j + 1) % s.columns);
-      nb.emplace_back(i * s.columns + j, ((i + 1) % s.rows) * s.columns + j);
-    }
-  }
-  const TexelResult t = extractTexels(s.mesh, s.bumpVertices, nb);
+  const TexelResult t = extractTexels(s.mesh, s.bumpVertices, test::gridNeighbours(s.rows, s.columns, true, true));
   RowRemovalOptions o;
   o.throughPoint = 0, o.towardsPoint = s.columns;  // j = 0, around the axis
   try {

@@ -6,6 +6,8 @@
 #include "nrg/mesh/closest_point.h"
 #include "nrg/mesh/procedural_shapes.h"
 
+#include "test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,16 +20,7 @@
 namespace nrg {
 namespace {
 
-std::vector<std::pair<int, int>> gridNeighbours(int rows, int cols) {
-  std::vector<std::pair<int, int>> out;
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < cols; ++c) {
-      if (c + 1 < cols) out.emplace_back(r * cols + c, r * cols + c + 1);
-      if (r + 1 < rows) out.emplace_back(r * cols + c, (r + 1) * cols + c);
-    }
-  }
-  return out;
-}
+using test::gridNeighbours;
 
 struct Lattice {
   LatticeSurface s;
@@ -94,8 +87,8 @@ TEST(ClosestPoints, MatchBruteForce) {
     const Eigen::Vector3d q(u(rng), u(rng), 0.4 * u(rng));
     double best = 1e300;
     for (int f = 0; f < m.numFaces(); ++f) {
-      const Eigen::Vector3d b = closestPointOnTriangle(q, m.position(m.F()(f, 0)), m.position(m.F()(f, 1)),
-                                                       m.position(m.F()(f, 2)));
+      const Eigen::Vector3d b =
+          closestPointOnTriangle(q, m.position(m.F()(f, 0)), m.position(m.F()(f, 1)), m.position(m.F()(f, 2)));
       EXPECT_NEAR(b.sum(), 1.0, 1e-12);
       EXPECT_GE(b.minCoeff(), -1e-12);
       const Eigen::Vector3d p =

@@ -5,6 +5,8 @@
 #include "nrg/mesh/procedural_shapes.h"
 #include "nrg/mesh/self_intersection.h"
 
+#include "test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,16 +18,7 @@
 namespace nrg {
 namespace {
 
-std::vector<std::pair<int, int>> gridNeighbours(int rows, int cols) {
-  std::vector<std::pair<int, int>> out;
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < cols; ++c) {
-      if (c + 1 < cols) out.emplace_back(r * cols + c, r * cols + c + 1);
-      if (r + 1 < rows) out.emplace_back(r * cols + c, (r + 1) * cols + c);
-    }
-  }
-  return out;
-}
+using test::gridNeighbours;
 
 TEST(DiscParameterization, MapsADiscOntoTheUnitDiscWithoutFoldsAndRefusesOtherTopologies) {
   const Mesh g = makeGrid(12, 9, 1.5, 1.0);

@@ -32,16 +32,7 @@ double distance(const Similarity& a, const Similarity& b) {
   return (a.matrix() - b.matrix()).topRows<3>().norm();
 }
 
-std::vector<std::pair<int, int>> gridNeighbours(int rows, int cols) {
-  std::vector<std::pair<int, int>> out;
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < cols; ++c) {
-      if (c + 1 < cols) out.emplace_back(r * cols + c, r * cols + c + 1);
-      if (r + 1 < rows) out.emplace_back(r * cols + c, (r + 1) * cols + c);
-    }
-  }
-  return out;
-}
+using test::gridNeighbours;
 
 TEST(Similarity, ComposeInvertAndMatrix) {
   std::mt19937 rng(3);

@@ -34,12 +34,12 @@ ParameterPositions parameterizeDisc(const Positions& V, const Faces& F) {
   const long euler = static_cast<long>(m.numVertices()) - m.numEdges() + m.numFaces();
   if (loops != 1 || euler != 1) {
     throw TopologyError("disc parameterization: the mesh has " + std::to_string(loops) +
-                        " boundary loops and Euler characteristic " + std::to_string(euler) +
-                        "; a disc has 1 and 1");
+                        " boundary loops and Euler characteristic " + std::to_string(euler) + "; a disc has 1 and 1");
   }
   SurfaceMesh sm;
   std::vector<VertexIndex> vid(static_cast<std::size_t>(V.rows()));
-  for (Eigen::Index v = 0; v < V.rows(); ++v) vid[static_cast<std::size_t>(v)] = sm.add_vertex({V(v, 0), V(v, 1), V(v, 2)});
+  for (Eigen::Index v = 0; v < V.rows(); ++v)
+    vid[static_cast<std::size_t>(v)] = sm.add_vertex({V(v, 0), V(v, 1), V(v, 2)});
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     sm.add_face(vid[static_cast<std::size_t>(F(f, 0))], vid[static_cast<std::size_t>(F(f, 1))],
                 vid[static_cast<std::size_t>(F(f, 2))]);

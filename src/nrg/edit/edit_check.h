@@ -12,9 +12,9 @@ namespace nrg {
 
 /// The outcome of checkEditedSurface().
 struct EditCheck {
-  ValidationReport report;                ///< buildMesh()'s findings on the edited surface
-  std::int64_t inputIntersections = 0;    ///< self-intersecting face pairs of the input
-  std::int64_t outputIntersections = 0;   ///< and of the edited surface
+  ValidationReport report;               ///< buildMesh()'s findings on the edited surface
+  std::int64_t inputIntersections = 0;   ///< self-intersecting face pairs of the input
+  std::int64_t outputIntersections = 0;  ///< and of the edited surface
   /// The report has no error, and the edit added no self-intersection (when the input had some,
   /// the output may have as many, no more).
   bool ok = false;

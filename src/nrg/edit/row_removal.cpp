@@ -99,37 +99,6 @@ RowRemovalResult removeTexelRow(const Mesh& mesh, const TexelResult& texels, con
   };
 
   // The row, straight through the lattice until it closes.
-  std::vector<int>& row = out.row;
-  row = {o.throughPoint, o.towardsPoint};
-  std::set<int> onRow(row.begin(), row.end());
-  for (;;) {
-    const int prev = row[row.size() - 2], cur = row.back();
-    int best = -1;
-    double bestCos = -2;
-    for (const int n : nbrs[cur]) {
-      if (n == prev) continue;
-      const double c = -dir(cur, prev).dot(dir(cur, n));
-      if (c > bestCos) bestCos = c, best = n;
-    }
-    if (best < 0 || bestCos < o.straightness) {
-      throw InvalidInputError("row removal: the row through " + std::to_string(o.throughPoint) + " towards " +
-                              std::to_string(o.towardsPoint) + " ends at location point " + std::to_string(cur) +
-                              " (no neighbour straight ahead); only rows that close around a tube (a cylinder or a "
-                              "torus) can be removed");
-    }
-    if (best == row.front()) break;
-    if (onRow.count(best)) {
-      throw InvalidInputError("row removal: the row through " + std::to_string(o.throughPoint) +
-                              " runs into itself at location point " + std::to_string(best));
-    }
-    row.push_back(best);
-    onRow.insert(best);
-  }
-  const auto m = row.size();
-  if (m < 3) throw InvalidInputError("row removal: the row has fewer than 3 location points");
-
-  // The neighbour on each side of every row point, the one most nearly square to the row, and
-  // the next one beyond it (straight on, away from the row), where there is one.
   auto straightOn = [&](int from, int at) {  // the neighbour of `at` most nearly opposite `from`
     int best = -1;
     double bestCos = -2;
@@ -140,6 +109,30 @@ RowRemovalResult removeTexelRow(const Mesh& mesh, const TexelResult& texels, con
     }
     return bestCos >= o.straightness ? best : -1;
   };
+  std::vector<int>& row = out.row;
+  row = {o.throughPoint, o.towardsPoint};
+  std::set<int> onRow(row.begin(), row.end());
+  for (;;) {
+    const int next = straightOn(row[row.size() - 2], row.back());
+    if (next < 0) {
+      throw InvalidInputError("row removal: the row through " + std::to_string(o.throughPoint) + " towards " +
+                              std::to_string(o.towardsPoint) + " ends at location point " + std::to_string(row.back()) +
+                              " (no neighbour straight ahead); only rows that close around a tube (a cylinder or a "
+                              "torus) can be removed");
+    }
+    if (next == row.front()) break;
+    if (onRow.count(next)) {
+      throw InvalidInputError("row removal: the row through " + std::to_string(o.throughPoint) +
+                              " runs into itself at location point " + std::to_string(next));
+    }
+    row.push_back(next);
+    onRow.insert(next);
+  }
+  const auto m = row.size();
+  if (m < 3) throw InvalidInputError("row removal: the row has fewer than 3 location points");
+
+  // The neighbour on each side of every row point, the one most nearly square to the row, and
+  // the next one beyond it (straight on, away from the row), where there is one.
   std::vector<Eigen::Vector3d> rowPos, sidePos[2], beyondPos[2];
   bool beyondAll[2] = {true, true};
   for (std::size_t k = 0; k < m; ++k) {
@@ -284,7 +277,8 @@ RowRemovalResult removeTexelRow(const Mesh& mesh, const TexelResult& texels, con
       }
     }
   }
-  const int c0 = comp[static_cast<std::size_t>(loops[0].front())], c1 = comp[static_cast<std::size_t>(loops[1].front())];
+  const int c0 = comp[static_cast<std::size_t>(loops[0].front())],
+            c1 = comp[static_cast<std::size_t>(loops[1].front())];
   // The transform of each vertex (identity where nothing moves).
   std::vector<Eigen::Matrix4d> motion(static_cast<std::size_t>(rest.numVertices()), Eigen::Matrix4d::Identity());
   int moved = 1;  // the side that moves onto the row
@@ -347,7 +341,8 @@ RowRemovalResult removeTexelRow(const Mesh& mesh, const TexelResult& texels, con
     c /= static_cast<double>(m);
     out.stepLength = (apply(step[moved], c) - c).norm();
   }
-  for (int v = 0; v < rest.numVertices(); ++v) V.row(v) = apply(motion[static_cast<std::size_t>(v)], V.row(v).transpose()).transpose();
+  for (int v = 0; v < rest.numVertices(); ++v)
+    V.row(v) = apply(motion[static_cast<std::size_t>(v)], V.row(v).transpose()).transpose();
 
   // The seam: a strip of triangles between the still loop a (forwards) and the moved loop b
   // (backwards), the shorter diagonal first.
@@ -362,8 +357,7 @@ RowRemovalResult removeTexelRow(const Mesh& mesh, const TexelResult& texels, con
   std::size_t i = 0, ia = 0, ib = 0;
   while (ia < na || ib < nb) {
     const int ai = a[i % na], an = a[(i + 1) % na], bj = b[j % nb], bp = b[(j + nb - 1) % nb];
-    const bool advanceA =
-        ib >= nb || (ia < na && (V.row(an) - V.row(bj)).norm() <= (V.row(ai) - V.row(bp)).norm());
+    const bool advanceA = ib >= nb || (ia < na && (V.row(an) - V.row(bj)).norm() <= (V.row(ai) - V.row(bp)).norm());
     if (advanceA) {
       seam.emplace_back(ai, an, bj);
       i = (i + 1) % na;

@@ -28,8 +28,8 @@ struct RowRemovalOptions {
 
 /// The shortened surface with its diagnostics.
 struct RowRemovalResult {
-  Positions V;  ///< the new surface's vertices
-  Faces F;      ///< and faces (the input's, less the cut, plus the seam)
+  Positions V;                    ///< the new surface's vertices
+  Faces F;                        ///< and faces (the input's, less the cut, plus the seam)
   std::vector<int> vertexOrigin;  ///< new vertex → input vertex
   std::vector<int> row;           ///< the removed row's location points, in order around it
   /// How the gap was closed: "moved" (the row separated the surface, as around a cylinder: the
@@ -49,9 +49,9 @@ struct RowRemovalResult {
 /// way back, at each point) until it closes; every texel of it needs neighbours on both sides.
 /// The step across the row is the similarity that best maps the neighbours on the moved side onto
 /// the row's points (Umeyama): a translation along a cylinder, a turn about a torus's axis for a
-/// ring around its tube, a scaling about a point of the axis for a ring around the axis. The cut (the row's texel regions and one ring of faces around
-/// them) leaves two border loops; after the closure they are joined by a strip of triangles and
-/// the seam's vertices are solved for their original mean-curvature normals (Laplacian editing).
+/// ring around its tube, a scaling about a point of the axis for a ring around the axis. The cut (the row's texel
+/// regions and one ring of faces around them) leaves two border loops; after the closure they are joined by a strip of
+/// triangles and the seam's vertices are solved for their original mean-curvature normals (Laplacian editing).
 /// Supported: rows that close around a tube across which the structure repeats by one similarity
 /// (rings around a cylinder, rings around a torus's tube). Throws InvalidInputError for bad points,
 /// a row that does not close, a row with a side without neighbours, a structure that does not

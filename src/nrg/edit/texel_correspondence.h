@@ -35,10 +35,10 @@ struct TexelCorrespondence {
   std::vector<int> baseFace;
   /// Per interior vertex: barycentric coordinates in baseFace (zero when there is none).
   std::vector<Eigen::Vector3d> barycentric;
-  Positions registeredBase;    ///< the base texel's vertices after registration, in mesh space
-  double rigidResidual = 0;    ///< RMS distance of T_i(base) from the surface (mesh units)
+  Positions registeredBase;       ///< the base texel's vertices after registration, in mesh space
+  double rigidResidual = 0;       ///< RMS distance of T_i(base) from the surface (mesh units)
   double registeredResidual = 0;  ///< the same after the non-rigid registration (mesh units)
-  int matched = 0;             ///< interior vertices with a correspondence
+  int matched = 0;                ///< interior vertices with a correspondence
 };
 
 /// The correspondences of every texel, in the order of TexelResult::texels.

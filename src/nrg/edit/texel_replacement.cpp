@@ -6,6 +6,7 @@
 #include "nrg/core/errors.h"
 #include "nrg/edit/laplacian_editing.h"
 #include "nrg/mesh/closest_point.h"
+#include "nrg/mesh/geometry.h"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
@@ -30,21 +31,6 @@ Mesh baseMesh(const Positions& V, const Faces& F, const std::string& what) {
   } catch (const Error& e) {
     throw InvalidInputError(what + " is not a valid triangle mesh: " + e.what());
   }
-}
-
-// Unit vertex normals of a triangle set (area-weighted face normals).
-Positions soupNormals(const Positions& V, const Faces& F) {
-  Positions N = Positions::Zero(V.rows(), 3);
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
-    const Eigen::Vector3d n = (b - a).cross(c - a);
-    for (int k = 0; k < 3; ++k) N.row(F(f, k)) += n.transpose();
-  }
-  for (Eigen::Index v = 0; v < N.rows(); ++v) {
-    const double len = N.row(v).norm();
-    if (len > 0) N.row(v) /= len;
-  }
-  return N;
 }
 
 // Ray (o + t d) against triangle (a, b, c): t, or NaN when it misses (Möller & Trumbore 1997).
@@ -102,7 +88,7 @@ TexelReplaceResult replaceBaseTexel(const Mesh& mesh, const TexelResult& texels,
                             " (give it the old one's connectivity, e.g. with resampleBaseTexel)");
   }
   if (!newBaseV.allFinite()) throw InvalidInputError("texel replacement: the new base texel has non-finite positions");
-  (void)baseMesh(oldBaseV, baseF, "the base texel");  // validates both
+  (void)baseMesh(oldBaseV, baseF, "the base texel");      // validates both
   (void)baseMesh(newBaseV, baseF, "the new base texel");  // validates it
   TexelReplaceResult out;
   out.correspondence = computeTexelCorrespondence(mesh, texels, oldBaseV, baseF, o.correspondence);
@@ -113,8 +99,8 @@ TexelReplaceResult replaceBaseTexel(const Mesh& mesh, const TexelResult& texels,
   // mapped by T_i and then turned by the least rotation that takes the base texel's normal there
   // (mapped by T_i) onto the vertex's own normal, so that a bent instance keeps its own shape.
   const Positions change = newBaseV - oldBaseV;
-  const Positions baseN = soupNormals(oldBaseV, baseF);
-  const Positions meshN = soupNormals(mesh.V(), mesh.F());
+  const Positions baseN = areaWeightedNormals(oldBaseV, baseF);
+  const Positions meshN = areaWeightedNormals(mesh.V(), mesh.F());
   Eigen::MatrixXd D = Eigen::MatrixXd::Zero(mesh.numVertices(), 3);
   LaplacianEditOptions e;
   e.laplacian = o.laplacian;
@@ -134,10 +120,9 @@ TexelReplaceResult replaceBaseTexel(const Mesh& mesh, const TexelResult& texels,
         n += c.barycentric[k][j] * baseN.row(baseF(f, j)).transpose();
       }
       const Eigen::Vector3d from = T.rotate(n).normalized(), to = meshN.row(v).transpose();
-      const Eigen::Matrix3d turn =
-          from.allFinite() && to.squaredNorm() > 0
-              ? Eigen::Quaterniond::FromTwoVectors(from, to).toRotationMatrix()
-              : Eigen::Matrix3d::Identity();
+      const Eigen::Matrix3d turn = from.allFinite() && to.squaredNorm() > 0
+                                       ? Eigen::Quaterniond::FromTwoVectors(from, to).toRotationMatrix()
+                                       : Eigen::Matrix3d::Identity();
       D.row(v) = (T.s * (turn * T.rotate(d))).transpose();
     }
   }

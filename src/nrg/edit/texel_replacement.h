@@ -8,8 +8,8 @@
 #include "nrg/spectral/laplacian.h"
 #include "nrg/texel/texel_extraction.h"
 
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace nrg {
@@ -22,10 +22,10 @@ struct TexelReplaceOptions {
 
 /// The edited surface with its diagnostics.
 struct TexelReplaceResult {
-  Positions V;  ///< every vertex, same connectivity as the input; only texel interiors move
-  int editedTexels = 0;    ///< texels with at least one vertex in correspondence with the base texel
-  int freeVertices = 0;    ///< vertices solved for (the texels' interiors)
-  int matchedVertices = 0;  ///< of those, vertices with a corresponding point on the base texel
+  Positions V;                 ///< every vertex, same connectivity as the input; only texel interiors move
+  int editedTexels = 0;        ///< texels with at least one vertex in correspondence with the base texel
+  int freeVertices = 0;        ///< vertices solved for (the texels' interiors)
+  int matchedVertices = 0;     ///< of those, vertices with a corresponding point on the base texel
   double maxDisplacement = 0;  ///< the largest move of a vertex (mesh units)
   double residual = 0;         ///< of the Laplacian solve (LaplacianEditResult::residual)
   TexelCorrespondenceResult correspondence;
@@ -42,9 +42,9 @@ struct TexelReplaceResult {
 /// New = old reproduces the input. The change should vanish on the base texel's boundary: where it
 /// does not, the surface steps at the edge of the base texel's extent. Throws InvalidInputError for
 /// mismatched or invalid base texels (see computeTexelCorrespondence()).
-[[nodiscard]] TexelReplaceResult replaceBaseTexel(const Mesh& mesh, const TexelResult& texels, const Positions& oldBaseV,
-                                                  const Faces& baseF, const Positions& newBaseV,
-                                                  const TexelReplaceOptions& options = {});
+[[nodiscard]] TexelReplaceResult replaceBaseTexel(const Mesh& mesh, const TexelResult& texels,
+                                                  const Positions& oldBaseV, const Faces& baseF,
+                                                  const Positions& newBaseV, const TexelReplaceOptions& options = {});
 
 /// A new base texel of any connectivity (newV, newF, in the same frame as the old one), resampled at
 /// the old base texel's vertices: each old vertex moves along the normal of the old base texel's

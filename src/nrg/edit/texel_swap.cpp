@@ -132,9 +132,9 @@ Positions transplantElement(const TexelElement& receiver, const TexelElement& do
     double margin = -std::numeric_limits<double>::infinity();
     Eigen::Vector3d beta = Eigen::Vector3d::Zero();
     for (Eigen::Index f = 0; f < donor.F.rows(); ++f) {
-      const Eigen::Vector3d b = barycentric2(p, donor.uv.row(donor.F(f, 0)).transpose(),
-                                             donor.uv.row(donor.F(f, 1)).transpose(),
-                                             donor.uv.row(donor.F(f, 2)).transpose());
+      const Eigen::Vector3d b =
+          barycentric2(p, donor.uv.row(donor.F(f, 0)).transpose(), donor.uv.row(donor.F(f, 1)).transpose(),
+                       donor.uv.row(donor.F(f, 2)).transpose());
       if (b.allFinite() && b.minCoeff() > margin) {
         margin = b.minCoeff();
         best = static_cast<int>(f);
@@ -148,8 +148,8 @@ Positions transplantElement(const TexelElement& receiver, const TexelElement& do
     for (int k = 0; k < 3; ++k) q += beta[k] * donor.V.row(donor.F(best, k)).transpose();
     const Eigen::Vector3d d = (q - donor.origin) / donor.spacing;
     const Eigen::Vector3d moved =
-        receiver.origin +
-        receiver.spacing * (d.dot(donor.e1) * receiver.e1 + d.dot(donor.e2) * receiver.e2 + d.dot(donor.normal) * receiver.normal);
+        receiver.origin + receiver.spacing * (d.dot(donor.e1) * receiver.e1 + d.dot(donor.e2) * receiver.e2 +
+                                              d.dot(donor.normal) * receiver.normal);
     const double rho = p.norm();
     const double t = std::clamp((rho - taperStart) / (1 - taperStart), 0.0, 1.0);
     const double w = 1 - t * t * (3 - 2 * t);

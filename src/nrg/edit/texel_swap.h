@@ -12,13 +12,14 @@ namespace nrg {
 /// A structure's element: its reference texel's cell (the texel's whole region) in the base
 /// texel's frame, with the frame that normalizes it.
 struct TexelElement {
-  Positions V;  ///< the cell's vertices (mesh units, the reference texel's frame)
-  Faces F;      ///< the cell's faces (a disc)
+  Positions V;                                       ///< the cell's vertices (mesh units, the reference texel's frame)
+  Faces F;                                           ///< the cell's faces (a disc)
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< the centre, on the plane of the cell's border
   Eigen::Vector3d e1 = Eigen::Vector3d::UnitX();     ///< towards the reference texel's first neighbour, in the plane
   Eigen::Vector3d e2 = Eigen::Vector3d::UnitY();     ///< normal × e1
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ(); ///< of the border's least-squares plane, on the surface's outer side
-  double spacing = 1;                                ///< the texels' spacing (mesh units): the unit of the frame
+  Eigen::Vector3d normal =
+      Eigen::Vector3d::UnitZ();  ///< of the border's least-squares plane, on the surface's outer side
+  double spacing = 1;            ///< the texels' spacing (mesh units): the unit of the frame
   /// The disc parameterization of the cell projected onto its border's plane (an element is a
   /// height field over it), turned to agree with (e1, e2).
   ParameterPositions uv;

@@ -81,4 +81,18 @@ BoundingBox boundingBox(const Mesh& mesh) {
   return boundingBox(mesh.V());
 }
 
+Positions areaWeightedNormals(const Positions& V, const Faces& F) {
+  Positions N = Positions::Zero(V.rows(), 3);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    for (int k = 0; k < 3; ++k) N.row(F(f, k)) += n.transpose();
+  }
+  for (Eigen::Index v = 0; v < N.rows(); ++v) {
+    const double len = N.row(v).norm();
+    if (len > 0) N.row(v) /= len;
+  }
+  return N;
+}
+
 }  // namespace nrg

@@ -28,6 +28,11 @@ struct BoundingBox {
 /// (Thürmer & Wüthrich 1998).
 [[nodiscard]] Positions vertexNormals(const Mesh& mesh);
 
+/// Unit vertex normals of a triangle set that need not be a Mesh (#V × 3 positions, #F × 3
+/// faces): the normalized sum of the area vectors of each vertex's faces; zero for a vertex with
+/// none.
+[[nodiscard]] Positions areaWeightedNormals(const Positions& V, const Faces& F);
+
 /// Length of every edge, #E, in mesh units.
 [[nodiscard]] Eigen::VectorXd edgeLengths(const Mesh& mesh);
 

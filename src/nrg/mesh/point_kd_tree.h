@@ -24,7 +24,7 @@ struct PositionCloud {
 };
 
 /// Euclidean (squared L2) kd-tree over a PositionCloud.
-using PositionTree =
-    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PositionCloud>, PositionCloud, 3, std::size_t>;
+using PositionTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PositionCloud>,
+                                                         PositionCloud, 3, std::size_t>;
 
 }  // namespace nrg::detail

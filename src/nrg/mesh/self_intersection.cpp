@@ -18,7 +18,8 @@ std::int64_t countSelfIntersections(const Positions& V, const Faces& F) {
   using FaceIndex = SurfaceMesh::Face_index;
   SurfaceMesh sm;
   std::vector<SurfaceMesh::Vertex_index> vid(static_cast<std::size_t>(V.rows()));
-  for (Eigen::Index v = 0; v < V.rows(); ++v) vid[static_cast<std::size_t>(v)] = sm.add_vertex({V(v, 0), V(v, 1), V(v, 2)});
+  for (Eigen::Index v = 0; v < V.rows(); ++v)
+    vid[static_cast<std::size_t>(v)] = sm.add_vertex({V(v, 0), V(v, 1), V(v, 2)});
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     sm.add_face(vid[static_cast<std::size_t>(F(f, 0))], vid[static_cast<std::size_t>(F(f, 1))],
                 vid[static_cast<std::size_t>(F(f, 2))]);

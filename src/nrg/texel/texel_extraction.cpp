@@ -52,23 +52,6 @@ PointSet regionPoints(const Mesh& mesh, const Positions& normals, const std::vec
   return s;
 }
 
-// Area-weighted vertex normals of a triangle soup (the trimmed base texel need not be manifold).
-Positions soupNormals(const Positions& V, const Faces& F) {
-  Positions N = Positions::Zero(V.rows(), 3);
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
-    const Eigen::Vector3d n = (b - a).cross(c - a);
-    for (int k = 0; k < 3; ++k) N.row(F(f, k)) += n.transpose();
-  }
-  for (Eigen::Index v = 0; v < N.rows(); ++v) {
-    const double len = N.row(v).norm();
-    if (len > 0) N.row(v) /= len;
-  }
-  return N;
-}
-
-// Runs body(i) for i in [0, n) on the requested number of threads.
-
 // The reference texel's submesh with compact vertex ids; `local` maps mesh vertex → base vertex.
 void submesh(const Mesh& mesh, const std::vector<int>& faces, Positions& V, Faces& F, std::map<int, int>& local) {
   local.clear();
@@ -547,7 +530,7 @@ TexelResult extractConnected(const Mesh& mesh, const std::vector<int>& centresIn
     submesh(mesh, vor.regionFaces[static_cast<std::size_t>(ref)], baseV, baseF, local);
     {
       // Offsets along the base's own normals, one list per base vertex (the reference's is 0).
-      const Positions ownN = soupNormals(baseV, baseF);
+      const Positions ownN = areaWeightedNormals(baseV, baseF);
       std::vector<std::vector<double>> offsets(static_cast<std::size_t>(baseV.rows()), std::vector<double>{0.0});
       // Texels merge only when the last round fitted them well (within twice the median residual).
       double fitBound = std::numeric_limits<double>::infinity();
@@ -603,7 +586,7 @@ TexelResult extractConnected(const Mesh& mesh, const std::vector<int>& centresIn
       const auto it = std::find(keptVertex.begin(), keptVertex.end(), centreLocal);
       if (it != keptVertex.end()) baseCentre = baseV.row(it - keptVertex.begin()).transpose();
     }
-    const Positions baseN = soupNormals(baseV, baseF);
+    const Positions baseN = areaWeightedNormals(baseV, baseF);
     addTime("base texel", since(t));
 
     // Re-estimate every texel: the base texel moved by T_i, aligned to the surface around it.

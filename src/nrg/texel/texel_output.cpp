@@ -6,9 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <vector>
-#include <filesystem>
 
 namespace nrg {
 
@@ -92,8 +92,8 @@ TexelResult readTexelFiles(const std::string& dir, const LoadedMesh& m) {
       const auto& size = j.at("mesh");
       if (size.at("vertices").get<int>() != m.inputVertexCount || size.at("faces").get<int>() != m.mesh.numFaces()) {
         throw InvalidInputError(jsonPath + " was made on a mesh of " + size.dump() + ", not on this one (" +
-                                std::to_string(m.inputVertexCount) + " vertices, " +
-                                std::to_string(m.mesh.numFaces()) + " faces)");
+                                std::to_string(m.inputVertexCount) + " vertices, " + std::to_string(m.mesh.numFaces()) +
+                                " faces)");
       }
     }
     std::map<int, std::vector<int>> facesOf;  // input face → mesh faces
@@ -111,10 +111,12 @@ TexelResult readTexelFiles(const std::string& dir, const LoadedMesh& m) {
       const auto& rows = t.at("transform");
       Eigen::Matrix4d M;
       for (int a = 0; a < 4; ++a) {
-        for (int b = 0; b < 4; ++b) M(a, b) = rows.at(static_cast<std::size_t>(a)).at(static_cast<std::size_t>(b)).get<double>();
+        for (int b = 0; b < 4; ++b)
+          M(a, b) = rows.at(static_cast<std::size_t>(a)).at(static_cast<std::size_t>(b)).get<double>();
       }
       x.transform.s = std::cbrt(M.topLeftCorner<3, 3>().determinant());
-      if (!(x.transform.s > 0) || !M.allFinite()) throw InvalidInputError(jsonPath + ": a texel transform is not a similarity");
+      if (!(x.transform.s > 0) || !M.allFinite())
+        throw InvalidInputError(jsonPath + ": a texel transform is not a similarity");
       x.transform.R = M.topLeftCorner<3, 3>() / x.transform.s;
       x.transform.t = M.topRightCorner<3, 1>();
       x.scaleEstimated = t.value("scale_estimated", true);

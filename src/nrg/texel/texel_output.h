@@ -10,11 +10,10 @@
 
 namespace nrg {
 
-/// texels.json: `mesh` {vertices, faces} (the counts of the input file), `texels` [{id, location_point, centre, faces, transform (4×4, row-major rows),
-/// scale, icp_residual}], `reference`, `neighbours`, `spacing`, `sync_residual`, `iterations`,
-/// `converged`, `base_texel` {vertices, faces}, `timings` and `parameters` (copied in as given).
-/// Vertex and face ids are those of the input file as read (`loaded` maps them). The viewer reads
-/// `texels[].faces`.
+/// texels.json: `mesh` {vertices, faces} (the counts of the input file), `texels` [{id, location_point, centre, faces,
+/// transform (4×4, row-major rows), scale, icp_residual}], `reference`, `neighbours`, `spacing`, `sync_residual`,
+/// `iterations`, `converged`, `base_texel` {vertices, faces}, `timings` and `parameters` (copied in as given). Vertex
+/// and face ids are those of the input file as read (`loaded` maps them). The viewer reads `texels[].faces`.
 [[nodiscard]] nlohmann::json texelsToJson(const TexelResult& result, const LoadedMesh& loaded,
                                           const nlohmann::json& parameters);
 

@@ -11,10 +11,13 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <queue>
 #include <string>
+#include <utility>
 
 namespace nrg {
 
@@ -88,6 +91,8 @@ TexelReplaceResult replaceBaseTexel(const Mesh& mesh, const TexelResult& texels,
                             " (give it the old one's connectivity, e.g. with resampleBaseTexel)");
   }
   if (!newBaseV.allFinite()) throw InvalidInputError("texel replacement: the new base texel has non-finite positions");
+  if (!(o.borderBlend >= 0 && o.borderBlend <= 1))
+    throw InvalidInputError("texel replacement: borderBlend must be in [0, 1]");
   (void)baseMesh(oldBaseV, baseF, "the base texel");      // validates both
   (void)baseMesh(newBaseV, baseF, "the new base texel");  // validates it
   TexelReplaceResult out;
@@ -124,6 +129,38 @@ TexelReplaceResult replaceBaseTexel(const Mesh& mesh, const TexelResult& texels,
                                        ? Eigen::Quaterniond::FromTwoVectors(from, to).toRotationMatrix()
                                        : Eigen::Matrix3d::Identity();
       D.row(v) = (T.s * (turn * T.rotate(d))).transpose();
+    }
+  }
+  // Fade D towards the texel borders: distances along edges from the fixed vertices (Dijkstra).
+  if (o.borderBlend > 0) {
+    std::vector<char> isFree(static_cast<std::size_t>(mesh.numVertices()), 0);
+    for (const int v : e.freeVertices) isFree[static_cast<std::size_t>(v)] = 1;
+    std::vector<double> depth(static_cast<std::size_t>(mesh.numVertices()), std::numeric_limits<double>::infinity());
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+    for (int v = 0; v < mesh.numVertices(); ++v) {
+      if (!isFree[static_cast<std::size_t>(v)]) depth[static_cast<std::size_t>(v)] = 0, queue.emplace(0.0, v);
+    }
+    while (!queue.empty()) {
+      const auto [d, v] = queue.top();
+      queue.pop();
+      if (d > depth[static_cast<std::size_t>(v)]) continue;
+      for (const int w : mesh.neighbors(v)) {
+        const double nd = d + (mesh.position(w) - mesh.position(v)).norm();
+        if (isFree[static_cast<std::size_t>(w)] && nd < depth[static_cast<std::size_t>(w)]) {
+          depth[static_cast<std::size_t>(w)] = nd;
+          queue.emplace(nd, w);
+        }
+      }
+    }
+    for (const TexelCorrespondence& c : out.correspondence.texels) {
+      double deepest = 0;
+      for (const int v : c.vertices) deepest = std::max(deepest, depth[static_cast<std::size_t>(v)]);
+      if (!(deepest > 0)) continue;
+      for (const int v : c.vertices) {
+        const double x = std::clamp(depth[static_cast<std::size_t>(v)] / (o.borderBlend * deepest), 0.0, 1.0);
+        D.row(v) *= x * x * (3 - 2 * x);
+      }
     }
   }
   // The transferred Laplacian coordinates L (x + D), solved for with the texel borders fixed.

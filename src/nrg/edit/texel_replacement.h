@@ -18,6 +18,11 @@ namespace nrg {
 struct TexelReplaceOptions {
   TexelCorrespondenceOptions correspondence;  ///< the dense texel-to-base correspondence
   LaplacianOptions laplacian;                 ///< the cotangent operator of the solve and of the base texels
+  /// The displacement fades out towards each texel's border, over this fraction of the texel's
+  /// depth (the largest distance along edges from its border to a vertex inside), so that a texel
+  /// whose shape differs from the base texel's does not fold against its fixed border
+  /// (dimensionless, in [0, 1]; 0 = no fading).
+  double borderBlend = 0.25;
 };
 
 /// The edited surface with its diagnostics.

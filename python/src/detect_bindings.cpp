@@ -4,6 +4,9 @@
 #include "bindings.h"
 #include "options.h"
 
+#include "nrg/edit/edit_check.h"
+#include "nrg/edit/row_removal.h"
+#include "nrg/edit/texel_swap.h"
 #include "nrg/structure/detect_structure.h"
 #include "nrg/structure/structure_output.h"
 #include "nrg/texel/texel_output.h"
@@ -46,6 +49,45 @@ T withOptions(const OptionsClass<T>& cls, const py::object& options, const py::k
   T o = optionsFrom(cls, options, "options");
   cls.apply(o, kwargs);
   return o;
+}
+
+// A texels() dict back as the TexelResult it came from, for `structure`'s mesh.
+TexelResult texelsFromDict(const Structure& s, const py::dict& d) {
+  py::dict plain;
+  for (const auto& [key, value] : d) {
+    const std::string k = py::str(key);
+    if (k != "base_V" && k != "base_F") plain[key] = value;
+  }
+  if (!d.contains("base_V") || !d.contains("base_F"))
+    throw InvalidInputError("texels: not a dict of nrg.texels() (no base_V, base_F)");
+  const std::string text = py::str(py::module_::import("json").attr("dumps")(plain));
+  TexelResult r = texelsFromJson(nlohmann::json::parse(text), *s.mesh, "texels");
+  r.baseV = toPositions(d["base_V"], "base_V");
+  r.baseF = toFaces(d["base_F"], "base_F");
+  return r;
+}
+
+// An edited surface as a dict: V, F (the structure's mesh ids) and the check's numbers; raises
+// InvalidInputError, as nrg edit refuses, when the check fails.
+py::dict editedSurface(const LoadedMesh& m, const Positions& V, const Faces& F) {
+  const EditCheck c = checkEditedSurface(m.mesh, V, F, "the edited surface");
+  if (!c.ok) throw InvalidInputError(c.message);
+  py::dict d;
+  d["V"] = toNumpy(V.data(), {V.rows(), 3});
+  py::array_t<std::int32_t> f({F.rows(), static_cast<Eigen::Index>(3)});
+  std::copy_n(F.data(), f.size(), f.mutable_data());
+  d["F"] = f;
+  d["self_intersections"] = c.outputIntersections;
+  return d;
+}
+
+py::dict replaceSummary(const LoadedMesh& m, const TexelReplaceResult& r) {
+  py::dict d = editedSurface(m, r.V, m.mesh.F());
+  d["edited_texels"] = r.editedTexels;
+  d["free_vertices"] = r.freeVertices;
+  d["matched_vertices"] = r.matchedVertices;
+  d["max_displacement"] = r.maxDisplacement;
+  return d;
 }
 
 }  // namespace
@@ -346,6 +388,63 @@ void bindDetection(py::module_& m) {
        "options: a TexelOptions; any of its fields can also be given as a keyword argument:\n\n" +
        texel.doc())
           .c_str());
+  m.def(
+      "edit_replace",
+      [](const Structure& s, const py::dict& texels, const py::handle& newV, const py::object& newF) {
+        const TexelResult t = texelsFromDict(s, texels);
+        const Positions V = toPositions(newV, "new_V");
+        const Faces F = newF.is_none() ? Faces() : toFaces(newF, "new_F");
+        TexelReplaceResult r;
+        {
+          py::gil_scoped_release release;
+          const Positions newBase = newF.is_none() ? V : resampleBaseTexel(t.baseV, t.baseF, V, F);
+          r = replaceBaseTexel(s.mesh->mesh, t, t.baseV, t.baseF, newBase);
+        }
+        return replaceSummary(*s.mesh, r);
+      },
+      py::arg("structure"), py::arg("texels"), py::arg("new_V"), py::arg("new_F") = py::none(),
+      "Gives every texel a new base texel, as `nrg edit replace` does: new_V alone moves base_V's\n"
+      "vertices (the same connectivity); with new_F it is any mesh, resampled along the base\n"
+      "texel's normal. Returns a dict: V, F (the edited surface), edited_texels, free_vertices,\n"
+      "matched_vertices, max_displacement, self_intersections. Raises InvalidInputError when the\n"
+      "result fails the checks (validation, no new self-intersections).");
+  m.def(
+      "edit_swap",
+      [](const Structure& a, const py::dict& ta, const Structure& b, const py::dict& tb) {
+        const TexelResult x = texelsFromDict(a, ta), y = texelsFromDict(b, tb);
+        TexelSwapResult r;
+        {
+          py::gil_scoped_release release;
+          r = swapBaseTexels(a.mesh->mesh, x, b.mesh->mesh, y);
+        }
+        return py::make_tuple(replaceSummary(*a.mesh, r.a), replaceSummary(*b.mesh, r.b));
+      },
+      py::arg("structure_a"), py::arg("texels_a"), py::arg("structure_b"), py::arg("texels_b"),
+      "Swaps the elements of two structures, as `nrg edit swap` does: returns (A with B's element,\n"
+      "B with A's), dicts as edit_replace() returns.");
+  m.def(
+      "edit_remove_row",
+      [](const Structure& s, const py::dict& texels, int through, int towards) {
+        const TexelResult t = texelsFromDict(s, texels);
+        RowRemovalOptions o;
+        o.throughPoint = through;
+        o.towardsPoint = towards;
+        RowRemovalResult r;
+        {
+          py::gil_scoped_release release;
+          r = removeTexelRow(s.mesh->mesh, t, o);
+        }
+        py::dict d = editedSurface(*s.mesh, r.V, r.F);
+        d["row"] = r.row;
+        d["closure"] = r.closure;
+        d["step_angle"] = r.stepAngle;
+        d["step_length"] = r.stepLength;
+        return d;
+      },
+      py::arg("structure"), py::arg("texels"), py::arg("through"), py::arg("towards"),
+      "Removes the closed row of texels through location point `through` towards its neighbour\n"
+      "`towards` and closes the gap, as `nrg edit remove-row` does. Returns a dict: V, F, row,\n"
+      "closure ('moved' or 'bent'), step_angle, step_length, self_intersections.");
 }
 
 }  // namespace nrg::python

@@ -77,15 +77,7 @@ void writeTexelFiles(const std::string& dir, const TexelResult& r, const LoadedM
   writeMesh((d / "base_texel.ply").string(), r.baseV, r.baseF);
 }
 
-TexelResult readTexelFiles(const std::string& dir, const LoadedMesh& m) {
-  const std::filesystem::path d(dir);
-  const std::string jsonPath = (d / "texels.json").string(), basePath = (d / "base_texel.ply").string();
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(readFileBytes(jsonPath));
-  } catch (const nlohmann::json::exception& e) {
-    throw InvalidInputError(jsonPath + ": not a texels.json (" + e.what() + ")");
-  }
+TexelResult texelsFromJson(const nlohmann::json& j, const LoadedMesh& m, const std::string& jsonPath) {
   TexelResult r;
   try {
     if (j.contains("mesh")) {
@@ -142,6 +134,19 @@ TexelResult readTexelFiles(const std::string& dir, const LoadedMesh& m) {
     throw InvalidInputError(jsonPath + ": not a texels.json of nrg texels (" + e.what() + ")");
   }
   if (!(r.spacing > 0)) throw InvalidInputError(jsonPath + ": the spacing is not positive");
+  return r;
+}
+
+TexelResult readTexelFiles(const std::string& dir, const LoadedMesh& m) {
+  const std::filesystem::path d(dir);
+  const std::string jsonPath = (d / "texels.json").string(), basePath = (d / "base_texel.ply").string();
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(readFileBytes(jsonPath));
+  } catch (const nlohmann::json::exception& e) {
+    throw InvalidInputError(jsonPath + ": not a texels.json (" + e.what() + ")");
+  }
+  TexelResult r = texelsFromJson(j, m, jsonPath);
   const LoadedMesh base = loadMesh(basePath);
   r.baseV = base.mesh.V();
   r.baseF = base.mesh.F();

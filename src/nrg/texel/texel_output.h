@@ -22,6 +22,11 @@ namespace nrg {
 void writeTexelFiles(const std::string& dir, const TexelResult& result, const LoadedMesh& loaded,
                      const nlohmann::json& parameters);
 
+/// The texels of a texelsToJson() object (ids mapped to `loaded`'s mesh), without the base texel;
+/// `what` names the source in messages. Throws InvalidInputError when it is not one, or was made
+/// on another mesh.
+[[nodiscard]] TexelResult texelsFromJson(const nlohmann::json& json, const LoadedMesh& loaded, const std::string& what);
+
 /// Reads back what writeTexelFiles() wrote into `dir` (texels.json and base_texel.ply) for the mesh
 /// the texels were extracted from: the texels (ids mapped to `loaded`'s mesh), their transforms,
 /// reference, neighbours, spacing, the base texel and the diagnostics. Throws IoError when a file

@@ -130,7 +130,7 @@ void GeodesicPropagator::reset() {
   for (int e : touchedEdges_) edgeWindows_[static_cast<std::size_t>(e)].clear();
   touchedEdges_.clear();
   windows_.clear();
-  propagated_.clear();
+  entryIndex_.clear();
   while (!queue_.empty()) queue_.pop();
   faceIndexBuilt_ = false;
   stats_ = GeodesicStats{};
@@ -318,57 +318,48 @@ void GeodesicPropagator::pushWindow(const Window& input) {
   }
   // Edge dominance (as in Mitchell, Mount & Papadimitriou 1987): windows already on this edge, in
   // either direction, give real path lengths to its points. Trim the new window where one of
-  // them is no worse, then trim the queued ones where the new window is strictly better.
+  // them is no worse, then trim the queued ones where the new window is strictly better. Both
+  // are compared in the frame of the edge's first halfedge.
   const int e = mesh_.edge(w.h);
-  auto inFrame = [&](const Window& o) {  // o's distance function in w's parametrization
-    if (o.h == w.h) return std::tuple{EdgeDistance{o.sigma, o.sx, o.sy * o.sy}, o.b0, o.b1};
-    return std::tuple{EdgeDistance{o.sigma, L - o.sx, o.sy * o.sy}, L - o.b1, L - o.b0};
-  };
-  const EdgeDistance fw{w.sigma, w.sx, w.sy * w.sy};
+  const int first = mesh_.edgeHalfedge(e);
+  const bool flip = first != w.h;
+  const EdgeDistance fw =
+      flip ? EdgeDistance{w.sigma, L - w.sx, w.sy * w.sy} : EdgeDistance{w.sigma, w.sx, w.sy * w.sy};
+  double lo = flip ? L - w.b1 : w.b0, hi = flip ? L - w.b0 : w.b1;
   auto& list = edgeWindows_[static_cast<std::size_t>(e)];
-  for (std::size_t i = 0; i < list.size();) {
-    const Window& o = windows_[static_cast<std::size_t>(list[i])];
-    if (!(o.b1 > o.b0)) {  // trimmed away earlier
-      list[i] = list.back();
-      list.pop_back();
-      continue;
-    }
-    const auto [fo, lo, hi] = inFrame(o);
-    if (hi <= w.b0 || lo >= w.b1) {
-      ++i;
-      continue;
-    }
-    if (!trimDominated(fw, w.b0, w.b1, fo, lo, hi, 0.0)) {
+  for (const EdgeEntry& o : list) {
+    if (!(o.hi > o.lo) || o.hi <= lo || o.lo >= hi) continue;
+    if (!trimDominated(fw, lo, hi, EdgeDistance{o.sigma, o.a, o.p}, o.lo, o.hi, 0.0)) {
       ++stats_.windowsFiltered;
       return;
     }
-    ++i;
   }
-  if (!(w.b1 - w.b0 > 1e-13 * L)) return;
+  if (!(hi - lo > 1e-13 * L)) return;
+  w.b0 = flip ? L - hi : lo;
+  w.b1 = flip ? L - lo : hi;
   const double key = windowKey(w);
   if (key > options_.maxDistance) return;
   const int id = static_cast<int>(windows_.size());
-  for (const int oid : list) {
-    Window& o = windows_[static_cast<std::size_t>(oid)];
-    if (propagated_[static_cast<std::size_t>(oid)]) continue;
-    const auto [fo, lo, hi] = inFrame(o);
-    if (hi <= w.b0 || lo >= w.b1) continue;
-    double c0 = lo, c1 = hi;
-    const bool alive = trimDominated(fo, c0, c1, fw, w.b0, w.b1, tolerance_);
+  for (EdgeEntry& o : list) {
+    if (o.propagated || !(o.hi > o.lo) || o.hi <= lo || o.lo >= hi) continue;
+    double c0 = o.lo, c1 = o.hi;
+    const bool alive = trimDominated(EdgeDistance{o.sigma, o.a, o.p}, c0, c1, fw, lo, hi, tolerance_);
+    Window& ow = windows_[static_cast<std::size_t>(o.id)];
     if (!alive) {
-      o.b1 = o.b0;  // dead: skipped when popped
-    } else if (o.h == w.h) {
-      o.b0 = c0;
-      o.b1 = c1;
+      o.hi = o.lo;
+      ow.b1 = ow.b0;  // dead: skipped when popped
     } else {
-      o.b0 = L - c1;
-      o.b1 = L - c0;
+      o.lo = c0;
+      o.hi = c1;
+      const bool oflip = first != ow.h;
+      ow.b0 = oflip ? L - c1 : c0;
+      ow.b1 = oflip ? L - c0 : c1;
     }
   }
   if (list.empty()) touchedEdges_.push_back(e);
-  list.push_back(id);
+  entryIndex_.push_back(static_cast<int>(list.size()));
+  list.push_back({lo, hi, fw.sigma, fw.a, fw.p, id, 0});
   windows_.push_back(w);
-  propagated_.push_back(0);
   ++stats_.windowsCreated;
   queue_.emplace(key, id);
   // The window's ends may reach the edge's vertices.
@@ -419,8 +410,10 @@ void GeodesicPropagator::emitFromFacePoint(int k) {
 }
 
 void GeodesicPropagator::propagateWindow(int id) {
-  propagated_[static_cast<std::size_t>(id)] = 1;
   const Window w = windows_[static_cast<std::size_t>(id)];
+  edgeWindows_[static_cast<std::size_t>(mesh_.edge(w.h))]
+              [static_cast<std::size_t>(entryIndex_[static_cast<std::size_t>(id)])]
+                  .propagated = 1;
   if (!(w.b1 > w.b0)) return;  // trimmed away by a better window on its edge
   if (useless(w)) {
     ++stats_.windowsFiltered;

@@ -163,8 +163,16 @@ class GeodesicPropagator {
   std::vector<Parent> tieParent_;  // per vertex with tie_: the other near-equal path
   std::vector<int> touched_;
   std::vector<Window> windows_;
-  std::vector<char> propagated_;               // per window
-  std::vector<std::vector<int>> edgeWindows_;  // per edge: the live windows on it (both directions)
+  // A window as its edge sees it, in the frame of the edge's first halfedge: kept per edge in one
+  // contiguous list, so that the dominance scans of pushWindow() read no Window.
+  struct EdgeEntry {
+    double lo, hi;       // interval (lo == hi once trimmed away)
+    double sigma, a, p;  // distance sigma + sqrt((x - a)^2 + p)
+    int id;              // window id
+    int propagated;      // the window has been propagated: it is no longer trimmed
+  };
+  std::vector<int> entryIndex_;                      // per window: its place in its edge's list
+  std::vector<std::vector<EdgeEntry>> edgeWindows_;  // per edge: its windows (both directions)
   std::vector<int> touchedEdges_;
   using QueueItem = std::pair<double, int>;  // key; window id >= 0, vertex event -(v + 1)
   std::priority_queue<QueueItem, std::vector<QueueItem>, std::greater<>> queue_;

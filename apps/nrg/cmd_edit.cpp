@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -37,6 +38,15 @@ struct SwapSettings {
   bool json = false;
   TexelReplaceOptions options;
 };
+
+// Refuses an output path that cannot be written (unknown format, missing folder) before any work.
+void checkOutputPath(const std::string& path) {
+  (void)formatFromPath(path);
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty() && !std::filesystem::is_directory(parent)) {
+    throw IoError("cannot write " + path + ": the folder " + parent.string() + " does not exist");
+  }
+}
 
 // Checks an edited surface and writes it, or throws with the reason (nothing is written).
 EditCheck checkAndWrite(const LoadedMesh& m, const Positions& V, const std::string& out) {
@@ -83,6 +93,7 @@ std::string summaryText(const TexelReplaceResult& r, const EditCheck& c, const T
 
 int runReplace(const ReplaceSettings& s, const GlobalOptions& g) {
   const Console console(g);
+  checkOutputPath(s.out);
   const LoadedMesh m = loadMesh(s.mesh);
   const TexelResult t = readTexelFiles(s.texels, m);
   const LoadedMesh fresh = loadMesh(s.with);
@@ -109,6 +120,8 @@ int runReplace(const ReplaceSettings& s, const GlobalOptions& g) {
 
 int runSwap(const SwapSettings& s, const GlobalOptions& g) {
   const Console console(g);
+  checkOutputPath(s.outA);
+  checkOutputPath(s.outB);
   const LoadedMesh a = loadMesh(s.a), b = loadMesh(s.b);
   const TexelResult ta = readTexelFiles(s.texelsA, a), tb = readTexelFiles(s.texelsB, b);
   console.progress("swapping the base texels ...");
@@ -116,8 +129,15 @@ int runSwap(const SwapSettings& s, const GlobalOptions& g) {
   console.endProgress();
   const EditCheck ca = checkEditedSurface(a.mesh, r.a.V, s.outA), cb = checkEditedSurface(b.mesh, r.b.V, s.outB);
   if (!ca.ok || !cb.ok) throw InvalidInputError((ca.ok ? cb.message : ca.message) + " (nothing was written)");
+  // Both or neither: A is taken back when B cannot be written.
   writeMesh(s.outA, r.a.V, a.mesh.F());
-  writeMesh(s.outB, r.b.V, b.mesh.F());
+  try {
+    writeMesh(s.outB, r.b.V, b.mesh.F());
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(s.outA, ec);
+    throw;
+  }
   if (s.json) {
     std::cout << nlohmann::json{{"a", summaryJson(r.a, ca, ta, s.outA)}, {"b", summaryJson(r.b, cb, tb, s.outB)}}.dump(
                      2)
@@ -131,6 +151,7 @@ int runSwap(const SwapSettings& s, const GlobalOptions& g) {
 
 int runRemoveRow(const RemoveRowSettings& s, const GlobalOptions& g) {
   const Console console(g);
+  checkOutputPath(s.out);
   const LoadedMesh m = loadMesh(s.mesh);
   const TexelResult t = readTexelFiles(s.texels, m);
   const RowRemovalResult r = removeTexelRow(m.mesh, t, s.options);

@@ -3,6 +3,7 @@
 #include "nrg/edit/disc_parameterization.h"
 
 #include "nrg/core/errors.h"
+#include "nrg/mesh/topology.h"
 
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Simple_cartesian.h>
@@ -24,17 +25,12 @@ ParameterPositions parameterizeDisc(const Positions& V, const Faces& F) {
   namespace SMP = CGAL::Surface_mesh_parameterization;
 
   const Mesh m(V, F);  // throws TopologyError for a non-manifold mesh
-  int loops = 0;
-  std::vector<char> seen(static_cast<std::size_t>(m.numHalfedges()), 0);
-  for (int h = m.numInteriorHalfedges(); h < m.numHalfedges(); ++h) {
-    if (seen[static_cast<std::size_t>(h)]) continue;
-    ++loops;
-    for (int g = h; !seen[static_cast<std::size_t>(g)]; g = m.next(g)) seen[static_cast<std::size_t>(g)] = 1;
-  }
-  const long euler = static_cast<long>(m.numVertices()) - m.numEdges() + m.numFaces();
-  if (loops != 1 || euler != 1) {
+  const Topology t = computeTopology(m);
+  const auto loops = t.boundaryLoops.size();
+  if (loops != 1 || t.eulerCharacteristic != 1) {
     throw TopologyError("disc parameterization: the mesh has " + std::to_string(loops) +
-                        " boundary loops and Euler characteristic " + std::to_string(euler) + "; a disc has 1 and 1");
+                        " boundary loops and Euler characteristic " + std::to_string(t.eulerCharacteristic) +
+                        "; a disc has 1 and 1");
   }
   SurfaceMesh sm;
   std::vector<VertexIndex> vid(static_cast<std::size_t>(V.rows()));

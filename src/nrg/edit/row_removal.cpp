@@ -7,6 +7,7 @@
 #include "nrg/core/errors.h"
 #include "nrg/edit/laplacian_editing.h"
 #include "nrg/mesh/geometry.h"
+#include "nrg/mesh/topology.h"
 
 #include <Eigen/SVD>
 #include <Eigen/SparseCholesky>
@@ -48,23 +49,6 @@ Eigen::Matrix4d similarityFit(const std::vector<Eigen::Vector3d>& P, const std::
 
 Eigen::Vector3d apply(const Eigen::Matrix4d& M, const Eigen::Vector3d& x) {
   return M.topLeftCorner<3, 3>() * x + M.topRightCorner<3, 1>();
-}
-
-// The boundary loops of a mesh as vertex sequences, each in the order of its boundary halfedges
-// (the direction a face added along it must traverse).
-std::vector<std::vector<int>> boundaryLoops(const Mesh& m) {
-  std::vector<std::vector<int>> loops;
-  std::vector<char> seen(static_cast<std::size_t>(m.numHalfedges()), 0);
-  for (int h = m.numInteriorHalfedges(); h < m.numHalfedges(); ++h) {
-    if (seen[static_cast<std::size_t>(h)]) continue;
-    std::vector<int> loop;
-    for (int g = h; !seen[static_cast<std::size_t>(g)]; g = m.next(g)) {
-      seen[static_cast<std::size_t>(g)] = 1;
-      loop.push_back(m.tail(g));
-    }
-    loops.push_back(std::move(loop));
-  }
-  return loops;
 }
 
 }  // namespace
@@ -199,29 +183,19 @@ RowRemovalResult removeTexelRow(const Mesh& mesh, const TexelResult& texels, con
     }
   }
   // The rest, with compact vertex ids.
-  std::vector<int> newId(static_cast<std::size_t>(nv), -1);
-  std::vector<int>& origin = out.vertexOrigin;
-  std::vector<Eigen::RowVector3i> faces;
+  std::vector<int> kept;
   for (int f = 0; f < nf; ++f) {
     if (cut[static_cast<std::size_t>(f)]) {
       ++out.removedFaces;
-      continue;
+    } else {
+      kept.push_back(f);
     }
-    Eigen::RowVector3i g;
-    for (int k = 0; k < 3; ++k) {
-      const int v = mesh.F()(f, k);
-      if (newId[static_cast<std::size_t>(v)] < 0) {
-        newId[static_cast<std::size_t>(v)] = static_cast<int>(origin.size());
-        origin.push_back(v);
-      }
-      g[k] = newId[static_cast<std::size_t>(v)];
-    }
-    faces.push_back(g);
   }
-  Positions V(static_cast<Eigen::Index>(origin.size()), 3);
-  for (std::size_t i = 0; i < origin.size(); ++i) V.row(static_cast<Eigen::Index>(i)) = mesh.V().row(origin[i]);
-  Faces F(static_cast<Eigen::Index>(faces.size()), 3);
-  for (std::size_t i = 0; i < faces.size(); ++i) F.row(static_cast<Eigen::Index>(i)) = faces[i];
+  const Submesh restFaces = submeshOfFaces(mesh, kept);
+  out.vertexOrigin = restFaces.vertex;
+  const std::vector<int>& origin = out.vertexOrigin;
+  Positions V = restFaces.V;
+  const Faces& F = restFaces.F;
   Mesh rest;
   try {
     rest = Mesh(V, F);
@@ -234,14 +208,15 @@ RowRemovalResult removeTexelRow(const Mesh& mesh, const TexelResult& texels, con
   for (int f = 0; f < nf; ++f) {
     if (!cut[static_cast<std::size_t>(f)]) continue;
     for (int k = 0; k < 3; ++k) {
-      const int w = newId[static_cast<std::size_t>(mesh.F()(f, k))];
+      const int w = restFaces.local(mesh.F()(f, k));
       if (w >= 0) nearCut[static_cast<std::size_t>(w)] = 1;
     }
   }
   std::vector<std::vector<int>> loops;
-  for (auto& loop : boundaryLoops(rest)) {
-    if (std::any_of(loop.begin(), loop.end(), [&](int v) { return nearCut[static_cast<std::size_t>(v)] != 0; }))
-      loops.push_back(std::move(loop));
+  for (BoundaryLoop& loop : computeBoundaryLoops(rest)) {
+    if (std::any_of(loop.vertices.begin(), loop.vertices.end(),
+                    [&](int v) { return nearCut[static_cast<std::size_t>(v)] != 0; }))
+      loops.push_back(std::move(loop.vertices));
   }
   if (loops.size() != 2) {
     throw InvalidInputError("row removal: the cut leaves " + std::to_string(loops.size()) +
@@ -260,23 +235,10 @@ RowRemovalResult removeTexelRow(const Mesh& mesh, const TexelResult& texels, con
   if (meanDistance(loops[0], sidePos[0]) > meanDistance(loops[1], sidePos[0])) std::swap(loops[0], loops[1]);
 
   // Components of the rest (by edges).
-  std::vector<int> comp(static_cast<std::size_t>(rest.numVertices()), -1);
-  std::vector<int> compSize;
-  for (int s = 0; s < rest.numVertices(); ++s) {
-    if (comp[static_cast<std::size_t>(s)] >= 0) continue;
-    const int id = static_cast<int>(compSize.size());
-    compSize.push_back(0);
-    std::vector<int> stack{s};
-    comp[static_cast<std::size_t>(s)] = id;
-    while (!stack.empty()) {
-      const int v = stack.back();
-      stack.pop_back();
-      ++compSize.back();
-      for (const int w : rest.neighbors(v)) {
-        if (comp[static_cast<std::size_t>(w)] < 0) comp[static_cast<std::size_t>(w)] = id, stack.push_back(w);
-      }
-    }
-  }
+  const Components parts = computeComponents(rest);
+  const std::vector<int>& comp = parts.vertexComponent;
+  std::vector<int> compSize(static_cast<std::size_t>(parts.count), 0);
+  for (const int c : comp) ++compSize[static_cast<std::size_t>(c)];
   const int c0 = comp[static_cast<std::size_t>(loops[0].front())],
             c1 = comp[static_cast<std::size_t>(loops[1].front())];
   // The transform of each vertex (identity where nothing moves).

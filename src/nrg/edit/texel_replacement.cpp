@@ -164,7 +164,7 @@ TexelReplaceResult replaceBaseTexel(const Mesh& mesh, const TexelResult& texels,
     }
   }
   // The transferred Laplacian coordinates L (x + D), solved for with the texel borders fixed.
-  const Eigen::MatrixXd target = laplacianCoordinates(mesh, o.laplacian) + cotanLaplacian(mesh, o.laplacian) * D;
+  const Eigen::MatrixXd target = cotanLaplacian(mesh, o.laplacian) * (Eigen::MatrixXd(mesh.V()) + D);
   e.targetCoordinates.resize(static_cast<Eigen::Index>(e.freeVertices.size()), 3);
   for (std::size_t k = 0; k < e.freeVertices.size(); ++k)
     e.targetCoordinates.row(static_cast<Eigen::Index>(k)) = target.row(e.freeVertices[k]);

@@ -5,6 +5,7 @@
 #include "nrg/edit/texel_swap.h"
 
 #include "nrg/core/errors.h"
+#include "nrg/mesh/topology.h"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
@@ -54,19 +55,10 @@ TexelElement texelElement(const Mesh& mesh, const TexelResult& texels) {
   const Similarity toBase = r.transform.inverse();
 
   TexelElement e;
-  std::map<int, int> local;
-  for (const int f : r.faces) {
-    if (f < 0 || f >= mesh.numFaces()) throw InvalidInputError("texel element: a texel face is not in the mesh");
-    for (int k = 0; k < 3; ++k) local.emplace(mesh.F()(f, k), 0);
-  }
-  int next = 0;
-  for (auto& [v, id] : local) id = next++;
-  e.V.resize(next, 3);
-  for (const auto& [v, id] : local) e.V.row(id) = toBase.apply(mesh.position(v)).transpose();
-  e.F.resize(static_cast<Eigen::Index>(r.faces.size()), 3);
-  for (std::size_t i = 0; i < r.faces.size(); ++i) {
-    for (int k = 0; k < 3; ++k) e.F(static_cast<Eigen::Index>(i), k) = local.at(mesh.F()(r.faces[i], k));
-  }
+  const Submesh cellFaces = submeshOfFaces(mesh, r.faces);
+  e.V = cellFaces.V;
+  for (Eigen::Index v = 0; v < e.V.rows(); ++v) e.V.row(v) = toBase.apply(e.V.row(v).transpose()).transpose();
+  e.F = cellFaces.F;
   const Mesh cell(e.V, e.F);  // throws TopologyError for a non-manifold cell
 
   // The border's least-squares plane, its normal on the side of the cell's area normal.

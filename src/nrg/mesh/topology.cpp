@@ -1,7 +1,10 @@
 // Components, boundary loops and the Euler–Poincaré formula χ = 2 - 2g - b per component.
 #include "nrg/mesh/topology.h"
 
+#include "nrg/core/errors.h"
+
 #include <algorithm>
+#include <string>
 
 namespace nrg {
 
@@ -73,6 +76,31 @@ Topology computeTopology(const Mesh& mesh) {
   }
   t.eulerCharacteristic = mesh.numVertices() - mesh.numEdges() + mesh.numFaces();
   return t;
+}
+
+int Submesh::local(int v) const {
+  const auto it = std::lower_bound(vertex.begin(), vertex.end(), v);
+  return it != vertex.end() && *it == v ? static_cast<int>(it - vertex.begin()) : -1;
+}
+
+Submesh submeshOfFaces(const Mesh& mesh, const std::vector<int>& faces) {
+  Submesh s;
+  for (const int f : faces) {
+    if (f < 0 || f >= mesh.numFaces()) {
+      throw InvalidInputError("submesh: face " + std::to_string(f) + " is not in the mesh of " +
+                              std::to_string(mesh.numFaces()) + " faces");
+    }
+    for (int k = 0; k < 3; ++k) s.vertex.push_back(mesh.F()(f, k));
+  }
+  std::sort(s.vertex.begin(), s.vertex.end());
+  s.vertex.erase(std::unique(s.vertex.begin(), s.vertex.end()), s.vertex.end());
+  s.V.resize(static_cast<Eigen::Index>(s.vertex.size()), 3);
+  for (std::size_t i = 0; i < s.vertex.size(); ++i) s.V.row(static_cast<Eigen::Index>(i)) = mesh.V().row(s.vertex[i]);
+  s.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (std::size_t i = 0; i < faces.size(); ++i) {
+    for (int k = 0; k < 3; ++k) s.F(static_cast<Eigen::Index>(i), k) = s.local(mesh.F()(faces[i], k));
+  }
+  return s;
 }
 
 }  // namespace nrg

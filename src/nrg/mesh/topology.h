@@ -44,6 +44,19 @@ struct Topology {
 /// All boundary loops, each starting at its smallest vertex id, ordered by that id.
 [[nodiscard]] std::vector<BoundaryLoop> computeBoundaryLoops(const Mesh& mesh);
 
+/// A set of a mesh's faces as a mesh of its own, with compact vertex ids.
+struct Submesh {
+  Positions V;              ///< the used vertices, in increasing order of their mesh ids
+  Faces F;                  ///< the faces, in the order given, on the compact ids
+  std::vector<int> vertex;  ///< submesh vertex → mesh vertex (increasing)
+  /// The submesh vertex of mesh vertex v, or −1 when no face of the set uses it.
+  [[nodiscard]] int local(int v) const;
+};
+
+/// The faces `faces` (mesh face ids) of `mesh` as a Submesh. Throws InvalidInputError for a face
+/// id out of range.
+[[nodiscard]] Submesh submeshOfFaces(const Mesh& mesh, const std::vector<int>& faces);
+
 /// Components, boundary loops, Euler characteristic and genus, per component and in total.
 [[nodiscard]] Topology computeTopology(const Mesh& mesh);
 

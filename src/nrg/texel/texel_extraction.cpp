@@ -7,6 +7,7 @@
 #include "nrg/core/parallel_for.h"
 #include "nrg/mesh/geometry.h"
 #include "nrg/mesh/point_kd_tree.h"
+#include "nrg/mesh/topology.h"
 #include "nrg/texel/geodesic_voronoi.h"
 #include "nrg/texel/transform_sync.h"
 
@@ -50,22 +51,6 @@ PointSet regionPoints(const Mesh& mesh, const Positions& normals, const std::vec
     ++i;
   }
   return s;
-}
-
-// The reference texel's submesh with compact vertex ids; `local` maps mesh vertex → base vertex.
-void submesh(const Mesh& mesh, const std::vector<int>& faces, Positions& V, Faces& F, std::map<int, int>& local) {
-  local.clear();
-  for (const int f : faces) {
-    for (int c = 0; c < 3; ++c) local.emplace(mesh.F()(f, c), 0);
-  }
-  int next = 0;
-  for (auto& [v, id] : local) id = next++;
-  V.resize(next, 3);
-  for (const auto& [v, id] : local) V.row(id) = mesh.V().row(v);
-  F.resize(static_cast<Eigen::Index>(faces.size()), 3);
-  for (std::size_t i = 0; i < faces.size(); ++i) {
-    for (int c = 0; c < 3; ++c) F(static_cast<Eigen::Index>(i), c) = local.at(mesh.F()(faces[i], c));
-  }
 }
 
 // Drops faces of `keep` (ids into F, a subset of a manifold mesh's faces) until the set is a
@@ -526,8 +511,9 @@ TexelResult extractConnected(const Mesh& mesh, const std::vector<int>& centresIn
     t = Clock::now();
     Positions baseV;
     Faces baseF;
-    std::map<int, int> local;
-    submesh(mesh, vor.regionFaces[static_cast<std::size_t>(ref)], baseV, baseF, local);
+    const Submesh region = submeshOfFaces(mesh, vor.regionFaces[static_cast<std::size_t>(ref)]);
+    baseV = region.V;
+    baseF = region.F;
     {
       // Offsets along the base's own normals, one list per base vertex (the reference's is 0).
       const Positions ownN = areaWeightedNormals(baseV, baseF);
@@ -582,7 +568,7 @@ TexelResult extractConnected(const Mesh& mesh, const std::vector<int>& centresIn
     // The base texel's centre: the reference centre's vertex if it survived the trim.
     Eigen::Vector3d baseCentre = baseV.colwise().mean().transpose();
     {
-      const int centreLocal = local.at(centres[static_cast<std::size_t>(ref)]);
+      const int centreLocal = region.local(centres[static_cast<std::size_t>(ref)]);
       const auto it = std::find(keptVertex.begin(), keptVertex.end(), centreLocal);
       if (it != keptVertex.end()) baseCentre = baseV.row(it - keptVertex.begin()).transpose();
     }

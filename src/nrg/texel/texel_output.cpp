@@ -110,6 +110,8 @@ TexelResult texelsFromJson(const nlohmann::json& j, const LoadedMesh& m, const s
       if (!(x.transform.s > 0) || !M.allFinite())
         throw InvalidInputError(jsonPath + ": a texel transform is not a similarity");
       x.transform.R = M.topLeftCorner<3, 3>() / x.transform.s;
+      if ((x.transform.R.transpose() * x.transform.R - Eigen::Matrix3d::Identity()).norm() > 1e-6)
+        throw InvalidInputError(jsonPath + ": a texel transform is not a similarity");
       x.transform.t = M.topRightCorner<3, 1>();
       x.scaleEstimated = t.value("scale_estimated", true);
       x.aligned = t.value("aligned", true);

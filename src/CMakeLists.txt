@@ -22,6 +22,9 @@ target_compile_definitions(nrg_mesh PUBLIC NRG_VERSION="${PROJECT_VERSION}")
 nrg_set_warnings(nrg_mesh)
 
 add_library(nrg STATIC
+  nrg/correspond/hyper_patch_collection.cpp
+  nrg/correspond/patch_map.cpp
+  nrg/correspond/shape_correspondence.cpp
   nrg/edit/disc_parameterization.cpp
   nrg/edit/edit_check.cpp
   nrg/edit/laplacian_editing.cpp

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -213,6 +214,35 @@ TEST(Validation, NonManifoldVertex) {
       loadError<TopologyError>("a.off", "OFF\n5 2 0\n0 0 0\n1 0 0\n1 1 0\n-1 0 0\n-1 -1 0\n3 0 1 2\n3 0 3 4\n");
   EXPECT_TRUE(has(msg, "non-manifold vertices")) << msg;
   EXPECT_TRUE(has(msg, "vertex 0 joins 2 separate fans")) << msg;
+}
+
+TEST(Validation, SplitsNonManifoldVerticesWhenAsked) {
+  // Two triangles touching at vertex 0 only.
+  const PolygonSoup bowtie = soup({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}}, {{0, 1, 2}, {0, 3, 4}});
+  EXPECT_FALSE(buildMesh(bowtie, "bowtie").report.ok());
+  MeshBuildOptions o;
+  o.splitNonManifoldVertices = true;
+  const MeshBuildResult r = buildMesh(bowtie, "bowtie", o);
+  ASSERT_TRUE(r.report.ok()) << r.report.errorMessage();
+  ASSERT_TRUE(r.mesh.has_value());
+  EXPECT_EQ(r.mesh->numVertices(), 6);
+  EXPECT_EQ(std::count(r.inputVertex.begin(), r.inputVertex.end(), 0), 2);
+  EXPECT_EQ(computeComponents(*r.mesh).count, 2);
+  bool warned = false;
+  for (const Finding& f : r.report.findings) {
+    if (f.code == "split_non_manifold_vertices") {
+      warned = true;
+      EXPECT_EQ(f.severity, Severity::Warning);
+      EXPECT_EQ(f.count, 1);
+    }
+  }
+  EXPECT_TRUE(warned);
+  // Both copies sit where the input vertex is; faces use one copy each.
+  for (int v = 0; v < r.mesh->numVertices(); ++v) {
+    const auto& p = bowtie.points[static_cast<std::size_t>(r.inputVertex[static_cast<std::size_t>(v)])];
+    EXPECT_EQ(r.mesh->V()(v, 0), p[0]);
+    EXPECT_EQ(r.mesh->V()(v, 1), p[1]);
+  }
 }
 
 TEST(Validation, NonOrientableMoebiusStrip) {

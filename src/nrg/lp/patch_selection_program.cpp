@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <string>
 
 namespace nrg {
@@ -190,7 +191,9 @@ SelectionProgram buildSelectionProgram(const PatchCollection& pc, const Selectio
       std::sort(chosen.begin(), chosen.end());
       chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
     }
+    std::set<std::vector<int>> seen;  // a row whose patch set repeats an earlier one's adds nothing
     for (int f : chosen) {
+      if (!complete && !seen.insert(pc.cellPatches[static_cast<std::size_t>(f)]).second) continue;
       std::vector<std::pair<int, double>> terms;
       for (int p : pc.cellPatches[static_cast<std::size_t>(f)])
         terms.emplace_back(sp.patchColumn[static_cast<std::size_t>(p)], 1.0);

@@ -66,7 +66,9 @@ struct SelectionProgram {
   std::vector<int> vertexColumn;     ///< x_v column of each vertex, or -1 (vertex term off or unused vertex)
   std::vector<double> vertexWeight;  ///< resolved w_v
   std::vector<double> curveWeight;   ///< resolved w_c (partial) or 1 (complete, interior curves)
-  std::vector<int> uniquenessCells;  ///< f_0 per group (complete) or F* (partial)
+  /// f_0 per group (complete) or F* (partial; a cell whose set of covering patches repeats an
+  /// earlier row's is left out, as its row would add nothing)
+  std::vector<int> uniquenessCells;
 };
 
 /// Builds eq. 11 or eq. 14 over a collection whose incidences are built. Each |·| term becomes an

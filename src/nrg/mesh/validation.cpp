@@ -186,6 +186,8 @@ MeshBuildResult buildMesh(const PolygonSoup& soup, const std::string& source, co
   }
   const int np = static_cast<int>(soup.points.size());
   result.inputVertexCount = np;
+  std::vector<int> pointOf(static_cast<std::size_t>(np));  // point id → input point (copies are added by splitting)
+  std::iota(pointOf.begin(), pointOf.end(), 0);
 
   FindingBuilder nonFinite("non_finite_coordinate", Severity::Error, lim);
   for (int i = 0; i < np; ++i) {
@@ -414,31 +416,53 @@ MeshBuildResult buildMesh(const PolygonSoup& soup, const std::string& source, co
       const int v = good[c / 3].v[c % 3];
       roots[v].push_back(dsu.find(c));
     }
-    FindingBuilder nmVertex("non_manifold_vertex", Severity::Error, lim);
+    FindingBuilder nmVertex(opt.splitNonManifoldVertices ? "split_non_manifold_vertices" : "non_manifold_vertex",
+                            opt.splitNonManifoldVertices ? Severity::Warning : Severity::Error, lim);
+    std::vector<std::pair<int, int>> extraFans;  // (vertex, fan root) of each fan after the first
     for (int v = 0; v < np; ++v) {
       auto& r = roots[v];
       std::sort(r.begin(), r.end());
-      const auto n = std::unique(r.begin(), r.end()) - r.begin();
-      if (n > 1)
+      r.erase(std::unique(r.begin(), r.end()), r.end());
+      const auto n = r.size();
+      if (n > 1) {
         nmVertex.add(v, "vertex " + std::to_string(v) + " joins " + std::to_string(n) + " separate fans of faces");
+        for (std::size_t k = 1; k < n; ++k) extraFans.emplace_back(v, r[k]);
+      }
     }
-    nmVertex.emit(report, "non-manifold vertices (where separate fans of faces touch)",
-                  "Split these vertices (MeshLab: 'Split Vertices on non Manifold Vertices')");
+    if (opt.splitNonManifoldVertices) {
+      // Each extra fan's corners move to a new point, a copy of the vertex.
+      std::vector<int> copyOfRoot(static_cast<std::size_t>(3 * nt), -1);
+      for (const auto& [v, root] : extraFans) {
+        copyOfRoot[static_cast<std::size_t>(root)] = static_cast<int>(pointOf.size());
+        pointOf.push_back(v);
+      }
+      for (int c = 0; c < 3 * nt; ++c) {
+        const int copy = copyOfRoot[static_cast<std::size_t>(dsu.find(c))];
+        if (copy >= 0) good[c / 3].v[c % 3] = copy;
+      }
+      nmVertex.emit(report, "non-manifold vertices (where separate fans of faces touch) were split",
+                    "Each extra fan has its own copy of the vertex; output vertex ids still refer to the input");
+    } else {
+      nmVertex.emit(report, "non-manifold vertices (where separate fans of faces touch)",
+                    "Split these vertices (MeshLab: 'Split Vertices on non Manifold Vertices', or nrg's "
+                    "--split-non-manifold where a command offers it)");
+    }
   }
 
   if (!report.ok()) return result;
 
   // Isolated vertices are dropped; the remaining vertices keep their order.
-  std::vector<int> newId(np, -1);
+  const int points = static_cast<int>(pointOf.size());  // input points, then copies of split vertices
+  std::vector<int> newId(static_cast<std::size_t>(points), -1);
   for (const Tri& t : good) {
     for (int v : t.v) newId[v] = 0;
   }
   FindingBuilder isolated("isolated_vertices", opt.dropIsolatedVertices ? Severity::Warning : Severity::Error, lim);
   int nv = 0;
-  for (int v = 0; v < np; ++v) {
+  for (int v = 0; v < points; ++v) {
     if (newId[v] == 0) {
       newId[v] = nv++;
-      result.inputVertex.push_back(v);
+      result.inputVertex.push_back(pointOf[static_cast<std::size_t>(v)]);
     } else {
       isolated.add(v);
     }

@@ -44,6 +44,10 @@ struct MeshBuildOptions {
   bool orient = true;
   /// Drop vertices no face uses (with a warning). When false they are an error.
   bool dropIsolatedVertices = true;
+  /// Give each extra fan of faces at a non-manifold vertex a copy of the vertex (a warning,
+  /// split_non_manifold_vertices) instead of failing with non_manifold_vertex. The copies map back
+  /// to the same input vertex.
+  bool splitNonManifoldVertices = false;
   /// Max. number of element ids listed per finding.
   int maxListed = 10;
 };
@@ -60,8 +64,8 @@ struct MeshBuildResult {
 
 /// Validates a soup and builds a Mesh. Findings: non_finite_coordinate, index_out_of_range,
 /// too_few_corners, degenerate_face, duplicate_face, non_manifold_edge, non_manifold_vertex,
-/// non_orientable (errors); reoriented, isolated_vertices (warnings); polygons_triangulated,
-/// components (info). Never throws for a bad soup: errors are in the report and `mesh` is empty.
+/// non_orientable (errors); reoriented, isolated_vertices, split_non_manifold_vertices (warnings);
+/// polygons_triangulated, components (info). Never throws for a bad soup: errors are in the report and `mesh` is empty.
 [[nodiscard]] MeshBuildResult buildMesh(const PolygonSoup& soup, const std::string& source,
                                         const MeshBuildOptions& options = {});
 

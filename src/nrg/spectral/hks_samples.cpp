@@ -122,7 +122,12 @@ std::vector<int> farthestPointSamples(const Mesh& mesh, int count, const std::ve
     g.propagate(s, o);
     for (const int w : g.reachedVertices()) d[w] = std::min(d[w], g.distance(w));
   };
-  for (const int s : samples) absorb(s, kInf);
+  {  // all seeds in one multi-source propagation
+    std::vector<SurfacePoint> sources;
+    for (const int s : samples) sources.push_back(SurfacePoint::atVertex(s));
+    g.propagate(sources, ExactGeodesicOptions{});
+    for (const int w : g.reachedVertices()) d[w] = std::min(d[w], g.distance(w));
+  }
   while (static_cast<int>(samples.size()) < count) {
     Eigen::Index far = 0;
     const double radius = d.maxCoeff(&far);

@@ -1,0 +1,325 @@
+// Markerless correspondence by hyper NRG-subdivision extraction: Huang, Guibas & Mitra, "Near-
+// Regular Structure Discovery Using Linear Programming", ACM TOG 2014, Sec. 4.2. Descriptors are
+// the heat kernel signature (Sun, Ovsjanikov & Guibas 2009). The geometric optimization between
+// rounds moves each matched target sample to the vertex whose geodesic distances to its matched
+// neighbours best agree with the source's (a least-squares geodesic multilateration, which for
+// near-isometric pairs plays the role of the paper's non-rigid registration), and carries the other
+// covered source samples over by the dense map; both become landmarks of the next round's
+// farthest-point sampling.
+#include "nrg/correspond/shape_correspondence.h"
+
+#include "nrg/core/errors.h"
+#include "nrg/geodesic/geodesic_batch.h"
+#include "nrg/mesh/geometry.h"
+#include "nrg/patch/candidate_stage.h"
+#include "nrg/spectral/heat_kernel_signature.h"
+#include "nrg/spectral/hks_samples.h"
+#include "nrg/spectral/laplace_eigenpairs.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <unordered_map>
+
+namespace nrg {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+Eigen::MatrixXd rowsOf(const Eigen::MatrixXd& m, const std::vector<int>& rows) {
+  Eigen::MatrixXd r(static_cast<Eigen::Index>(rows.size()), m.cols());
+  for (std::size_t i = 0; i < rows.size(); ++i) r.row(static_cast<Eigen::Index>(i)) = m.row(rows[i]);
+  return r;
+}
+
+const CandidatePatchSet& triangleSet(const CandidateResult& c) {
+  return c.patches.front();  // computeCandidates ran with the Triangle pattern only
+}
+
+/// The boundary of a candidate triangle, read from corner `start` on.
+TrianglePatchBoundary boundaryOf(const CandidateCurveSet& curves, const CandidatePatch& p, int start) {
+  TrianglePatchBoundary b;
+  b.faces = p.faces;
+  for (int e = 0; e < 3; ++e) {
+    const auto& [cid, sign] = p.curves[static_cast<std::size_t>((start + e) % 3)];
+    std::vector<int> snapped = curves.curves[static_cast<std::size_t>(cid)].snapped;
+    if (sign < 0) std::reverse(snapped.begin(), snapped.end());
+    b.corners[static_cast<std::size_t>(e)] = static_cast<int>(b.loop.size());
+    b.loop.insert(b.loop.end(), snapped.begin(), snapped.end() - 1);
+  }
+  return b;
+}
+
+double coveredAreaFraction(const Mesh& mesh, const Eigen::VectorXd& areas, const std::vector<char>& covered) {
+  double a = 0;
+  for (int f = 0; f < mesh.numFaces(); ++f) {
+    if (covered[static_cast<std::size_t>(f)]) a += areas[f];
+  }
+  return a / areas.sum();
+}
+
+/// A bounded distance field as (vertex, distance) pairs sorted by vertex.
+using SparseField = std::vector<std::pair<int, double>>;
+
+double lookup(const SparseField& f, int v) {
+  const auto it = std::lower_bound(f.begin(), f.end(), std::make_pair(v, -std::numeric_limits<double>::infinity()));
+  return it != f.end() && it->first == v ? it->second : std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
+Eigen::MatrixXd computeShapeDescriptors(const Mesh& mesh, const std::vector<double>& lengths, int eigenpairs,
+                                        double unit) {
+  if (lengths.empty() || eigenpairs < 1) throw InvalidInputError("shape descriptors: need lengths and eigenpairs ≥ 1");
+  for (const double l : lengths) {
+    if (!(l > 0)) throw InvalidInputError("shape descriptors: diffusion lengths must be positive");
+  }
+  if (mesh.numVertices() < 4) throw InvalidInputError("shape descriptors: the mesh is too small");
+  EigenpairOptions eo;
+  eo.count = std::min(eigenpairs, mesh.numVertices() - 1);
+  const Eigenbasis basis = computeEigenbasis(mesh, eo);
+  const double scale = unit > 0 ? unit : std::sqrt(totalArea(mesh));
+  std::vector<double> times;
+  for (const double l : lengths) times.push_back(diffusionTime(l * scale));
+  Eigen::MatrixXd hks = computeHks(basis, times, unit > 0 ? HksNormalization::None : HksNormalization::Area);
+  return hks.array().max(1e-300).log().matrix();
+}
+
+CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, const CorrespondenceOptions& o) {
+  const auto start = Clock::now();
+  if (o.samples < 4 || o.iterations < 1 || !(o.resample >= 0) || !(o.maxDistance > 1) || !(o.refineRadius >= 0) ||
+      !(o.uniquenessFraction > 0 && o.uniquenessFraction <= 1) || !(o.targetDensity >= 1)) {
+    throw InvalidInputError(
+        "correspondence: need samples ≥ 4, iterations ≥ 1, resample ≥ 0, maxDistance > 1, refineRadius ≥ 0, "
+        "uniquenessFraction in (0, 1] and targetDensity ≥ 1");
+  }
+  // Same units: the target's sample count follows its area, so both have the same spacing.
+  const double areaRatio = o.scale == CorrespondenceScale::Same ? totalArea(T) / totalArea(S) : 1.0;
+  const int samplesT = std::max(4, static_cast<int>(std::lround(o.targetDensity * areaRatio * o.samples)));
+  const double lengthScale = o.scale == CorrespondenceScale::Same ? 1.0 : std::sqrt(totalArea(T) / totalArea(S));
+  if (o.samples > S.numVertices() || samplesT > T.numVertices()) {
+    throw InvalidInputError("correspondence: " + std::to_string(std::max(o.samples, samplesT)) +
+                            " samples asked, more than a shape has vertices");
+  }
+  CorrespondenceResult r;
+  auto t = Clock::now();
+  const double unit = o.scale == CorrespondenceScale::Same ? std::sqrt(totalArea(S)) : 0.0;
+  const Eigen::MatrixXd DS = computeShapeDescriptors(S, o.hksLengths, o.eigenpairs, unit);
+  const Eigen::MatrixXd DT = computeShapeDescriptors(T, o.hksLengths, o.eigenpairs, unit);
+  r.timings["descriptors"] = secondsSince(t);
+
+  // HKS-seeded farthest-point sampling: the first sample is the largest-scale HKS maximum.
+  t = Clock::now();
+  Eigen::Index seedS = 0, seedT = 0;
+  DS.col(DS.cols() - 1).maxCoeff(&seedS);
+  DT.col(DT.cols() - 1).maxCoeff(&seedT);
+  std::vector<int> sS = farthestPointSamples(S, o.samples, {static_cast<int>(seedS)});
+  std::vector<int> sT = farthestPointSamples(T, samplesT, {static_cast<int>(seedT)});
+  std::vector<int> fixed;  // per source sample: its landmark target sample, or −1
+  r.timings["sampling"] = secondsSince(t);
+
+  const Eigen::VectorXd areaS = faceAreas(S), areaT = faceAreas(T);
+  double bestCoverage = -1;
+  for (int round = 0; round < o.iterations; ++round) {
+    const auto roundStart = Clock::now();
+    CorrespondenceRound info;
+    info.sourceSamples = static_cast<int>(sS.size());
+    info.targetSamples = static_cast<int>(sT.size());
+
+    t = Clock::now();
+    CandidateOptions co;
+    co.maxDistanceFactor = o.maxDistance;
+    co.hks = false;
+    co.threads = o.threads;
+    co.sampleDescriptors = rowsOf(DS, sS);
+    const CandidateResult cS = computeCandidates(S, sS, co);
+    co.sampleDescriptors = rowsOf(DT, sT);
+    // The target's curves and triangles are the source's size, whatever its sample density.
+    co.spacing = cS.spacing * lengthScale;
+    co.maxDistance = cS.maxDistance * lengthScale;
+    const CandidateResult cT = computeCandidates(T, sT, co);
+    r.timings["candidates"] += secondsSince(t);
+
+    t = Clock::now();
+    if (fixed.size() != sS.size()) fixed.assign(sS.size(), -1);
+    HyperPatchOptions ho = o.hyper;
+    ho.normalizeScale = o.scale == CorrespondenceScale::Area;
+    const HyperPatchCollection h = buildHyperPatchCollection(S, cS, rowsOf(DS, sS), T, cT, rowsOf(DT, sT), ho, fixed);
+    r.timings["hyper_patches"] += secondsSince(t);
+    info.hyperVertices = static_cast<int>(h.vertices.size());
+    info.hyperCurves = static_cast<int>(h.curves.size());
+    info.hyperPatches = static_cast<int>(h.patches.size());
+
+    t = Clock::now();
+    SelectionProgramOptions po;
+    po.mode = o.mode;
+    po.lambdaV = 0;  // vertex regularity is irrelevant for matching (Sec. 4.2)
+    po.uniquenessFraction = o.uniquenessFraction;
+    po.uniqueness = UniquenessCells::Sample;
+    const SelectionProgram program = buildSelectionProgram(h.collection, po);
+    const SelectionResult sol = solveSelection(program, h.collection, o.solve);
+    r.timings["lp"] += secondsSince(t);
+    info.lpStatus = sol.status;
+    info.lpIntegral = sol.integral;
+    info.lpFractional = sol.fractional;
+    info.lpVariables = sol.variables;
+    info.lpConstraints = sol.constraints;
+    info.lpObjective = sol.objective;
+    info.lpSeconds = sol.seconds;
+    info.selected = static_cast<int>(sol.selected.size());
+
+    // The structure and its dense map.
+    t = Clock::now();
+    std::vector<char> covS(static_cast<std::size_t>(S.numFaces()), 0), covT(static_cast<std::size_t>(T.numFaces()), 0);
+    std::vector<MatchedTriangle> tris;
+    std::vector<std::pair<int, int>> matches;
+    std::vector<MappedPoint> map(static_cast<std::size_t>(S.numVertices()));
+    std::vector<std::vector<int>> structureNeighbours(h.vertices.size());  // hyper-vertex adjacency
+    for (const int pid : sol.selected) {
+      const HyperPatch& hp = h.patches[static_cast<std::size_t>(pid)];
+      const CandidatePatch& ps = triangleSet(cS).patches[static_cast<std::size_t>(hp.sourcePatch)];
+      const CandidatePatch& pt = triangleSet(cT).patches[static_cast<std::size_t>(hp.targetPatch)];
+      MatchedTriangle m;
+      m.score = hp.score;
+      for (int k = 0; k < 3; ++k) {
+        const HyperVertex& hv = h.vertices[static_cast<std::size_t>(hp.corners[k])];
+        m.source[static_cast<std::size_t>(k)] = sS[static_cast<std::size_t>(hv.source)];
+        m.target[static_cast<std::size_t>(k)] = sT[static_cast<std::size_t>(hv.target)];
+        matches.emplace_back(m.source[static_cast<std::size_t>(k)], m.target[static_cast<std::size_t>(k)]);
+        structureNeighbours[static_cast<std::size_t>(hp.corners[k])].push_back(hp.corners[(k + 1) % 3]);
+        structureNeighbours[static_cast<std::size_t>(hp.corners[k])].push_back(hp.corners[(k + 2) % 3]);
+      }
+      tris.push_back(m);
+      for (const int f : ps.faces) covS[static_cast<std::size_t>(f)] = 1;
+      for (const int f : pt.faces) covT[static_cast<std::size_t>(f)] = 1;
+      const TriangleParameterization us = parameterizeTrianglePatch(S, boundaryOf(cS.curves, ps, 0));
+      const TriangleParameterization ut = parameterizeTrianglePatch(T, boundaryOf(cT.curves, pt, hp.rotation));
+      const std::vector<MappedPoint> images = mapThroughReference(us, T, ut);
+      for (std::size_t i = 0; i < us.vertices.size(); ++i) {
+        auto& slot = map[static_cast<std::size_t>(us.vertices[i])];
+        if (!slot.covered) slot = images[i];
+      }
+    }
+    std::sort(matches.begin(), matches.end());
+    matches.erase(std::unique(matches.begin(), matches.end()), matches.end());
+    info.sourceCoverage = coveredAreaFraction(S, areaS, covS);
+    info.targetCoverage = coveredAreaFraction(T, areaT, covT);
+    r.timings["dense_map"] += secondsSince(t);
+
+    const bool grew = info.sourceCoverage > bestCoverage + 1e-9;
+    if (grew) {
+      bestCoverage = info.sourceCoverage;
+      r.sourceSamples = sS;
+      r.targetSamples = sT;
+      r.matches = std::move(matches);
+      r.triangles = std::move(tris);
+      r.map = map;
+      r.sourceCoverage = info.sourceCoverage;
+      r.targetCoverage = info.targetCoverage;
+      r.spacing = h.spacing;
+    }
+    info.seconds = secondsSince(roundStart);
+    r.rounds.push_back(info);
+    if (!grew || round + 1 == o.iterations) break;
+
+    // Geometric optimization: matched target samples move to agree with the source's distances.
+    t = Clock::now();
+    std::vector<int> matchedHv;  // hyper-vertices of the structure
+    for (std::size_t v = 0; v < h.vertices.size(); ++v) {
+      if (!structureNeighbours[v].empty()) matchedHv.push_back(static_cast<int>(v));
+    }
+    std::vector<int> fieldSources;
+    std::unordered_map<int, int> fieldOf;  // target sample → field index
+    for (const int v : matchedHv) {
+      const int ts = h.vertices[static_cast<std::size_t>(v)].target;
+      if (fieldOf.emplace(ts, static_cast<int>(fieldSources.size())).second)
+        fieldSources.push_back(sT[static_cast<std::size_t>(ts)]);
+    }
+    GeodesicBatchOptions go;
+    go.geodesic.maxDistance = cT.maxDistance + (o.refineRadius + 1) * cT.spacing;
+    go.threads = o.threads;
+    std::vector<SparseField> fields(fieldSources.size());
+    runGeodesicBatch(T, fieldSources, go, [&](std::size_t i, const GeodesicPropagator& g) {
+      auto& f = fields[i];
+      for (const int w : g.reachedVertices()) f.emplace_back(w, g.distance(w));
+      std::sort(f.begin(), f.end());
+    });
+    std::unordered_map<int, int> landmarkOf;  // source sample → target vertex
+    for (const int v : matchedHv) {
+      const HyperVertex& hv = h.vertices[static_cast<std::size_t>(v)];
+      auto nb = structureNeighbours[static_cast<std::size_t>(v)];
+      std::sort(nb.begin(), nb.end());
+      nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
+      std::vector<std::pair<const SparseField*, double>> terms;  // (field of the neighbour's image, g_S)
+      for (const int u : nb) {
+        const HyperVertex& hu = h.vertices[static_cast<std::size_t>(u)];
+        const int c = [&] {
+          const auto& adj = cS.curves.adjacency[static_cast<std::size_t>(hv.source)];
+          const auto it = std::lower_bound(adj.begin(), adj.end(), std::make_pair(hu.source, -1));
+          return it != adj.end() && it->first == hu.source ? it->second : -1;
+        }();
+        if (c < 0) continue;
+        terms.emplace_back(&fields[static_cast<std::size_t>(fieldOf.at(hu.target))],
+                           cS.curves.curves[static_cast<std::size_t>(c)].length);
+      }
+      const SparseField& own = fields[static_cast<std::size_t>(fieldOf.at(hv.target))];
+      int best = sT[static_cast<std::size_t>(hv.target)];
+      double bestCost = std::numeric_limits<double>::infinity();
+      for (const auto& [w, dw] : own) {
+        if (dw > o.refineRadius * cT.spacing) continue;
+        double cost = 0;
+        for (const auto& [field, len] : terms) {
+          const double d = lookup(*field, w);
+          cost += (d - h.scale * len) * (d - h.scale * len);
+        }
+        if (cost < bestCost || (cost == bestCost && w < best)) {
+          bestCost = cost;
+          best = w;
+        }
+      }
+      landmarkOf[hv.source] = best;
+    }
+    // Covered source samples that are not corners follow the dense map.
+    for (int i = 0; i < static_cast<int>(sS.size()); ++i) {
+      const auto& m = map[static_cast<std::size_t>(sS[static_cast<std::size_t>(i)])];
+      if (m.covered && !landmarkOf.count(i)) landmarkOf[i] = m.vertex;
+    }
+    // The next round's samples: the landmarks first, then farthest points on both shapes.
+    std::vector<int> nextT;
+    std::unordered_map<int, int> indexOfT;
+    std::vector<int> nextFixed(sS.size(), -1);
+    for (int i = 0; i < static_cast<int>(sS.size()); ++i) {
+      const auto it = landmarkOf.find(i);
+      if (it == landmarkOf.end()) continue;
+      const auto [pos, inserted] = indexOfT.emplace(it->second, static_cast<int>(nextT.size()));
+      if (inserted) nextT.push_back(it->second);
+      nextFixed[static_cast<std::size_t>(i)] = pos->second;
+    }
+    const auto grow = [&](std::size_t n) {
+      return static_cast<int>(std::lround(static_cast<double>(n) * (1 + o.resample)));
+    };
+    const int countS = std::min(S.numVertices(), grow(sS.size()));
+    // The target keeps its landmarks and gets targetDensity samples for each source sample that
+    // has none; farthest-point sampling puts them into the gaps, the unmatched parts.
+    const int unmatched = countS - static_cast<int>(landmarkOf.size());
+    const int countT =
+        std::min(T.numVertices(), static_cast<int>(nextT.size()) +
+                                      static_cast<int>(std::lround(o.targetDensity * areaRatio * unmatched)));
+    sS = farthestPointSamples(S, countS, sS);
+    sT = nextT.empty() ? farthestPointSamples(T, countT, {static_cast<int>(seedT)})
+                       : farthestPointSamples(T, countT, nextT);
+    nextFixed.resize(sS.size(), -1);
+    fixed = std::move(nextFixed);
+    r.timings["geometric_optimization"] += secondsSince(t);
+  }
+  r.timings["total"] = secondsSince(start);
+  return r;
+}
+
+}  // namespace nrg

@@ -1,0 +1,114 @@
+// Markerless correspondence between two surfaces by hyper NRG-subdivision extraction (Huang,
+// Guibas & Mitra 2014, Sec. 4.2): samples on both shapes, the hyper-patch collection, the patch
+// selection LP with the vertex term off, then rounds of geometric optimization and re-sampling
+// until the extracted structure stops growing; finally a dense map through the matched triangles.
+#pragma once
+
+#include "nrg/correspond/hyper_patch_collection.h"
+#include "nrg/correspond/patch_map.h"
+#include "nrg/lp/patch_selection_program.h"
+#include "nrg/lp/patch_selection_solver.h"
+#include "nrg/mesh/mesh.h"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace nrg {
+
+/// Per-vertex descriptors for pairing samples across shapes: the logarithm of the HKS at the
+/// given diffusion lengths sqrt(4t), from `eigenpairs` Laplace–Beltrami eigenpairs
+/// (#V × lengths). With `unit` ≤ 0 the lengths are relative to sqrt(surface area) and the HKS is
+/// area-normalized: invariant to rigid motion and uniform scale. With `unit` > 0 (mesh units) the
+/// lengths are relative to it and the HKS is not normalized, for shapes in the same units whose
+/// areas differ (a part against the whole). Nearly invariant to isometric bending either way.
+/// Throws InvalidInputError for bad lengths or counts.
+[[nodiscard]] Eigen::MatrixXd computeShapeDescriptors(const Mesh& mesh, const std::vector<double>& lengths,
+                                                      int eigenpairs, double unit = 0);
+
+/// How computeShapeCorrespondence() relates the sizes of the two shapes.
+enum class CorrespondenceScale {
+  /// Each shape's lengths count relative to sqrt(its area): complete shapes of any size.
+  Area,
+  /// Both shapes are in the same units (a cropped or partial scan against the whole, where the
+  /// area ratio says nothing about the scale).
+  Same,
+};
+
+/// Options of computeShapeCorrespondence().
+struct CorrespondenceOptions {
+  /// Complete (eq. 11 with |H_P(f1)| = |H_P(f2)| = 1: the structure must cover both closed
+  /// surfaces) or Partial (eq. 14, ≤ 1 on uniform face samples of both).
+  SelectionMode mode = SelectionMode::Partial;
+  CorrespondenceScale scale = CorrespondenceScale::Area;  ///< how the shapes' sizes relate
+  /// Initial farthest-point samples per shape (with Same scale: on the source, and on the
+  /// target in proportion to its area).
+  int samples = 200;
+  /// Target samples per source sample (≥ 1; with Same scale also times the area ratio). The
+  /// target's candidate curves keep the source's d_s and d_max (scaled), so its triangles match
+  /// the source's in size while their corners can sit nearer the true images: on a remeshed
+  /// copy 2 cut the mean error about threefold against 1.
+  double targetDensity = 2.0;
+  int iterations = 3;        ///< rounds of extraction at most (1: no geometric optimization)
+  double resample = 0.05;    ///< each later round has this fraction more samples (the paper's 5%)
+  double maxDistance = 2.5;  ///< d_max of the candidate curves, relative to each shape's d_s
+  /// HKS diffusion lengths of the descriptors, relative to sqrt(area).
+  std::vector<double> hksLengths = {0.2, 0.3, 0.4, 0.6, 0.8};
+  int eigenpairs = 100;     ///< Laplace–Beltrami eigenpairs of the descriptors
+  HyperPatchOptions hyper;  ///< hyper-vertex, hyper-curve and weight options
+  /// Partial mode: fraction of each shape's covered faces with a uniqueness row (eq. 14's F*).
+  double uniquenessFraction = 1.0;
+  SelectionSolveOptions solve;  ///< LP method, rounding, exact certificate
+  /// Geometric optimization: how far (relative to d_s) a matched target sample may move to agree
+  /// with the geodesic distances to its matched neighbours.
+  double refineRadius = 0.5;
+  int threads = 0;  ///< worker threads; 0 uses every core
+};
+
+/// One extraction round.
+struct CorrespondenceRound {
+  int sourceSamples = 0, targetSamples = 0;
+  int hyperVertices = 0, hyperCurves = 0, hyperPatches = 0;
+  int selected = 0;           ///< hyper-patches in the extracted structure
+  double sourceCoverage = 0;  ///< fraction of the source area the structure covers
+  double targetCoverage = 0;
+  std::string lpStatus;
+  bool lpIntegral = false;
+  int lpFractional = 0;
+  int lpVariables = 0, lpConstraints = 0;
+  double lpObjective = 0;
+  double lpSeconds = 0;
+  double seconds = 0;
+};
+
+/// A selected hyper-patch: a source triangle matched to a target triangle, corner by corner.
+struct MatchedTriangle {
+  std::array<int, 3> source{};  ///< source vertex ids (loop order, inside on the left)
+  std::array<int, 3> target{};  ///< the matching target vertex ids, in the same order
+  double score = 0;
+};
+
+/// The correspondence, with its diagnostics.
+struct CorrespondenceResult {
+  std::vector<int> sourceSamples, targetSamples;  ///< of the last round (vertex ids)
+  /// The hyper-vertices of the structure: (source vertex, target vertex), sorted.
+  std::vector<std::pair<int, int>> matches;
+  std::vector<MatchedTriangle> triangles;         ///< the structure's hyper-patches
+  std::vector<MappedPoint> map;                   ///< per source vertex: its image, or not covered
+  double sourceCoverage = 0, targetCoverage = 0;  ///< area fractions of the final structure
+  double spacing = 0;                             ///< mean sample spacing d_s of the last round
+  std::vector<CorrespondenceRound> rounds;
+  std::map<std::string, double> timings;  ///< seconds per stage
+};
+
+/// Computes the correspondence from source to target. Both must be oriented manifolds (each
+/// component is matched as part of one shape). Throws InvalidInputError for bad options or shapes
+/// too small for the sample count, and SolverError when the program cannot be solved (e.g. a
+/// complete structure does not exist among the candidates: try Partial).
+[[nodiscard]] CorrespondenceResult computeShapeCorrespondence(const Mesh& source, const Mesh& target,
+                                                              const CorrespondenceOptions& options = {});
+
+}  // namespace nrg

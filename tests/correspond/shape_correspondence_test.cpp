@@ -1,0 +1,302 @@
+// Markerless correspondence (Sec. 4.2): a shape against a moved, scaled and re-indexed copy of
+// itself, where the truth is known, its mirror image, and a cropped copy.
+#include "nrg/correspond/shape_correspondence.h"
+#include "nrg/core/errors.h"
+#include "nrg/mesh/geometry.h"
+#include "nrg/mesh/procedural_shapes.h"
+#include "nrg/mesh/topology.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <vector>
+
+namespace nrg {
+namespace {
+
+/// A sphere with four bumps of different sizes at asymmetric places: no intrinsic symmetry, so
+/// the correspondence to a copy of itself is unique.
+Mesh asymmetricBlob(const Mesh& sphere = makeIcosphere(3)) {
+  Positions V = sphere.V();
+  const std::vector<Eigen::Vector3d> centres = {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0.3).normalized(),
+                                                Eigen::Vector3d(-0.5, 0.2, 1).normalized(),
+                                                Eigen::Vector3d(0.1, -1, -0.6).normalized()};
+  const std::vector<double> heights = {0.9, 0.6, 0.45, 0.3};
+  const std::vector<double> widths = {0.35, 0.45, 0.3, 0.5};
+  for (int v = 0; v < V.rows(); ++v) {
+    const Eigen::Vector3d p = V.row(v).transpose().normalized();
+    double r = 1;
+    for (std::size_t k = 0; k < centres.size(); ++k) {
+      const double d = std::acos(std::clamp(p.dot(centres[k]), -1.0, 1.0));
+      r += heights[k] * std::exp(-d * d / (2 * widths[k] * widths[k]));
+    }
+    V.row(v) = (r * p).transpose();
+  }
+  return Mesh(V, sphere.F());
+}
+
+/// The copy: rotated, scaled by 1.7, translated, and with its vertices renumbered by `order`
+/// (new vertex i is old vertex order[i]); `image[old]` is the new id.
+struct Copy {
+  Mesh mesh;
+  std::vector<int> image;
+};
+
+Copy movedCopy(const Mesh& m, bool mirror, unsigned seed) {
+  const int n = m.numVertices();
+  std::vector<int> order(static_cast<std::size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
+  std::mt19937 rng(seed);
+  std::shuffle(order.begin(), order.end(), rng);
+  Copy c;
+  c.image.assign(static_cast<std::size_t>(n), -1);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, 2, -1).normalized()).toRotationMatrix();
+  Positions V(n, 3);
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector3d p = m.V().row(order[static_cast<std::size_t>(i)]).transpose();
+    if (mirror) p.x() = -p.x();
+    V.row(i) = (1.7 * (R * p) + Eigen::Vector3d(3, -1, 2)).transpose();
+    c.image[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])] = i;
+  }
+  Faces F(m.numFaces(), 3);
+  for (int f = 0; f < m.numFaces(); ++f) {
+    for (int k = 0; k < 3; ++k) F(f, k) = c.image[static_cast<std::size_t>(m.F()(f, k))];
+    if (mirror) std::swap(F(f, 1), F(f, 2));  // keep the outward orientation
+  }
+  c.mesh = Mesh(V, F);
+  return c;
+}
+
+Eigen::Vector3d positionOf(const Mesh& m, const SurfacePoint& p) {
+  const int f = p.element;
+  return p.barycentric[0] * m.V().row(m.F()(f, 0)).transpose() + p.barycentric[1] * m.V().row(m.F()(f, 1)).transpose() +
+         p.barycentric[2] * m.V().row(m.F()(f, 2)).transpose();
+}
+
+CorrespondenceOptions smallOptions() {
+  CorrespondenceOptions o;
+  o.samples = 40;
+  o.eigenpairs = 60;
+  o.threads = 2;
+  return o;
+}
+
+TEST(ShapeCorrespondence, RecoversAMovedRenumberedCopy) {
+  const Mesh source = asymmetricBlob();
+  const Copy copy = movedCopy(source, false, 7);
+  const CorrespondenceResult r = computeShapeCorrespondence(source, copy.mesh, smallOptions());
+  ASSERT_FALSE(r.rounds.empty());
+  EXPECT_TRUE(r.rounds.back().lpIntegral);
+  EXPECT_GT(r.sourceCoverage, 0.9);
+  EXPECT_GT(r.targetCoverage, 0.9);
+  ASSERT_EQ(r.map.size(), static_cast<std::size_t>(source.numVertices()));
+  // Error: Euclidean distance (a lower bound of the geodesic one, and close to it at this size)
+  // between the image and the truth, relative to sqrt(area) of the target.
+  const double scale = std::sqrt(totalArea(copy.mesh));
+  double sum = 0;
+  int covered = 0, far = 0;
+  for (int v = 0; v < source.numVertices(); ++v) {
+    const MappedPoint& p = r.map[static_cast<std::size_t>(v)];
+    if (!p.covered) continue;
+    ++covered;
+    const Eigen::Vector3d truth = copy.mesh.V().row(copy.image[static_cast<std::size_t>(v)]).transpose();
+    const double e = (positionOf(copy.mesh, p.point) - truth).norm() / scale;
+    sum += e;
+    if (e > 0.1) ++far;
+  }
+  ASSERT_GT(covered, 0);
+  EXPECT_GE(covered, static_cast<int>(0.9 * source.numVertices()));
+  EXPECT_LE(sum / covered, 0.02);
+  EXPECT_EQ(far, 0);
+  // Matched samples sit on or next to the true image: the landmarks of later rounds are placed
+  // by geodesic multilateration from the matched neighbours, on vertices.
+  int exact = 0;
+  for (const auto& [s, t] : r.matches) {
+    const int truth = copy.image[static_cast<std::size_t>(s)];
+    exact += truth == t ? 1 : 0;
+    EXPECT_LT((copy.mesh.V().row(t) - copy.mesh.V().row(truth)).norm(), 0.07 * scale) << s << " -> " << t;
+  }
+  EXPECT_GE(exact, static_cast<int>(0.75 * static_cast<double>(r.matches.size())));
+}
+
+/// An L-shaped sheet (2 × 1 less a 0.6 × 0.45 corner) with four bumps of different sizes, flat
+/// (`bend` = 0) or rolled onto a cylinder through `bend` radians: the flat part bends
+/// isometrically and the bumps nearly so (their height is small against the radius). Same vertex
+/// ids in every bend; no symmetry. `maxX` crops it to the faces whose flat centroid has x below.
+struct Sheet {
+  Mesh mesh;
+  std::vector<int> gridVertex;  ///< per vertex, its id in the uncut grid
+};
+
+Sheet bumpySheet(double bend, double maxX = 3) {
+  const Mesh grid = makeGrid(48, 24, 2.0, 1.0);
+  const std::vector<Eigen::Vector2d> centres = {{0.4, 0.3}, {1.5, 0.65}, {0.9, 0.75}, {1.25, 0.2}};
+  const std::vector<double> heights = {0.12, 0.08, 0.05, 0.1};
+  const std::vector<double> widths = {0.12, 0.15, 0.09, 0.08};
+  Positions V = grid.V();
+  const double radius = bend > 0 ? 2.0 / bend : 0;
+  for (int v = 0; v < V.rows(); ++v) {
+    const Eigen::Vector2d q(V(v, 0), V(v, 1));
+    double z = 0;
+    for (std::size_t k = 0; k < centres.size(); ++k) {
+      z += heights[k] * std::exp(-(q - centres[k]).squaredNorm() / (2 * widths[k] * widths[k]));
+    }
+    if (bend > 0) {
+      const double angle = q.x() / radius;
+      V.row(v) = Eigen::RowVector3d((radius + z) * std::sin(angle), q.y(), (radius + z) * std::cos(angle) - radius);
+    } else {
+      V(v, 2) = z;
+    }
+  }
+  std::vector<int> kept;
+  for (int f = 0; f < grid.numFaces(); ++f) {
+    Eigen::RowVector3d c = Eigen::RowVector3d::Zero();
+    for (int k = 0; k < 3; ++k) c += grid.V().row(grid.F()(f, k)) / 3;
+    if (!(c.x() > 1.4 && c.y() > 0.55) && c.x() < maxX) kept.push_back(f);
+  }
+  Submesh sub = submeshOfFaces(Mesh(V, grid.F()), kept);
+  return {Mesh(sub.V, sub.F), sub.vertex};
+}
+
+TEST(ShapeCorrespondence, FindsARemeshedCopy) {
+  // The same blob on a cube-sphere triangulation, moved and scaled: the two sample sets are
+  // independent, so hyper-vertices pair samples only near each other's true images.
+  const Mesh source = asymmetricBlob();
+  const Mesh remeshed = asymmetricBlob(makeCubeSphere(16));
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(-0.7, Eigen::Vector3d(0, 1, 1).normalized()).toRotationMatrix();
+  const Eigen::Vector3d shift(1, 2, 3);
+  Positions V = remeshed.V();
+  for (int v = 0; v < V.rows(); ++v) V.row(v) = (1.3 * (R * V.row(v).transpose()) + shift).transpose();
+  const Mesh target(V, remeshed.F());
+  const CorrespondenceResult r = computeShapeCorrespondence(source, target, smallOptions());
+  EXPECT_GT(r.sourceCoverage, 0.9);
+  const double scale = std::sqrt(totalArea(target));
+  double sum = 0;
+  int covered = 0;
+  for (int v = 0; v < source.numVertices(); ++v) {
+    const MappedPoint& p = r.map[static_cast<std::size_t>(v)];
+    if (!p.covered) continue;
+    ++covered;
+    const Eigen::Vector3d truth = 1.3 * (R * source.V().row(v).transpose()) + shift;
+    sum += (positionOf(target, p.point) - truth).norm() / scale;
+  }
+  ASSERT_GT(covered, 0);
+  EXPECT_LE(sum / covered, 0.03);
+}
+
+TEST(ShapeCorrespondence, FindsABentCopy) {
+  const Mesh flat = bumpySheet(0).mesh;
+  const Mesh bent = bumpySheet(2.0).mesh;  // rolled through 115°
+  const CorrespondenceResult r = computeShapeCorrespondence(flat, bent, smallOptions());
+  ASSERT_FALSE(r.rounds.empty());
+  for (const CorrespondenceRound& round : r.rounds) EXPECT_TRUE(round.lpIntegral) << round.lpFractional;
+  EXPECT_GT(r.sourceCoverage, 0.8);
+  const double scale = std::sqrt(totalArea(bent));
+  double sum = 0;
+  int covered = 0;
+  for (int v = 0; v < flat.numVertices(); ++v) {
+    const MappedPoint& p = r.map[static_cast<std::size_t>(v)];
+    if (!p.covered) continue;
+    ++covered;
+    sum += (positionOf(bent, p.point) - bent.V().row(v).transpose()).norm() / scale;
+  }
+  ASSERT_GT(covered, 0);
+  EXPECT_LE(sum / covered, 0.02);
+}
+
+/// Whether a source triangle and its matched target triangle face the same way (both outward, as
+/// the blob and its copies are star-shaped about their centroids).
+bool sameOrientation(const Mesh& S, const Mesh& T, const MatchedTriangle& m) {
+  auto outward = [](const Mesh& M, const std::array<int, 3>& t) {
+    const Eigen::Vector3d c = M.V().colwise().mean().transpose();
+    const Eigen::Vector3d a = M.V().row(t[0]).transpose(), b = M.V().row(t[1]).transpose(),
+                          d = M.V().row(t[2]).transpose();
+    return (b - a).cross(d - a).dot((a + b + d) / 3 - c) > 0;
+  };
+  return outward(S, m.source) == outward(T, m.target);
+}
+
+TEST(ShapeCorrespondence, MirrorImageIsNotMatchedFlipped) {
+  // The mirror copy has the same descriptors everywhere, and the reflection is an isometry onto
+  // it, but one that reverses orientation: every hyper-patch it would make pairs a
+  // counter-clockwise triangle with a clockwise one (Fig. 11), so none exists. What the program
+  // selects instead are orientation-preserving, distorted triangles, and the map they give
+  // agrees with the reflection almost nowhere.
+  const Mesh source = asymmetricBlob();
+  const Copy mirror = movedCopy(source, true, 11);
+  CorrespondenceOptions o = smallOptions();
+  o.iterations = 1;
+  const CorrespondenceResult r = computeShapeCorrespondence(source, mirror.mesh, o);
+  const CorrespondenceResult straight = computeShapeCorrespondence(source, movedCopy(source, false, 11).mesh, o);
+  int reflected = 0;
+  double score = 0;
+  for (const MatchedTriangle& m : r.triangles) {
+    EXPECT_TRUE(sameOrientation(source, mirror.mesh, m));
+    bool all = true;
+    for (int k = 0; k < 3; ++k)
+      all = all && mirror.image[static_cast<std::size_t>(m.source[static_cast<std::size_t>(k)])] ==
+                       m.target[static_cast<std::size_t>(k)];
+    reflected += all ? 1 : 0;
+    score += m.score;
+  }
+  EXPECT_EQ(reflected, 0);
+  // The true copy's structure is a better one: more triangles of higher weight.
+  double straightScore = 0;
+  for (const MatchedTriangle& m : straight.triangles) straightScore += m.score;
+  EXPECT_LT(score, 0.8 * straightScore);
+  const double scale = std::sqrt(totalArea(mirror.mesh));
+  int covered = 0, agree = 0;
+  for (int v = 0; v < source.numVertices(); ++v) {
+    const MappedPoint& p = r.map[static_cast<std::size_t>(v)];
+    if (!p.covered) continue;
+    ++covered;
+    const Eigen::Vector3d truth = mirror.mesh.V().row(mirror.image[static_cast<std::size_t>(v)]).transpose();
+    agree += (positionOf(mirror.mesh, p.point) - truth).norm() < 0.02 * scale ? 1 : 0;
+  }
+  EXPECT_LT(agree, covered / 5 + 1);
+}
+
+TEST(ShapeDescriptors, InvariantToMotionAndScaleUnlessTheUnitIsFixed) {
+  const Mesh m = asymmetricBlob(makeIcosphere(2));
+  const Copy c = movedCopy(m, false, 3);  // rotated, scaled by 1.7, renumbered
+  const std::vector<double> lengths = {0.2, 0.4, 0.8};
+  const Eigen::MatrixXd a = computeShapeDescriptors(m, lengths, 40);
+  const Eigen::MatrixXd b = computeShapeDescriptors(c.mesh, lengths, 40);
+  ASSERT_EQ(a.rows(), m.numVertices());
+  ASSERT_EQ(a.cols(), 3);
+  double worst = 0, spread = 0;
+  for (int v = 0; v < m.numVertices(); ++v) {
+    worst = std::max(worst, (a.row(v) - b.row(c.image[static_cast<std::size_t>(v)])).cwiseAbs().maxCoeff());
+    spread = std::max(spread, (a.row(v) - a.row(0)).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_GT(spread, 1e-3);  // the descriptors do vary over the shape
+  // With a fixed unit the same times apply to both, so the scaled copy differs.
+  const double unit = std::sqrt(totalArea(m));
+  const Eigen::MatrixXd fa = computeShapeDescriptors(m, lengths, 40, unit);
+  const Eigen::MatrixXd fb = computeShapeDescriptors(c.mesh, lengths, 40, unit);
+  EXPECT_GT((fa.row(0) - fb.row(c.image[0])).cwiseAbs().maxCoeff(), 0.1);
+  EXPECT_THROW((void)computeShapeDescriptors(m, {}, 40), InvalidInputError);
+  EXPECT_THROW((void)computeShapeDescriptors(m, {0.1, -1}, 40), InvalidInputError);
+}
+
+TEST(ShapeCorrespondence, RejectsBadOptions) {
+  const Mesh m = makeIcosphere(2);
+  CorrespondenceOptions o;
+  o.samples = 2;
+  EXPECT_THROW((void)computeShapeCorrespondence(m, m, o), InvalidInputError);
+  o = CorrespondenceOptions{};
+  o.iterations = 0;
+  EXPECT_THROW((void)computeShapeCorrespondence(m, m, o), InvalidInputError);
+  o = CorrespondenceOptions{};
+  o.hksLengths = {};
+  EXPECT_THROW((void)computeShapeCorrespondence(m, m, o), InvalidInputError);
+}
+
+}  // namespace
+}  // namespace nrg

@@ -4,6 +4,7 @@ add_executable(nrg_cli
   nrg/cmd_geodesic.cpp
   nrg/cmd_info.cpp
   nrg/cmd_candidates.cpp
+  nrg/cmd_correspond.cpp
   nrg/cmd_detect.cpp
   nrg/cmd_edit.cpp
   nrg/cmd_eval.cpp

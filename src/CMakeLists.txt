@@ -22,6 +22,7 @@ target_compile_definitions(nrg_mesh PUBLIC NRG_VERSION="${PROJECT_VERSION}")
 nrg_set_warnings(nrg_mesh)
 
 add_library(nrg STATIC
+  nrg/correspond/correspondence_output.cpp
   nrg/correspond/hyper_patch_collection.cpp
   nrg/correspond/patch_map.cpp
   nrg/correspond/shape_correspondence.cpp

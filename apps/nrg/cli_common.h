@@ -3,7 +3,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstdio>
 #include <functional>
+#include <iostream>
 #include <string>
 
 namespace nrg::cli {
@@ -33,6 +35,18 @@ class Console {
  private:
   const GlobalOptions& g_;
 };
+
+/// Prints `label` and then " stage 1.23 s" per (stage, seconds) pair on one line of stdout.
+template <class Timings>
+void printTimings(const std::string& label, const Timings& timings) {
+  std::cout << label;
+  char buf[256];
+  for (const auto& [stage, sec] : timings) {
+    std::snprintf(buf, sizeof buf, " %s %.2f s", stage.c_str(), sec);
+    std::cout << buf;
+  }
+  std::cout << '\n';
+}
 
 /// A subcommand body: returns the exit code. It may throw nrg errors; run() maps them.
 using Command = std::function<int()>;

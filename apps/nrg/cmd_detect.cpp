@@ -98,12 +98,7 @@ int runDetect(DetectSettings s, const GlobalOptions& g) {
                   r.lp.seconds, r.lp.solves, r.iterations, r.converged ? " (converged)" : "");
     std::cout << buf;
   }
-  std::cout << "timings:  ";
-  for (const auto& [stage, sec] : r.timings) {
-    std::snprintf(buf, sizeof buf, " %s %.2f s", stage.c_str(), sec);
-    std::cout << buf;
-  }
-  std::cout << '\n';
+  printTimings("timings:  ", r.timings);
   return kOk;
 }
 

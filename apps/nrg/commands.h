@@ -18,6 +18,9 @@ void registerCandidates(CLI::App& app, const GlobalOptions& global, Command* sel
 /// `nrg detect [MESH] [--samples FILE] [--pattern auto|tri|quad] [--mode partial|complete] ...`.
 void registerDetect(CLI::App& app, const GlobalOptions& global, Command* selected);
 
+/// `nrg correspond SOURCE TARGET [--out DIR] [--partial|--complete] [--samples N] [--iterations K] ...`.
+void registerCorrespond(CLI::App& app, const GlobalOptions& global, Command* selected);
+
 /// `nrg geodesic MESH --source V [--max-distance D] [--path-to W] [--out FILE]`.
 void registerGeodesic(CLI::App& app, const GlobalOptions& global, Command* selected);
 

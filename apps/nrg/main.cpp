@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   registerCandidates(app, global, &selected);
   registerDetect(app, global, &selected);
   registerTexels(app, global, &selected);
+  registerCorrespond(app, global, &selected);
   registerEdit(app, global, &selected);
   registerSynth(app, global, &selected);
   registerEval(app, global, &selected);

@@ -546,3 +546,79 @@ TEST(Cli, EvalSyntheticWritesTheTableAndThePlots) {
 
 }  // namespace
 }  // namespace nrg
+
+namespace nrg {
+namespace {
+
+/// An ellipsoid with two bumps of different sizes (no symmetry), and a rotated, scaled copy of it
+/// on the same vertex ids.
+std::pair<Mesh, Mesh> blobPair() {
+  const Mesh sphere = makeIcosphere(3);
+  Positions V = sphere.V(), W = sphere.V();
+  const Eigen::Vector3d c1(1, 0, 0), c2 = Eigen::Vector3d(-0.3, 1, 0.4).normalized();
+  for (int v = 0; v < V.rows(); ++v) {
+    const Eigen::Vector3d p = V.row(v).transpose().normalized();
+    const double r = 1 + 0.8 * std::exp(-(p - c1).squaredNorm() / 0.15) + 0.4 * std::exp(-(p - c2).squaredNorm() / 0.1);
+    const Eigen::Vector3d q = r * Eigen::Vector3d(p.x(), 1.3 * p.y(), 0.8 * p.z());
+    V.row(v) = q.transpose();
+    W.row(v) = Eigen::RowVector3d(-2 * q.y(), 2 * q.x(), 2 * q.z() + 5);  // a quarter turn, twice the size
+  }
+  return {Mesh(V, sphere.F()), Mesh(W, sphere.F())};
+}
+
+TEST(Cli, CorrespondWritesTheMapAndItsFiles) {
+  test::TempDir dir;
+  const auto [a, b] = blobPair();
+  writeMesh(dir.file("a.off"), a);
+  writeMesh(dir.file("b.obj"), b);
+  const std::string out = dir.file("corr");
+  const CliRun r = run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") + " --samples 40 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("hyper-patches"), std::string::npos) << r.out;
+  for (const char* f : {"correspondence.json", "map.txt", "source.ply", "target.ply"}) {
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
+  }
+  // map.txt: one line per source vertex; the copy has the same ids, so mapped lines name their
+  // own vertex or a neighbour of it.
+  std::ifstream in(out + "/map.txt");
+  std::vector<int> map;
+  for (int v; in >> v;) map.push_back(v);
+  ASSERT_EQ(map.size(), static_cast<std::size_t>(a.numVertices()));
+  int mapped = 0, near = 0;
+  const double edge = (a.V().row(a.F()(0, 0)) - a.V().row(a.F()(0, 1))).norm();
+  for (std::size_t v = 0; v < map.size(); ++v) {
+    if (map[v] < 0) continue;
+    ASSERT_LT(map[v], a.numVertices());
+    ++mapped;
+    near += (a.V().row(map[v]) - a.V().row(static_cast<int>(v))).norm() < 2.5 * edge ? 1 : 0;
+  }
+  EXPECT_GT(mapped, a.numVertices() / 2);
+  EXPECT_GT(near, 9 * mapped / 10);
+  const nlohmann::json j = nlohmann::json::parse(readFileBytes(out + "/correspondence.json"));
+  for (const char* k : {"hyper_vertices", "hyper_patches", "coverage", "rounds", "timings", "parameters"}) {
+    EXPECT_TRUE(j.contains(k)) << k;
+  }
+  EXPECT_EQ(j["source"]["vertices"].get<int>(), a.numVertices());
+  EXPECT_FALSE(j["rounds"].empty());
+  EXPECT_TRUE(j["rounds"][0]["lp"].contains("integral"));
+  EXPECT_EQ(loadMesh(out + "/target.ply").mesh.numFaces(), b.numFaces());
+
+  const CliRun json =
+      run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") + " --samples 40 --iterations 1 --json");
+  ASSERT_EQ(json.code, 0) << json.err;
+  EXPECT_TRUE(nlohmann::json::parse(json.out).contains("counts"));
+}
+
+TEST(Cli, CorrespondRejectsBadInput) {
+  test::TempDir dir;
+  writeMesh(dir.file("a.off"), makeIcosphere(1));
+  EXPECT_EQ(run("correspond " + dir.file("a.off") + " " + dir.file("missing.off")).code, 2);
+  EXPECT_EQ(run("correspond " + dir.file("a.off")).code, 2);
+  EXPECT_EQ(run("correspond " + dir.file("a.off") + " " + dir.file("a.off") + " --partial --complete").code, 2);
+  const CliRun many = run("correspond " + dir.file("a.off") + " " + dir.file("a.off") + " --samples 500");
+  EXPECT_EQ(many.code, 2);
+  EXPECT_NE(many.err.find("samples"), std::string::npos) << many.err;
+}
+
+}  // namespace
+}  // namespace nrg

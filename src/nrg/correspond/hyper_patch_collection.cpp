@@ -26,6 +26,51 @@ const CandidatePatchSet& triangles(const CandidateResult& c, const char* which) 
 }
 
 /// Curve id between samples i and j of a candidate set, or -1.
+/// Per face, its cell id or −1: a greedy Poisson-disk sample of the face centroids (face order)
+/// with radius r (Euclidean, mesh units), through a hash grid of cell size r. r ≤ 0: every face.
+std::vector<int> sampleCells(const Mesh& m, double r, int& count) {
+  const int nf = m.numFaces();
+  std::vector<int> cell(static_cast<std::size_t>(nf), -1);
+  count = 0;
+  if (!(r > 0)) {
+    std::iota(cell.begin(), cell.end(), 0);
+    count = nf;
+    return cell;
+  }
+  auto centroid = [&](int f) {
+    return (m.V().row(m.F()(f, 0)) + m.V().row(m.F()(f, 1)) + m.V().row(m.F()(f, 2))).transpose() / 3.0;
+  };
+  auto keyOf = [&](const Eigen::Vector3d& c, int dx, int dy, int dz) {
+    const auto q = [&](double x, int d) { return static_cast<std::int64_t>(std::floor(x / r)) + d; };
+    return (q(c.x(), dx) * 73856093) ^ (q(c.y(), dy) * 19349663) ^ (q(c.z(), dz) * 83492791);
+  };
+  std::unordered_map<std::int64_t, std::vector<int>> grid;
+  std::vector<Eigen::Vector3d> accepted;
+  for (int f = 0; f < nf; ++f) {
+    const Eigen::Vector3d c = centroid(f);
+    bool near = false;
+    for (int dx = -1; dx <= 1 && !near; ++dx) {
+      for (int dy = -1; dy <= 1 && !near; ++dy) {
+        for (int dz = -1; dz <= 1 && !near; ++dz) {
+          const auto it = grid.find(keyOf(c, dx, dy, dz));
+          if (it == grid.end()) continue;
+          for (const int a : it->second) {
+            if ((accepted[static_cast<std::size_t>(a)] - c).squaredNorm() < r * r) {
+              near = true;
+              break;
+            }
+          }
+        }
+      }
+    }
+    if (near) continue;
+    grid[keyOf(c, 0, 0, 0)].push_back(static_cast<int>(accepted.size()));
+    accepted.push_back(c);
+    cell[static_cast<std::size_t>(f)] = count++;
+  }
+  return cell;
+}
+
 int curveBetween(const CandidateCurveSet& cs, int i, int j) {
   const auto& adj = cs.adjacency[static_cast<std::size_t>(i)];
   const auto it = std::lower_bound(adj.begin(), adj.end(), std::make_pair(j, -1));
@@ -42,8 +87,8 @@ HyperPatchCollection buildHyperPatchCollection(const Mesh& source, const Candida
                                                const Mesh& target, const CandidateResult& tc, const Eigen::MatrixXd& td,
                                                const HyperPatchOptions& o, const std::vector<int>& fixedTarget) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (o.neighbours < 1 || !(o.curveTolerance > 0) || !(o.sigma >= 0)) {
-    throw InvalidInputError("correspondence: need neighbours ≥ 1, curveTolerance > 0, sigma ≥ 0");
+  if (o.neighbours < 1 || !(o.curveTolerance > 0) || !(o.sigma >= 0) || !(o.cellSpacing >= 0)) {
+    throw InvalidInputError("correspondence: need neighbours ≥ 1, curveTolerance > 0, sigma ≥ 0, cellSpacing ≥ 0");
   }
   const auto& sTri = triangles(sc, "source");
   const auto& tTri = triangles(tc, "target");
@@ -249,9 +294,11 @@ HyperPatchCollection buildHyperPatchCollection(const Mesh& source, const Candida
   PatchCollection& pc = h.collection;
   for (int v = 0; v < static_cast<int>(h.vertices.size()); ++v) pc.vertices.push_back({v, false});
   for (const auto& c : h.curves) pc.curves.push_back({c.a, c.b, c.boundary});
-  const int fs = source.numFaces();
-  pc.numCells = fs + target.numFaces();
-  pc.cellGroupStart = {0, fs};
+  int cellsS = 0, cellsT = 0;
+  const std::vector<int> cellOfS = sampleCells(source, o.cellSpacing * sc.spacing, cellsS);
+  const std::vector<int> cellOfT = sampleCells(target, o.cellSpacing * tc.spacing, cellsT);
+  pc.numCells = cellsS + cellsT;
+  pc.cellGroupStart = {0, cellsS};
   for (auto& p : pending) {
     const auto& s = sTri.patches[static_cast<std::size_t>(p.patch.sourcePatch)];
     const auto& t = tTri.patches[static_cast<std::size_t>(p.patch.targetPatch)];
@@ -262,8 +309,13 @@ HyperPatchCollection buildHyperPatchCollection(const Mesh& source, const Candida
       q.curves.emplace_back(c,
                             h.curves[static_cast<std::size_t>(c)].a == q.corners[static_cast<std::size_t>(e)] ? 1 : -1);
     }
-    q.cells = s.faces;
-    for (const int f : t.faces) q.cells.push_back(fs + f);
+    for (const int f : s.faces) {
+      if (cellOfS[static_cast<std::size_t>(f)] >= 0) q.cells.push_back(cellOfS[static_cast<std::size_t>(f)]);
+    }
+    for (const int f : t.faces) {
+      if (cellOfT[static_cast<std::size_t>(f)] >= 0) q.cells.push_back(cellsS + cellOfT[static_cast<std::size_t>(f)]);
+    }
+    std::sort(q.cells.begin(), q.cells.end());
     q.area = s.area + t.area;
     q.score = p.patch.score;
     pc.patches.push_back(std::move(q));

@@ -39,6 +39,11 @@ struct HyperPatchOptions {
   /// triangle and of its target triangle (ties kept); 0 keeps all. Bounds the LP, which otherwise
   /// grows with the square of the neighbours.
   int maxPerTriangle = 6;
+  /// The program's cells (where uniqueness holds, eq. 13's F*): the faces whose centroids form a
+  /// Poisson-disk sample of each shape with this radius, relative to its d_s; a hyper-patch
+  /// covers the sampled faces inside its two triangles. 0 makes every face a cell. A few cells
+  /// per triangle keep overlapping selections out with far fewer nonzeros than all faces.
+  double cellSpacing = 0;
 };
 
 /// A pair of samples (v, v'): indices into the source's and the target's candidate samples.

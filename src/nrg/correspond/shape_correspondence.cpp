@@ -161,7 +161,7 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
     po.mode = o.mode;
     po.lambdaV = 0;  // vertex regularity is irrelevant for matching (Sec. 4.2)
     po.uniquenessFraction = o.uniquenessFraction;
-    po.uniqueness = UniquenessCells::Sample;
+    po.uniqueness = o.uniqueness;
     const SelectionProgram program = buildSelectionProgram(h.collection, po);
     const SelectionResult sol = solveSelection(program, h.collection, o.solve);
     r.timings["lp"] += secondsSince(t);
@@ -172,6 +172,8 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
     info.lpConstraints = sol.constraints;
     info.lpObjective = sol.objective;
     info.lpSeconds = sol.seconds;
+    info.lpRelaxationSeconds = sol.relaxationSeconds;
+    info.lpRoundingSteps = static_cast<int>(sol.rounding.size());
     info.selected = static_cast<int>(sol.selected.size());
 
     // The structure and its dense map.
@@ -195,6 +197,8 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
         structureNeighbours[static_cast<std::size_t>(hp.corners[k])].push_back(hp.corners[(k + 1) % 3]);
         structureNeighbours[static_cast<std::size_t>(hp.corners[k])].push_back(hp.corners[(k + 2) % 3]);
       }
+      m.sourceFaces = ps.faces;
+      m.targetFaces = pt.faces;
       tris.push_back(m);
       for (const int f : ps.faces) covS[static_cast<std::size_t>(f)] = 1;
       for (const int f : pt.faces) covT[static_cast<std::size_t>(f)] = 1;

@@ -61,6 +61,8 @@ struct CorrespondenceOptions {
   HyperPatchOptions hyper;  ///< hyper-vertex, hyper-curve and weight options
   /// Partial mode: fraction of each shape's covered faces with a uniqueness row (eq. 14's F*).
   double uniquenessFraction = 1.0;
+  /// Partial mode: which faces get uniqueness rows (see UniquenessCells).
+  UniquenessCells uniqueness = UniquenessCells::Sample;
   SelectionSolveOptions solve;  ///< LP method, rounding, exact certificate
   /// Geometric optimization: how far (relative to d_s) a matched target sample may move to agree
   /// with the geodesic distances to its matched neighbours.
@@ -80,15 +82,18 @@ struct CorrespondenceRound {
   int lpFractional = 0;
   int lpVariables = 0, lpConstraints = 0;
   double lpObjective = 0;
-  double lpSeconds = 0;
+  double lpSeconds = 0;            ///< all LP solves
+  double lpRelaxationSeconds = 0;  ///< the first solve (the rest is rounding)
+  int lpRoundingSteps = 0;
   double seconds = 0;
 };
 
 /// A selected hyper-patch: a source triangle matched to a target triangle, corner by corner.
 struct MatchedTriangle {
-  std::array<int, 3> source{};  ///< source vertex ids (loop order, inside on the left)
-  std::array<int, 3> target{};  ///< the matching target vertex ids, in the same order
-  double score = 0;
+  std::array<int, 3> source{};                ///< source vertex ids (loop order, inside on the left)
+  std::array<int, 3> target{};                ///< the matching target vertex ids, in the same order
+  std::vector<int> sourceFaces, targetFaces;  ///< the faces the two triangles enclose
+  double score = 0;                           ///< the hyper-patch weight w in [0, 1]
 };
 
 /// The correspondence, with its diagnostics.

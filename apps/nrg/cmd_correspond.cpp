@@ -1,0 +1,122 @@
+// `nrg correspond`: a markerless correspondence between two shapes (Sec. 4.2), with its files.
+#include "commands.h"
+
+#include "nrg/correspond/correspondence_output.h"
+#include "nrg/mesh/mesh_io.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <memory>
+
+namespace nrg::cli {
+
+namespace {
+
+struct CorrespondSettings {
+  std::string source, target, out;
+  bool partial = false, complete = false, sameScale = false, splitNonManifold = false, json = false;
+  CorrespondenceOptions options;
+};
+
+int runCorrespond(CorrespondSettings s, const GlobalOptions& g) {
+  const Console console(g);
+  MeshBuildOptions mo;
+  mo.splitNonManifoldVertices = s.splitNonManifold;
+  const LoadedMesh a = loadMesh(s.source, mo);
+  const LoadedMesh b = loadMesh(s.target, mo);
+  s.options.mode = s.complete ? SelectionMode::Complete : SelectionMode::Partial;
+  if (s.sameScale) s.options.scale = CorrespondenceScale::Same;
+  console.progress("correspondence ...");
+  const CorrespondenceResult r = computeShapeCorrespondence(a.mesh, b.mesh, s.options);
+  console.endProgress();
+  const nlohmann::json parameters = correspondenceParameters(s.options, s.source, s.target);
+  if (!s.out.empty()) {
+    writeCorrespondenceFiles(s.out, r, a, b, parameters);
+    console.note("wrote correspondence.json, map.txt, source.ply and target.ply to " + s.out);
+  }
+  if (s.json) {
+    nlohmann::json j = correspondenceToJson(r, a, b, parameters);
+    j.erase("hyper_vertices");  // the summary (the full lists are in correspondence.json)
+    j.erase("hyper_patches");
+    j["counts"] = {{"hyper_vertices", r.matches.size()}, {"hyper_patches", r.triangles.size()}};
+    std::cout << j.dump(2) << '\n';
+    return kOk;
+  }
+  int mapped = 0;
+  for (const MappedPoint& p : r.map) mapped += p.covered ? 1 : 0;
+  char buf[512];
+  if (r.triangles.empty()) {
+    std::snprintf(buf, sizeof buf, "no correspondence found: no hyper-patch was selected (%zu rounds)\n",
+                  r.rounds.size());
+    std::cout << buf;
+  } else {
+    const CorrespondenceRound& last = r.rounds.back();
+    std::snprintf(buf, sizeof buf,
+                  "correspondence: %zu hyper-patches, %zu hyper-vertices; %d of %d source vertices mapped\n"
+                  "coverage:       source %.1f %%, target %.1f %% of the area\n"
+                  "samples:        %zu source, %zu target; d_s = %.6g\n"
+                  "rounds:         %zu; last LP %d variables, %d constraints, %s, %s (%d fractional), %.2f s\n",
+                  r.triangles.size(), r.matches.size(), mapped, a.mesh.numVertices(), 100 * r.sourceCoverage,
+                  100 * r.targetCoverage, r.sourceSamples.size(), r.targetSamples.size(), r.spacing, r.rounds.size(),
+                  last.lpVariables, last.lpConstraints, last.lpStatus.c_str(), last.lpIntegral ? "integral" : "rounded",
+                  last.lpFractional, last.lpSeconds);
+    std::cout << buf;
+  }
+  printTimings("timings:       ", r.timings);
+  return kOk;
+}
+
+}  // namespace
+
+void registerCorrespond(CLI::App& app, const GlobalOptions& global, Command* selected) {
+  auto s = std::make_shared<CorrespondSettings>();
+  CLI::App* sub = app.add_subcommand(
+      "correspond", "Markerless correspondence from SOURCE to TARGET by hyper-patch extraction (Sec. 4.2)");
+  sub->add_option("SOURCE", s->source, "Source mesh file (.obj, .ply, .off, .stl)")->required();
+  sub->add_option("TARGET", s->target, "Target mesh file")->required();
+  sub->add_option("--out", s->out, "Write correspondence.json, map.txt, source.ply and target.ply into this folder");
+  auto* partial = sub->add_flag("--partial", s->partial,
+                                "Partial program (eq. 14): match what the shapes have in common (the default)");
+  sub->add_flag("--complete", s->complete, "Complete program (eq. 11): the structure must cover both closed shapes")
+      ->excludes(partial);
+  sub->add_option("--samples", s->options.samples, "Farthest-point samples on the source (default 200)")
+      ->check(CLI::Range(4, 1 << 20));
+  sub->add_option("--iterations", s->options.iterations,
+                  "Rounds of extraction, geometric optimization and re-sampling, at most (default 3)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--resample", s->options.resample,
+                  "Each later round has this fraction more samples (default 0.05, the paper's 5 %)")
+      ->check(CLI::Range(0.0, 10.0));
+  sub->add_option("--target-density", s->options.targetDensity, "Target samples per source sample (default 2)")
+      ->check(CLI::Range(1.0, 16.0));
+  sub->add_option("--neighbours", s->options.hyper.neighbours,
+                  "Hyper-vertices per source sample: its nearest target samples by HKS (default 20)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--max-per-triangle", s->options.hyper.maxPerTriangle,
+                  "Keep a hyper-patch only among the K best of its source and of its target triangle; 0 keeps "
+                  "all (default 6)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--uniqueness-fraction", s->options.uniquenessFraction,
+                  "Partial mode: fraction of the covered faces with a uniqueness row (default 1)")
+      ->check(CLI::Range(1e-6, 1.0));
+  sub->add_option("--uniqueness", s->options.uniqueness,
+                  "Partial mode: uniqueness rows on the sampled faces only, or also on one face of every "
+                  "overlapping pair (default sample)")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, UniquenessCells>{{"sample", UniquenessCells::Sample},
+                                                 {"overlaps", UniquenessCells::SampleAndOverlaps}},
+          CLI::ignore_case))
+      ->option_text("sample|overlaps");
+  sub->add_flag("--same-scale", s->sameScale,
+                "The shapes are in the same units (a part against the whole); default: compare relative to "
+                "sqrt(area)");
+  sub->add_flag("--split-non-manifold", s->splitNonManifold,
+                "Give each extra fan at a non-manifold vertex its own copy instead of rejecting the mesh");
+  sub->add_flag("--json", s->json, "Print the summary as JSON instead of text");
+  sub->callback([s, &global, selected] { *selected = [s, &global] { return runCorrespond(*s, global); }; });
+}
+
+}  // namespace nrg::cli

@@ -1,0 +1,129 @@
+// Output files of the markerless correspondence (Huang, Guibas & Mitra 2014, Sec. 4.2).
+#include "nrg/correspond/correspondence_output.h"
+
+#include "nrg/core/atomic_file.h"
+#include "nrg/core/errors.h"
+
+#include <filesystem>
+#include <sstream>
+
+namespace nrg {
+
+nlohmann::json correspondenceParameters(const CorrespondenceOptions& o, const std::string& sourceName,
+                                        const std::string& targetName) {
+  return {{"source", sourceName},
+          {"target", targetName},
+          {"mode", o.mode == SelectionMode::Complete ? "complete" : "partial"},
+          {"scale", o.scale == CorrespondenceScale::Same ? "same" : "area"},
+          {"samples", o.samples},
+          {"target_density", o.targetDensity},
+          {"iterations", o.iterations},
+          {"resample", o.resample},
+          {"max_distance_factor", o.maxDistance},
+          {"hks_lengths", o.hksLengths},
+          {"eigenpairs", o.eigenpairs},
+          {"neighbours", o.hyper.neighbours},
+          {"curve_tolerance", o.hyper.curveTolerance},
+          {"max_per_triangle", o.hyper.maxPerTriangle},
+          {"descriptor_weight", o.hyper.descriptorWeight},
+          {"refine_radius", o.refineRadius}};
+}
+
+std::vector<int> inputVertexMap(const CorrespondenceResult& r, const LoadedMesh& s, const LoadedMesh& t) {
+  std::vector<int> out(static_cast<std::size_t>(s.inputVertexCount), -1);
+  for (std::size_t v = 0; v < r.map.size() && v < s.inputVertex.size(); ++v) {
+    const MappedPoint& p = r.map[v];
+    int& slot = out[static_cast<std::size_t>(s.inputVertex[v])];
+    // A split non-manifold vertex keeps the image of its first copy.
+    if (p.covered && p.vertex >= 0 && slot < 0) slot = t.inputVertex[static_cast<std::size_t>(p.vertex)];
+  }
+  return out;
+}
+
+nlohmann::json correspondenceToJson(const CorrespondenceResult& r, const LoadedMesh& s, const LoadedMesh& t,
+                                    const nlohmann::json& parameters) {
+  auto sv = [&](int v) { return s.inputVertex[static_cast<std::size_t>(v)]; };
+  auto tv = [&](int v) { return t.inputVertex[static_cast<std::size_t>(v)]; };
+  nlohmann::json j;
+  j["source"] = {{"vertices", s.inputVertexCount}, {"faces", s.mesh.numFaces()}};
+  j["target"] = {{"vertices", t.inputVertexCount}, {"faces", t.mesh.numFaces()}};
+  nlohmann::json hv = nlohmann::json::array();
+  for (const auto& [a, b] : r.matches) hv.push_back({sv(a), tv(b)});
+  j["hyper_vertices"] = std::move(hv);
+  nlohmann::json hp = nlohmann::json::array();
+  for (const MatchedTriangle& m : r.triangles) {
+    hp.push_back({{"source", {sv(m.source[0]), sv(m.source[1]), sv(m.source[2])}},
+                  {"target", {tv(m.target[0]), tv(m.target[1]), tv(m.target[2])}},
+                  {"score", m.score}});
+  }
+  j["hyper_patches"] = std::move(hp);
+  j["coverage"] = {{"source", r.sourceCoverage}, {"target", r.targetCoverage}};
+  int mapped = 0;
+  for (const MappedPoint& p : r.map) mapped += p.covered ? 1 : 0;
+  j["mapped"] = mapped;
+  j["spacing"] = r.spacing;
+  nlohmann::json rounds = nlohmann::json::array();
+  for (const CorrespondenceRound& c : r.rounds) {
+    rounds.push_back({{"source_samples", c.sourceSamples},
+                      {"target_samples", c.targetSamples},
+                      {"hyper_vertices", c.hyperVertices},
+                      {"hyper_curves", c.hyperCurves},
+                      {"hyper_patches", c.hyperPatches},
+                      {"selected", c.selected},
+                      {"coverage", {{"source", c.sourceCoverage}, {"target", c.targetCoverage}}},
+                      {"lp",
+                       {{"status", c.lpStatus},
+                        {"integral", c.lpIntegral},
+                        {"fractional", c.lpFractional},
+                        {"variables", c.lpVariables},
+                        {"constraints", c.lpConstraints},
+                        {"objective", c.lpObjective},
+                        {"seconds", c.lpSeconds},
+                        {"relaxation_seconds", c.lpRelaxationSeconds},
+                        {"rounding_steps", c.lpRoundingSteps}}},
+                      {"seconds", c.seconds}});
+  }
+  j["rounds"] = std::move(rounds);
+  nlohmann::json timings = nlohmann::json::object();
+  for (const auto& [stage, sec] : r.timings) timings[stage] = sec;
+  j["timings"] = std::move(timings);
+  j["parameters"] = parameters;
+  return j;
+}
+
+namespace {
+
+void writeColouredMesh(const std::string& path, const LoadedMesh& m, const std::vector<MatchedTriangle>& tris,
+                       bool source) {
+  MeshWriteOptions wo;
+  wo.faceColors.assign(static_cast<std::size_t>(m.mesh.numFaces()), Rgb{200, 200, 200});
+  for (std::size_t i = 0; i < tris.size(); ++i) {
+    for (const int f : source ? tris[i].sourceFaces : tris[i].targetFaces) {
+      wo.faceColors[static_cast<std::size_t>(f)] = labelColour(static_cast<int>(i));
+    }
+  }
+  wo.faceLabels = m.inputFace;
+  wo.faceLabelName = "input_face";
+  writeMesh(path, m.mesh, wo);
+}
+
+}  // namespace
+
+void writeCorrespondenceFiles(const std::string& dir, const CorrespondenceResult& r, const LoadedMesh& s,
+                              const LoadedMesh& t, const nlohmann::json& parameters) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) {
+    throw IoError(dir + ": cannot create the output folder (" + ec.message() + ")");
+  }
+  const std::filesystem::path d(dir);
+  writeTextFileAtomically((d / "correspondence.json").string(),
+                          correspondenceToJson(r, s, t, parameters).dump(1) + "\n");
+  std::ostringstream map;
+  for (const int v : inputVertexMap(r, s, t)) map << v << '\n';
+  writeTextFileAtomically((d / "map.txt").string(), map.str());
+  writeColouredMesh((d / "source.ply").string(), s, r.triangles, true);
+  writeColouredMesh((d / "target.ply").string(), t, r.triangles, false);
+}
+
+}  // namespace nrg

@@ -89,39 +89,51 @@ CorrespondenceOptions smallOptions() {
 TEST(ShapeCorrespondence, RecoversAMovedRenumberedCopy) {
   const Mesh source = asymmetricBlob();
   const Copy copy = movedCopy(source, false, 7);
-  const CorrespondenceResult r = computeShapeCorrespondence(source, copy.mesh, smallOptions());
-  ASSERT_FALSE(r.rounds.empty());
-  EXPECT_TRUE(r.rounds.back().lpIntegral);
-  EXPECT_GT(r.sourceCoverage, 0.9);
-  EXPECT_GT(r.targetCoverage, 0.9);
-  ASSERT_EQ(r.map.size(), static_cast<std::size_t>(source.numVertices()));
-  // Error: Euclidean distance (a lower bound of the geodesic one, and close to it at this size)
-  // between the image and the truth, relative to sqrt(area) of the target.
-  const double scale = std::sqrt(totalArea(copy.mesh));
-  double sum = 0;
-  int covered = 0, far = 0;
-  for (int v = 0; v < source.numVertices(); ++v) {
-    const MappedPoint& p = r.map[static_cast<std::size_t>(v)];
-    if (!p.covered) continue;
-    ++covered;
-    const Eigen::Vector3d truth = copy.mesh.V().row(copy.image[static_cast<std::size_t>(v)]).transpose();
-    const double e = (positionOf(copy.mesh, p.point) - truth).norm() / scale;
-    sum += e;
-    if (e > 0.1) ++far;
+  // Uniqueness on every face, and on a Poisson-disk sample of them (fewer rows, same answer).
+  int constraints = 0;
+  for (const double cells : {0.0, 0.3}) {
+    SCOPED_TRACE(cells);
+    CorrespondenceOptions o = smallOptions();
+    o.hyper.cellSpacing = cells;
+    const CorrespondenceResult r = computeShapeCorrespondence(source, copy.mesh, o);
+    ASSERT_FALSE(r.rounds.empty());
+    EXPECT_TRUE(r.rounds.back().lpIntegral);
+    EXPECT_GT(r.sourceCoverage, 0.9);
+    EXPECT_GT(r.targetCoverage, 0.9);
+    ASSERT_EQ(r.map.size(), static_cast<std::size_t>(source.numVertices()));
+    // Error: Euclidean distance (a lower bound of the geodesic one, and close to it at this size)
+    // between the image and the truth, relative to sqrt(area) of the target.
+    const double scale = std::sqrt(totalArea(copy.mesh));
+    double sum = 0;
+    int covered = 0, far = 0;
+    for (int v = 0; v < source.numVertices(); ++v) {
+      const MappedPoint& p = r.map[static_cast<std::size_t>(v)];
+      if (!p.covered) continue;
+      ++covered;
+      const Eigen::Vector3d truth = copy.mesh.V().row(copy.image[static_cast<std::size_t>(v)]).transpose();
+      const double e = (positionOf(copy.mesh, p.point) - truth).norm() / scale;
+      sum += e;
+      if (e > 0.1) ++far;
+    }
+    ASSERT_GT(covered, 0);
+    EXPECT_GE(covered, static_cast<int>(0.9 * source.numVertices()));
+    EXPECT_LE(sum / covered, 0.02);
+    EXPECT_EQ(far, 0);
+    // Matched samples sit on or next to the true image: the landmarks of later rounds are placed
+    // by geodesic multilateration from the matched neighbours, on vertices.
+    int exact = 0;
+    for (const auto& [s, t] : r.matches) {
+      const int truth = copy.image[static_cast<std::size_t>(s)];
+      exact += truth == t ? 1 : 0;
+      EXPECT_LT((copy.mesh.V().row(t) - copy.mesh.V().row(truth)).norm(), 0.07 * scale) << s << " -> " << t;
+    }
+    EXPECT_GE(exact, static_cast<int>(0.75 * static_cast<double>(r.matches.size())));
+    if (cells == 0) {
+      constraints = r.rounds.front().lpConstraints;
+    } else {
+      EXPECT_LT(r.rounds.front().lpConstraints, constraints);
+    }
   }
-  ASSERT_GT(covered, 0);
-  EXPECT_GE(covered, static_cast<int>(0.9 * source.numVertices()));
-  EXPECT_LE(sum / covered, 0.02);
-  EXPECT_EQ(far, 0);
-  // Matched samples sit on or next to the true image: the landmarks of later rounds are placed
-  // by geodesic multilateration from the matched neighbours, on vertices.
-  int exact = 0;
-  for (const auto& [s, t] : r.matches) {
-    const int truth = copy.image[static_cast<std::size_t>(s)];
-    exact += truth == t ? 1 : 0;
-    EXPECT_LT((copy.mesh.V().row(t) - copy.mesh.V().row(truth)).norm(), 0.07 * scale) << s << " -> " << t;
-  }
-  EXPECT_GE(exact, static_cast<int>(0.75 * static_cast<double>(r.matches.size())));
 }
 
 /// An L-shaped sheet (2 × 1 less a 0.6 × 0.45 corner) with four bumps of different sizes, flat

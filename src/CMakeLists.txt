@@ -33,6 +33,7 @@ add_library(nrg STATIC
   nrg/edit/texel_correspondence.cpp
   nrg/edit/texel_replacement.cpp
   nrg/edit/texel_swap.cpp
+  nrg/eval/correspondence_benchmark.cpp
   nrg/eval/detection_score.cpp
   nrg/eval/plot_canvas.cpp
   nrg/eval/synthetic_study.cpp

@@ -1,8 +1,10 @@
 // `nrg eval synthetic`: the robustness study of Sec. 5 (Fig. 14) on synthetic patterns.
+// `nrg eval correspondence`: the correspondence benchmark of Sec. 5 (Table I).
 #include "commands.h"
 
 #include "nrg/core/atomic_file.h"
 #include "nrg/core/errors.h"
+#include "nrg/eval/correspondence_benchmark.h"
 #include "nrg/eval/synthetic_study.h"
 
 #include <nlohmann/json.hpp>
@@ -88,6 +90,60 @@ int runEvalSynthetic(const EvalSyntheticSettings& s, const GlobalOptions& global
   return failed == 0 ? kOk : kInternal;
 }
 
+struct EvalCorrespondenceSettings {
+  std::string dataset, out, peers;
+  bool json = false;
+  CorrespondenceBenchmarkOptions options;
+};
+
+int runEvalCorrespondence(CorrespondenceBenchmarkOptions o, const EvalCorrespondenceSettings& s,
+                          const GlobalOptions& g) {
+  const Console console(g);
+  const std::filesystem::path dir(s.dataset);
+  std::string dataset = dir.filename().string();
+  if (dataset.empty()) dataset = dir.parent_path().filename().string();
+  std::vector<PeerResult> peers;
+  const std::string peerFile = s.peers.empty() ? (dir / ".." / "peer_results.csv").string() : s.peers;
+  if (std::filesystem::exists(peerFile)) {
+    peers = readPeerResults(peerFile);
+  } else if (!s.peers.empty()) {
+    throw IoError(s.peers + ": no such file");
+  }
+  o.progress = [&console](int i, int n, const std::string& pair) {
+    console.progress("pair " + std::to_string(i + 1) + " of " + std::to_string(n) + ": " + pair + " ...");
+  };
+  const std::vector<PairScore> scores = runCorrespondenceBenchmark(s.dataset, o);
+  console.endProgress();
+  if (!s.out.empty()) {
+    writeCorrespondenceBenchmark(s.out, dataset, scores, peers);
+    console.note("wrote summary.csv, summary.md and pairs/*.csv to " + s.out);
+  }
+  int failed = 0;
+  for (const PairScore& p : scores) failed += p.error.empty() ? 0 : 1;
+  if (s.json) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const PairScore& p : scores) {
+      j.push_back({{"source", p.source},
+                   {"target", p.target},
+                   {"samples", p.samples},
+                   {"mapped", p.mapped},
+                   {"mean_error", std::isnan(p.meanError) ? nlohmann::json() : nlohmann::json(p.meanError)},
+                   {"frac_under_0.25", p.fractionUnder},
+                   {"p_m", p.areaInCorrespondence},
+                   {"e_geo", std::isnan(p.eGeo) ? nlohmann::json() : nlohmann::json(p.eGeo)},
+                   {"seconds", p.seconds},
+                   {"error", p.error}});
+    }
+    std::cout << nlohmann::json{{"dataset", dataset}, {"pairs", j}}.dump(2) << '\n';
+  } else {
+    std::cout << correspondenceSummaryTable(dataset, scores, peers);
+    for (const PairScore& p : scores) {
+      if (!p.error.empty()) std::cout << "failed: " << p.source << " " << p.target << ": " << p.error << '\n';
+    }
+  }
+  return failed == static_cast<int>(scores.size()) && !scores.empty() ? kInternal : kOk;
+}
+
 }  // namespace
 
 void registerEval(CLI::App& app, const GlobalOptions& global, Command* selected) {
@@ -112,6 +168,25 @@ void registerEval(CLI::App& app, const GlobalOptions& global, Command* selected)
       ->check(CLI::IsMember({"tri", "quad", "both"}));
   sub->add_flag("--json", s->json, "Print the summary as JSON instead of a table");
   sub->callback([s, &global, selected] { *selected = [s, &global] { return runEvalSynthetic(*s, global); }; });
+
+  auto c = std::make_shared<EvalCorrespondenceSettings>();
+  CLI::App* corr = eval->add_subcommand(
+      "correspondence",
+      "The correspondence benchmark (Table I): every pair of DATASET_DIR/pairs.txt, scored by the BIM protocol");
+  corr->add_option("DATASET_DIR", c->dataset, "Folder with pairs.txt and NAME.off meshes (vertex i ↔ vertex i)")
+      ->required();
+  corr->add_option("--out", c->out, "Write summary.csv, summary.md and pairs/SOURCE-TARGET.csv into this folder");
+  corr->add_option("--peers", c->peers, "Peers' results (default: DATASET_DIR/../peer_results.csv if present)");
+  corr->add_option("--pairs", c->options.maxPairs, "Run the first N pairs only")->check(CLI::PositiveNumber);
+  corr->add_option("--eval-samples", c->options.samples, "Farthest-point samples scored per pair (default 1024)")
+      ->check(CLI::PositiveNumber);
+  corr->add_option("--samples", c->options.correspondence.samples, "Correspondence samples on the source (default 200)")
+      ->check(CLI::Range(4, 1 << 20));
+  corr->add_option("--iterations", c->options.correspondence.iterations, "Correspondence rounds (default 3)")
+      ->check(CLI::PositiveNumber);
+  corr->add_flag("--json", c->json, "Print the per-pair scores as JSON instead of the table");
+  corr->callback(
+      [c, &global, selected] { *selected = [c, &global] { return runEvalCorrespondence(c->options, *c, global); }; });
 }
 
 }  // namespace nrg::cli

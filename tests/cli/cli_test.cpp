@@ -609,6 +609,46 @@ TEST(Cli, CorrespondWritesTheMapAndItsFiles) {
   EXPECT_TRUE(nlohmann::json::parse(json.out).contains("counts"));
 }
 
+TEST(Cli, EvalCorrespondenceScoresEveryPairBesideThePeers) {
+  test::TempDir dir;
+  const std::string data = dir.file("blobs");
+  std::filesystem::create_directories(data);
+  const auto [a, b] = blobPair();
+  writeMesh(data + "/a.off", a);
+  writeMesh(data + "/b.off", b);
+  writeTextFileAtomically(data + "/pairs.txt", "a b\n\nb a\n");
+  writeTextFileAtomically(dir.file("peer_results.csv"),
+                          "dataset,source,target,method,mean_error,frac_under_0.25,samples\n"
+                          "blobs,a,b,some_peer,0.05000,0.9000,1024\nblobs,b,a,some_peer,0.07000,0.8000,1024\n");
+  const std::string out = dir.file("eval");
+  const CliRun r = run("eval correspondence " + data + " --samples 40 --eval-samples 200 --out " + out + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["dataset"], "blobs");
+  ASSERT_EQ(j["pairs"].size(), 2U);
+  for (const auto& p : j["pairs"]) {
+    EXPECT_EQ(p["error"], "");
+    EXPECT_EQ(p["samples"].get<int>(), 200);
+    EXPECT_GT(p["mapped"].get<int>(), 100);
+    EXPECT_LT(p["mean_error"].get<double>(), 0.03);  // geodesic, relative to sqrt(area)
+    EXPECT_GT(p["frac_under_0.25"].get<double>(), 0.5);
+  }
+  const std::string md = readFileBytes(out + "/summary.md");
+  EXPECT_NE(md.find("nrg (hyper-patches)"), std::string::npos) << md;
+  EXPECT_NE(md.find("some_peer (2 pairs) | 0.0600 | 0.850"), std::string::npos) << md;
+  const std::string csv = readFileBytes(out + "/summary.csv");
+  EXPECT_NE(csv.find("blobs,a,b,nrg,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("blobs,b,a,some_peer,0.07000"), std::string::npos) << csv;
+  std::ifstream pair(out + "/pairs/a-b.csv");
+  int lines = 0;
+  for (std::string line; std::getline(pair, line);) ++lines;
+  EXPECT_EQ(lines, 201);
+  // A pairs.txt line that is not "source target", and a missing folder.
+  writeTextFileAtomically(data + "/pairs.txt", "a b c\n");
+  EXPECT_EQ(run("eval correspondence " + data).code, 2);
+  EXPECT_EQ(run("eval correspondence " + dir.file("none")).code, 2);
+}
+
 TEST(Cli, CorrespondRejectsBadInput) {
   test::TempDir dir;
   writeMesh(dir.file("a.off"), makeIcosphere(1));

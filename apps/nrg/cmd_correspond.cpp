@@ -1,6 +1,7 @@
 // `nrg correspond`: a markerless correspondence between two shapes (Sec. 4.2), with its files.
 #include "commands.h"
 
+#include "nrg/core/atomic_file.h"
 #include "nrg/correspond/correspondence_output.h"
 #include "nrg/mesh/mesh_io.h"
 
@@ -27,6 +28,7 @@ int runCorrespond(CorrespondSettings s, const GlobalOptions& g) {
   mo.splitNonManifoldVertices = s.splitNonManifold;
   const LoadedMesh a = loadMesh(s.source, mo);
   const LoadedMesh b = loadMesh(s.target, mo);
+  if (!s.out.empty()) createOutputFolder(s.out);  // before the work: a bad folder should not cost it
   s.options.mode = s.complete ? SelectionMode::Complete : SelectionMode::Partial;
   if (s.sameScale) s.options.scale = CorrespondenceScale::Same;
   console.progress("correspondence ...");

@@ -44,11 +44,7 @@ int runEvalSynthetic(const EvalSyntheticSettings& s, const GlobalOptions& global
   o.progress = [&console](int done, int total) {
     console.progress("run " + std::to_string(done) + " of " + std::to_string(total));
   };
-  if (!s.out.empty()) {  // before the study: a bad folder should not cost its runs
-    std::error_code ec;
-    std::filesystem::create_directories(s.out, ec);
-    if (ec || !std::filesystem::is_directory(s.out)) throw IoError("cannot create the folder " + s.out);
-  }
+  if (!s.out.empty()) createOutputFolder(s.out);  // before the study: a bad folder should not cost its runs
   const SyntheticStudy study = runSyntheticStudy(o);
   console.endProgress();
   int failed = 0;
@@ -112,6 +108,7 @@ int runEvalCorrespondence(CorrespondenceBenchmarkOptions o, const EvalCorrespond
   o.progress = [&console](int i, int n, const std::string& pair) {
     console.progress("pair " + std::to_string(i + 1) + " of " + std::to_string(n) + ": " + pair + " ...");
   };
+  if (!s.out.empty()) createOutputFolder(s.out);  // before the pairs: a bad folder should not cost their runs
   const std::vector<PairScore> scores = runCorrespondenceBenchmark(s.dataset, o);
   console.endProgress();
   if (!s.out.empty()) {

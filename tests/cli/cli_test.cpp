@@ -643,6 +643,11 @@ TEST(Cli, EvalCorrespondenceScoresEveryPairBesideThePeers) {
   int lines = 0;
   for (std::string line; std::getline(pair, line);) ++lines;
   EXPECT_EQ(lines, 201);
+  // A mesh that pairs.txt names but the folder lacks is found before any pair runs.
+  writeTextFileAtomically(data + "/pairs.txt", "a b\na missing\n");
+  const CliRun missing = run("eval correspondence " + data);
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("missing.off: no such mesh"), std::string::npos) << missing.err;
   // A pairs.txt line that is not "source target", and a missing folder.
   writeTextFileAtomically(data + "/pairs.txt", "a b c\n");
   EXPECT_EQ(run("eval correspondence " + data).code, 2);
@@ -655,6 +660,11 @@ TEST(Cli, CorrespondRejectsBadInput) {
   EXPECT_EQ(run("correspond " + dir.file("a.off") + " " + dir.file("missing.off")).code, 2);
   EXPECT_EQ(run("correspond " + dir.file("a.off")).code, 2);
   EXPECT_EQ(run("correspond " + dir.file("a.off") + " " + dir.file("a.off") + " --partial --complete").code, 2);
+  // An output folder that cannot be made is refused before the work.
+  writeTextFileAtomically(dir.file("taken"), "a file\n");
+  const CliRun taken = run("correspond " + dir.file("a.off") + " " + dir.file("a.off") + " --out " + dir.file("taken"));
+  EXPECT_EQ(taken.code, 2);
+  EXPECT_NE(taken.err.find("cannot create the folder"), std::string::npos) << taken.err;
   const CliRun many = run("correspond " + dir.file("a.off") + " " + dir.file("a.off") + " --samples 500");
   EXPECT_EQ(many.code, 2);
   EXPECT_NE(many.err.find("samples"), std::string::npos) << many.err;

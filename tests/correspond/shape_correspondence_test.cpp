@@ -78,6 +78,28 @@ Eigen::Vector3d positionOf(const Mesh& m, const SurfacePoint& p) {
          p.barycentric[2] * m.V().row(m.F()(f, 2)).transpose();
 }
 
+/// The map's error over the covered source vertices: Euclidean distance (a lower bound of the
+/// geodesic one, and close to it at these sizes) from each image to `truth(v)`, relative to
+/// sqrt(area) of the target.
+struct MapError {
+  double mean = 0;
+  int covered = 0;
+};
+
+template <class Truth>
+MapError mapError(const CorrespondenceResult& r, const Mesh& target, const Truth& truth) {
+  const double scale = std::sqrt(totalArea(target));
+  MapError e;
+  double sum = 0;
+  for (std::size_t v = 0; v < r.map.size(); ++v) {
+    if (!r.map[v].covered) continue;
+    ++e.covered;
+    sum += (positionOf(target, r.map[v].point) - truth(static_cast<int>(v))).norm() / scale;
+  }
+  e.mean = e.covered > 0 ? sum / e.covered : 0;
+  return e;
+}
+
 CorrespondenceOptions smallOptions() {
   CorrespondenceOptions o;
   o.samples = 40;
@@ -187,18 +209,10 @@ TEST(ShapeCorrespondence, FindsARemeshedCopy) {
   const Mesh target(V, remeshed.F());
   const CorrespondenceResult r = computeShapeCorrespondence(source, target, smallOptions());
   EXPECT_GT(r.sourceCoverage, 0.9);
-  const double scale = std::sqrt(totalArea(target));
-  double sum = 0;
-  int covered = 0;
-  for (int v = 0; v < source.numVertices(); ++v) {
-    const MappedPoint& p = r.map[static_cast<std::size_t>(v)];
-    if (!p.covered) continue;
-    ++covered;
-    const Eigen::Vector3d truth = 1.3 * (R * source.V().row(v).transpose()) + shift;
-    sum += (positionOf(target, p.point) - truth).norm() / scale;
-  }
-  ASSERT_GT(covered, 0);
-  EXPECT_LE(sum / covered, 0.03);
+  const MapError e =
+      mapError(r, target, [&](int v) -> Eigen::Vector3d { return 1.3 * (R * source.V().row(v).transpose()) + shift; });
+  ASSERT_GT(e.covered, 0);
+  EXPECT_LE(e.mean, 0.03);
 }
 
 TEST(ShapeCorrespondence, FindsABentCopy) {
@@ -208,17 +222,9 @@ TEST(ShapeCorrespondence, FindsABentCopy) {
   ASSERT_FALSE(r.rounds.empty());
   for (const CorrespondenceRound& round : r.rounds) EXPECT_TRUE(round.lpIntegral) << round.lpFractional;
   EXPECT_GT(r.sourceCoverage, 0.8);
-  const double scale = std::sqrt(totalArea(bent));
-  double sum = 0;
-  int covered = 0;
-  for (int v = 0; v < flat.numVertices(); ++v) {
-    const MappedPoint& p = r.map[static_cast<std::size_t>(v)];
-    if (!p.covered) continue;
-    ++covered;
-    sum += (positionOf(bent, p.point) - bent.V().row(v).transpose()).norm() / scale;
-  }
-  ASSERT_GT(covered, 0);
-  EXPECT_LE(sum / covered, 0.02);
+  const MapError e = mapError(r, bent, [&](int v) -> Eigen::Vector3d { return bent.V().row(v).transpose(); });
+  ASSERT_GT(e.covered, 0);
+  EXPECT_LE(e.mean, 0.02);
 }
 
 /// Whether a source triangle and its matched target triangle face the same way (both outward, as

@@ -50,6 +50,15 @@ void writeFileAtomically(const std::string& path, const std::function<void(std::
   }
 }
 
+void createOutputFolder(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) {
+    throw IoError("cannot create the folder " + dir +
+                  (ec ? " (" + ec.message() + ")" : std::string(": a file is in the way")));
+  }
+}
+
 void writeTextFileAtomically(const std::string& path, const std::string& text) {
   writeFileAtomically(path, [&](std::ostream& out) { out << text; });
 }

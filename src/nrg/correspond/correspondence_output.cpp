@@ -111,11 +111,7 @@ void writeColouredMesh(const std::string& path, const LoadedMesh& m, const std::
 
 void writeCorrespondenceFiles(const std::string& dir, const CorrespondenceResult& r, const LoadedMesh& s,
                               const LoadedMesh& t, const nlohmann::json& parameters) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) {
-    throw IoError(dir + ": cannot create the output folder (" + ec.message() + ")");
-  }
+  createOutputFolder(dir);
   const std::filesystem::path d(dir);
   writeTextFileAtomically((d / "correspondence.json").string(),
                           correspondenceToJson(r, s, t, parameters).dump(1) + "\n");

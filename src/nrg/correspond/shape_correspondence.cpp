@@ -99,17 +99,19 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
         "correspondence: need samples ≥ 4, iterations ≥ 1, resample ≥ 0, maxDistance > 1, refineRadius ≥ 0, "
         "uniquenessFraction in (0, 1] and targetDensity ≥ 1");
   }
+  const Eigen::VectorXd areaS = faceAreas(S), areaT = faceAreas(T);
+  const bool same = o.scale == CorrespondenceScale::Same;
   // Same units: the target's sample count follows its area, so both have the same spacing.
-  const double areaRatio = o.scale == CorrespondenceScale::Same ? totalArea(T) / totalArea(S) : 1.0;
+  const double areaRatio = same ? areaT.sum() / areaS.sum() : 1.0;
   const int samplesT = std::max(4, static_cast<int>(std::lround(o.targetDensity * areaRatio * o.samples)));
-  const double lengthScale = o.scale == CorrespondenceScale::Same ? 1.0 : std::sqrt(totalArea(T) / totalArea(S));
+  const double lengthScale = same ? 1.0 : std::sqrt(areaT.sum() / areaS.sum());
   if (o.samples > S.numVertices() || samplesT > T.numVertices()) {
     throw InvalidInputError("correspondence: " + std::to_string(std::max(o.samples, samplesT)) +
                             " samples asked, more than a shape has vertices");
   }
   CorrespondenceResult r;
   auto t = Clock::now();
-  const double unit = o.scale == CorrespondenceScale::Same ? std::sqrt(totalArea(S)) : 0.0;
+  const double unit = same ? std::sqrt(areaS.sum()) : 0.0;
   const Eigen::MatrixXd DS = computeShapeDescriptors(S, o.hksLengths, o.eigenpairs, unit);
   const Eigen::MatrixXd DT = computeShapeDescriptors(T, o.hksLengths, o.eigenpairs, unit);
   r.timings["descriptors"] = secondsSince(t);
@@ -124,7 +126,6 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
   std::vector<int> fixed;  // per source sample: its landmark target sample, or −1
   r.timings["sampling"] = secondsSince(t);
 
-  const Eigen::VectorXd areaS = faceAreas(S), areaT = faceAreas(T);
   double bestCoverage = -1;
   for (int round = 0; round < o.iterations; ++round) {
     const auto roundStart = Clock::now();
@@ -149,7 +150,7 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
     t = Clock::now();
     if (fixed.size() != sS.size()) fixed.assign(sS.size(), -1);
     HyperPatchOptions ho = o.hyper;
-    ho.normalizeScale = o.scale == CorrespondenceScale::Area;
+    ho.normalizeScale = !same;
     const HyperPatchCollection h = buildHyperPatchCollection(S, cS, rowsOf(DS, sS), T, cT, rowsOf(DT, sT), ho, fixed);
     r.timings["hyper_patches"] += secondsSince(t);
     info.hyperVertices = static_cast<int>(h.vertices.size());

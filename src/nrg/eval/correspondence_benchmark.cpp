@@ -110,6 +110,13 @@ std::vector<PairScore> runCorrespondenceBenchmark(const std::string& dir, const 
     pairs.emplace_back(a, b);
   }
   if (o.maxPairs > 0 && static_cast<int>(pairs.size()) > o.maxPairs) pairs.resize(static_cast<std::size_t>(o.maxPairs));
+  for (const auto& [a, b] : pairs) {  // a missing mesh is bad input, found before any pair runs
+    for (const std::string& name : {a, b}) {
+      if (!std::filesystem::is_regular_file(d / (name + ".off"))) {
+        throw IoError((d / (name + ".off")).string() + ": no such mesh (named in pairs.txt)");
+      }
+    }
+  }
   MeshBuildOptions mo;
   mo.splitNonManifoldVertices = o.splitNonManifoldVertices;
   std::vector<PairScore> scores;
@@ -220,11 +227,7 @@ std::string correspondenceSummaryTable(const std::string& dataset, const std::ve
 void writeCorrespondenceBenchmark(const std::string& dir, const std::string& dataset,
                                   const std::vector<PairScore>& scores, const std::vector<PeerResult>& peers) {
   const std::filesystem::path d(dir);
-  std::error_code ec;
-  std::filesystem::create_directories(d / "pairs", ec);
-  if (ec || !std::filesystem::is_directory(d / "pairs")) {
-    throw IoError(dir + ": cannot create the output folder (" + ec.message() + ")");
-  }
+  createOutputFolder((d / "pairs").string());
   std::ostringstream summary;
   summary << "dataset,source,target,method,mean_error,frac_under_0.25,samples,mapped,p_m,e_geo,seconds,error\n";
   for (const PairScore& p : scores) {

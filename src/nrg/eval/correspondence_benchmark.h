@@ -48,8 +48,9 @@ struct PairScore {
                                             const CorrespondenceBenchmarkOptions& options = {});
 
 /// Runs every pair of DIR/pairs.txt (lines "source target", names of DIR/name.off) and scores it.
-/// Throws IoError when pairs.txt cannot be read and InvalidInputError for a malformed line; a
-/// pair that fails records its error and the run goes on.
+/// Throws IoError when pairs.txt or a mesh it names cannot be read (checked before any pair runs)
+/// and InvalidInputError for a malformed line; a pair that fails otherwise records its error and
+/// the run goes on.
 [[nodiscard]] std::vector<PairScore> runCorrespondenceBenchmark(const std::string& dir,
                                                                 const CorrespondenceBenchmarkOptions& options = {});
 

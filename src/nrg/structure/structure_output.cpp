@@ -110,10 +110,7 @@ nlohmann::json structureToJson(const StructureResult& r, const LoadedMesh& m, co
 
 void writeStructureFiles(const std::string& dir, const StructureResult& r, const LoadedMesh& m,
                          const nlohmann::json& parameters) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir))
-    throw IoError(dir + ": cannot create the output folder (" + ec.message() + ")");
+  createOutputFolder(dir);
   const std::filesystem::path d(dir);
   writeTextFileAtomically((d / "structure.json").string(), structureToJson(r, m, parameters).dump(1) + "\n");
 

@@ -32,9 +32,7 @@ nlohmann::json syntheticTruthJson(const SyntheticPattern& p, const SyntheticPatt
 }
 
 void writeSyntheticPattern(const std::string& dir, const SyntheticPattern& p, const SyntheticPatternOptions& o) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) throw IoError("cannot create the folder " + dir + ": " + ec.message());
+  createOutputFolder(dir);
   writeMesh(dir + "/mesh.obj", p.mesh);
   std::string ids = "# nrg synth: the elements' vertex ids (0-based), true and extra, shuffled\n";
   for (const int v : p.samples) ids += std::to_string(v) + '\n';

@@ -56,11 +56,7 @@ nlohmann::json texelsToJson(const TexelResult& r, const LoadedMesh& m, const nlo
 
 void writeTexelFiles(const std::string& dir, const TexelResult& r, const LoadedMesh& m,
                      const nlohmann::json& parameters) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) {
-    throw IoError(dir + ": cannot create the output folder (" + ec.message() + ")");
-  }
+  createOutputFolder(dir);
   const std::filesystem::path d(dir);
   writeTextFileAtomically((d / "texels.json").string(), texelsToJson(r, m, parameters).dump(1) + "\n");
   MeshWriteOptions wo;

@@ -2,7 +2,8 @@
 # machine (as root, or with sudo): they install the Debian packages first.
 #
 #   make demo    install deps, build (Release), run the main job on the built-in demo
-#   make test    install deps, build, run every test: Release (with the Python module), ASan+UBSan, and a fuzz run
+#   make test    install deps, build, run every test: Release (with the Python module and MPI), ASan+UBSan
+#                (built without MPI: the mpirun half of the batch test runs in Release only), and a fuzz run
 #   make build   configure and build the Release tree only (no package install)
 #   make bench   build and run the benchmarks
 #   make format  clang-format the sources
@@ -41,7 +42,7 @@ test-release: build
 	ctest --test-dir $(RELEASE_DIR) --output-on-failure -j $(JOBS)
 
 test-asan:
-	cmake -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNRG_SANITIZE=ON -DNRG_BUILD_BENCH=OFF $(CMAKE_FLAGS)
+	cmake -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNRG_SANITIZE=ON -DNRG_BUILD_BENCH=OFF -DNRG_WITH_MPI=OFF $(CMAKE_FLAGS)
 	cmake --build $(ASAN_DIR) -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --test-dir $(ASAN_DIR) --output-on-failure -j $(JOBS)

@@ -1,6 +1,7 @@
 add_executable(nrg_cli
   nrg/main.cpp
   nrg/cli_common.cpp
+  nrg/cmd_batch.cpp
   nrg/cmd_geodesic.cpp
   nrg/cmd_info.cpp
   nrg/cmd_candidates.cpp

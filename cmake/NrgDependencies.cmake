@@ -40,3 +40,13 @@ endif()
 if(NRG_BUILD_BENCH)
   nrg_require_package(benchmark libbenchmark-dev)
 endif()
+
+# OpenMPI (Debian libopenmpi-dev, openmpi-bin) for `mpirun nrg batch`: on by default when found.
+# Only MPI's C API is used (from C++), so skip the deprecated C++ bindings.
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI QUIET COMPONENTS CXX)
+option(NRG_WITH_MPI "Build nrg batch with MPI (libopenmpi-dev)" ${MPI_CXX_FOUND})
+if(NRG_WITH_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "nrg: NRG_WITH_MPI is on but MPI was not found. Install the Debian packages "
+                      "'libopenmpi-dev' and 'openmpi-bin' (or configure with -DNRG_WITH_MPI=OFF)")
+endif()

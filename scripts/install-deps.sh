@@ -11,6 +11,7 @@ PACKAGES=(
   coinor-libclp-dev coinor-libcbc-dev coinor-libcoinutils-dev coinor-libosi-dev coinor-libcgl-dev
   libnanoflann-dev libcli11-dev nlohmann-json3-dev libtbb-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libopenmpi-dev openmpi-bin
   clang libclang-rt-14-dev
   nodejs chromium chromium-driver
   python3-dev pybind11-dev python3-numpy python3-pytest

@@ -22,6 +22,10 @@ target_compile_definitions(nrg_mesh PUBLIC NRG_VERSION="${PROJECT_VERSION}")
 nrg_set_warnings(nrg_mesh)
 
 add_library(nrg STATIC
+  nrg/batch/batch_manifest.cpp
+  nrg/batch/batch_mpi.cpp
+  nrg/batch/batch_run.cpp
+  nrg/core/thread_limit.cpp
   nrg/correspond/correspondence_output.cpp
   nrg/correspond/hyper_patch_collection.cpp
   nrg/correspond/patch_map.cpp
@@ -84,3 +88,8 @@ if(NRG_PYTHON_ENABLED)
 endif()
 # CGAL's parameterization solves with Eigen.
 set_source_files_properties(nrg/edit/disc_parameterization.cpp PROPERTIES COMPILE_DEFINITIONS CGAL_EIGEN3_ENABLED)
+if(NRG_WITH_MPI)
+  # MPI stays inside batch_mpi.cpp.
+  target_link_libraries(nrg PRIVATE MPI::MPI_CXX)
+  set_source_files_properties(nrg/batch/batch_mpi.cpp PROPERTIES COMPILE_DEFINITIONS NRG_WITH_MPI)
+endif()

@@ -9,11 +9,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
+#include <set>
+#include <tuple>
 
 namespace nrg::cli {
 
@@ -28,8 +32,38 @@ struct EvalSyntheticSettings {
   std::string tests;
   std::vector<double> deltas;
   std::string pattern;
+  std::string manifest;  // write the study as a batch manifest instead of running it
+  std::string merge;     // a batch folder of the study's jobs: merge their runs instead of running
   bool json = false;
 };
+
+/// The runs of a batch of `eval synthetic` jobs (BATCH/ID/runs.csv), and the ids of the jobs the
+/// batch's summary lists as not ok.
+SyntheticStudy mergeSyntheticBatch(const std::string& dir, std::vector<std::string>& missing) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(dir)) throw IoError(dir + ": not a folder");
+  SyntheticStudy study;
+  std::vector<fs::path> folders;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_directory() && fs::exists(e.path() / "runs.csv")) folders.push_back(e.path());
+  std::sort(folders.begin(), folders.end());
+  for (const auto& f : folders) {
+    const std::vector<SyntheticRunRecord> runs = parseSyntheticStudyCsv(readFileBytes((f / "runs.csv").string()));
+    study.runs.insert(study.runs.end(), runs.begin(), runs.end());
+  }
+  if (study.runs.empty()) throw InvalidInputError(dir + ": no job folder with a runs.csv of nrg eval synthetic");
+  sortSyntheticRuns(study.runs);
+  for (const auto& r : study.runs) study.seconds += r.seconds;
+  const fs::path summary = fs::path(dir) / "summary.json";
+  if (fs::exists(summary)) {
+    const nlohmann::json j = nlohmann::json::parse(readFileBytes(summary.string()), nullptr, false);
+    if (j.is_object() && j.contains("jobs"))
+      for (const auto& job : j["jobs"])
+        if (job.value("command", "") == "eval synthetic" && job.value("status", "") != "ok")
+          missing.push_back(job.value("id", "?"));
+  }
+  return study;
+}
 
 int runEvalSynthetic(const EvalSyntheticSettings& s, const GlobalOptions& global) {
   const Console console(global);
@@ -44,14 +78,49 @@ int runEvalSynthetic(const EvalSyntheticSettings& s, const GlobalOptions& global
   o.progress = [&console](int done, int total) {
     console.progress("run " + std::to_string(done) + " of " + std::to_string(total));
   };
+  if (!s.manifest.empty()) {
+    const std::string text = syntheticStudyManifest(o);
+    writeTextFileAtomically(s.manifest, text);
+    const auto jobs = std::count(text.begin(), text.end(), '\n');
+    std::printf("manifest:  %s, %ld jobs (one per genus, lattice, test and delta; %d patterns each)\n",
+                s.manifest.c_str(), static_cast<long>(jobs), o.patterns);
+    std::printf("run:       nrg batch %s --out BATCH, then nrg eval synthetic --merge BATCH --out DIR\n",
+                s.manifest.c_str());
+    return kOk;
+  }
   if (!s.out.empty()) createOutputFolder(s.out);  // before the study: a bad folder should not cost its runs
-  const SyntheticStudy study = runSyntheticStudy(o);
+  std::vector<std::string> missing;
+  SyntheticStudy study;
+  if (!s.merge.empty()) {
+    study = mergeSyntheticBatch(s.merge, missing);
+    // The study's settings are those of the merged runs.
+    std::set<int> genera;
+    std::set<double> deltas;
+    std::set<char> tests;
+    std::set<SyntheticLattice> lattices;
+    int most = 0;
+    std::map<std::tuple<int, int, char, double>, int> perSetting;
+    for (const auto& r : study.runs) {
+      genera.insert(r.genus), deltas.insert(r.delta), tests.insert(r.test), lattices.insert(r.lattice);
+      most = std::max(most, ++perSetting[{r.genus, static_cast<int>(r.lattice), r.test, r.delta}]);
+    }
+    o.genera.assign(genera.begin(), genera.end());
+    o.deltas.assign(deltas.begin(), deltas.end());
+    o.tests.assign(tests.begin(), tests.end());
+    o.lattices.assign(lattices.begin(), lattices.end());
+    o.patterns = most;
+  } else {
+    study = runSyntheticStudy(o);
+  }
   console.endProgress();
+  for (const auto& id : missing)
+    console.note("warning: job " + id + " of the batch did not succeed: its runs are missing");
   int failed = 0;
   for (const SyntheticRunRecord& r : study.runs) failed += r.error.empty() ? 0 : 1;
   nlohmann::json summary = {{"runs", study.runs.size()}, {"failed", failed}, {"seconds", study.seconds},
                             {"genera", o.genera},        {"tests", o.tests}, {"deltas", o.deltas},
                             {"patterns", o.patterns}};
+  if (!s.merge.empty()) summary["missing_jobs"] = missing;
   for (const SyntheticLattice l : o.lattices) {
     for (const char t : o.tests) {
       nlohmann::json curve = nlohmann::json::array();
@@ -83,11 +152,13 @@ int runEvalSynthetic(const EvalSyntheticSettings& s, const GlobalOptions& global
       std::printf("\n");
     }
   }
-  return failed == 0 ? kOk : kInternal;
+  return failed == 0 && missing.empty() ? kOk : kInternal;
 }
 
 struct EvalCorrespondenceSettings {
   std::string dataset, out, peers;
+  std::string manifest;  // write the benchmark as a batch manifest instead of running it
+  std::string merge;     // a batch folder of its jobs: merge their scores instead of running
   bool json = false;
   CorrespondenceBenchmarkOptions options;
 };
@@ -108,12 +179,40 @@ int runEvalCorrespondence(CorrespondenceBenchmarkOptions o, const EvalCorrespond
   o.progress = [&console](int i, int n, const std::string& pair) {
     console.progress("pair " + std::to_string(i + 1) + " of " + std::to_string(n) + ": " + pair + " ...");
   };
+  if (!s.manifest.empty()) {
+    const std::string text = correspondenceBenchmarkManifest(std::filesystem::absolute(dir).string(), o);
+    writeTextFileAtomically(s.manifest, text);
+    std::printf("manifest:  %s, %ld jobs (one per pair)\n", s.manifest.c_str(),
+                static_cast<long>(std::count(text.begin(), text.end(), '\n')));
+    std::printf("run:       nrg batch %s --out BATCH, then nrg eval correspondence %s --merge BATCH --out DIR\n",
+                s.manifest.c_str(), s.dataset.c_str());
+    return kOk;
+  }
   if (!s.out.empty()) createOutputFolder(s.out);  // before the pairs: a bad folder should not cost their runs
-  const std::vector<PairScore> scores = runCorrespondenceBenchmark(s.dataset, o);
+  std::vector<PairScore> scores;
+  if (!s.merge.empty()) {
+    // Every pair of pairs.txt, from its job's scores.json; a pair without one is reported missing.
+    for (const auto& [a, b] : readBenchmarkPairs(s.dataset)) {
+      const std::filesystem::path f = std::filesystem::path(s.merge) / (a + "-" + b) / "scores.json";
+      if (!std::filesystem::exists(f)) {
+        console.note("warning: no scores for the pair " + a + " " + b + " in " + s.merge);
+        continue;
+      }
+      const nlohmann::json job = nlohmann::json::parse(readFileBytes(f.string()));
+      for (const auto& j : job.at("pairs")) scores.push_back(pairScoreFromJson(j));
+    }
+    if (scores.empty()) throw InvalidInputError(s.merge + ": no job folder with the scores of a pair");
+  } else {
+    scores = runCorrespondenceBenchmark(s.dataset, o);
+  }
   console.endProgress();
   if (!s.out.empty()) {
     writeCorrespondenceBenchmark(s.out, dataset, scores, peers);
-    console.note("wrote summary.csv, summary.md and pairs/*.csv to " + s.out);
+    nlohmann::json all = nlohmann::json::array();
+    for (const PairScore& p : scores) all.push_back(pairScoreToJson(p));
+    writeTextFileAtomically(s.out + "/scores.json",
+                            nlohmann::json{{"dataset", dataset}, {"pairs", all}}.dump(1) + "\n");
+    console.note("wrote summary.csv, summary.md, scores.json and pairs/*.csv to " + s.out);
   }
   int failed = 0;
   for (const PairScore& p : scores) failed += p.error.empty() ? 0 : 1;
@@ -164,6 +263,12 @@ void registerEval(CLI::App& app, const GlobalOptions& global, Command* selected)
   sub->add_option("--pattern", s->pattern, "Lattices to run: tri, quad or both (default both)")
       ->check(CLI::IsMember({"tri", "quad", "both"}));
   sub->add_flag("--json", s->json, "Print the summary as JSON instead of a table");
+  auto* manifest = sub->add_option(
+      "--manifest", s->manifest,
+      "Write the study as an nrg batch manifest (one job per genus, lattice, test and delta) instead of running it");
+  sub->add_option("--merge", s->merge,
+                  "Merge the runs of a finished batch of that manifest (its --out folder) instead of running")
+      ->excludes(manifest);
   sub->callback([s, &global, selected] { *selected = [s, &global] { return runEvalSynthetic(*s, global); }; });
 
   auto c = std::make_shared<EvalCorrespondenceSettings>();
@@ -172,7 +277,8 @@ void registerEval(CLI::App& app, const GlobalOptions& global, Command* selected)
       "The correspondence benchmark (Table I): every pair of DATASET_DIR/pairs.txt, scored by the BIM protocol");
   corr->add_option("DATASET_DIR", c->dataset, "Folder with pairs.txt and NAME.off meshes (vertex i ↔ vertex i)")
       ->required();
-  corr->add_option("--out", c->out, "Write summary.csv, summary.md and pairs/SOURCE-TARGET.csv into this folder");
+  corr->add_option("--out", c->out,
+                   "Write summary.csv, summary.md, scores.json and pairs/SOURCE-TARGET.csv into this folder");
   corr->add_option("--peers", c->peers, "Peers' results (default: DATASET_DIR/../peer_results.csv if present)");
   corr->add_option("--pairs", c->options.maxPairs, "Run the first N pairs only")->check(CLI::PositiveNumber);
   corr->add_option("--eval-samples", c->options.samples, "Farthest-point samples scored per pair (default 1024)")
@@ -182,6 +288,12 @@ void registerEval(CLI::App& app, const GlobalOptions& global, Command* selected)
   corr->add_option("--iterations", c->options.correspondence.iterations, "Correspondence rounds (default 3)")
       ->check(CLI::PositiveNumber);
   corr->add_flag("--json", c->json, "Print the per-pair scores as JSON instead of the table");
+  corr->add_option("--pair", c->options.onlyPair, "Run only this pair of pairs.txt (SOURCE TARGET)")->expected(2);
+  auto* cm = corr->add_option("--manifest", c->manifest,
+                              "Write the benchmark as an nrg batch manifest (one job per pair) instead of running it");
+  corr->add_option("--merge", c->merge,
+                   "Merge the scores of a finished batch of that manifest (its --out folder) instead of running")
+      ->excludes(cm);
   corr->callback(
       [c, &global, selected] { *selected = [c, &global] { return runEvalCorrespondence(c->options, *c, global); }; });
 }

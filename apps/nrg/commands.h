@@ -36,6 +36,9 @@ void registerSynth(CLI::App& app, const GlobalOptions& global, Command* selected
 /// `nrg eval synthetic [--quick] [--out DIR] [--jobs N] ...`.
 void registerEval(CLI::App& app, const GlobalOptions& global, Command* selected);
 
+/// `nrg batch MANIFEST --out DIR [--jobs N] [--retry-failed] [--json]`, also under mpirun.
+void registerBatch(CLI::App& app, const GlobalOptions& global, Command* selected);
+
 /// `nrg view DIR [--title T]`.
 void registerView(CLI::App& app, const GlobalOptions& global, Command* selected);
 

@@ -2,6 +2,8 @@
 #include "cli_common.h"
 #include "commands.h"
 
+#include "nrg/core/thread_limit.h"
+
 #include <iostream>
 
 int main(int argc, char** argv) {
@@ -13,6 +15,9 @@ int main(int argc, char** argv) {
   GlobalOptions global;
   app.add_flag("-q,--quiet", global.quiet, "Print only results and errors");
   app.add_flag("-v,--verbose", global.verbose, "Print extra diagnostics on stderr");
+  int threads = 0;
+  app.add_option("--threads", threads, "Threads of the parallel stages (default: every core)")
+      ->check(CLI::NonNegativeNumber);
 
   Command selected;
   registerInfo(app, global, &selected);
@@ -26,6 +31,7 @@ int main(int argc, char** argv) {
   registerSynth(app, global, &selected);
   registerEval(app, global, &selected);
   registerView(app, global, &selected);
+  registerBatch(app, global, &selected);
 
   try {
     app.parse(argc, argv);
@@ -33,5 +39,6 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? kOk : kBadInput;
   }
+  if (threads > 0) nrg::limitThreads(threads);
   return runCommand(selected);
 }

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace nrg {
@@ -80,6 +81,60 @@ TEST(SyntheticStudy, RunsScoresAndPlots) {
   EXPECT_DOUBLE_EQ(syntheticTest('d').noise, 0.01);
   EXPECT_DOUBLE_EQ(syntheticTest('c').minScale, 0.5);
   EXPECT_DOUBLE_EQ(syntheticTest('b').extra, 2.0);
+}
+
+}  // namespace
+}  // namespace nrg
+
+namespace nrg {
+namespace {
+
+TEST(SyntheticStudy, RunsCsvRoundTripsAndTheManifestCoversEverySetting) {
+  SyntheticStudy study;
+  for (const char t : {'a', 'b'}) {
+    for (int p = 0; p < 2; ++p) {
+      SyntheticRunRecord r;
+      r.genus = 1, r.lattice = SyntheticLattice::Tri, r.test = t, r.delta = 0.125, r.pattern = p, r.seed = 7 + p;
+      r.vertices = 1000, r.samples = 90;
+      r.score.truth = 30, r.score.detected = 31, r.score.correct = 25, r.score.incorrect = 6;
+      r.score.ratio = 19.0 / 30.0;
+      r.score.truePatches = 60, r.score.detectedPatches = 50, r.score.matchedPatches = 45;
+      r.score.patchPrecision = 0.9, r.score.patchRecall = 0.75;
+      r.detectedPattern = "tri", r.seconds = 1.5;
+      if (p == 1) r.error = "a message, with a comma";
+      study.runs.push_back(r);
+    }
+  }
+  std::vector<SyntheticRunRecord> back = parseSyntheticStudyCsv(syntheticStudyCsv(study));
+  ASSERT_EQ(back.size(), 4U);
+  for (std::size_t k = 0; k < back.size(); ++k) {
+    EXPECT_EQ(back[k].test, study.runs[k].test);
+    EXPECT_EQ(back[k].seed, study.runs[k].seed);
+    EXPECT_EQ(back[k].pattern, study.runs[k].pattern);
+    EXPECT_EQ(back[k].score.ratio, study.runs[k].score.ratio);  // exact: written with 17 digits
+    EXPECT_EQ(back[k].score.correct, 25);
+    EXPECT_EQ(back[k].error, study.runs[k].error);
+  }
+  std::reverse(back.begin(), back.end());
+  sortSyntheticRuns(back);
+  EXPECT_EQ(back[0].test, 'a');
+  EXPECT_EQ(back[1].pattern, 1);
+  EXPECT_THROW((void)parseSyntheticStudyCsv("not,a,header\n"), InvalidInputError);
+  EXPECT_THROW((void)parseSyntheticStudyCsv(syntheticStudyCsv(study) + "1,tri,a\n"), InvalidInputError);
+
+  SyntheticStudyOptions o;
+  o.genera = {0, 1};
+  o.tests = "ab";
+  o.deltas = {0, 0.1, 0.2};
+  o.patterns = 3;
+  const std::string m = syntheticStudyManifest(o);
+  EXPECT_EQ(std::count(m.begin(), m.end(), '\n'), 2 * 2 * 2 * 3);
+  EXPECT_NE(m.find(R"({"command":"eval synthetic","id":"g1-quad-b-d0.2","options":{"deltas":[0.2],"genus":[1],)"
+                   R"("pattern":"quad","patterns":3,"tests":"b"}})"),
+            std::string::npos)
+      << m;
+  o.seed = 5;
+  EXPECT_THROW((void)syntheticStudyManifest(o), InvalidInputError);
 }
 
 }  // namespace

@@ -183,6 +183,22 @@ TEST(DetectStructure, BadInput) {
   EXPECT_THROW((void)detectStructure(grid, o), InvalidInputError);
 }
 
+TEST(DetectStructure, CompleteModeFailsWithoutACover) {
+  // A plain torus has no pattern. Four samples round its outer equator give only loops that do
+  // not separate it (no candidate patches); three close samples give one small patch that cannot
+  // cover it. Partial mode reports what it finds; complete mode (eq. 11) fails either way.
+  const Mesh torus = makeTorus(48, 16);
+  DetectOptions o;
+  o.samples = {0, 12 * 16, 24 * 16, 36 * 16};
+  const StructureResult partial = detectStructure(torus, o);
+  EXPECT_EQ(partial.candidates, 0U);
+  EXPECT_TRUE(partial.patches.empty());
+  o.mode = SelectionMode::Complete;
+  EXPECT_THROW((void)detectStructure(torus, o), SolverError);
+  o.samples = {0, 3, 100};
+  EXPECT_THROW((void)detectStructure(torus, o), SolverError);
+}
+
 TEST(DetectStructure, KnotHasNoLattice) {
   const std::string path = test::sharedDataDir() + "/knot1.off";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "needs ../shared/data (knot1.off); not found";

@@ -9,6 +9,7 @@
 #include "nrg/mesh/geometry.h"
 #include "nrg/spectral/hks_samples.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -94,7 +95,7 @@ PairScore scoreCorrespondence(const LoadedMesh& s, const LoadedMesh& t, const Co
   return p;
 }
 
-std::vector<PairScore> runCorrespondenceBenchmark(const std::string& dir, const CorrespondenceBenchmarkOptions& o) {
+std::vector<std::pair<std::string, std::string>> readBenchmarkPairs(const std::string& dir) {
   const std::filesystem::path d(dir);
   std::ifstream in(d / "pairs.txt");
   if (!in) throw IoError((d / "pairs.txt").string() + ": cannot read the list of pairs");
@@ -109,7 +110,87 @@ std::vector<PairScore> runCorrespondenceBenchmark(const std::string& dir, const 
     }
     pairs.emplace_back(a, b);
   }
+  return pairs;
+}
+
+std::string correspondenceBenchmarkManifest(const std::string& dir, const CorrespondenceBenchmarkOptions& o) {
+  std::vector<std::pair<std::string, std::string>> pairs = readBenchmarkPairs(dir);
   if (o.maxPairs > 0 && static_cast<int>(pairs.size()) > o.maxPairs) pairs.resize(static_cast<std::size_t>(o.maxPairs));
+  std::string out;
+  for (const auto& [a, b] : pairs) {
+    const nlohmann::json job = {{"id", a + "-" + b},
+                                {"command", "eval correspondence"},
+                                {"dataset", dir},
+                                {"options",
+                                 {{"pair", {a, b}},
+                                  {"eval-samples", o.samples},
+                                  {"samples", o.correspondence.samples},
+                                  {"iterations", o.correspondence.iterations}}}};
+    out += job.dump() + "\n";
+  }
+  return out;
+}
+
+namespace {
+nlohmann::json numberOrNull(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
+}
+double numberOrNan(const nlohmann::json& j) {
+  return j.is_null() ? std::numeric_limits<double>::quiet_NaN() : j.get<double>();
+}
+}  // namespace
+
+nlohmann::json pairScoreToJson(const PairScore& p) {
+  nlohmann::json errors = nlohmann::json::array();
+  for (const double e : p.errors) errors.push_back(numberOrNull(e));
+  return {{"source", p.source},
+          {"target", p.target},
+          {"samples", p.samples},
+          {"mapped", p.mapped},
+          {"mean_error", numberOrNull(p.meanError)},
+          {"frac_under", p.fractionUnder},
+          {"p_m", p.areaInCorrespondence},
+          {"e_geo", numberOrNull(p.eGeo)},
+          {"seconds", p.seconds},
+          {"sample_vertices", p.sampleVertices},
+          {"mapped_vertices", p.mappedVertices},
+          {"errors", errors},
+          {"error", p.error}};
+}
+
+PairScore pairScoreFromJson(const nlohmann::json& j) {
+  try {
+    PairScore p;
+    p.source = j.at("source").get<std::string>();
+    p.target = j.at("target").get<std::string>();
+    p.samples = j.at("samples").get<int>();
+    p.mapped = j.at("mapped").get<int>();
+    p.meanError = numberOrNan(j.at("mean_error"));
+    p.fractionUnder = j.at("frac_under").get<double>();
+    p.areaInCorrespondence = j.at("p_m").get<double>();
+    p.eGeo = numberOrNan(j.at("e_geo"));
+    p.seconds = j.at("seconds").get<double>();
+    p.sampleVertices = j.at("sample_vertices").get<std::vector<int>>();
+    p.mappedVertices = j.at("mapped_vertices").get<std::vector<int>>();
+    for (const auto& e : j.at("errors")) p.errors.push_back(numberOrNan(e));
+    p.error = j.at("error").get<std::string>();
+    return p;
+  } catch (const nlohmann::json::exception& e) {
+    throw InvalidInputError(std::string("malformed pair scores: ") + e.what());
+  }
+}
+
+std::vector<PairScore> runCorrespondenceBenchmark(const std::string& dir, const CorrespondenceBenchmarkOptions& o) {
+  const std::filesystem::path d(dir);
+  std::vector<std::pair<std::string, std::string>> pairs = readBenchmarkPairs(dir);
+  if (o.maxPairs > 0 && static_cast<int>(pairs.size()) > o.maxPairs) pairs.resize(static_cast<std::size_t>(o.maxPairs));
+  if (!o.onlyPair.empty()) {
+    if (o.onlyPair.size() != 2) throw InvalidInputError("the pair to run needs a source and a target name");
+    const std::pair<std::string, std::string> want(o.onlyPair[0], o.onlyPair[1]);
+    if (std::find(pairs.begin(), pairs.end(), want) == pairs.end())
+      throw InvalidInputError((d / "pairs.txt").string() + " has no pair \"" + want.first + " " + want.second + "\"");
+    pairs = {want};
+  }
   for (const auto& [a, b] : pairs) {  // a missing mesh is bad input, found before any pair runs
     for (const std::string& name : {a, b}) {
       if (!std::filesystem::is_regular_file(d / (name + ".off"))) {

@@ -7,6 +7,8 @@
 #include "nrg/correspond/shape_correspondence.h"
 #include "nrg/mesh/mesh_io.h"
 
+#include <nlohmann/json.hpp>
+
 #include <functional>
 #include <string>
 #include <vector>
@@ -20,6 +22,8 @@ struct CorrespondenceBenchmarkOptions {
   CorrespondenceOptions correspondence;
   bool splitNonManifoldVertices = true;  ///< load meshes with non-manifold vertices (SCAPE has one)
   int maxPairs = 0;                      ///< run the first this-many pairs only; 0 runs all
+  /// Run only this pair ("source", "target" names of pairs.txt); empty runs every pair.
+  std::vector<std::string> onlyPair;
   /// Called before each pair with its index, the number of pairs, and "source target".
   std::function<void(int, int, const std::string&)> progress;
 };
@@ -53,6 +57,21 @@ struct PairScore {
 /// the run goes on.
 [[nodiscard]] std::vector<PairScore> runCorrespondenceBenchmark(const std::string& dir,
                                                                 const CorrespondenceBenchmarkOptions& options = {});
+
+/// The pairs of DIR/pairs.txt (lines "source target"). Throws IoError when it cannot be read and
+/// InvalidInputError for a malformed line.
+[[nodiscard]] std::vector<std::pair<std::string, std::string>> readBenchmarkPairs(const std::string& dir);
+
+/// The benchmark as an `nrg batch` manifest (JSON Lines): one `eval correspondence` job per pair
+/// of DIR/pairs.txt (the first maxPairs when set) with the options' sample counts and rounds.
+/// `dir` is written as given, so pass the path the batch will see.
+[[nodiscard]] std::string correspondenceBenchmarkManifest(const std::string& dir,
+                                                          const CorrespondenceBenchmarkOptions& options);
+
+/// A pair's scores as JSON (NaN as null), and back. The back conversion throws InvalidInputError
+/// on a malformed object.
+[[nodiscard]] nlohmann::json pairScoreToJson(const PairScore& score);
+[[nodiscard]] PairScore pairScoreFromJson(const nlohmann::json& j);
 
 /// A published result of a peer method on one pair (peer_results.csv).
 struct PeerResult {

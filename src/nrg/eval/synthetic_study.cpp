@@ -3,18 +3,23 @@
 #include "nrg/eval/synthetic_study.h"
 
 #include "nrg/core/errors.h"
+#include "nrg/core/thread_limit.h"
 #include "nrg/eval/plot_canvas.h"
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <mutex>
+#include <sstream>
 #include <thread>
+#include <tuple>
 
 namespace nrg {
 
@@ -66,7 +71,9 @@ SyntheticStudy runSyntheticStudy(const SyntheticStudyOptions& o) {
       }
     }
   }
-  const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  const int cap = threadLimit();  // the global --threads flag
+  const int jobs =
+      o.jobs > 0 ? o.jobs : (cap > 0 ? cap : static_cast<int>(std::max(1U, std::thread::hardware_concurrency())));
   std::mutex progressMutex;
   int done = 0;
   auto runOne = [&](std::size_t k) {
@@ -130,7 +137,7 @@ std::string syntheticStudyCsv(const SyntheticStudy& study) {
     std::string error = r.error;
     std::replace(error.begin(), error.end(), '"', '\'');
     char buf[512];
-    std::snprintf(buf, sizeof buf, "%d,%s,%c,%.4g,%u,%d,%d,%d,%d,%d,%d,%.6g,%d,%d,%d,%.6g,%.6g,%s,%.3f,\"%s\"\n",
+    std::snprintf(buf, sizeof buf, "%d,%s,%c,%.4g,%u,%d,%d,%d,%d,%d,%d,%.17g,%d,%d,%d,%.17g,%.17g,%s,%.3f,\"%s\"\n",
                   r.genus, latticeName(r.lattice).c_str(), r.test, r.delta, r.seed, r.vertices, r.samples,
                   r.score.truth, r.score.detected, r.score.correct, r.score.incorrect, r.score.ratio,
                   r.score.truePatches, r.score.detectedPatches, r.score.matchedPatches, r.score.patchPrecision,
@@ -138,6 +145,99 @@ std::string syntheticStudyCsv(const SyntheticStudy& study) {
     out += buf;
   }
   return out;
+}
+
+std::vector<SyntheticRunRecord> parseSyntheticStudyCsv(const std::string& csv) {
+  std::vector<SyntheticRunRecord> runs;
+  std::istringstream in(csv);
+  std::string line;
+  int lineNo = 0;
+  std::map<std::tuple<int, int, char, double>, int> patternIndex;
+  while (std::getline(in, line)) {
+    ++lineNo;
+    if (lineNo == 1) {
+      if (!line.starts_with("genus,pattern,test,delta,seed,"))
+        throw InvalidInputError("runs.csv: the header is not that of nrg eval synthetic");
+      continue;
+    }
+    if (line.empty()) continue;
+    std::vector<std::string> f;
+    std::size_t pos = 0;
+    for (int k = 0; k < 19; ++k) {
+      const std::size_t comma = line.find(',', pos);
+      if (comma == std::string::npos)
+        throw InvalidInputError("runs.csv:" + std::to_string(lineNo) + ": too few fields");
+      f.push_back(line.substr(pos, comma - pos));
+      pos = comma + 1;
+    }
+    std::string error = line.substr(pos);
+    if (error.size() >= 2 && error.front() == '"' && error.back() == '"') error = error.substr(1, error.size() - 2);
+    try {
+      SyntheticRunRecord r;
+      r.genus = std::stoi(f[0]);
+      if (f[1] != "tri" && f[1] != "quad") throw std::invalid_argument("lattice");
+      r.lattice = f[1] == "tri" ? SyntheticLattice::Tri : SyntheticLattice::Quad;
+      if (f[2].size() != 1) throw std::invalid_argument("test");
+      r.test = f[2][0];
+      r.delta = std::stod(f[3]);
+      r.seed = static_cast<unsigned>(std::stoul(f[4]));
+      r.vertices = std::stoi(f[5]);
+      r.samples = std::stoi(f[6]);
+      r.score.truth = std::stoi(f[7]);
+      r.score.detected = std::stoi(f[8]);
+      r.score.correct = std::stoi(f[9]);
+      r.score.incorrect = std::stoi(f[10]);
+      r.score.ratio = std::stod(f[11]);
+      r.score.truePatches = std::stoi(f[12]);
+      r.score.detectedPatches = std::stoi(f[13]);
+      r.score.matchedPatches = std::stoi(f[14]);
+      r.score.patchPrecision = std::stod(f[15]);
+      r.score.patchRecall = std::stod(f[16]);
+      r.detectedPattern = f[17];
+      r.seconds = std::stod(f[18]);
+      r.error = error;
+      r.pattern = patternIndex[{r.genus, static_cast<int>(r.lattice), r.test, r.delta}]++;
+      runs.push_back(std::move(r));
+    } catch (const std::logic_error&) {
+      throw InvalidInputError("runs.csv:" + std::to_string(lineNo) + ": malformed run");
+    }
+  }
+  return runs;
+}
+
+std::string syntheticStudyManifest(const SyntheticStudyOptions& o) {
+  const SyntheticStudyOptions defaults;
+  if (o.seed != defaults.seed || o.refinement != defaults.refinement)
+    throw InvalidInputError("synthetic study manifest: a job carries the default seed and refinement only");
+  for (const char t : o.tests) (void)syntheticTest(t);
+  std::string out;
+  for (const int g : o.genera) {
+    for (const SyntheticLattice l : o.lattices) {
+      for (const char t : o.tests) {
+        for (const double d : o.deltas) {
+          char id[96];
+          std::snprintf(id, sizeof id, "g%d-%s-%c-d%.4g", g, latticeName(l).c_str(), t, d);
+          const nlohmann::json job = {{"id", id},
+                                      {"command", "eval synthetic"},
+                                      {"options",
+                                       {{"genus", {g}},
+                                        {"pattern", latticeName(l)},
+                                        {"tests", std::string(1, t)},
+                                        {"deltas", {d}},
+                                        {"patterns", o.patterns}}}};
+          out += job.dump() + "\n";
+        }
+      }
+    }
+  }
+  return out;
+}
+
+void sortSyntheticRuns(std::vector<SyntheticRunRecord>& runs) {
+  std::stable_sort(runs.begin(), runs.end(), [](const SyntheticRunRecord& a, const SyntheticRunRecord& b) {
+    return std::tuple(a.genus, static_cast<int>(a.lattice), a.test, a.delta, a.pattern) <
+           std::tuple(b.genus, static_cast<int>(b.lattice), b.test, b.delta, b.pattern);
+  });
 }
 
 namespace {

@@ -74,6 +74,20 @@ struct SyntheticStudy {
 /// Every run as a CSV line, with a header.
 [[nodiscard]] std::string syntheticStudyCsv(const SyntheticStudy& study);
 
+/// The runs of a runs.csv written by syntheticStudyCsv(), in file order (pattern indices count
+/// the runs of each setting). Throws InvalidInputError on a malformed line.
+[[nodiscard]] std::vector<SyntheticRunRecord> parseSyntheticStudyCsv(const std::string& csv);
+
+/// The study as an `nrg batch` manifest (JSON Lines): one `eval synthetic` job per genus,
+/// lattice, test and δ, each running that setting's patterns with the seeds the whole study uses,
+/// so that merging the jobs' runs.csv gives the study's runs. Throws InvalidInputError for
+/// options a job cannot carry (a seed, refinement or detection other than the defaults).
+[[nodiscard]] std::string syntheticStudyManifest(const SyntheticStudyOptions& options);
+
+/// Puts runs into the study's order (genus, tri before quad, test, δ, pattern), as
+/// runSyntheticStudy() makes them with the default lattices.
+void sortSyntheticRuns(std::vector<SyntheticRunRecord>& runs);
+
 /// A plot in the style of Fig. 14: the mean ratio against δ, one curve per test, a tri and a quad
 /// panel. As SVG text, and as PNG bytes (RGB, drawn by the same code).
 [[nodiscard]] std::string syntheticStudySvg(const SyntheticStudy& study, const std::vector<double>& deltas);

@@ -225,6 +225,10 @@ StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
     }
     out.lp = lp;
     addTime("lp", since(t));
+    if (o.mode == SelectionMode::Complete && out.candidates == 0)
+      throw SolverError("complete mode (eq. 11) must cover the whole surface, but " + std::to_string(active.size()) +
+                        " samples give no candidate patches (d_s = " + std::to_string(spacing) +
+                        "); try --mode partial");
 
     // The structure of this round.
     t = Clock::now();

@@ -34,7 +34,7 @@ run() {  # label, command...
   run one "$NRG" --quiet batch "$WORK/m.jsonl" --out "$WORK/one" --jobs 1
   run local2 "$NRG" --quiet batch "$WORK/m.jsonl" --out "$WORK/local2" --jobs 2
   if command -v mpirun >/dev/null 2>&1; then
-    run mpi2 env OMPI_MCA_btl_vader_single_copy_mechanism=none mpirun -np 2 --oversubscribe --allow-run-as-root \
+    run mpi2 env OMPI_MCA_btl_vader_single_copy_mechanism=none mpirun -np 2 --oversubscribe --bind-to none --allow-run-as-root \
       "$NRG" --quiet batch "$WORK/m.jsonl" --out "$WORK/mpi2" --jobs 1
   fi
 } >"$WORK/times.txt"

@@ -51,7 +51,9 @@ int runBatchCommand(BatchSettings& s, const GlobalOptions& global) {
   int resumed = 0;
   for (const auto& r : summary.jobs) resumed += r.resumed ? 1 : 0;
   if (s.json) {
-    std::cout << batchSummaryToJson(summary, manifest, s.options).dump(2) << '\n';
+    std::cout << batchSummaryToJson(summary, manifest, s.options)
+                     .dump(2, ' ', false, nlohmann::json::error_handler_t::replace)
+              << '\n';
   } else {
     char buf[512];
     std::snprintf(buf, sizeof buf, "batch:     %zu jobs on %d process%s x %d: %d ok (%d resumed), %d failed%s\n",

@@ -21,4 +21,4 @@ NRG=${NRG:-nrg}
 # One rank per Slurm task, one job at a time per rank; each job's threads are the task's cores.
 # OpenMPI's mpirun reads the allocation from Slurm (no host file needed).
 THREADS=${SLURM_CPUS_PER_TASK:-1}
-mpirun "$NRG" batch "$MANIFEST" --out "$OUT" --jobs 1 --threads-per-job "$THREADS"
+mpirun --bind-to none "$NRG" batch "$MANIFEST" --out "$OUT" --jobs 1 --threads-per-job "$THREADS"

@@ -48,6 +48,7 @@ TEST(BatchManifest, RejectsMalformedLinesNamingTheLine) {
   EXPECT_NE(errorOf("[1, 2]").find("not a JSON object"), std::string::npos);
   EXPECT_NE(errorOf(R"({"command": "synth"})").find("\"id\""), std::string::npos);
   EXPECT_NE(errorOf(R"({"id": "../x", "command": "synth"})").find("must match"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"id": "summary.json", "command": "synth"})").find("collide"), std::string::npos);
   EXPECT_NE(errorOf(R"({"id": "a", "command": "frobnicate"})").find("unknown command"), std::string::npos);
   EXPECT_NE(errorOf(R"({"id": "a", "command": "samples"})").find("needs \"mesh\""), std::string::npos);
   EXPECT_NE(errorOf(R"({"id": "a", "command": "synth", "mesh": "x.obj"})").find("unknown key"), std::string::npos);
@@ -61,6 +62,10 @@ TEST(BatchManifest, RejectsMalformedLinesNamingTheLine) {
             std::string::npos);
   EXPECT_NE(errorOf("{\"id\": \"a\", \"command\": \"synth\"}\n{\"id\": \"a\", \"command\": \"synth\"}")
                 .find("m.jsonl:2: duplicate id"),
+            std::string::npos);
+  EXPECT_NE(errorOf(R"({"id": "a", "command": "synth", "options": {"version": true}})").find("set by the batch"),
+            std::string::npos);
+  EXPECT_NE(errorOf(R"({"id": "a", "command": "detect", "options": {"export-lp": "x.mps"}})").find("outside"),
             std::string::npos);
   EXPECT_EQ(errorOf(R"({"id": "a", "command": "synth"})"), "");
 }

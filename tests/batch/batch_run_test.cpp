@@ -140,13 +140,21 @@ nlohmann::json comparable(nlohmann::json s) {
   return jobs;
 }
 
+/// `mpirun -np P nrg ARGS` as a shell command, its output into LOG.out and LOG.err.
+std::string mpirun(int processes, const std::string& args, const std::string& log) {
+  return std::string("OMPI_MCA_btl_vader_single_copy_mechanism=none ") + NRG_MPIRUN + " -np " +
+         std::to_string(processes) + " --oversubscribe --bind-to none --allow-run-as-root " + NRG_CLI + " " + args +
+         " >" + log + ".out 2>" + log + ".err";
+}
+
+bool haveMpi() {
+  return !std::string(NRG_MPIRUN).empty() && batchHasMpi();
+}
+
 /// The dozen under `mpirun -np 2`: the same summary as the local run and the same files.
 void runUnderMpi(const Dozen& d, const std::string& local, const nlohmann::json& s1) {
   const std::string mpi = d.dir.file("mpi");
-  const std::string cmd = std::string("OMPI_MCA_btl_vader_single_copy_mechanism=none ") + NRG_MPIRUN +
-                          " -np 2 --oversubscribe --allow-run-as-root " + NRG_CLI + " batch " + d.manifest + " --out " +
-                          mpi + " >" + d.dir.file("m.out") + " 2>" + d.dir.file("m.err");
-  EXPECT_NE(shell(cmd), 0);  // two jobs fail
+  EXPECT_EQ(shell(mpirun(2, "batch " + d.manifest + " --out " + mpi, d.dir.file("m"))), 1);  // two jobs fail
   const nlohmann::json sm = summaryOf(mpi);
   EXPECT_EQ(sm["processes"], 2) << readFileBytes(d.dir.file("m.err"));
   expectTheDozen(sm);
@@ -204,11 +212,7 @@ TEST(Batch, ADozenJobsLocallyAndUnderMpiAgree) {
   const nlohmann::json s2 = summaryOf(local);
   EXPECT_EQ(s2["counts"]["resumed"], 12);
   EXPECT_EQ(comparable(s2), comparable(s1));
-  if (!std::string(NRG_MPIRUN).empty() && batchHasMpi()) {
-    runUnderMpi(d, local, s1);
-  } else {
-    std::cout << "[ SKIPPED  ] built without MPI: the mpirun half of this test did not run\n";
-  }
+  if (haveMpi()) runUnderMpi(d, local, s1);
   // --retry-failed reruns only the two failures.
   EXPECT_EQ(shell(nrgCommand("batch " + d.manifest + " --out " + local + " --retry-failed", d.dir.file("b3"))), 1);
   EXPECT_EQ(summaryOf(local)["counts"]["resumed"], 10);
@@ -220,6 +224,35 @@ TEST(Batch, ADozenJobsLocallyAndUnderMpiAgree) {
   EXPECT_EQ(s4["counts"]["resumed"], 10);
   for (const auto& j : s4["jobs"])
     EXPECT_EQ(j["resumed"].get<bool>(), j["id"] != "samples-sphere" && j["id"] != "complete-plain") << j["id"];
+  if (!haveMpi()) GTEST_SKIP() << "built without MPI: everything but the mpirun half ran";
+}
+
+TEST(Batch, UnderMpiEveryRankRunsSeveralJobsAtATime) {
+  if (!haveMpi()) GTEST_SKIP() << "built without MPI";
+  test::TempDir dir;
+  std::string text;
+  for (int k = 0; k < 7; ++k)
+    text += R"({"id": "s)" + std::to_string(k) + R"(", "command": "synth", "options": {"genus": )" +
+            std::to_string(k % 4) + R"(, "refinement": 4, "seed": )" + std::to_string(k + 1) + "}}\n";
+  test::writeBytes(dir.file("m.jsonl"), text);
+  // Two ranks with two slots each, and more ranks than jobs.
+  ASSERT_EQ(shell(mpirun(2, "batch " + dir.file("m.jsonl") + " --out " + dir.file("a") + " --jobs 2", dir.file("a"))),
+            0)
+      << readFileBytes(dir.file("a.err"));
+  ASSERT_EQ(shell(mpirun(3, "batch " + dir.file("m.jsonl") + " --out " + dir.file("b"), dir.file("b"))), 0)
+      << readFileBytes(dir.file("b.err"));
+  ASSERT_EQ(shell(nrgCommand("batch " + dir.file("m.jsonl") + " --out " + dir.file("c"), dir.file("c"))), 0);
+  const nlohmann::json a = summaryOf(dir.file("a")), b = summaryOf(dir.file("b")), c = summaryOf(dir.file("c"));
+  EXPECT_EQ(a["processes"], 2);
+  EXPECT_EQ(a["jobs_per_process"], 2);
+  EXPECT_EQ(b["processes"], 3);
+  EXPECT_EQ(a["counts"]["ok"], 7);
+  EXPECT_EQ(comparable(a), comparable(c));
+  EXPECT_EQ(comparable(b), comparable(c));
+  for (int k = 0; k < 7; ++k) {
+    const std::string id = "s" + std::to_string(k);
+    EXPECT_EQ(differingFiles(dir.file("a") + "/" + id, dir.file("c") + "/" + id), std::vector<std::string>{}) << id;
+  }
 }
 
 TEST(Batch, AKilledBatchRunAgainFinishesOnlyWhatIsMissing) {
@@ -250,7 +283,8 @@ TEST(Batch, AKilledBatchRunAgainFinishesOnlyWhatIsMissing) {
   auto stamps = [&] {
     std::error_code ec;
     int n = 0;
-    for (const auto& e : fs::directory_iterator(out + "/_batch/done", ec)) n += e.is_regular_file() ? 1 : 0;
+    for (const auto& e : fs::directory_iterator(out + "/_batch/done", ec))
+      n += e.is_regular_file() && e.path().extension() == ".json" ? 1 : 0;  // not the temporary files
     return n;
   };
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
@@ -260,6 +294,7 @@ TEST(Batch, AKilledBatchRunAgainFinishesOnlyWhatIsMissing) {
   int status = 0;
   ::waitpid(pid, &status, 0);
   const int doneBefore = stamps();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the orphaned job gets SIGTERM and ends
   ASSERT_GE(doneBefore, 2);
   ASSERT_LT(doneBefore, 8) << "the batch finished before it could be killed";
   EXPECT_FALSE(fs::exists(out + "/summary.json"));
@@ -270,6 +305,51 @@ TEST(Batch, AKilledBatchRunAgainFinishesOnlyWhatIsMissing) {
   EXPECT_EQ(s["counts"]["ok"], 8);
   EXPECT_EQ(s["counts"]["resumed"], doneBefore);  // only the missing jobs ran
   for (int k = 0; k < 8; ++k) EXPECT_TRUE(fs::exists(out + "/d" + std::to_string(k) + "/structure.json")) << k;
+}
+
+TEST(Batch, AnInterruptedBatchStopsItsJobsAndSaysSo) {
+  test::TempDir dir;
+  SyntheticPatternOptions o;
+  o.genus = 0;
+  o.lattice = SyntheticLattice::Tri;
+  o.refinement = 6;
+  writeSyntheticPattern(dir.file("syn"), makeSyntheticPattern(o), o);
+  std::string text;
+  for (int k = 0; k < 8; ++k)
+    text +=
+        R"({"id": "d)" + std::to_string(k) +
+        R"(", "command": "detect", "mesh": "syn/mesh.obj", "options": {"samples": "syn/samples.txt", "pattern": "tri", "dmax": )" +
+        std::to_string(1.2 + 0.05 * k) + "}}\n";
+  const std::string manifest = dir.file("m.jsonl");
+  test::writeBytes(manifest, text);
+  const std::string out = dir.file("out");
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::freopen("/dev/null", "w", stdout);
+    ::execl(NRG_CLI, NRG_CLI, "batch", manifest.c_str(), "--out", out.c_str(), "--jobs", "1",
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
+  while (!fs::exists(out + "/_batch/done/d0.json") && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  const nlohmann::json s = summaryOf(out);
+  EXPECT_TRUE(s["interrupted"].get<bool>());
+  const int ok = s["counts"]["ok"];
+  EXPECT_GE(ok, 1);
+  EXPECT_LT(ok, 8);
+  EXPECT_EQ(s["counts"]["failed"], 0);  // the job it stopped is interrupted, not failed
+  EXPECT_LE(s["counts"]["interrupted"].get<int>(), 1);
+  EXPECT_EQ(ok + s["counts"]["interrupted"].get<int>() + s["counts"]["not run"].get<int>(), 8);
+  // Nothing interrupted left a stamp: the next run does exactly the rest.
+  EXPECT_EQ(shell(nrgCommand("batch " + manifest + " --out " + out, dir.file("again"))), 0);
+  EXPECT_EQ(summaryOf(out)["counts"]["resumed"], ok);
 }
 
 TEST(Batch, TheSyntheticStudyAsABatchMergesIntoTheSameRuns) {

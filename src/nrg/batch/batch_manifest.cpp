@@ -36,8 +36,8 @@ const std::vector<CommandSpec>& commandSpecs() {
       {"correspond", {"source", "target"}, 2, {}, "", true},
       {"texels", {"mesh"}, 0, {"structure"}, "", true},
       {"synth", {}, 0, {}, "", true},
-      {"eval synthetic", {}, 0, {}, "", true},
-      {"eval correspondence", {"dataset"}, 1, {"peers"}, "", true},
+      {"eval synthetic", {}, 0, {"merge"}, "", true},
+      {"eval correspondence", {"dataset"}, 1, {"peers", "merge"}, "", true},
   };
   return specs;
 }
@@ -48,10 +48,11 @@ const CommandSpec* findSpec(const std::string& name) {
   return nullptr;
 }
 
+/// An absolute path (so that keys do not depend on the folder nrg batch runs from).
 std::string resolve(const std::string& path, const std::string& baseDir) {
   const fs::path p(path);
-  if (p.is_absolute() || baseDir.empty()) return p.lexically_normal().string();
-  return (fs::path(baseDir) / p).lexically_normal().string();
+  const fs::path joined = p.is_absolute() || baseDir.empty() ? p : fs::path(baseDir) / p;
+  return fs::absolute(joined).lexically_normal().string();
 }
 
 [[noreturn]] void fail(const std::string& name, int line, const std::string& what) {
@@ -74,7 +75,10 @@ std::vector<std::string> batchCommands() {
 BatchManifest parseBatchManifest(const std::string& text, const std::string& baseDir, const std::string& name) {
   static const std::regex idPattern("[A-Za-z0-9][A-Za-z0-9._-]*");
   static const std::regex optionPattern("[a-z][a-z0-9-]*");
-  static const std::set<std::string> reservedOptions = {"out", "json", "threads", "quiet", "verbose", "help"};
+  static const std::set<std::string> reservedOptions = {"out",     "json", "threads", "quiet",
+                                                        "verbose", "help", "version"};
+  // Options that write outside the job's folder, where parallel jobs would overwrite each other.
+  static const std::set<std::string> writingOptions = {"export-lp", "manifest"};
   BatchManifest manifest;
   manifest.path = name;
   std::set<std::string> ids;
@@ -98,6 +102,7 @@ BatchManifest parseBatchManifest(const std::string& text, const std::string& bas
     job.id = j["id"].get<std::string>();
     if (!std::regex_match(job.id, idPattern) || job.id.size() > 200)
       fail(name, line, "id \"" + job.id + "\" must match [A-Za-z0-9][A-Za-z0-9._-]* (it names a folder)");
+    if (job.id == "summary.json") fail(name, line, "id \"summary.json\" would collide with the batch's summary");
     if (!ids.insert(job.id).second) fail(name, line, "duplicate id \"" + job.id + "\"");
     if (!j.contains("command") || !j["command"].is_string()) fail(name, line, "needs a string \"command\"");
     job.command = j["command"].get<std::string>();
@@ -129,6 +134,8 @@ BatchManifest parseBatchManifest(const std::string& text, const std::string& bas
         if (!std::regex_match(key, optionPattern))
           fail(name, line, "option \"" + key + "\" must be a flag name like \"max-iterations\"");
         if (reservedOptions.count(key) != 0) fail(name, line, "option \"" + key + "\" is set by the batch");
+        if (writingOptions.count(key) != 0)
+          fail(name, line, "option \"" + key + "\" writes outside the job's folder; run that command on its own");
         const bool scalar = value.is_string() || value.is_number() || value.is_boolean();
         bool list = value.is_array() && !value.empty();
         if (list)

@@ -7,6 +7,7 @@
 #include "nrg/core/atomic_file.h"
 #include "nrg/core/errors.h"
 
+#include <cstdio>
 #include <cstdlib>
 #include <optional>
 #include <thread>
@@ -26,8 +27,11 @@ bool batchHasMpi() {
 }
 
 bool batchLaunchedByMpi() {
-  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"})
-    if (std::getenv(v) != nullptr) return true;
+  // A world of more than one process (mpirun, or srun with PMI-2); a singleton runs locally.
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"}) {
+    const char* n = std::getenv(v);
+    if (n != nullptr && std::atoi(n) > 1) return true;
+  }
   return false;
 }
 
@@ -87,6 +91,106 @@ void idle() {
 
 }  // namespace
 
+namespace {
+
+std::string resultMessage(std::size_t index, const BatchJobRecord& r) {
+  nlohmann::json j = detail::batchRecordToJson(r);
+  j["index"] = index;
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+/// A worker rank: one request per free slot; each job ends with its result, which asks for the
+/// next. On a stop request it kills its jobs, reports them interrupted and waits for rank 0 to
+/// end the run (or ends it after a grace period).
+void runWorker(const BatchManifest& manifest, const BatchOptions& options, int threads, int rank) {
+  detail::BatchExecutor exec(manifest, options, threads, rank);
+  for (int s = 0; s < options.jobs; ++s) sendText(0, kReady, "");
+  int stopped = 0;
+  while (stopped < options.jobs) {
+    if (stopRequested(options)) {
+      for (auto& [i, r] : exec.killAll()) sendText(0, kResult, resultMessage(i, r));
+      std::this_thread::sleep_for(std::chrono::seconds(5));  // rank 0 writes the summary and aborts
+      MPI_Abort(MPI_COMM_WORLD, 1);
+    }
+    bool busy = false;
+    if (auto m = receiveIfAny(0)) {
+      busy = true;
+      if (m->tag == kJob) exec.start(std::stoul(m->text));
+      if (m->tag == kStop) ++stopped;
+    }
+    for (auto& [i, r] : exec.poll()) {
+      busy = true;
+      sendText(0, kResult, resultMessage(i, r));
+    }
+    if (!busy) idle();
+  }
+}
+
+/// Rank 0: the queue, its own jobs, and every other rank's requests, until all jobs are recorded
+/// and every rank has been told to stop.
+BatchSummary runRoot(detail::BatchLedger& ledger, detail::BatchExecutor& exec, const BatchOptions& options, int size,
+                     std::chrono::steady_clock::time_point t0) {
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  std::vector<int> stopsSent(static_cast<std::size_t>(size), 0);
+  int remoteRunning = 0;
+  auto workersDone = [&] {
+    for (int w = 1; w < size; ++w)
+      if (stopsSent[static_cast<std::size_t>(w)] < options.jobs) return false;
+    return true;
+  };
+  auto recordResult = [&](const Message& m) {
+    const nlohmann::json j = nlohmann::json::parse(m.text);
+    ledger.record(j.at("index").get<std::size_t>(), detail::batchRecordFromJson(j));
+    --remoteRunning;
+  };
+  ledger.report(0);
+  while (true) {
+    if (stopRequested(options)) {
+      for (auto& [i, r] : exec.killAll()) ledger.record(i, std::move(r));
+      // The other ranks kill their jobs too (mpirun passes the signal on) and report them.
+      const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+      while (std::chrono::steady_clock::now() < until && remoteRunning > 0) {
+        if (auto m = receiveIfAny(MPI_ANY_SOURCE)) {
+          if (m->tag == kResult) recordResult(*m);
+        } else {
+          idle();
+        }
+      }
+      (void)ledger.finish(size, true, elapsed());
+      MPI_Abort(MPI_COMM_WORLD, 1);
+    }
+    bool busy = false;
+    while (auto m = receiveIfAny(MPI_ANY_SOURCE)) {
+      busy = true;
+      if (m->tag == kResult) recordResult(*m);
+      const auto i = stopRequested(options) ? std::nullopt : ledger.next();
+      if (i) {
+        sendText(m->from, kJob, std::to_string(*i));
+        ++remoteRunning;
+      } else {
+        sendText(m->from, kStop, "");
+        ++stopsSent[static_cast<std::size_t>(m->from)];
+      }
+    }
+    while (exec.running() < options.jobs && !stopRequested(options)) {
+      const auto i = ledger.next();
+      if (!i) break;
+      exec.start(*i);
+      busy = true;
+    }
+    for (auto& [i, r] : exec.poll()) {
+      ledger.record(i, std::move(r));
+      busy = true;
+    }
+    if (busy) ledger.report(exec.running() + remoteRunning);
+    if (exec.running() == 0 && ledger.queueEmpty() && ledger.outstanding() == 0 && workersDone()) break;
+    if (!busy) idle();
+  }
+  return ledger.finish(size, false, elapsed());
+}
+
+}  // namespace
+
 BatchSummary runBatchMpi(const BatchManifest& manifest, const BatchOptions& options) {
   if (options.jobs < 1) throw InvalidInputError("--jobs must be at least 1");
   int initialized = 0;
@@ -99,36 +203,16 @@ BatchSummary runBatchMpi(const BatchManifest& manifest, const BatchOptions& opti
   const auto t0 = std::chrono::steady_clock::now();
 
   if (rank != 0) {
-    // A worker: one request per free slot; each job ends with its result, which asks for the next.
     int ready = 0;  // rank 0 has created OUT and read the stamps
     MPI_Bcast(&ready, 1, MPI_INT, 0, MPI_COMM_WORLD);
-    if (ready == 0) {
-      MPI_Finalize();
-      BatchSummary none;
-      none.processes = 0;
-      return none;
-    }
-    detail::BatchExecutor exec(manifest, options, threads, rank);
-    for (int s = 0; s < options.jobs; ++s) sendText(0, kReady, "");
-    int stopped = 0;
-    while (stopped < options.jobs) {
-      if (stopRequested(options)) {
-        exec.killAll();
+    if (ready != 0) {
+      try {
+        runWorker(manifest, options, threads, rank);
+      } catch (const std::exception& e) {
+        // A worker that cannot go on ends the run: rank 0 would wait for it forever.
+        std::fprintf(stderr, "nrg batch, rank %d: %s\n", rank, e.what());
         MPI_Abort(MPI_COMM_WORLD, 1);
       }
-      bool busy = false;
-      if (auto m = receiveIfAny(0)) {
-        busy = true;
-        if (m->tag == kJob) exec.start(std::stoul(m->text));
-        if (m->tag == kStop) ++stopped;
-      }
-      for (auto& [i, r] : exec.poll()) {
-        busy = true;
-        nlohmann::json j = detail::batchRecordToJson(r);
-        j["index"] = i;
-        sendText(0, kResult, j.dump());
-      }
-      if (!busy) idle();
     }
     MPI_Finalize();
     BatchSummary none;
@@ -150,54 +234,18 @@ BatchSummary runBatchMpi(const BatchManifest& manifest, const BatchOptions& opti
     throw;
   }
   MPI_Bcast(&ready, 1, MPI_INT, 0, MPI_COMM_WORLD);
-  detail::BatchLedger& ledger = *book;
-  detail::BatchExecutor& exec = *local;
-  std::vector<int> stopsSent(static_cast<std::size_t>(size), 0);
-  int remoteRunning = 0;
-  auto workersDone = [&] {
-    for (int w = 1; w < size; ++w)
-      if (stopsSent[static_cast<std::size_t>(w)] < options.jobs) return false;
-    return true;
-  };
-  ledger.report(0);
-  while (true) {
-    if (stopRequested(options)) {
-      for (auto& [i, r] : exec.killAll()) ledger.record(i, std::move(r));
-      ledger.finish(size, true, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-      MPI_Abort(MPI_COMM_WORLD, 1);
+  BatchSummary s;
+  try {
+    s = runRoot(*book, *local, options, size, t0);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "nrg batch, rank 0: %s\n", e.what());
+    try {
+      (void)book->finish(size, true, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    } catch (const std::exception&) {
+      // The stamps still hold every finished job.
     }
-    bool busy = false;
-    while (auto m = receiveIfAny(MPI_ANY_SOURCE)) {
-      busy = true;
-      if (m->tag == kResult) {
-        const nlohmann::json j = nlohmann::json::parse(m->text);
-        ledger.record(j.at("index").get<std::size_t>(), detail::batchRecordFromJson(j));
-        --remoteRunning;
-      }
-      if (const auto i = ledger.next()) {
-        sendText(m->from, kJob, std::to_string(*i));
-        ++remoteRunning;
-      } else {
-        sendText(m->from, kStop, "");
-        ++stopsSent[static_cast<std::size_t>(m->from)];
-      }
-    }
-    while (exec.running() < options.jobs) {
-      const auto i = ledger.next();
-      if (!i) break;
-      exec.start(*i);
-      busy = true;
-    }
-    for (auto& [i, r] : exec.poll()) {
-      ledger.record(i, std::move(r));
-      busy = true;
-    }
-    if (busy) ledger.report(exec.running() + remoteRunning);
-    if (exec.running() == 0 && ledger.queueEmpty() && ledger.outstanding() == 0 && workersDone()) break;
-    if (!busy) idle();
+    MPI_Abort(MPI_COMM_WORLD, 1);
   }
-  BatchSummary s =
-      ledger.finish(size, false, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   MPI_Finalize();
   return s;
 }

@@ -5,8 +5,10 @@
 #include "nrg/batch/batch_detail.h"
 #include "nrg/core/atomic_file.h"
 #include "nrg/core/errors.h"
+#include "nrg/core/thread_limit.h"
 
 #include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -141,7 +143,10 @@ std::string hostName() {
 
 int batchThreadsPerJob(const BatchOptions& o, int processesOnThisMachine) {
   if (o.threadsPerJob > 0) return o.threadsPerJob;
-  const int cores = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  int cores = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  cpu_set_t set;
+  if (::sched_getaffinity(0, sizeof set, &set) == 0) cores = std::max(1, CPU_COUNT(&set));  // cgroups, cpusets
+  if (threadLimit() > 0) cores = std::min(cores, threadLimit());                            // the global --threads
   return std::max(1, cores / std::max(1, o.jobs * std::max(1, processesOnThisMachine)));
 }
 
@@ -156,6 +161,7 @@ BatchExecutor::BatchExecutor(const BatchManifest& manifest, const BatchOptions& 
       host_(hostName()),
       executable_(options.executable.empty() ? selfExecutable() : options.executable) {
   if (::access(executable_.c_str(), X_OK) != 0) throw IoError("cannot run '" + executable_ + "'");
+  ::signal(SIGCHLD, SIG_DFL);  // jobs must stay waitable, whatever this process inherited
   std::error_code ec;
   for (const char* sub : {"logs", "work", "done"}) fs::create_directories(batchDir(options_) / sub, ec);
   if (ec) throw IoError("cannot create '" + batchDir(options_).string() + "': " + ec.message());
@@ -189,6 +195,7 @@ void BatchExecutor::start(std::size_t index) {
     // The child: only async-signal-safe calls until execv.
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (::getppid() != parent) ::_exit(127);
+    ::setpgid(0, 0);  // a terminal's Ctrl-C goes to the batch, which stops its jobs itself
     const int in = ::open("/dev/null", O_RDONLY);
     const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -196,6 +203,7 @@ void BatchExecutor::start(std::size_t index) {
     ::dup2(in, STDIN_FILENO);
     ::dup2(o, STDOUT_FILENO);
     ::dup2(e, STDERR_FILENO);
+    ::close_range(3, ~0U, 0);  // no MPI sockets or other descriptors in the job
     ::execv(argv[0], argv.data());
     static const char msg[] = "error: cannot execute nrg\n";
     [[maybe_unused]] const auto n = ::write(STDERR_FILENO, msg, sizeof msg - 1);
@@ -237,6 +245,13 @@ BatchJobRecord BatchExecutor::finish(std::size_t index, int status, double secon
   } else {
     r.status = "failed";
     r.error = lastLine(readIfExists(logPath(options_, job.id, ".err")));
+    // Messages quote paths, which need not be UTF-8: replace what JSON cannot hold.
+    r.error =
+        nlohmann::json::parse(nlohmann::json(r.error).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace))
+            .get<std::string>();
+    if (r.exitCode == 126 || r.exitCode == 127)
+      r.error =
+          "the job could not start (exit " + std::to_string(r.exitCode) + ")" + (r.error.empty() ? "" : ": " + r.error);
     if (r.signal != 0)
       r.error = "killed by signal " + std::to_string(r.signal) + (r.error.empty() ? "" : ": " + r.error);
     if (r.error.empty()) r.error = "exit code " + std::to_string(r.exitCode);
@@ -252,7 +267,7 @@ std::vector<std::pair<std::size_t, BatchJobRecord>> BatchExecutor::poll() {
     const pid_t got = ::waitpid(it->first, &status, WNOHANG);
     if (got == it->first || (got < 0 && errno == ECHILD)) {
       const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second.started).count();
-      if (got < 0) status = 0x7f00;  // lost: report as a failure
+      if (got < 0) status = SIGKILL;  // lost (reaped elsewhere): report it as killed, never stamped
       ended.emplace_back(it->second.index, finish(it->second.index, status, sec));
       it = children_.erase(it);
     } else {
@@ -263,17 +278,21 @@ std::vector<std::pair<std::size_t, BatchJobRecord>> BatchExecutor::poll() {
 }
 
 std::vector<std::pair<std::size_t, BatchJobRecord>> BatchExecutor::killAll() {
-  std::vector<std::pair<std::size_t, BatchJobRecord>> killed;
+  std::vector<std::pair<std::size_t, BatchJobRecord>> ended = poll();  // those done already stay done
   for (const auto& [pid, child] : children_) ::kill(pid, SIGTERM);
-  for (const auto& [pid, child] : children_) {
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    BatchJobRecord r = finish(child.index, status, 0);
-    r.status = "interrupted";
-    killed.emplace_back(child.index, std::move(r));
+  const auto grace = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (!children_.empty()) {
+    for (auto& e : poll()) {
+      if (e.second.status != "ok") e.second.status = "interrupted";
+      ended.push_back(std::move(e));
+    }
+    if (children_.empty()) break;
+    if (std::chrono::steady_clock::now() > grace) {
+      for (const auto& [pid, child] : children_) ::kill(pid, SIGKILL);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  children_.clear();
-  return killed;
+  return ended;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -294,7 +313,7 @@ BatchLedger::BatchLedger(const BatchManifest& manifest, const BatchOptions& opti
     r.command = job.command;
     try {
       r.key = batchJobKey(job, fileHash);
-    } catch (const Error& e) {
+    } catch (const std::exception& e) {
       r.status = "failed";
       r.error = e.what();
       done_[i] = true;
@@ -333,10 +352,14 @@ void BatchLedger::record(std::size_t index, BatchJobRecord r) {
   r.key = records_[index].key;
   if (!done_[index]) --outstanding_;
   done_[index] = true;
-  if (r.status == "ok" || (r.status == "failed" && r.signal == 0 && r.exitCode > 0)) {
+  // A failure is final only when nrg itself reported it (exit 1 or 2); deaths by a signal and
+  // jobs that could not start run again next time.
+  if (r.status == "ok" || (r.status == "failed" && r.signal == 0 && (r.exitCode == 1 || r.exitCode == 2))) {
     try {
-      writeTextFileAtomically(stampPath(options_, r.id).string(), batchRecordToJson(r).dump(1) + "\n");
-    } catch (const Error&) {
+      writeTextFileAtomically(
+          stampPath(options_, r.id).string(),
+          batchRecordToJson(r).dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+    } catch (const std::exception&) {
       // Without a stamp the job runs again next time; the summary still has it.
     }
   }
@@ -364,8 +387,9 @@ BatchSummary BatchLedger::finish(int processes, bool interrupted, double seconds
   s.slots = options_.jobs;
   s.seconds = seconds;
   s.interrupted = interrupted;
-  writeTextFileAtomically((fs::path(options_.outDir) / "summary.json").string(),
-                          batchSummaryToJson(s, manifest_, options_).dump(1) + "\n");
+  writeTextFileAtomically(
+      (fs::path(options_.outDir) / "summary.json").string(),
+      batchSummaryToJson(s, manifest_, options_).dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   return s;
 }
 
@@ -400,26 +424,36 @@ BatchSummary runBatch(const BatchManifest& manifest, const BatchOptions& options
   detail::BatchLedger ledger(manifest, options);
   detail::BatchExecutor exec(manifest, options, detail::batchThreadsPerJob(options, 1), 0);
   bool interrupted = false;
+  auto stopping = [&] { return options.stop != nullptr && options.stop->load(); };
   ledger.report(0);
   while (true) {
-    if (options.stop != nullptr && options.stop->load()) {
+    if (stopping()) {
       for (auto& [i, r] : exec.killAll()) ledger.record(i, std::move(r));
       interrupted = true;
       break;
     }
-    bool started = false;
-    while (exec.running() < options.jobs) {
+    bool changed = false;
+    while (exec.running() < options.jobs && !stopping()) {
       const auto i = ledger.next();
       if (!i) break;
-      exec.start(*i);
-      started = true;
+      changed = true;
+      try {
+        exec.start(*i);
+      } catch (const std::exception& e) {  // e.g. fork failing: this job fails, the others go on
+        BatchJobRecord r;
+        r.id = manifest.jobs[*i].id;
+        r.command = manifest.jobs[*i].command;
+        r.status = "failed";
+        r.error = std::string("could not start the job: ") + e.what();
+        ledger.record(*i, std::move(r));
+      }
     }
-    bool ended = false;
     for (auto& [i, r] : exec.poll()) {
+      if (stopping() && r.signal != 0) r.status = "interrupted";  // the signal reached the job too
       ledger.record(i, std::move(r));
-      ended = true;
+      changed = true;
     }
-    if (started || ended) ledger.report(exec.running());
+    if (changed) ledger.report(exec.running());
     if (exec.running() == 0 && ledger.queueEmpty()) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }

@@ -78,7 +78,8 @@ struct BatchSummary {
 /// True when this binary was built with MPI (the NRG_WITH_MPI CMake option).
 [[nodiscard]] bool batchHasMpi();
 
-/// True when this process was started by mpirun (its environment names a rank).
+/// True when this process is one of several started by mpirun (or srun): its environment gives
+/// a world size above 1.
 [[nodiscard]] bool batchLaunchedByMpi();
 
 /// runBatch() over the ranks of MPI_COMM_WORLD: rank 0 keeps the queue and hands out jobs as

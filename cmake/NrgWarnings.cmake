@@ -5,4 +5,9 @@ function(nrg_set_warnings target)
   if(NRG_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
+  if(NRG_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12 with -fsanitize reports false "may be used uninitialized" inside libstdc++'s
+    # <regex> and <functional>; the Release tree keeps the warning.
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+  endif()
 endfunction()

@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -55,6 +54,20 @@ std::string resolve(const std::string& path, const std::string& baseDir) {
   return fs::absolute(joined).lexically_normal().string();
 }
 
+/// [A-Za-z0-9][A-Za-z0-9._-]*: a safe folder name.
+bool isJobId(const std::string& id) {
+  auto alnum = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'); };
+  if (id.empty() || !alnum(id[0])) return false;
+  return std::all_of(id.begin(), id.end(), [&](char c) { return alnum(c) || c == '.' || c == '_' || c == '-'; });
+}
+
+/// [a-z][a-z0-9-]*: a long flag name without its dashes.
+bool isFlagName(const std::string& key) {
+  if (key.empty() || key[0] < 'a' || key[0] > 'z') return false;
+  return std::all_of(key.begin(), key.end(),
+                     [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-'; });
+}
+
 [[noreturn]] void fail(const std::string& name, int line, const std::string& what) {
   throw InvalidInputError(name + ":" + std::to_string(line) + ": " + what);
 }
@@ -73,8 +86,6 @@ std::vector<std::string> batchCommands() {
 }
 
 BatchManifest parseBatchManifest(const std::string& text, const std::string& baseDir, const std::string& name) {
-  static const std::regex idPattern("[A-Za-z0-9][A-Za-z0-9._-]*");
-  static const std::regex optionPattern("[a-z][a-z0-9-]*");
   static const std::set<std::string> reservedOptions = {"out",     "json", "threads", "quiet",
                                                         "verbose", "help", "version"};
   // Options that write outside the job's folder, where parallel jobs would overwrite each other.
@@ -100,7 +111,7 @@ BatchManifest parseBatchManifest(const std::string& text, const std::string& bas
     job.line = line;
     if (!j.contains("id") || !j["id"].is_string()) fail(name, line, "needs a string \"id\"");
     job.id = j["id"].get<std::string>();
-    if (!std::regex_match(job.id, idPattern) || job.id.size() > 200)
+    if (!isJobId(job.id) || job.id.size() > 200)
       fail(name, line, "id \"" + job.id + "\" must match [A-Za-z0-9][A-Za-z0-9._-]* (it names a folder)");
     if (job.id == "summary.json") fail(name, line, "id \"summary.json\" would collide with the batch's summary");
     if (!ids.insert(job.id).second) fail(name, line, "duplicate id \"" + job.id + "\"");
@@ -131,8 +142,7 @@ BatchManifest parseBatchManifest(const std::string& text, const std::string& bas
     if (j.contains("options")) {
       if (!j["options"].is_object()) fail(name, line, "\"options\" must be an object");
       for (const auto& [key, value] : j["options"].items()) {
-        if (!std::regex_match(key, optionPattern))
-          fail(name, line, "option \"" + key + "\" must be a flag name like \"max-iterations\"");
+        if (!isFlagName(key)) fail(name, line, "option \"" + key + "\" must be a flag name like \"max-iterations\"");
         if (reservedOptions.count(key) != 0) fail(name, line, "option \"" + key + "\" is set by the batch");
         if (writingOptions.count(key) != 0)
           fail(name, line, "option \"" + key + "\" writes outside the job's folder; run that command on its own");

@@ -48,7 +48,12 @@ SyntheticStudy mergeSyntheticBatch(const std::string& dir, std::vector<std::stri
     if (e.is_directory() && fs::exists(e.path() / "runs.csv")) folders.push_back(e.path());
   std::sort(folders.begin(), folders.end());
   for (const auto& f : folders) {
-    const std::vector<SyntheticRunRecord> runs = parseSyntheticStudyCsv(readFileBytes((f / "runs.csv").string()));
+    std::vector<SyntheticRunRecord> runs;
+    try {
+      runs = parseSyntheticStudyCsv(readFileBytes((f / "runs.csv").string()));
+    } catch (const InvalidInputError& e) {
+      throw InvalidInputError(f.string() + "/" + e.what());  // which job's runs.csv
+    }
     study.runs.insert(study.runs.end(), runs.begin(), runs.end());
   }
   if (study.runs.empty()) throw InvalidInputError(dir + ": no job folder with a runs.csv of nrg eval synthetic");

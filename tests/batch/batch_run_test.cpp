@@ -255,31 +255,46 @@ TEST(Batch, UnderMpiEveryRankRunsSeveralJobsAtATime) {
   }
 }
 
-TEST(Batch, AKilledBatchRunAgainFinishesOnlyWhatIsMissing) {
+/// Eight detect jobs of about half a second each on one small synthetic surface, for the tests
+/// that stop a batch midway.
+struct EightDetects {
   test::TempDir dir;
-  SyntheticPatternOptions o;
-  o.genus = 0;
-  o.lattice = SyntheticLattice::Tri;
-  o.refinement = 6;
-  writeSyntheticPattern(dir.file("syn"), makeSyntheticPattern(o), o);
-  std::string text;
-  for (int k = 0; k < 8; ++k)
-    text +=
-        R"({"id": "d)" + std::to_string(k) +
-        R"(", "command": "detect", "mesh": "syn/mesh.obj", "options": {"samples": "syn/samples.txt", "pattern": "tri", "dmax": )" +
-        std::to_string(1.2 + 0.05 * k) + "}}\n";
-  const std::string manifest = dir.file("m.jsonl");
-  test::writeBytes(manifest, text);
-  const std::string out = dir.file("out");
-
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    ::freopen("/dev/null", "w", stdout);
-    ::execl(NRG_CLI, NRG_CLI, "batch", manifest.c_str(), "--out", out.c_str(), "--jobs", "1",
-            static_cast<char*>(nullptr));
-    ::_exit(127);
+  std::string manifest = dir.file("m.jsonl");
+  std::string out = dir.file("out");
+  EightDetects() {
+    SyntheticPatternOptions o;
+    o.genus = 0;
+    o.lattice = SyntheticLattice::Tri;
+    o.refinement = 6;
+    writeSyntheticPattern(dir.file("syn"), makeSyntheticPattern(o), o);
+    std::string text;
+    for (int k = 0; k < 8; ++k)
+      text +=
+          R"({"id": "d)" + std::to_string(k) +
+          R"(", "command": "detect", "mesh": "syn/mesh.obj", "options": {"samples": "syn/samples.txt", "pattern": "tri", "dmax": )" +
+          std::to_string(1.2 + 0.05 * k) + "}}\n";
+    test::writeBytes(manifest, text);
   }
+  /// Starts `nrg batch` on them, one job at a time, in the background.
+  [[nodiscard]] pid_t start() const {
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      ::freopen("/dev/null", "w", stdout);
+      ::execl(NRG_CLI, NRG_CLI, "batch", manifest.c_str(), "--out", out.c_str(), "--jobs", "1",
+              static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    return pid;
+  }
+};
+
+TEST(Batch, AKilledBatchRunAgainFinishesOnlyWhatIsMissing) {
+  const EightDetects batch;
+  const test::TempDir& dir = batch.dir;
+  const std::string& manifest = batch.manifest;
+  const std::string& out = batch.out;
+  const pid_t pid = batch.start();
+  ASSERT_GE(pid, 0);
   auto stamps = [&] {
     std::error_code ec;
     int n = 0;
@@ -308,29 +323,12 @@ TEST(Batch, AKilledBatchRunAgainFinishesOnlyWhatIsMissing) {
 }
 
 TEST(Batch, AnInterruptedBatchStopsItsJobsAndSaysSo) {
-  test::TempDir dir;
-  SyntheticPatternOptions o;
-  o.genus = 0;
-  o.lattice = SyntheticLattice::Tri;
-  o.refinement = 6;
-  writeSyntheticPattern(dir.file("syn"), makeSyntheticPattern(o), o);
-  std::string text;
-  for (int k = 0; k < 8; ++k)
-    text +=
-        R"({"id": "d)" + std::to_string(k) +
-        R"(", "command": "detect", "mesh": "syn/mesh.obj", "options": {"samples": "syn/samples.txt", "pattern": "tri", "dmax": )" +
-        std::to_string(1.2 + 0.05 * k) + "}}\n";
-  const std::string manifest = dir.file("m.jsonl");
-  test::writeBytes(manifest, text);
-  const std::string out = dir.file("out");
-  const pid_t pid = ::fork();
+  const EightDetects batch;
+  const test::TempDir& dir = batch.dir;
+  const std::string& manifest = batch.manifest;
+  const std::string& out = batch.out;
+  const pid_t pid = batch.start();
   ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    ::freopen("/dev/null", "w", stdout);
-    ::execl(NRG_CLI, NRG_CLI, "batch", manifest.c_str(), "--out", out.c_str(), "--jobs", "1",
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
   while (!fs::exists(out + "/_batch/done/d0.json") && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));

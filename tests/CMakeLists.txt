@@ -26,6 +26,8 @@ nrg_add_test_suite(test_mesh
   mesh/vertex_list_test.cpp
 )
 
+nrg_add_test_suite(test_core core/radix_heap_test.cpp)
+
 # CGAL's geodesics: the oracle of the geodesic tests and benchmarks (test-only).
 add_library(nrg_cgal_oracle STATIC geodesic/cgal_geodesic_oracle.cpp)
 target_link_libraries(nrg_cgal_oracle PUBLIC nrg::nrg PRIVATE CGAL::CGAL)

@@ -4,7 +4,11 @@
 //    become new pseudo-sources);
 //  - S.-Q. Xin and G.-J. Wang, "Improving Chen and Han's algorithm on the discrete geodesic
 //    problem", ACM TOG 28(4), 2009 (a priority queue ordered by distance, and the filter that
-//    discards a window when an edge endpoint already offers a shorter route to all its points).
+//    discards a window when an edge endpoint already offers a shorter route to all its points);
+//  - J. S. B. Mitchell, D. M. Mount and C. H. Papadimitriou, "The discrete geodesic problem",
+//    SIAM J. Comput. 16(4), 1987 (edge dominance between the windows of one edge, and saddles that
+//    emit only into the cone where a shortest path can go on).
+// The queue is a radix heap (core/radix_heap.h).
 // The filter is applied in its provably safe form: for a window on edge XY with pseudo-source I,
 // σ + |I p| − |X p| does not increase as p moves away from X, so comparing with d(X) at the
 // interval end farthest from X decides for the whole interval (likewise for Y). All comparisons
@@ -32,6 +36,9 @@ namespace {
 // and still be taken for rounding.
 constexpr double kBehindTolerance = 1e-12;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// Angular slack (radians) on each side of a saddle's continuation cone: far above the rounding of
+// the polar angles, far below any corner.
+constexpr double kConeSlack = 1e-7;
 
 double pointSegmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   const Eigen::Vector3d ab = b - a;
@@ -80,6 +87,7 @@ GeodesicPropagator::GeodesicPropagator(const Mesh& mesh) : mesh_(mesh) {
   const int ni = mesh.numInteriorHalfedges();
   cx_.resize(ni);
   cy_.resize(ni);
+  frameAngle_.resize(3 * static_cast<std::size_t>(ni));
   angleSum_.assign(mesh.numVertices(), 0.0);
   for (int h = 0; h < ni; ++h) {
     const Eigen::Vector3d A = V.row(mesh.tail(h)), B = V.row(mesh.head(h)), C = V.row(mesh.tail(mesh.prev(h)));
@@ -87,6 +95,9 @@ GeodesicPropagator::GeodesicPropagator(const Mesh& mesh) : mesh_(mesh) {
     const double L = halfedgeLength(h);
     cx_[h] = ab.dot(ac) / L;
     cy_[h] = ab.cross(ac).norm() / L;
+    frameAngle_[3 * h] = std::atan2(cy_[h], cx_[h]);
+    frameAngle_[3 * h + 1] = std::atan2(cy_[h], cx_[h] - L);
+    frameAngle_[3 * h + 2] = std::atan2(-cy_[h], -cx_[h]);
     angleSum_[mesh.tail(h)] += std::atan2(ab.cross(ac).norm(), ab.dot(ac));
   }
   // Polar angles: around each vertex in forEachOutgoing order, the sector face(h) spans from the
@@ -96,7 +107,7 @@ GeodesicPropagator::GeodesicPropagator(const Mesh& mesh) : mesh_(mesh) {
     double acc = 0;
     mesh.forEachOutgoing(v, [&](int h) {
       if (mesh.isBoundaryHalfedge(h)) return;
-      acc += std::atan2(cy_[h], cx_[h]);
+      acc += frameAngle_[3 * h];
       polarAt_[h] = acc;
     });
   }
@@ -131,7 +142,7 @@ void GeodesicPropagator::reset() {
   touchedEdges_.clear();
   windows_.clear();
   entryIndex_.clear();
-  while (!queue_.empty()) queue_.pop();
+  queue_.clear();
   faceIndexBuilt_ = false;
   stats_ = GeodesicStats{};
 }
@@ -168,7 +179,7 @@ void GeodesicPropagator::offer(int v, double distance, const Parent& parent, Pol
     dist_[v] = distance;
     parent_[v] = parent;
     polar_[v] = polar;
-    if ((pseudo_[v] || isSource_[v]) && !emitted_[v]) queue_.emplace(distance, -(v + 1));
+    if ((pseudo_[v] || isSource_[v]) && !emitted_[v]) queue_.push(distance, -(v + 1));
   }
 }
 
@@ -194,14 +205,13 @@ double GeodesicPropagator::polarInFrame(int h, int v, const Eigen::Vector2d& d) 
   double rel = std::atan2(d.y(), d.x());
   int g = h;
   if (mesh_.tail(h) != v) {
-    const double L = halfedgeLength(h);
     if (mesh_.head(h) == v) {
       g = mesh_.next(h);
-      rel -= std::atan2(cy_[h], cx_[h] - L);
+      rel -= frameAngle_[3 * h + 1];
       if (rel < -1e-12) rel += kTwoPi;
     } else {
       g = mesh_.prev(h);
-      rel -= std::atan2(-cy_[h], -cx_[h]);
+      rel -= frameAngle_[3 * h + 2];
       if (rel <= -std::numbers::pi) rel += kTwoPi;
       if (rel > std::numbers::pi) rel -= kTwoPi;
     }
@@ -361,7 +371,7 @@ void GeodesicPropagator::pushWindow(const Window& input) {
   list.push_back({lo, hi, fw.sigma, fw.a, fw.p, id, 0});
   windows_.push_back(w);
   ++stats_.windowsCreated;
-  queue_.emplace(key, id);
+  queue_.push(key, id);
   // The window's ends may reach the edge's vertices.
   const double endTol = 1e-12 * L;
   const Eigen::Vector2d I(w.sx, w.sy);
@@ -381,6 +391,14 @@ void GeodesicPropagator::emitFromVertex(int v) {
   emitted_[v] = 1;
   ++stats_.pseudoSources;
   const double sigma = dist_[v];
+  // A shortest path through an interior vertex makes an angle of at least π on both sides there
+  // (Mitchell, Mount & Papadimitriou 1987, Lemma 3.4), so from a saddle it can only go on inside
+  // the cone of directions at least π from its arrival both ways: width Θ − 2π, often a small
+  // fraction of one corner. Windows are emitted into the faces that meet the cone. Sources,
+  // boundary vertices and vertices reached by two near-equal paths emit all around.
+  const double theta = angleSum_[v];
+  const bool cone = !isSource_[v] && !tie_[v] && !mesh_.isBoundaryVertex(v);
+  const double coneWidth = theta - 2 * std::numbers::pi + 2 * kConeSlack;
   mesh_.forEachOutgoing(v, [&](int h) {
     offer(mesh_.head(h), sigma + halfedgeLength(h), Parent{-1, v, -1}, [&] { return edgePolar(mesh_.twin(h)); });
     if (mesh_.isBoundaryHalfedge(h)) return;
@@ -388,7 +406,33 @@ void GeodesicPropagator::emitFromVertex(int v) {
     const int t = mesh_.twin(g);
     if (mesh_.isBoundaryHalfedge(t)) return;
     const double L = halfedgeLength(g);
-    pushWindow({t, 0.0, L, L - cx_[g], std::min(-cy_[g], 0.0), sigma, -1, v});
+    double x0 = 0, x1 = L;
+    if (cone) {
+      // Directions in face(h) as polar offsets from its first side (polarAt_[h] − corner), in
+      // [0, corner]; the cone as offsets too, once unwrapped (two pieces when it wraps).
+      const double corner = frameAngle_[3 * h];
+      double c = polar_[v] + std::numbers::pi - kConeSlack - (polarAt_[h] - corner);
+      c -= theta * std::floor(c / theta);
+      double lo = kInf, hi = -kInf;
+      for (const double start : {c, c - theta}) {
+        const double a = std::max(0.0, start), b = std::min(corner, start + coneWidth);
+        if (a <= b) lo = std::min(lo, a), hi = std::max(hi, b);
+      }
+      if (!(lo <= hi)) return;
+      // Offset φ is the ray at angle corner − φ from h in h's frame (v at the origin); it meets
+      // the opposite side B→C at μ (0 at B), which is x = (1 − μ) L in the frame of t = C→B.
+      const Eigen::Vector2d B(halfedgeLength(h), 0), C(cx_[h], cy_[h]);
+      auto along = [&](double phi) {
+        const Eigen::Vector2d d(std::cos(corner - phi), std::sin(corner - phi));
+        const double den = cross2(d, C - B);
+        const double mu = den == 0 ? 0.0 : std::clamp(-cross2(d, B) / den, 0.0, 1.0);
+        return (1 - mu) * L;
+      };
+      x0 = along(lo);
+      x1 = along(hi);
+      if (x0 > x1) std::swap(x0, x1);
+    }
+    pushWindow({t, x0, x1, L - cx_[g], std::min(-cy_[g], 0.0), sigma, -1, v});
   });
 }
 
@@ -410,7 +454,7 @@ void GeodesicPropagator::emitFromFacePoint(int k) {
 }
 
 void GeodesicPropagator::propagateWindow(int id) {
-  const Window w = windows_[static_cast<std::size_t>(id)];
+  Window w = windows_[static_cast<std::size_t>(id)];
   edgeWindows_[static_cast<std::size_t>(mesh_.edge(w.h))]
               [static_cast<std::size_t>(entryIndex_[static_cast<std::size_t>(id)])]
                   .propagated = 1;
@@ -548,8 +592,7 @@ void GeodesicPropagator::propagate(const std::vector<SurfacePoint>& sources, con
     }
   }
   while (!queue_.empty()) {
-    const auto [key, id] = queue_.top();
-    queue_.pop();
+    const auto [key, id] = queue_.pop();
     if (key > options_.maxDistance) break;
     if (key > stopBest_) {  // nothing can come nearer than the nearest masked vertex found
       options_.maxDistance = stopBest_;
@@ -557,13 +600,15 @@ void GeodesicPropagator::propagate(const std::vector<SurfacePoint>& sources, con
     }
     if (id < 0) {
       const int v = -id - 1;
-      if (emitted_[v] || key != dist_[v]) continue;  // already emitted, or a stale event
+      // Events of a vertex come out in the order of its improving distances, so the first one
+      // emits at its final distance and the rest are stale.
+      if (emitted_[v]) continue;
       emitFromVertex(v);
     } else {
       propagateWindow(id);
     }
   }
-  while (!queue_.empty()) queue_.pop();
+  queue_.clear();
   for (int v : touched_) {
     if (dist_[v] <= options_.maxDistance) ++stats_.verticesReached;
   }

@@ -2,6 +2,7 @@
 // bound (Chen & Han 1990, with the priority queue and window filtering of Xin & Wang 2009).
 #pragma once
 
+#include "nrg/core/radix_heap.h"
 #include "nrg/geodesic/surface_point.h"
 #include "nrg/mesh/mesh.h"
 
@@ -9,7 +10,6 @@
 
 #include <cstdint>
 #include <limits>
-#include <queue>
 #include <vector>
 
 namespace nrg {
@@ -146,8 +146,11 @@ class GeodesicPropagator {
   [[nodiscard]] Candidate bestInFace(int f, const Eigen::Vector3d& q) const;
 
   const Mesh& mesh_;
-  std::vector<double> length_;    // per edge
-  std::vector<double> cx_, cy_;   // per interior halfedge: the opposite corner in its frame
+  std::vector<double> length_;   // per edge
+  std::vector<double> cx_, cy_;  // per interior halfedge: the opposite corner in its frame
+  // Per interior halfedge h, at 3h + k: the direction angle in h's frame of the side leaving its
+  // tail (k = 0, the tail's corner angle), its head (k = 1) and its third corner (k = 2).
+  std::vector<double> frameAngle_;
   std::vector<double> angleSum_;  // per vertex
   std::vector<double> polarAt_;   // per interior halfedge: polar angle of its direction at its tail
   std::vector<char> pseudo_;      // per vertex: saddle or boundary (geodesics may bend there)
@@ -174,8 +177,7 @@ class GeodesicPropagator {
   std::vector<int> entryIndex_;                      // per window: its place in its edge's list
   std::vector<std::vector<EdgeEntry>> edgeWindows_;  // per edge: its windows (both directions)
   std::vector<int> touchedEdges_;
-  using QueueItem = std::pair<double, int>;  // key; window id >= 0, vertex event -(v + 1)
-  std::priority_queue<QueueItem, std::vector<QueueItem>, std::greater<>> queue_;
+  RadixHeap<int> queue_;  // by distance key: window id >= 0, vertex event -(v + 1)
   GeodesicStats stats_;
   double tolerance_ = 0;  // absolute slack of the filters (safe direction: keeps more windows)
   double stopBest_ = 0;   // with options_.stopAtNearest: the best distance of a masked vertex so far

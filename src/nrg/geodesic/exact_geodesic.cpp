@@ -118,7 +118,6 @@ GeodesicPropagator::GeodesicPropagator(const Mesh& mesh) : mesh_(mesh) {
   const int nv = mesh.numVertices();
   dist_.assign(nv, kInf);
   parent_.assign(nv, Parent{});
-  polar_.assign(nv, 0.0);
   tie_.assign(nv, 0);
   tieParent_.assign(nv, Parent{});
   emitted_.assign(nv, 0);
@@ -161,11 +160,13 @@ void GeodesicPropagator::offer(int v, double distance, const Parent& parent, Pol
   const double tieTol = options_.tieTolerance * meanEdge_;
   if (distance > best + tieTol) return;  // the common case: no use, no tie
   touch(v);
-  const double polar = polarOfCandidate();
   if (distance < best - tieTol) {
     tie_[v] = 0;
   } else if (best < kInf) {
-    double gap = std::fmod(std::abs(polar_[v] - polar), angleSum_[v]);
+    // Arrival directions are only compared here, for ties; otherwise they are worked out from
+    // the parent when asked (arrivalPolar), which saves an atan2 on every improvement.
+    const double polar = polarOfCandidate();
+    double gap = std::fmod(std::abs(arrivalPolar(v, parent_[v]) - polar), angleSum_[v]);
     gap = std::min(gap, angleSum_[v] - gap);
     if (gap > 1e-7 && !tie_[v]) {
       tie_[v] = 1;
@@ -178,9 +179,27 @@ void GeodesicPropagator::offer(int v, double distance, const Parent& parent, Pol
     }
     dist_[v] = distance;
     parent_[v] = parent;
-    polar_[v] = polar;
     if ((pseudo_[v] || isSource_[v]) && !emitted_[v]) queue_.push(distance, -(v + 1));
   }
+}
+
+double GeodesicPropagator::arrivalPolar(int v, const Parent& p) const {
+  if (p.window >= 0) {
+    const Window& w = windows_[static_cast<std::size_t>(p.window)];
+    const int h = w.h;
+    const Eigen::Vector2d I(w.sx, w.sy);
+    const Eigen::Vector2d q = mesh_.tail(h) == v   ? Eigen::Vector2d(0, 0)
+                              : mesh_.head(h) == v ? Eigen::Vector2d(halfedgeLength(h), 0)
+                                                   : Eigen::Vector2d(cx_[h], cy_[h]);
+    return polarInFrame(h, v, I - q);
+  }
+  if (p.vertex >= 0) return p.vertex == v ? 0.0 : edgePolar(mesh_.findHalfedge(v, p.vertex));
+  if (p.source >= 0) {
+    const SurfacePoint& s = sources_[static_cast<std::size_t>(p.source)];
+    const Eigen::Vector3d d = s.position(mesh_) - mesh_.position(v);
+    return d.norm() > 0 ? polarOf(v, s.element, d) : 0.0;
+  }
+  return 0.0;
 }
 
 double GeodesicPropagator::polarOf(int v, int f, const Eigen::Vector3d& d) const {
@@ -398,6 +417,7 @@ void GeodesicPropagator::emitFromVertex(int v) {
   // boundary vertices and vertices reached by two near-equal paths emit all around.
   const double theta = angleSum_[v];
   const bool cone = !isSource_[v] && !tie_[v] && !mesh_.isBoundaryVertex(v);
+  const double arrival = cone ? arrivalPolar(v, parent_[v]) : 0.0;
   const double coneWidth = theta - 2 * std::numbers::pi + 2 * kConeSlack;
   mesh_.forEachOutgoing(v, [&](int h) {
     offer(mesh_.head(h), sigma + halfedgeLength(h), Parent{-1, v, -1}, [&] { return edgePolar(mesh_.twin(h)); });
@@ -411,7 +431,7 @@ void GeodesicPropagator::emitFromVertex(int v) {
       // Directions in face(h) as polar offsets from its first side (polarAt_[h] − corner), in
       // [0, corner]; the cone as offsets too, once unwrapped (two pieces when it wraps).
       const double corner = frameAngle_[3 * h];
-      double c = polar_[v] + std::numbers::pi - kConeSlack - (polarAt_[h] - corner);
+      double c = arrival + std::numbers::pi - kConeSlack - (polarAt_[h] - corner);
       c -= theta * std::floor(c / theta);
       double lo = kInf, hi = -kInf;
       for (const double start : {c, c - theta}) {

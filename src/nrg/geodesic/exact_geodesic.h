@@ -137,6 +137,8 @@ class GeodesicPropagator {
   [[nodiscard]] double windowKey(const Window& w) const;
   [[nodiscard]] double halfedgeLength(int h) const { return length_[mesh_.edge(h)]; }
   [[nodiscard]] double polarOf(int v, int f, const Eigen::Vector3d& d) const;
+  /// The polar angle at v of the direction back along the path that parent p gives v.
+  [[nodiscard]] double arrivalPolar(int v, const Parent& p) const;
   /// The polar angle at corner v of face(h) of the direction d, given in the 2D frame of h.
   [[nodiscard]] double polarInFrame(int h, int v, const Eigen::Vector2d& d) const;
   [[nodiscard]] double edgePolar(int h) const { return mesh_.isBoundaryHalfedge(h) ? 0.0 : polarAt_[h]; }
@@ -161,7 +163,6 @@ class GeodesicPropagator {
   std::vector<SurfacePoint> sources_;
   std::vector<double> dist_;
   std::vector<Parent> parent_;
-  std::vector<double> polar_;
   std::vector<char> tie_, emitted_, isSource_, inTouched_;
   std::vector<Parent> tieParent_;  // per vertex with tie_: the other near-equal path
   std::vector<int> touched_;

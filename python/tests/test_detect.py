@@ -101,7 +101,8 @@ def test_the_gil_is_released(work):
     # A mesh where building and validating the arrays alone takes a while.
     V, F, bumps = nrg.bumpy_torus(bumps_around=24, bumps_across=12, samples_per_bump=6)
     calls = {
-        "detect": lambda: nrg.detect(V, F, samples=bumps, max_iterations=1),
+        # quad alone: a few seconds of C++ work (auto also solves the tri program, minutes here)
+        "detect": lambda: nrg.detect(V, F, samples=bumps, pattern="quad", max_iterations=1),
         "geodesic": lambda: [nrg.geodesic_distance(V, F, s, max_distance=0.05) for s in range(5)],
         "hks": lambda: nrg.hks(V, F, 0.5, eigenpairs=10),
         "samples": lambda: nrg.samples(V, F, refinements=0, eigenpairs=20),

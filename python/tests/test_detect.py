@@ -124,8 +124,10 @@ def test_the_gil_is_released(work):
     ticks = ticks_while(lambda: not done.is_set())
     elapsed = time.perf_counter() - start
     t.join()
-    # Holding the GIL through the C++ work would starve this thread for most of `elapsed`.
-    assert ticks >= 0.5 * idle_rate * elapsed, (ticks, idle_rate, elapsed)
+    # Holding the GIL through the C++ work would starve this thread for all of `elapsed` (a
+    # handful of ticks at most). A released GIL still shares the cores with the work and, under
+    # ctest -j, with another test: 0.3-0.8 of the idle rate has been seen, hence the 0.2.
+    assert ticks >= 0.2 * idle_rate * elapsed, (ticks, idle_rate, elapsed)
 
 
 def test_detections_in_threads_agree(small):

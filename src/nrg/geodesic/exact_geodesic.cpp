@@ -411,10 +411,11 @@ void GeodesicPropagator::emitFromVertex(int v) {
   ++stats_.pseudoSources;
   const double sigma = dist_[v];
   // A shortest path through an interior vertex makes an angle of at least π on both sides there
-  // (Mitchell, Mount & Papadimitriou 1987, Lemma 3.4), so from a saddle it can only go on inside
-  // the cone of directions at least π from its arrival both ways: width Θ − 2π, often a small
-  // fraction of one corner. Windows are emitted into the faces that meet the cone. Sources,
-  // boundary vertices and vertices reached by two near-equal paths emit all around.
+  // (Mitchell, Mount & Papadimitriou 1987), so from a saddle it can only go on inside the cone
+  // of directions at least π from its arrival both ways: width Θ − 2π, often a small fraction of
+  // one corner. Each face that meets the cone gets a window on the part of its opposite edge that
+  // the cone sees. Sources, boundary vertices and vertices reached by two near-equal paths emit
+  // all around.
   const double theta = angleSum_[v];
   const bool cone = !isSource_[v] && !tie_[v] && !mesh_.isBoundaryVertex(v);
   const double arrival = cone ? arrivalPolar(v, parent_[v]) : 0.0;

@@ -167,6 +167,30 @@ TEST(PatchSelection, BatchRoundingMatchesThePapersSingleSteps) {
   for (const auto& step : a.rounding) EXPECT_EQ(step.batch, 1);
 }
 
+// With a uniqueness row on every overlapping pair, rounding also gives the patches overlapping a
+// fixed one the upper bound 0 (implied by those rows). The program, and so the rounded answer,
+// stays what it is without those bounds.
+TEST(PatchSelection, ZeroingOverlapsInRoundingKeepsTheAnswer) {
+  const PatchCollection pc = competingFans();
+  SelectionProgramOptions o;
+  o.eta = 6;
+  SelectionProgram sp = buildSelectionProgram(pc, o);
+  ASSERT_TRUE(sp.overlapsExcluded);
+  const SelectionResult with = solveSelection(sp, pc);
+  sp.overlapsExcluded = false;
+  const SelectionResult without = solveSelection(sp, pc);
+  EXPECT_FALSE(with.integral) << "the instance must need rounding to test it";
+  EXPECT_FALSE(with.rounding.empty());
+  expectValidSubdivision(pc, with.selected, false);
+  EXPECT_NEAR(with.objective, without.objective, 1e-9);
+  EXPECT_NEAR(with.finalObjective, without.finalObjective, 1e-9);
+  o.uniqueness = UniquenessCells::Sample;
+  EXPECT_FALSE(buildSelectionProgram(pc, o).overlapsExcluded);
+  o.uniqueness = UniquenessCells::SampleAndOverlaps;
+  o.mode = SelectionMode::Complete;
+  EXPECT_FALSE(buildSelectionProgram(pc, o).overlapsExcluded);
+}
+
 TEST(PatchSelection, InfeasibleProgramIsASolverError) {
   // One patch whose interior side has nothing on its other side, in complete mode.
   PatchCollection pc;

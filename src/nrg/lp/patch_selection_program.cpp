@@ -172,6 +172,7 @@ SelectionProgram buildSelectionProgram(const PatchCollection& pc, const Selectio
         chosen.push_back(covered[i]);
       }
       if (o.uniqueness == UniquenessCells::SampleAndOverlaps) {
+        sp.overlapsExcluded = true;
         // For each pair of overlapping candidates, the smallest cell both cover.
         std::vector<int> stamp(static_cast<std::size_t>(np), -1);
         for (int p = 0; p < np; ++p) {

@@ -69,6 +69,9 @@ struct SelectionProgram {
   /// f_0 per group (complete) or F* (partial; a cell whose set of covering patches repeats an
   /// earlier row's is left out, as its row would add nothing)
   std::vector<int> uniquenessCells;
+  /// Every pair of overlapping patches shares a uniqueness row (partial mode with
+  /// UniquenessCells::SampleAndOverlaps), so no two of them can both be at 1.
+  bool overlapsExcluded = false;
 };
 
 /// Builds eq. 11 or eq. 14 over a collection whose incidences are built. Each |·| term becomes an

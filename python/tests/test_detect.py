@@ -103,9 +103,10 @@ def test_the_gil_is_released(work):
     calls = {
         # quad alone: a few seconds of C++ work (auto also solves the tri program, minutes here)
         "detect": lambda: nrg.detect(V, F, samples=bumps, pattern="quad", max_iterations=1),
-        "geodesic": lambda: [nrg.geodesic_distance(V, F, s, max_distance=0.05) for s in range(5)],
-        "hks": lambda: nrg.hks(V, F, 0.5, eigenpairs=10),
-        "samples": lambda: nrg.samples(V, F, refinements=0, eigenpairs=20),
+        # Each about a second of work: a call of 0.1 s is too short to count ticks reliably.
+        "geodesic": lambda: [nrg.geodesic_distance(V, F, s, max_distance=0.05) for s in range(60)],
+        "hks": lambda: [nrg.hks(V, F, 0.5, eigenpairs=10) for _ in range(8)],
+        "samples": lambda: [nrg.samples(V, F, refinements=0, eigenpairs=20) for _ in range(4)],
     }
     def ticks_while(busy):
         """Wake-ups of 1 ms sleeps that this (main) thread gets while busy() is true."""

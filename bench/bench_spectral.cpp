@@ -1,6 +1,7 @@
 // Eigenpairs plus HKS on stanford-dragon-50k: time, k, and the HKS error of k eigenpairs against
 // a denser reference (2k eigenpairs), at a time the expansion resolves and at the default
-// sampling time (where the truncation shows).
+// sampling time (where the truncation shows); and the banded solver against one band, in the
+// same process (100 and 200 pairs: the HKS samples use 200).
 #include "nrg/mesh/mesh_io.h"
 #include "nrg/spectral/heat_kernel_signature.h"
 #include "nrg/spectral/laplace_eigenpairs.h"
@@ -36,6 +37,17 @@ int main(int argc, char** argv) {
           k, b.seconds, b.converged ? 1 : 0, b.operations, t, 2 * k,
           ((h - r).cwiseAbs().array() / r.array()).maxCoeff(), nrg::hksTailWeight(b, t));
     }
+  }
+  for (const int k : {100, 200}) {
+    nrg::EigenpairOptions o;
+    o.count = k;
+    o.bandSize = 0;
+    const nrg::Eigenbasis one = solver.compute(o);
+    o.bandSize = nrg::EigenpairOptions{}.bandSize;
+    const nrg::Eigenbasis banded = solver.compute(o);
+    const double change = (banded.values - one.values).cwiseAbs().maxCoeff() / one.values[k - 1];
+    std::printf("k = %3d: one band %.2f s, %d bands %.2f s: %.2fx faster, max eigenvalue change %.2g (relative)\n", k,
+                one.seconds, banded.bands, banded.seconds, one.seconds / banded.seconds, change);
   }
   return 0;
 }

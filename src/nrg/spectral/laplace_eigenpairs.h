@@ -1,5 +1,5 @@
 // The smallest eigenpairs of the Laplace–Beltrami operator, L φ = λ M φ, by Spectra's
-// shift-and-invert Lanczos over a sparse Cholesky factorization.
+// shift-and-invert Lanczos over a sparse LDLᵀ factorization, band by band for large counts.
 #pragma once
 
 #include "nrg/mesh/mesh.h"
@@ -20,6 +20,12 @@ struct EigenpairOptions {
   /// computed (the extra ones guard against missing a copy of a repeated eigenvalue).
   int lanczosVectors = 0;
   int maxIterations = 1000;  ///< restarts of the implicitly restarted Lanczos method
+  /// Eigenpairs per spectral band. A count above 1.5 × this is computed as bands of about this
+  /// many pairs around shifts placed by Weyl's law, run in parallel and stitched at spectral gaps
+  /// (Vallet & Lévy 2008); the dense Lanczos work then grows linearly with the count, not
+  /// quadratically. 0 computes every count in one band. lanczosVectors applies to one band only.
+  int bandSize = 50;
+  int threads = 0;  ///< worker threads for the bands; 0 = all cores
 };
 
 /// The eigenpairs, with diagnostics.
@@ -29,8 +35,14 @@ struct Eigenbasis {
   Eigen::VectorXd mass;     ///< #V vertex areas (the diagonal of M)
   bool converged = false;   ///< Spectra reported every requested pair converged
   int iterations = 0;       ///< Lanczos restarts used
-  int operations = 0;       ///< solves with the factorization
-  double seconds = 0;       ///< wall time of compute() (factorization excluded)
+  int operations = 0;       ///< solves with the factorizations
+  /// Shift-and-invert runs stitched into the result: 1 for one band; with bands, the planned ones
+  /// plus any filler between two that did not overlap. A banded result is checked against the
+  /// inertia of each shifted matrix (the count of eigenvalues below its shift); when a check or a
+  /// cut fails the count is recomputed in one band, and this is 1 (iterations and operations
+  /// still count the bands tried).
+  int bands = 1;
+  double seconds = 0;  ///< wall time of compute() (factorization excluded)
 };
 
 /// Keeps L, M and the Cholesky factorization of L − σM (σ slightly below 0) so that several
@@ -44,7 +56,7 @@ class LaplaceEigensolver {
   LaplaceEigensolver& operator=(const LaplaceEigensolver&) = delete;
 
   /// The smallest `options.count` eigenpairs. Throws InvalidInputError for a count outside
-  /// [1, #V − 1] and SolverError when Spectra fails.
+  /// [1, #V − 1] or bad options, and SolverError when Spectra or a factorization fails.
   [[nodiscard]] Eigenbasis compute(const EigenpairOptions& options = {}) const;
 
   [[nodiscard]] const Eigen::SparseMatrix<double>& L() const { return L_; }
@@ -55,6 +67,8 @@ class LaplaceEigensolver {
  private:
   Eigen::SparseMatrix<double> L_, M_;
   Eigen::VectorXd mass_;
+  double area_ = 0;            ///< surface area (Weyl's law)
+  double boundaryLength_ = 0;  ///< total boundary length (Weyl's law, Neumann term)
   double sigma_ = 0;
   std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> factor_;
   double setupSeconds_ = 0;

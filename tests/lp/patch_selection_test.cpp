@@ -10,8 +10,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <map>
 #include <set>
+#include <string>
 
 namespace nrg {
 namespace {
@@ -189,6 +192,76 @@ TEST(PatchSelection, ZeroingOverlapsInRoundingKeepsTheAnswer) {
   o.uniqueness = UniquenessCells::SampleAndOverlaps;
   o.mode = SelectionMode::Complete;
   EXPECT_FALSE(buildSelectionProgram(pc, o).overlapsExcluded);
+}
+
+/// The least eq. 11 / eq. 14 objective over every 0/1 choice of the patches, evaluated directly
+/// from the paper's terms (with the program's resolved weights and uniqueness cells):
+/// −Σ w_P z_P + λ_v Σ_v w_v |Σ_{A(v)} z_P − η x_v| (+ λ_c Σ_c w_c |Σ_L z − Σ_R z| when partial),
+/// x_v = 1 exactly when a patch at v is chosen. +inf when no choice is feasible.
+double bruteForceOptimum(const PatchCollection& pc, const SelectionProgram& sp, const SelectionProgramOptions& o) {
+  const auto np = static_cast<int>(pc.patches.size());
+  const bool complete = o.mode == SelectionMode::Complete;
+  double best = std::numeric_limits<double>::infinity();
+  for (int mask = 0; mask < (1 << np); ++mask) {
+    auto z = [&](int p) { return (mask >> p) & 1; };
+    bool feasible = true;
+    for (const int f : sp.uniquenessCells) {
+      int n = 0;
+      for (const int p : pc.cellPatches[static_cast<std::size_t>(f)]) n += z(p);
+      feasible = feasible && (complete ? n == 1 : n <= 1);
+    }
+    double value = 0;
+    for (std::size_t c = 0; c < pc.curves.size() && feasible; ++c) {
+      if (pc.curves[c].boundary) continue;
+      int d = 0;
+      for (const int p : pc.leftPatches[c]) d += z(p);
+      for (const int p : pc.rightPatches[c]) d -= z(p);
+      if (complete) {
+        feasible = d == 0;
+      } else {
+        value += o.lambdaC * sp.curveWeight[c] * std::abs(d);
+      }
+    }
+    if (!feasible) continue;
+    for (int p = 0; p < np; ++p) value -= sp.patchReward[static_cast<std::size_t>(p)] * z(p);
+    for (std::size_t v = 0; v < pc.vertices.size(); ++v) {
+      int n = 0;
+      for (const int p : pc.vertexPatches[v]) n += z(p);
+      value += o.lambdaV * sp.vertexWeight[v] * std::abs(n - (n > 0 ? o.eta : 0.0));
+    }
+    best = std::min(best, value);
+  }
+  return best;
+}
+
+// The program (split absolute values, no x_v where w_v = 0) has the integer optimum of the
+// paper's objective, which Cbc reaches; the LP relaxation bounds it from below.
+TEST(PatchSelection, ProgramOptimumIsTheObjectiveOfTheBestChoice) {
+  const PatchCollection pc = competingFans();
+  ASSERT_LE(pc.patches.size(), 16u);
+  for (const SelectionMode mode : {SelectionMode::Partial, SelectionMode::Complete}) {
+    for (const double lambdaV : {1.0, 0.3}) {
+      SCOPED_TRACE(std::string(mode == SelectionMode::Partial ? "partial" : "complete") + ", λ_v " +
+                   std::to_string(lambdaV));
+      SelectionProgramOptions o;
+      o.mode = mode;
+      o.eta = 6;
+      o.lambdaV = lambdaV;
+      const SelectionProgram sp = buildSelectionProgram(pc, o);
+      if (mode == SelectionMode::Partial) {
+        EXPECT_TRUE(std::any_of(sp.vertexWeight.begin(), sp.vertexWeight.end(), [](double w) { return w > 0; }));
+        EXPECT_TRUE(std::any_of(sp.vertexColumn.begin(), sp.vertexColumn.end(), [](int c) { return c < 0; }))
+            << "vertices of weight 0 need no x_v";
+      }
+      SelectionSolveOptions so;
+      so.exact = true;
+      const SelectionResult r = solveSelection(sp, pc, so);
+      ASSERT_EQ(r.exactStatus, "optimal");
+      const double brute = bruteForceOptimum(pc, sp, o);
+      EXPECT_NEAR(r.exactObjective, brute, 1e-9);
+      EXPECT_LE(r.objective, brute + 1e-9);
+    }
+  }
 }
 
 TEST(PatchSelection, InfeasibleProgramIsASolverError) {

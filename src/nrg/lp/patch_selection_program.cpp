@@ -97,9 +97,12 @@ SelectionProgram buildSelectionProgram(const PatchCollection& pc, const Selectio
     }
   }
 
+  // The vertex term, only where its weight is positive: with w_v = 0, x_v has no cost and
+  // x_v = 1 satisfies its rows for any z, so x_v and its rows would not change the program.
   if (o.lambdaV > 0) {
     for (int v = 0; v < nv; ++v) {
-      if (pc.vertexPatches[static_cast<std::size_t>(v)].empty()) continue;
+      const double w = sp.vertexWeight[static_cast<std::size_t>(v)];
+      if (pc.vertexPatches[static_cast<std::size_t>(v)].empty() || !(w > 0)) continue;
       const int x = ip.addColumn(0, 1, 0, true, tag("x", v));
       sp.vertexColumn[static_cast<std::size_t>(v)] = x;
       // z_P ≤ x_v (eq. 9).
@@ -107,18 +110,15 @@ SelectionProgram buildSelectionProgram(const PatchCollection& pc, const Selectio
         ip.addRow(-IntegerProgram::kInf, 0, {{sp.patchColumn[static_cast<std::size_t>(p)], 1.0}, {x, -1.0}},
                   tag("corner_p", p) + "_v" + std::to_string(v));
       }
-      // t_v ≥ |Σ_{P ∈ A(v)} z_P − η x_v| with cost λ_v w_v (eq. 8).
-      const double w = sp.vertexWeight[static_cast<std::size_t>(v)];
-      if (w > 0) {
-        const int t = ip.addColumn(0, IntegerProgram::kInf, o.lambdaV * w, false, tag("tv", v));
-        std::vector<std::pair<int, double>> plus{{t, 1.0}, {x, o.eta}}, minus{{t, 1.0}, {x, -o.eta}};
-        for (int p : pc.vertexPatches[static_cast<std::size_t>(v)]) {
-          plus.emplace_back(sp.patchColumn[static_cast<std::size_t>(p)], -1.0);
-          minus.emplace_back(sp.patchColumn[static_cast<std::size_t>(p)], 1.0);
-        }
-        ip.addRow(0, IntegerProgram::kInf, plus, tag("valence_hi", v));
-        ip.addRow(0, IntegerProgram::kInf, minus, tag("valence_lo", v));
-      }
+      // λ_v w_v |Σ_{P ∈ A(v)} z_P − η x_v| (eq. 8), as Σ z_P − η x_v = t⁺ − t⁻ with t± ≥ 0 at
+      // that cost each: one equality row, which the dual simplex solves faster than the two
+      // inequalities t_v ≥ ±(Σ z_P − η x_v) of the same program.
+      const int tp = ip.addColumn(0, IntegerProgram::kInf, o.lambdaV * w, false, tag("tvp", v));
+      const int tm = ip.addColumn(0, IntegerProgram::kInf, o.lambdaV * w, false, tag("tvm", v));
+      std::vector<std::pair<int, double>> row{{x, -o.eta}, {tp, -1.0}, {tm, 1.0}};
+      for (int p : pc.vertexPatches[static_cast<std::size_t>(v)])
+        row.emplace_back(sp.patchColumn[static_cast<std::size_t>(p)], 1.0);
+      ip.addRow(0, 0, row, tag("valence", v));
     }
   }
 
@@ -136,14 +136,12 @@ SelectionProgram buildSelectionProgram(const PatchCollection& pc, const Selectio
     }
     const double w = sp.curveWeight[static_cast<std::size_t>(c)];
     if (!(w > 0) || o.lambdaC == 0) continue;
-    const int s = ip.addColumn(0, IntegerProgram::kInf, o.lambdaC * w, false, tag("sc", c));
-    std::vector<std::pair<int, double>> plus{{s, 1.0}}, minus{{s, 1.0}};
-    for (const auto& [col, val] : d) {
-      plus.emplace_back(col, -val);
-      minus.emplace_back(col, val);
-    }
-    ip.addRow(0, IntegerProgram::kInf, plus, tag("curve_hi", c));
-    ip.addRow(0, IntegerProgram::kInf, minus, tag("curve_lo", c));
+    // λ_c w_c |Σ_L z − Σ_R z| as Σ_L z − Σ_R z = s⁺ − s⁻ (as for the vertex term).
+    const int sp1 = ip.addColumn(0, IntegerProgram::kInf, o.lambdaC * w, false, tag("scp", c));
+    const int sm1 = ip.addColumn(0, IntegerProgram::kInf, o.lambdaC * w, false, tag("scm", c));
+    d.emplace_back(sp1, -1.0);
+    d.emplace_back(sm1, 1.0);
+    ip.addRow(0, 0, d, tag("curve", c));
   }
 
   // Uniqueness, per cell group.

@@ -61,9 +61,11 @@ struct SelectionProgramOptions {
 struct SelectionProgram {
   IntegerProgram program;
   SelectionMode mode = SelectionMode::Partial;
-  std::vector<int> patchColumn;      ///< z_P column of each patch
-  std::vector<double> patchReward;   ///< −cost of each z_P (see PatchReward)
-  std::vector<int> vertexColumn;     ///< x_v column of each vertex, or -1 (vertex term off or unused vertex)
+  std::vector<int> patchColumn;     ///< z_P column of each patch
+  std::vector<double> patchReward;  ///< −cost of each z_P (see PatchReward)
+  /// x_v column of each vertex, or -1 where the vertex term is absent (λ_v = 0, w_v = 0 or no
+  /// incident patch: x_v would have no cost and no row it could violate)
+  std::vector<int> vertexColumn;
   std::vector<double> vertexWeight;  ///< resolved w_v
   std::vector<double> curveWeight;   ///< resolved w_c (partial) or 1 (complete, interior curves)
   /// f_0 per group (complete) or F* (partial; a cell whose set of covering patches repeats an

@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace nrg {
 namespace {
@@ -72,6 +74,59 @@ TEST(CandidateCurves, TiesAreDroppedAndCounted) {
   EXPECT_EQ(set.stats.pairsInRange, 1);
   EXPECT_EQ(set.stats.tiesDropped, 1);
   EXPECT_TRUE(set.curves.empty());
+}
+
+// A cache across calls (the rounds of detection): the second call propagates only its new
+// samples, and every curve, including those found from the other end in the first call and
+// boundary curves, is the one a fresh call finds, oriented from the smaller sample index.
+TEST(CandidateCurves, ACacheGivesTheFreshCurvesAndPropagatesOnlyNewSamples) {
+  Mesh grid = makeGrid(24, 24, 6, 6);  // vertex (i, j) = 25 j + i; bumped so that no pair ties
+  Positions V = grid.V();
+  for (int v = 0; v < grid.numVertices(); ++v) V(v, 2) = 0.3 * std::sin(1.3 * V(v, 0)) * std::cos(0.9 * V(v, 1));
+  const Mesh m(V, grid.F());
+  std::vector<int> pool;
+  for (int j = 0; j <= 24; j += 4) {
+    for (int i = (j / 4) % 2 * 2; i <= 24; i += 4) pool.push_back(25 * j + i);
+  }
+  const std::vector<int> first(pool.begin(), pool.begin() + static_cast<std::ptrdiff_t>(2 * pool.size() / 3));
+  std::vector<int> second(pool.begin() + static_cast<std::ptrdiff_t>(pool.size() / 3), pool.end());
+  std::reverse(second.begin(), second.end());  // cached pairs come back flipped
+  const double dmax = 2.6;
+  CandidateCurveCache cache(m.numVertices(), pool, dmax, CandidateCurveOptions{}.tieTolerance);
+  CandidateCurveOptions o{.maxDistance = dmax};
+  o.cache = &cache;
+  const CandidateCurveSet a = computeCandidateCurves(m, first, o);
+  EXPECT_EQ(a.stats.propagations, static_cast<std::int64_t>(first.size()));
+  const CandidateCurveSet b = computeCandidateCurves(m, second, o);
+  EXPECT_EQ(b.stats.propagations, static_cast<std::int64_t>(pool.size() - first.size())) << "only the new samples";
+  const CandidateCurveSet fresh = computeCandidateCurves(m, second, {.maxDistance = dmax});
+  EXPECT_EQ(fresh.stats.propagations, static_cast<std::int64_t>(second.size()));
+  // Every pool vertex is now a propagated source, and each pair in range was found once.
+  EXPECT_EQ(static_cast<std::int64_t>(cache.records.size()),
+            computeCandidateCurves(m, pool, {.maxDistance = dmax}).stats.pairsInRange);
+  EXPECT_EQ(b.stats.pairsInRange, fresh.stats.pairsInRange);
+  EXPECT_EQ(b.stats.tiesDropped, fresh.stats.tiesDropped);
+  EXPECT_GT(b.stats.boundaryCurves, 0) << "the pool reaches the boundary";
+  ASSERT_EQ(b.curves.size(), fresh.curves.size());
+  EXPECT_EQ(b.adjacency, fresh.adjacency);
+  for (std::size_t k = 0; k < b.curves.size(); ++k) {
+    SCOPED_TRACE(k);
+    const CandidateCurve &x = b.curves[k], &y = fresh.curves[k];
+    EXPECT_EQ(x.a, y.a);
+    EXPECT_EQ(x.b, y.b);
+    EXPECT_EQ(x.boundary, y.boundary);
+    EXPECT_NEAR(x.length, y.length, 1e-9);
+    EXPECT_EQ(x.snapped, y.snapped);
+    ASSERT_EQ(x.points.size(), y.points.size());
+    for (std::size_t i = 0; i < x.points.size(); ++i)
+      EXPECT_LT((x.points[i].position(m) - y.points[i].position(m)).norm(), 1e-9);
+    EXPECT_LT((x.endA.tangent - y.endA.tangent).norm(), 1e-7);
+    EXPECT_LT((x.endB.tangent - y.endB.tangent).norm(), 1e-7);
+  }
+  // A sample outside the pool, or another d_max, is refused.
+  EXPECT_THROW((void)computeCandidateCurves(m, {1, 2, 3}, o), InvalidInputError);
+  o.maxDistance = 2.0;
+  EXPECT_THROW((void)computeCandidateCurves(m, first, o), InvalidInputError);
 }
 
 TEST(CandidateCurves, BadInput) {

@@ -1,5 +1,6 @@
 // Candidate curves (Huang, Guibas & Mitra 2014, Sec. 3.1(a) and the curve part of 3.1(c)), from
-// bounded exact geodesics (Xin & Wang 2009) run in parallel, one per sample.
+// bounded exact geodesics (Xin & Wang 2009) run in parallel, one per sample not propagated in an
+// earlier call on the same cache.
 #include "nrg/patch/candidate_curves.h"
 
 #include "nrg/core/errors.h"
@@ -9,7 +10,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <optional>
 #include <string>
+#include <utility>
 
 namespace nrg {
 
@@ -36,8 +40,7 @@ std::vector<int> snapToMeshEdges(const Mesh& mesh, const std::vector<SurfacePoin
 namespace {
 
 struct SourceSlot {
-  std::vector<CandidateCurve> curves;
-  std::int64_t pairs = 0, ties = 0, tooLong = 0;
+  std::vector<std::pair<int, CandidateCurveRecord>> records;  ///< (target vertex, record)
 };
 
 PathEnd boundaryEnd(const Mesh& mesh, const GeodesicPropagator& g, int v, int toward) {
@@ -49,7 +52,34 @@ PathEnd boundaryEnd(const Mesh& mesh, const GeodesicPropagator& g, int v, int to
   return end;
 }
 
+/// The curve from b to a.
+CandidateCurve reversed(const CandidateCurve& c) {
+  CandidateCurve r = c;
+  std::swap(r.a, r.b);
+  std::swap(r.endA, r.endB);
+  std::reverse(r.points.begin(), r.points.end());
+  std::reverse(r.snapped.begin(), r.snapped.end());
+  return r;
+}
+
+std::uint64_t pairKey(int source, int target, int nv) {
+  return static_cast<std::uint64_t>(source) * static_cast<std::uint64_t>(nv) + static_cast<std::uint64_t>(target);
+}
+
 }  // namespace
+
+CandidateCurveCache::CandidateCurveCache(int numVertices, const std::vector<int>& pool, double maxDistance_,
+                                         double tieTolerance_)
+    : inPool(static_cast<std::size_t>(numVertices), 0),
+      propagated(static_cast<std::size_t>(numVertices), 0),
+      maxDistance(maxDistance_),
+      tieTolerance(tieTolerance_) {
+  for (const int v : pool) {
+    if (v < 0 || v >= numVertices)
+      throw InvalidInputError("curve cache: pool vertex " + std::to_string(v) + " is not in the mesh");
+    inPool[static_cast<std::size_t>(v)] = 1;
+  }
+}
 
 CandidateCurveSet computeCandidateCurves(const Mesh& mesh, const std::vector<int>& samples,
                                          const CandidateCurveOptions& options) {
@@ -69,28 +99,52 @@ CandidateCurveSet computeCandidateCurves(const Mesh& mesh, const std::vector<int
     }
     sampleOf[static_cast<std::size_t>(v)] = static_cast<int>(i);
   }
+  std::optional<CandidateCurveCache> local;
+  if (!options.cache) local.emplace(nv, samples, options.maxDistance, options.tieTolerance);
+  CandidateCurveCache& cache = options.cache ? *options.cache : *local;
+  if (cache.inPool.size() != static_cast<std::size_t>(nv) || cache.maxDistance != options.maxDistance ||
+      cache.tieTolerance != options.tieTolerance) {
+    throw InvalidInputError("the curve cache was built for another mesh, d_max or tie tolerance");
+  }
+  for (const int v : samples) {
+    if (!cache.inPool[static_cast<std::size_t>(v)])
+      throw InvalidInputError("sample vertex " + std::to_string(v) + " is not in the curve cache's pool");
+  }
 
+  // Sources: the samples never propagated, in sample order. Source k records each pool vertex in
+  // range unless that vertex was propagated before (its record holds the pair) or is source k' < k.
+  std::vector<int> sources;
+  std::vector<int> sourceOf(static_cast<std::size_t>(nv), -1);
+  for (const int v : samples) {
+    if (cache.propagated[static_cast<std::size_t>(v)]) continue;
+    sourceOf[static_cast<std::size_t>(v)] = static_cast<int>(sources.size());
+    sources.push_back(v);
+  }
   const BoundaryCurveFinder boundary(mesh);
-  std::vector<SourceSlot> slots(samples.size());
+  std::vector<SourceSlot> slots(sources.size());
   GeodesicBatchOptions batch;
   batch.geodesic.maxDistance = options.maxDistance;
   batch.geodesic.tieTolerance = options.tieTolerance;
   batch.threads = options.threads;
-  runGeodesicBatch(mesh, samples, batch, [&](std::size_t i, const GeodesicPropagator& g) {
-    SourceSlot& slot = slots[i];
-    const int si = samples[i];
+  runGeodesicBatch(mesh, sources, batch, [&](std::size_t k, const GeodesicPropagator& g) {
+    SourceSlot& slot = slots[k];
+    const int si = sources[k];
     for (const int v : g.reachedVertices()) {
-      const int j = sampleOf[static_cast<std::size_t>(v)];
-      if (j <= static_cast<int>(i) || !(g.distance(v) < options.maxDistance)) continue;
-      ++slot.pairs;
-      CandidateCurve c;
-      c.a = static_cast<int>(i);
-      c.b = j;
+      const auto uv = static_cast<std::size_t>(v);
+      if (v == si || !cache.inPool[uv] || cache.propagated[uv] ||
+          (sourceOf[uv] >= 0 && sourceOf[uv] < static_cast<int>(k)) || !(g.distance(v) < options.maxDistance)) {
+        continue;
+      }
+      CandidateCurveRecord rec;
+      CandidateCurve& c = rec.curve;
+      c.a = si;
+      c.b = v;
       const int loop = boundary.loopOf(si);
       if (loop >= 0 && loop == boundary.loopOf(v)) {
         const auto bc = boundary.find(si, v);
         if (!bc || !(bc->length < options.maxDistance)) {
-          ++slot.tooLong;
+          rec.kind = CandidateCurveRecord::Kind::TooLong;
+          slot.records.emplace_back(v, std::move(rec));
           continue;
         }
         c.boundary = true;
@@ -103,7 +157,8 @@ CandidateCurveSet computeCandidateCurves(const Mesh& mesh, const std::vector<int
       } else {
         GeodesicPath path = g.pathTo(v);  // path.tie: GeodesicPropagator::hasTie(v)
         if (path.tie) {
-          ++slot.ties;
+          rec.kind = CandidateCurveRecord::Kind::Tie;
+          slot.records.emplace_back(v, std::move(rec));
           continue;
         }
         c.length = path.length;
@@ -112,24 +167,48 @@ CandidateCurveSet computeCandidateCurves(const Mesh& mesh, const std::vector<int
         c.snapped = snapToMeshEdges(mesh, path.points);
         c.points = std::move(path.points);
       }
-      slot.curves.push_back(std::move(c));
+      slot.records.emplace_back(v, std::move(rec));
     }
-    std::sort(slot.curves.begin(), slot.curves.end(),
-              [](const CandidateCurve& x, const CandidateCurve& y) { return x.b < y.b; });
   });
+  for (std::size_t k = 0; k < sources.size(); ++k) {
+    for (auto& [v, rec] : slots[k].records) cache.records.emplace(pairKey(sources[k], v, nv), std::move(rec));
+  }
+  for (const int v : sources) cache.propagated[static_cast<std::size_t>(v)] = 1;
+  cache.propagations += static_cast<std::int64_t>(sources.size());
 
+  // The pairs of this call's samples, oriented from the smaller sample index.
   CandidateCurveSet out;
   out.samples = samples;
   out.maxDistance = options.maxDistance;
   out.adjacency.resize(samples.size());
-  for (SourceSlot& slot : slots) {
-    out.stats.pairsInRange += slot.pairs;
-    out.stats.tiesDropped += slot.ties;
-    out.stats.boundaryTooLong += slot.tooLong;
-    for (CandidateCurve& c : slot.curves) {
+  out.stats.propagations = static_cast<std::int64_t>(sources.size());
+  const auto n = static_cast<int>(samples.size());
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const int vi = samples[static_cast<std::size_t>(i)], vj = samples[static_cast<std::size_t>(j)];
+      bool flip = false;
+      auto it = cache.records.find(pairKey(vi, vj, nv));
+      if (it == cache.records.end()) {
+        it = cache.records.find(pairKey(vj, vi, nv));
+        flip = true;
+      }
+      if (it == cache.records.end()) continue;  // not within d_max
+      ++out.stats.pairsInRange;
+      const CandidateCurveRecord& rec = it->second;
+      if (rec.kind == CandidateCurveRecord::Kind::Tie) {
+        ++out.stats.tiesDropped;
+        continue;
+      }
+      if (rec.kind == CandidateCurveRecord::Kind::TooLong) {
+        ++out.stats.boundaryTooLong;
+        continue;
+      }
+      CandidateCurve c = flip ? reversed(rec.curve) : rec.curve;
+      c.a = i;
+      c.b = j;
       const int id = static_cast<int>(out.curves.size());
-      out.adjacency[static_cast<std::size_t>(c.a)].emplace_back(c.b, id);
-      out.adjacency[static_cast<std::size_t>(c.b)].emplace_back(c.a, id);
+      out.adjacency[static_cast<std::size_t>(i)].emplace_back(j, id);
+      out.adjacency[static_cast<std::size_t>(j)].emplace_back(i, id);
       (c.boundary ? out.stats.boundaryCurves : out.stats.interiorCurves) += 1;
       out.curves.push_back(std::move(c));
     }

@@ -8,11 +8,14 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 namespace nrg {
 
 /// Options of computeCandidateCurves().
+struct CandidateCurveCache;
+
 struct CandidateCurveOptions {
   /// d_max: the longest curve kept (absolute, mesh units; the paper uses 3 d_s). Required > 0.
   double maxDistance = 0;
@@ -20,6 +23,10 @@ struct CandidateCurveOptions {
   /// dropped (relative to the mean edge length; see ExactGeodesicOptions::tieTolerance).
   double tieTolerance = 1e-6;
   int threads = 0;  ///< worker threads of the geodesic propagations; 0 uses every core
+  /// Optional (not owned): curves of earlier calls on the same mesh, reused where both ends were
+  /// samples then; only samples never propagated before are propagated. Its d_max and tie
+  /// tolerance must be these.
+  CandidateCurveCache* cache = nullptr;
 };
 
 /// One candidate curve between two samples.
@@ -34,6 +41,27 @@ struct CandidateCurve {
   std::vector<int> snapped;
 };
 
+/// What one propagated source found for one pool vertex within d_max.
+struct CandidateCurveRecord {
+  enum class Kind { Curve, Tie, TooLong } kind = Kind::Curve;  ///< a curve, a tie (dropped), a long boundary curve
+  CandidateCurve curve;  ///< with a, b the mesh vertices of the source and the target (Kind::Curve)
+};
+
+/// Curves between the vertices of a sample pool, kept across calls of computeCandidateCurves()
+/// whose samples are drawn from the pool (the rounds of progressive refinement, Sec. 4.1). A
+/// propagated source records its result for every pool vertex within d_max that no earlier or
+/// same-call source records, so each pair in range is found once, from one of its ends.
+struct CandidateCurveCache {
+  /// `pool`: every vertex that may be a sample in a later call; d_max and the tie tolerance as
+  /// in CandidateCurveOptions. Throws InvalidInputError for a vertex outside the mesh.
+  CandidateCurveCache(int numVertices, const std::vector<int>& pool, double maxDistance, double tieTolerance);
+  std::vector<char> inPool;                                         ///< #V
+  std::vector<char> propagated;                                     ///< #V: sources already propagated
+  std::unordered_map<std::uint64_t, CandidateCurveRecord> records;  ///< key: source · #V + target
+  double maxDistance = 0, tieTolerance = 0;
+  std::int64_t propagations = 0;  ///< sources propagated over all calls
+};
+
 /// Counters of the curve stage.
 struct CandidateCurveStats {
   std::int64_t pairsInRange = 0;     ///< sample pairs with geodesic distance < d_max
@@ -41,7 +69,8 @@ struct CandidateCurveStats {
   std::int64_t boundaryTooLong = 0;  ///< pairs on one boundary loop whose boundary curve is ≥ d_max
   std::int64_t interiorCurves = 0;
   std::int64_t boundaryCurves = 0;
-  double seconds = 0;  ///< wall time, geodesics included
+  std::int64_t propagations = 0;  ///< geodesic propagations run (fewer than the samples with a cache)
+  double seconds = 0;             ///< wall time, geodesics included
 };
 
 /// The candidate curves and the graph G = (V_s, C).

@@ -59,6 +59,7 @@ CandidateResult computeCandidates(const Mesh& mesh, const std::vector<int>& samp
   CandidateCurveOptions co;
   co.maxDistance = r.maxDistance;
   co.threads = o.threads;
+  co.cache = o.curveCache;
   r.curves = computeCandidateCurves(mesh, samples, co);
   r.timings.curves = secondsSince(t);
 

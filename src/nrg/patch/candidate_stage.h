@@ -25,6 +25,9 @@ struct CandidateOptions {
   int eigenpairs = 50;                               ///< eigenpairs of the HKS expansion
   CandidatePatchOptions patch;  ///< corner pruning, score, threads (its pattern and descriptors are set per run)
   int threads = 0;              ///< worker threads; 0 uses every core
+  /// Optional (not owned): curves kept from earlier calls (see CandidateCurveCache; its d_max must
+  /// be this call's).
+  CandidateCurveCache* curveCache = nullptr;
 };
 
 /// Wall time of each step (seconds).

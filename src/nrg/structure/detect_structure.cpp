@@ -167,6 +167,9 @@ StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
   for (std::size_t i = 0; i < pool.size(); ++i) poolOrder[static_cast<std::size_t>(pool[i])] = static_cast<int>(i);
   std::set<std::vector<int>> previous;
   bool havePrevious = false;
+  // Every round draws its samples from the pool with the same d_max: a curve found in one round
+  // is reused in the next, and only samples not propagated before are propagated.
+  CandidateCurveCache curveCache(mesh.numVertices(), pool, out.maxDistance, CandidateCurveOptions{}.tieTolerance);
   for (int round = 1; round <= o.maxIterations; ++round) {
     out.iterations = round;
     t = Clock::now();
@@ -181,6 +184,7 @@ StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
       co.sampleDescriptors.row(static_cast<Eigen::Index>(i)) = hks.row(active[i]);
     co.patch = o.patch;
     co.threads = o.threads;
+    co.curveCache = &curveCache;
     const CandidateResult cand = computeCandidates(mesh, active, co);
     addTime("candidates", since(t));
 

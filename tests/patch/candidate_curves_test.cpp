@@ -92,7 +92,7 @@ TEST(CandidateCurves, ACacheGivesTheFreshCurvesAndPropagatesOnlyNewSamples) {
   std::vector<int> second(pool.begin() + static_cast<std::ptrdiff_t>(pool.size() / 3), pool.end());
   std::reverse(second.begin(), second.end());  // cached pairs come back flipped
   const double dmax = 2.6;
-  CandidateCurveCache cache(m.numVertices(), pool, dmax, CandidateCurveOptions{}.tieTolerance);
+  CandidateCurveCache cache(m.numVertices(), pool);
   CandidateCurveOptions o{.maxDistance = dmax};
   o.cache = &cache;
   const CandidateCurveSet a = computeCandidateCurves(m, first, o);
@@ -102,7 +102,7 @@ TEST(CandidateCurves, ACacheGivesTheFreshCurvesAndPropagatesOnlyNewSamples) {
   const CandidateCurveSet fresh = computeCandidateCurves(m, second, {.maxDistance = dmax});
   EXPECT_EQ(fresh.stats.propagations, static_cast<std::int64_t>(second.size()));
   // Every pool vertex is now a propagated source, and each pair in range was found once.
-  EXPECT_EQ(static_cast<std::int64_t>(cache.records.size()),
+  EXPECT_EQ(static_cast<std::int64_t>(cache.size()),
             computeCandidateCurves(m, pool, {.maxDistance = dmax}).stats.pairsInRange);
   EXPECT_EQ(b.stats.pairsInRange, fresh.stats.pairsInRange);
   EXPECT_EQ(b.stats.tiesDropped, fresh.stats.tiesDropped);

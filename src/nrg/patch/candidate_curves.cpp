@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <utility>
 
 namespace nrg {
@@ -39,10 +40,6 @@ std::vector<int> snapToMeshEdges(const Mesh& mesh, const std::vector<SurfacePoin
 
 namespace {
 
-struct SourceSlot {
-  std::vector<std::pair<int, CandidateCurveRecord>> records;  ///< (target vertex, record)
-};
-
 PathEnd boundaryEnd(const Mesh& mesh, const GeodesicPropagator& g, int v, int toward) {
   PathEnd end;
   end.angleSum = g.angleSums()[static_cast<std::size_t>(v)];
@@ -62,23 +59,23 @@ CandidateCurve reversed(const CandidateCurve& c) {
   return r;
 }
 
-std::uint64_t pairKey(int source, int target, int nv) {
-  return static_cast<std::uint64_t>(source) * static_cast<std::uint64_t>(nv) + static_cast<std::uint64_t>(target);
-}
-
 }  // namespace
 
-CandidateCurveCache::CandidateCurveCache(int numVertices, const std::vector<int>& pool, double maxDistance_,
-                                         double tieTolerance_)
+CandidateCurveCache::CandidateCurveCache(int numVertices, const std::vector<int>& pool)
     : inPool(static_cast<std::size_t>(numVertices), 0),
       propagated(static_cast<std::size_t>(numVertices), 0),
-      maxDistance(maxDistance_),
-      tieTolerance(tieTolerance_) {
+      records(static_cast<std::size_t>(numVertices)) {
   for (const int v : pool) {
     if (v < 0 || v >= numVertices)
       throw InvalidInputError("curve cache: pool vertex " + std::to_string(v) + " is not in the mesh");
     inPool[static_cast<std::size_t>(v)] = 1;
   }
+}
+
+std::size_t CandidateCurveCache::size() const {
+  std::size_t n = 0;
+  for (const auto& r : records) n += r.size();
+  return n;
 }
 
 CandidateCurveSet computeCandidateCurves(const Mesh& mesh, const std::vector<int>& samples,
@@ -100,11 +97,15 @@ CandidateCurveSet computeCandidateCurves(const Mesh& mesh, const std::vector<int
     sampleOf[static_cast<std::size_t>(v)] = static_cast<int>(i);
   }
   std::optional<CandidateCurveCache> local;
-  if (!options.cache) local.emplace(nv, samples, options.maxDistance, options.tieTolerance);
+  if (!options.cache) local.emplace(nv, samples);
   CandidateCurveCache& cache = options.cache ? *options.cache : *local;
+  if (cache.maxDistance == 0) {
+    cache.maxDistance = options.maxDistance;
+    cache.tieTolerance = options.tieTolerance;
+  }
   if (cache.inPool.size() != static_cast<std::size_t>(nv) || cache.maxDistance != options.maxDistance ||
       cache.tieTolerance != options.tieTolerance) {
-    throw InvalidInputError("the curve cache was built for another mesh, d_max or tie tolerance");
+    throw InvalidInputError("the curve cache was filled for another mesh, d_max or tie tolerance");
   }
   for (const int v : samples) {
     if (!cache.inPool[static_cast<std::size_t>(v)])
@@ -121,13 +122,13 @@ CandidateCurveSet computeCandidateCurves(const Mesh& mesh, const std::vector<int
     sources.push_back(v);
   }
   const BoundaryCurveFinder boundary(mesh);
-  std::vector<SourceSlot> slots(sources.size());
+  std::vector<std::vector<std::pair<int, CandidateCurveRecord>>> found(sources.size());
   GeodesicBatchOptions batch;
   batch.geodesic.maxDistance = options.maxDistance;
   batch.geodesic.tieTolerance = options.tieTolerance;
   batch.threads = options.threads;
   runGeodesicBatch(mesh, sources, batch, [&](std::size_t k, const GeodesicPropagator& g) {
-    SourceSlot& slot = slots[k];
+    auto& slot = found[k];
     const int si = sources[k];
     for (const int v : g.reachedVertices()) {
       const auto uv = static_cast<std::size_t>(v);
@@ -144,7 +145,7 @@ CandidateCurveSet computeCandidateCurves(const Mesh& mesh, const std::vector<int
         const auto bc = boundary.find(si, v);
         if (!bc || !(bc->length < options.maxDistance)) {
           rec.kind = CandidateCurveRecord::Kind::TooLong;
-          slot.records.emplace_back(v, std::move(rec));
+          slot.emplace_back(v, std::move(rec));
           continue;
         }
         c.boundary = true;
@@ -158,7 +159,7 @@ CandidateCurveSet computeCandidateCurves(const Mesh& mesh, const std::vector<int
         GeodesicPath path = g.pathTo(v);  // path.tie: GeodesicPropagator::hasTie(v)
         if (path.tie) {
           rec.kind = CandidateCurveRecord::Kind::Tie;
-          slot.records.emplace_back(v, std::move(rec));
+          slot.emplace_back(v, std::move(rec));
           continue;
         }
         c.length = path.length;
@@ -167,34 +168,26 @@ CandidateCurveSet computeCandidateCurves(const Mesh& mesh, const std::vector<int
         c.snapped = snapToMeshEdges(mesh, path.points);
         c.points = std::move(path.points);
       }
-      slot.records.emplace_back(v, std::move(rec));
+      slot.emplace_back(v, std::move(rec));
     }
   });
   for (std::size_t k = 0; k < sources.size(); ++k) {
-    for (auto& [v, rec] : slots[k].records) cache.records.emplace(pairKey(sources[k], v, nv), std::move(rec));
+    cache.records[static_cast<std::size_t>(sources[k])] = std::move(found[k]);
+    cache.propagated[static_cast<std::size_t>(sources[k])] = 1;
   }
-  for (const int v : sources) cache.propagated[static_cast<std::size_t>(v)] = 1;
-  cache.propagations += static_cast<std::int64_t>(sources.size());
 
-  // The pairs of this call's samples, oriented from the smaller sample index.
+  // The pairs of this call's samples, each held by one of its ends, oriented from the smaller
+  // sample index.
   CandidateCurveSet out;
   out.samples = samples;
   out.maxDistance = options.maxDistance;
   out.adjacency.resize(samples.size());
   out.stats.propagations = static_cast<std::int64_t>(sources.size());
-  const auto n = static_cast<int>(samples.size());
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) {
-      const int vi = samples[static_cast<std::size_t>(i)], vj = samples[static_cast<std::size_t>(j)];
-      bool flip = false;
-      auto it = cache.records.find(pairKey(vi, vj, nv));
-      if (it == cache.records.end()) {
-        it = cache.records.find(pairKey(vj, vi, nv));
-        flip = true;
-      }
-      if (it == cache.records.end()) continue;  // not within d_max
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    for (const auto& [v, rec] : cache.records[static_cast<std::size_t>(samples[i])]) {
+      const int j = sampleOf[static_cast<std::size_t>(v)];
+      if (j < 0) continue;  // a pool vertex that is not a sample of this call
       ++out.stats.pairsInRange;
-      const CandidateCurveRecord& rec = it->second;
       if (rec.kind == CandidateCurveRecord::Kind::Tie) {
         ++out.stats.tiesDropped;
         continue;
@@ -203,15 +196,20 @@ CandidateCurveSet computeCandidateCurves(const Mesh& mesh, const std::vector<int
         ++out.stats.boundaryTooLong;
         continue;
       }
+      const bool flip = j < static_cast<int>(i);
       CandidateCurve c = flip ? reversed(rec.curve) : rec.curve;
-      c.a = i;
-      c.b = j;
-      const int id = static_cast<int>(out.curves.size());
-      out.adjacency[static_cast<std::size_t>(i)].emplace_back(j, id);
-      out.adjacency[static_cast<std::size_t>(j)].emplace_back(i, id);
+      c.a = std::min(static_cast<int>(i), j);
+      c.b = std::max(static_cast<int>(i), j);
       (c.boundary ? out.stats.boundaryCurves : out.stats.interiorCurves) += 1;
       out.curves.push_back(std::move(c));
     }
+  }
+  std::sort(out.curves.begin(), out.curves.end(),
+            [](const CandidateCurve& x, const CandidateCurve& y) { return std::tie(x.a, x.b) < std::tie(y.a, y.b); });
+  for (std::size_t id = 0; id < out.curves.size(); ++id) {
+    const CandidateCurve& c = out.curves[id];
+    out.adjacency[static_cast<std::size_t>(c.a)].emplace_back(c.b, static_cast<int>(id));
+    out.adjacency[static_cast<std::size_t>(c.b)].emplace_back(c.a, static_cast<int>(id));
   }
   for (auto& adj : out.adjacency) std::sort(adj.begin(), adj.end());
   out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

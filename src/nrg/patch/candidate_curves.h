@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace nrg {
@@ -24,8 +24,8 @@ struct CandidateCurveOptions {
   double tieTolerance = 1e-6;
   int threads = 0;  ///< worker threads of the geodesic propagations; 0 uses every core
   /// Optional (not owned): curves of earlier calls on the same mesh, reused where both ends were
-  /// samples then; only samples never propagated before are propagated. Its d_max and tie
-  /// tolerance must be these.
+  /// samples then; only samples never propagated before are propagated. Every call on one cache
+  /// must use the d_max and tie tolerance of its first.
   CandidateCurveCache* cache = nullptr;
 };
 
@@ -52,14 +52,17 @@ struct CandidateCurveRecord {
 /// propagated source records its result for every pool vertex within d_max that no earlier or
 /// same-call source records, so each pair in range is found once, from one of its ends.
 struct CandidateCurveCache {
-  /// `pool`: every vertex that may be a sample in a later call; d_max and the tie tolerance as
-  /// in CandidateCurveOptions. Throws InvalidInputError for a vertex outside the mesh.
-  CandidateCurveCache(int numVertices, const std::vector<int>& pool, double maxDistance, double tieTolerance);
-  std::vector<char> inPool;                                         ///< #V
-  std::vector<char> propagated;                                     ///< #V: sources already propagated
-  std::unordered_map<std::uint64_t, CandidateCurveRecord> records;  ///< key: source · #V + target
+  /// `pool`: every vertex that may be a sample in a later call. Throws InvalidInputError for a
+  /// vertex outside the mesh.
+  CandidateCurveCache(int numVertices, const std::vector<int>& pool);
+  /// Records held, over all sources (one per pair in range with a propagated end).
+  [[nodiscard]] std::size_t size() const;
+  std::vector<char> inPool;      ///< #V
+  std::vector<char> propagated;  ///< #V: sources already propagated
+  /// #V: per source vertex, (target vertex, record) for the targets it recorded
+  std::vector<std::vector<std::pair<int, CandidateCurveRecord>>> records;
+  /// d_max and tie tolerance of the first call (0 before it); later calls must use the same.
   double maxDistance = 0, tieTolerance = 0;
-  std::int64_t propagations = 0;  ///< sources propagated over all calls
 };
 
 /// Counters of the curve stage.

@@ -14,7 +14,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -27,12 +26,14 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+using SparseMatrix = Eigen::SparseMatrix<double>;
+using Factor = Eigen::SimplicialLDLT<SparseMatrix>;
+
 /// y = (L − σM)⁻¹ x with a prefactored matrix; the shift is fixed at factorization time.
 class FactoredShiftInvert {
  public:
   using Scalar = double;
-  FactoredShiftInvert(const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>& f, Eigen::Index n, int* count)
-      : f_(f), n_(n), count_(count) {}
+  FactoredShiftInvert(const Factor& f, Eigen::Index n, int* count) : f_(f), n_(n), count_(count) {}
   [[nodiscard]] Eigen::Index rows() const { return n_; }
   [[nodiscard]] Eigen::Index cols() const { return n_; }
   void set_shift(double /*sigma*/) {}  // the factorization already holds the shift
@@ -44,13 +45,10 @@ class FactoredShiftInvert {
   }
 
  private:
-  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>& f_;
+  const Factor& f_;
   Eigen::Index n_;
   int* count_;
 };
-
-using SparseMatrix = Eigen::SparseMatrix<double>;
-using Factor = Eigen::SimplicialLDLT<SparseMatrix>;
 
 /// One shift-and-invert run: the eigenpairs nearest σ, ascending.
 struct Band {
@@ -107,19 +105,17 @@ Band solveInteriorBand(const SparseMatrix& L, const SparseMatrix& M, double sigm
 
 /// The k-th eigenvalue (0-based) that Weyl's law predicts for a surface of this area and
 /// boundary length: N(λ) ≈ (A λ + ℓ √λ) / 4π (free boundary).
-std::function<double(double)> weylEigenvalue(double area, double boundaryLength) {
-  return [=](double k) {
-    const double s = (-boundaryLength + std::sqrt(boundaryLength * boundaryLength + 16 * kPi * k * area)) / (2 * area);
-    return s * s;
-  };
+double weylEigenvalue(double k, double area, double boundaryLength) {
+  const double s = (-boundaryLength + std::sqrt(boundaryLength * boundaryLength + 16 * kPi * k * area)) / (2 * area);
+  return s * s;
 }
 
 /// Bands of o.bandSize pairs placed by Weyl's law and run in parallel, then stitched: between two
 /// neighbouring bands the cut is the widest relative gap among the eigenvalues both hold away from
 /// their guarded ends. A gap in coverage gets a filler band. Returns false (leaving `out` for the
 /// one-band fallback) when a cut cannot be placed or the inertia counts disagree with the result.
-bool computeBanded(const SparseMatrix& L, const SparseMatrix& M, const Factor& factor0, double sigma0,
-                   const std::function<double(double)>& weyl, const EigenpairOptions& o, Eigenbasis& out) {
+bool computeBanded(const SparseMatrix& L, const SparseMatrix& M, const Factor& factor0, double sigma0, double area,
+                   double boundaryLength, const EigenpairOptions& o, Eigenbasis& out) {
   const int b = o.bandSize, g = bandGuard(b);
   const int n = static_cast<int>(L.rows());
   // Band j's core is the pairs [j·b, (j+1)·b); it computes g more on each side and trusts g/2.
@@ -134,7 +130,7 @@ bool computeBanded(const SparseMatrix& L, const SparseMatrix& M, const Factor& f
       bands[0].highGuard = g / 2;
     } else {
       const double centre = static_cast<double>(b) * static_cast<double>(j) + 0.5 * b;
-      bands[j] = solveInteriorBand(L, M, weyl(centre), b + 2 * g, o);
+      bands[j] = solveInteriorBand(L, M, weylEigenvalue(centre, area, boundaryLength), b + 2 * g, o);
     }
   };
   std::vector<char> failed(bands.size(), 0);
@@ -173,12 +169,12 @@ bool computeBanded(const SparseMatrix& L, const SparseMatrix& M, const Factor& f
     const auto m = static_cast<int>(a.values.size());
     const int top = m - 1 - a.highGuard;  // last trusted entry of a
     if (top <= a.lowGuard) return false;
+    const double spacing = (a.values[top] - a.values[a.lowGuard]) / (top - a.lowGuard);  // per pair
     if (j + 1 == chain.size()) {
       int have = static_cast<int>(accepted.size());
       for (int i = 0; i <= top; ++i) have += a.values[i] >= cut ? 1 : 0;
       if (have < o.count) {  // Weyl's law undershot: one more band above a
         if (++fills > nBands) return false;
-        const double spacing = (a.values[top] - a.values[a.lowGuard]) / (top - a.lowGuard);
         const Band* more = filler(a.values[top] + 0.5 * b * spacing);
         if (!more) return false;
         chain.push_back(more);
@@ -202,7 +198,6 @@ bool computeBanded(const SparseMatrix& L, const SparseMatrix& M, const Factor& f
       if (!(best > 0)) {  // no overlap: a filler band centred on the uncovered stretch
         if (++fills > nBands) return false;
         // Centred on the uncovered stretch, and off the eigenvalue the two ends may share.
-        const double spacing = (a.values[top] - a.values[a.lowGuard]) / (top - a.lowGuard);
         const Band* more = filler(0.5 * (a.values[top] + c.values[c.lowGuard]) + 0.25 * spacing);
         if (!more) return false;
         chain.insert(chain.begin() + static_cast<std::ptrdiff_t>(j) + 1, more);
@@ -253,8 +248,8 @@ LaplaceEigensolver::LaplaceEigensolver(const Mesh& mesh, const LaplacianOptions&
   M_ = massMatrix(mesh);
   // σ slightly below the zero eigenvalue makes L − σM positive definite.
   sigma_ = -1e-8 / mass_.mean();
-  factor_ = std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>();
-  const Eigen::SparseMatrix<double> A = L_ - sigma_ * M_;
+  factor_ = std::make_unique<Factor>();
+  const SparseMatrix A = L_ - sigma_ * M_;
   factor_->compute(A);
   if (factor_->info() != Eigen::Success) {
     throw SolverError("the Cholesky factorization of the shifted Laplacian failed (a degenerate mesh?)");
@@ -281,7 +276,7 @@ Eigenbasis LaplaceEigensolver::compute(const EigenpairOptions& o) const {
   const bool banded = o.bandSize > 0 && 2 * o.count > 3 * o.bandSize && ncvFor(o.bandSize + 2 * guard, o) < n / 4;
   bool done = false;
   if (banded) {
-    done = computeBanded(L_, M_, *factor_, sigma_, weylEigenvalue(area_, boundaryLength_), o, basis);
+    done = computeBanded(L_, M_, *factor_, sigma_, area_, boundaryLength_, o, basis);
   }
   if (!done) {
     // Lanczos can miss a copy of a repeated eigenvalue at the end of the requested range (the

@@ -23,7 +23,7 @@ struct EigenpairOptions {
   /// Eigenpairs per spectral band. A count above 1.5 × this is computed as bands of about this
   /// many pairs around shifts placed by Weyl's law, run in parallel and stitched at spectral gaps
   /// (Vallet & Lévy 2008); the dense Lanczos work then grows linearly with the count, not
-  /// quadratically. 0 computes every count in one band. lanczosVectors applies to one band only.
+  /// quadratically. 0 computes every count in one band. lanczosVectors, when set, applies to each band.
   int bandSize = 50;
   int threads = 0;  ///< worker threads for the bands; 0 = all cores
 };

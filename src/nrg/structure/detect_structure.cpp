@@ -169,7 +169,7 @@ StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
   bool havePrevious = false;
   // Every round draws its samples from the pool with the same d_max: a curve found in one round
   // is reused in the next, and only samples not propagated before are propagated.
-  CandidateCurveCache curveCache(mesh.numVertices(), pool, out.maxDistance, CandidateCurveOptions{}.tieTolerance);
+  CandidateCurveCache curveCache(mesh.numVertices(), pool);
   for (int round = 1; round <= o.maxIterations; ++round) {
     out.iterations = round;
     t = Clock::now();

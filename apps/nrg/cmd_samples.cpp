@@ -81,11 +81,14 @@ void registerSamples(CLI::App& app, const GlobalOptions& global, Command* select
       ->check(CLI::PositiveNumber);
   sub->add_flag("--minima", s->options.minima, "Also take local minima of the HKS");
   sub->add_option("--eigenpairs", s->options.eigenpairs, "Eigenpairs of the HKS expansion")->check(CLI::PositiveNumber);
-  sub->add_option("--hks", s->options.method, "HKS method: eigen (truncated expansion, fast) or probing (exact to 1%)")
+  sub->add_option("--hks", s->options.method,
+                  "HKS method: eigen (truncated expansion, fast), lanczos (Gauss rule per vertex, the full expansion "
+                  "to ~1e-4) or probing (Chebyshev, to 1%; slower than lanczos)")
       ->transform(CLI::CheckedTransformer(
-          std::map<std::string, HksMethod>{{"eigen", HksMethod::Eigen}, {"probing", HksMethod::Probing}},
+          std::map<std::string, HksMethod>{
+              {"eigen", HksMethod::Eigen}, {"lanczos", HksMethod::Lanczos}, {"probing", HksMethod::Probing}},
           CLI::ignore_case))
-      ->option_text("eigen|probing");
+      ->option_text("eigen|lanczos|probing");
   sub->callback([s, &global, selected] { *selected = [s, &global] { return runSamples(*s, global); }; });
 }
 

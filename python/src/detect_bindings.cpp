@@ -96,9 +96,11 @@ void bindDetection(py::module_& m) {
   OptionsClass<HksSampleOptions> hksSamples(m, "HksSampleOptions",
                                             "Options of samples(): HKS extrema as sample points.");
   hksSamples
-      .choice("method", &HksSampleOptions::method, {{"eigen", HksMethod::Eigen}, {"probing", HksMethod::Probing}},
+      .choice("method", &HksSampleOptions::method,
+              {{"eigen", HksMethod::Eigen}, {"lanczos", HksMethod::Lanczos}, {"probing", HksMethod::Probing}},
               "How the HKS is computed: truncated eigen-expansion (fast; inaccurate at small t when tail_weight is "
-              "not small) or heat-kernel probing (within 1% of the full expansion at any t, slower).")
+              "not small), the Lanczos Gauss rule per vertex (the full expansion to about 1e-4 at any t; seconds on "
+              "10k vertices, minutes on 50k) or Chebyshev probing (within 1%, slower than lanczos).")
       .field("spacing", &HksSampleOptions::spacing,
              "Expected sample spacing d_s (absolute, mesh units). 0 starts from 10 x the mean edge length and "
              "re-estimates d_s from the samples `refinements` times.")

@@ -125,15 +125,16 @@ py::object hks(const HksClasses& classes, const py::object& V, const py::object&
   const bool scalar = py::array::ensure(t) && py::array::ensure(t).ndim() == 0;
   const std::vector<double> times = toTimes(t);
   if (times.empty()) throw InvalidInputError("t is empty: give one diffusion time or a list of them");
-  if (method != "eigen" && method != "probing") {
-    throw InvalidInputError("method must be 'eigen' or 'probing'; got '" + method + "'");
+  if (method != "eigen" && method != "lanczos" && method != "probing") {
+    throw InvalidInputError("method must be 'eigen', 'lanczos' or 'probing'; got '" + method + "'");
   }
   if (normalization != "none" && normalization != "area") {
     throw InvalidInputError("normalization must be 'none' or 'area'; got '" + normalization + "'");
   }
   if (eigenpairs < 1) throw InvalidInputError("eigenpairs must be at least 1");
   EigenpairOptions eo = optionsFrom(classes.eigen, eigen, "eigen");
-  const HeatKernelDiagonalOptions po = optionsFrom(classes.probing, probing, "probing");
+  HeatKernelDiagonalOptions po = optionsFrom(classes.probing, probing, "probing");
+  po.method = method == "lanczos" ? HeatKernelDiagonalMethod::Lanczos : HeatKernelDiagonalMethod::ChebyshevProbing;
   Eigen::MatrixXd values;
   double tail = 0;
   LoadedMesh m;
@@ -156,7 +157,7 @@ py::object hks(const HksClasses& classes, const py::object& V, const py::object&
     const std::string msg =
         "the HKS from " + std::to_string(eo.count) +
         " eigenpairs is truncated at this t (tail weight exp(-lambda_k t) = " + std::to_string(tail) +
-        "); use method='probing' or more eigenpairs";
+        "); use method='lanczos' or more eigenpairs";
     if (PyErr_WarnEx(PyExc_RuntimeWarning, msg.c_str(), 1) != 0) throw py::error_already_set();
   }
   // Rows of the mesh's vertices, spread to the input's ids (NaN at isolated vertices).
@@ -442,8 +443,14 @@ PYBIND11_MODULE(nrg, m) {
       .finish();
   OptionsClass<HeatKernelDiagonalOptions> probing(
       m, "HeatKernelDiagonalOptions",
-      "Options of the heat kernel diagonal by Chebyshev probing (hks(method='probing')), and of the Laplacian.");
+      "Options of the heat kernel diagonal without truncation (hks(method='lanczos' or 'probing')), and of the "
+      "Laplacian.");
   probing
+      .field("quadrature_tolerance", &HeatKernelDiagonalOptions::quadratureTolerance,
+             "lanczos: a vertex stops when one more step changes its Gauss rule by less than this, relative (the "
+             "remaining error is larger: about 1e-4 at 1e-6).")
+      .field("max_lanczos_steps", &HeatKernelDiagonalOptions::maxLanczosSteps,
+             "lanczos: a safety bound on the steps per vertex.")
       .field("separation", &HeatKernelDiagonalOptions::separation,
              "Vertices probed together are at least this far apart (Euclidean), relative to the diffusion length "
              "sqrt(4t) or to the mean edge length when that is longer; cross-talk is about exp(-separation^2).")
@@ -453,7 +460,7 @@ PYBIND11_MODULE(nrg, m) {
       .field("block_columns", &HeatKernelDiagonalOptions::blockColumns,
              "Probing vectors per block (memory: #V x 3 x block_columns doubles).")
       .field("threads", &HeatKernelDiagonalOptions::threads,
-             "Blocks run in parallel on this many threads; 0 = all cores.")
+             "Vertices (lanczos) or blocks (probing) run in parallel on this many threads; 0 = all cores.")
       .property<double>(
           "max_cotangent", [](const HeatKernelDiagonalOptions& o) { return o.laplacian.maxCotangent; },
           [](HeatKernelDiagonalOptions& o, double v) { o.laplacian.maxCotangent = v; },
@@ -474,13 +481,14 @@ PYBIND11_MODULE(nrg, m) {
        "t: one diffusion time (mesh units^2; the diffusion length is sqrt(4 t)) or a list of them.\n"
        "Returns float64 (#V,) for one time, (#V, len(t)) for a list (NaN at isolated vertices).\n"
        "method: 'eigen' (truncated expansion over `eigenpairs` Laplace-Beltrami eigenpairs; a\n"
-       "RuntimeWarning says when exp(-lambda_k t) > 0.01, i.e. the truncation shows) or 'probing'\n"
-       "(the heat kernel diagonal by Chebyshev probing, within 1% of the full expansion at any t).\n"
+       "RuntimeWarning says when exp(-lambda_k t) > 0.01, i.e. the truncation shows), 'lanczos'\n"
+       "(the heat kernel diagonal by a Lanczos Gauss rule per vertex: the full expansion to about\n"
+       "1e-4 at any t) or 'probing' (Chebyshev probing, within 1%; slower than 'lanczos').\n"
        "normalization: 'none' (1 / mesh units^2) or 'area' (times the surface area: scale-invariant).\n\n"
        "eigen: an EigenpairOptions or a dict of its fields:\n\n" +
        eigen.doc() +
-       "\nprobing: a HeatKernelDiagonalOptions or a dict of its fields (its max_cotangent applies to "
-       "both methods):\n\n" +
+       "\nprobing: a HeatKernelDiagonalOptions or a dict of its fields, for 'lanczos' and 'probing' (its "
+       "max_cotangent applies to every method):\n\n" +
        probing.doc())
           .c_str());
 

@@ -12,8 +12,10 @@ def test_hks_shapes_and_agreement_of_the_methods():
     t = [0.1, 0.3]
     eig = nrg.hks(V, F, t, eigenpairs=300)
     probe = nrg.hks(V, F, t, method="probing")
-    assert eig.shape == probe.shape == (V.shape[0], 2)
+    lanczos = nrg.hks(V, F, t, method="lanczos", probing={"quadrature_tolerance": 1e-9})
+    assert eig.shape == probe.shape == lanczos.shape == (V.shape[0], 2)
     np.testing.assert_allclose(eig, probe, rtol=0.01)
+    np.testing.assert_allclose(eig, lanczos, rtol=1e-5)
     one = nrg.hks(V, F, 0.3, eigenpairs=300)
     assert one.shape == (V.shape[0],)
     np.testing.assert_allclose(one, eig[:, 1], rtol=1e-12)
@@ -25,6 +27,20 @@ def test_hks_shapes_and_agreement_of_the_methods():
 def test_truncated_hks_warns():
     with pytest.warns(RuntimeWarning, match="truncated"):
         nrg.hks(V, F, 1e-5, eigenpairs=20)
+
+
+def test_lanczos_hks_at_small_time_and_its_bad_options():
+    small = nrg.hks(V, F, 1e-3, method="lanczos")
+    assert np.all(np.isfinite(small)) and np.all(small > 0)
+    # The truncated expansion misses a positive tail: the full one is larger everywhere, here by far.
+    with pytest.warns(RuntimeWarning, match="truncated"):
+        truncated = nrg.hks(V, F, 1e-3, eigenpairs=100)
+    assert np.all(small > truncated)
+    assert np.median(small / truncated) > 1.5
+    with pytest.raises(ValueError, match="quadratureTolerance"):
+        nrg.hks(V, F, 0.1, method="lanczos", probing={"quadrature_tolerance": 0})
+    with pytest.raises(ValueError, match="method"):
+        nrg.hks(V, F, 0.1, method="lanczoz")
 
 
 def test_samples_find_the_bumps_and_match_the_cli(tmp_path, cli):

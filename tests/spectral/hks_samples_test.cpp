@@ -59,6 +59,11 @@ TEST(HksSamples, ProbingHksFindsTheSameBumps) {
   EXPECT_EQ(std::set<int>(probe.samples.begin(), probe.samples.end()),
             std::set<int>(eigen.samples.begin(), eigen.samples.end()));
   EXPECT_EQ(probe.tailWeight, 0);
+  o.method = HksMethod::Lanczos;
+  const HksSampleResult lanczos = computeHksSamples(s.mesh, o);
+  EXPECT_EQ(std::set<int>(lanczos.samples.begin(), lanczos.samples.end()),
+            std::set<int>(eigen.samples.begin(), eigen.samples.end()));
+  EXPECT_LT(((lanczos.hks - probe.hks).cwiseAbs().array() / probe.hks.array()).maxCoeff(), 0.01);
 }
 
 TEST(HksSamples, SpacingOfAKnownLattice) {

@@ -4,6 +4,7 @@
 #include "nrg/mesh/procedural_shapes.h"
 #include "nrg/spectral/heat_kernel_diagonal.h"
 #include "nrg/spectral/heat_kernel_signature.h"
+#include "nrg/spectral/hks_samples.h"
 
 #include <gtest/gtest.h>
 #include <Eigen/Eigenvalues>
@@ -118,20 +119,106 @@ TEST(Hks, TruncationErrorAgainstADenseReference) {
 namespace nrg {
 namespace {
 
+// The largest relative difference between two HKS columns.
+double maxRelative(const Eigen::VectorXd& x, const Eigen::VectorXd& ref) {
+  return ((x - ref).cwiseAbs().array() / ref.array()).maxCoeff();
+}
+
 TEST(HeatKernelDiagonal, MatchesTheDenseReferenceAtSmallAndLargeTimes) {
   const Mesh m = noisyTorus();
   const LaplaceEigensolver solver(m);
   const Eigenbasis full = denseEigenbasis(solver);
   const std::vector<double> times = {0.0005, 0.002, 0.02, 0.1};
   const Eigen::MatrixXd ref = computeHks(full, times);
-  const HeatKernelDiagonal probe = computeHeatKernelDiagonal(m, times);
+  const HeatKernelDiagonal lanczos = computeHeatKernelDiagonal(m, times);
+  EXPECT_TRUE(lanczos.converged);
+  EXPECT_EQ(lanczos.unconverged, 0);
+  EXPECT_GT(lanczos.meanSteps, 2);
+  HeatKernelDiagonalOptions po;
+  po.method = HeatKernelDiagonalMethod::ChebyshevProbing;
+  const HeatKernelDiagonal probe = computeHeatKernelDiagonal(m, times, po);
   for (std::size_t j = 0; j < times.size(); ++j) {
     const auto col = static_cast<Eigen::Index>(j);
-    const double err = ((probe.values.col(col) - ref.col(col)).cwiseAbs().array() / ref.col(col).array()).maxCoeff();
-    EXPECT_LT(err, 0.01) << "t = " << times[j] << " (degree " << probe.info[j].degree << ", " << probe.info[j].probes
-                         << " probes)";
-    RecordProperty("probe_error_t" + std::to_string(times[j]), std::to_string(err));
+    const double errL = maxRelative(lanczos.values.col(col), ref.col(col));
+    const double errP = maxRelative(probe.values.col(col), ref.col(col));
+    EXPECT_LT(errL, 1e-3) << "t = " << times[j] << " (Lanczos, at most " << lanczos.maxSteps << " steps)";
+    EXPECT_LT(errP, 0.01) << "t = " << times[j] << " (degree " << probe.info[j].degree << ", " << probe.info[j].probes
+                          << " probes)";
+    RecordProperty("lanczos_error_t" + std::to_string(times[j]), std::to_string(errL));
+    RecordProperty("probe_error_t" + std::to_string(times[j]), std::to_string(errP));
   }
+  // A tighter tolerance tightens the answer.
+  HeatKernelDiagonalOptions tight;
+  tight.quadratureTolerance = 1e-10;
+  const HeatKernelDiagonal exact = computeHeatKernelDiagonal(m, times, tight);
+  for (std::size_t j = 0; j < times.size(); ++j) {
+    const auto col = static_cast<Eigen::Index>(j);
+    EXPECT_LT(maxRelative(exact.values.col(col), ref.col(col)), 1e-7) << "t = " << times[j];
+  }
+}
+
+// Obtuse and needle triangles and a boundary: a jittered grid, some of its vertices pushed almost
+// onto a neighbour. Their huge local eigenvalues do not upset the Gauss rule.
+TEST(HeatKernelDiagonal, LanczosOnObtuseTrianglesWithBoundary) {
+  const Mesh g = makeGrid(24, 24, 1.0, 1.0);
+  Positions V = g.V();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  for (int j = 1; j < 24; ++j) {
+    for (int i = 1; i < 24; ++i) {
+      const int v = j * 25 + i;
+      V(v, 0) += u(rng) / 24;
+      V(v, 1) += u(rng) / 24;
+      if ((i + 3 * j) % 17 == 0) V.row(v) = 0.97 * V.row(v + 1) + 0.03 * V.row(v);  // a needle
+      V(v, 2) = 0.05 * std::sin(9 * V(v, 0)) * std::cos(7 * V(v, 1));
+    }
+  }
+  const Mesh m(V, g.F());
+  const Eigenbasis full = denseEigenbasis(LaplaceEigensolver(m));
+  const std::vector<double> times = {1e-5, 1e-4, 1e-3};
+  const Eigen::MatrixXd ref = computeHks(full, times);
+  const HeatKernelDiagonal lanczos = computeHeatKernelDiagonal(m, times);
+  EXPECT_TRUE(lanczos.converged);
+  for (std::size_t j = 0; j < times.size(); ++j) {
+    const auto col = static_cast<Eigen::Index>(j);
+    EXPECT_LT(maxRelative(lanczos.values.col(col), ref.col(col)), 1e-3) << "t = " << times[j];
+  }
+}
+
+// The HKS that the samples use, at the sampling time, against every eigenpair.
+TEST(HeatKernelDiagonal, LanczosSamplesUseTheFullExpansionAtTheSamplingTime) {
+  const Mesh m = noisyTorus();
+  HksSampleOptions o;
+  o.method = HksMethod::Lanczos;
+  const HksSampleResult r = computeHksSamples(m, o);
+  ASSERT_GT(r.hksTime, 0);
+  ASSERT_FALSE(r.samples.empty());
+  const Eigen::MatrixXd ref = computeHks(denseEigenbasis(LaplaceEigensolver(m)), {r.hksTime});
+  const double err = maxRelative(r.hks, ref.col(0));
+  EXPECT_LT(err, 0.01);
+  RecordProperty("sampling_time_error", std::to_string(err));
+}
+
+TEST(HeatKernelDiagonal, BadOptions) {
+  const Mesh m = noisyTorus();
+  HeatKernelDiagonalOptions o;
+  EXPECT_THROW((void)computeHeatKernelDiagonal(m, {0.0}), InvalidInputError);
+  EXPECT_THROW((void)computeHeatKernelDiagonal(m, {std::nan("")}), InvalidInputError);
+  o.quadratureTolerance = 0;
+  EXPECT_THROW((void)computeHeatKernelDiagonal(m, {0.01}, o), InvalidInputError);
+  o = {};
+  o.maxLanczosSteps = 0;
+  EXPECT_THROW((void)computeHeatKernelDiagonal(m, {0.01}, o), InvalidInputError);
+  o = {};
+  o.threads = -1;
+  EXPECT_THROW((void)computeHeatKernelDiagonal(m, {0.01}, o), InvalidInputError);
+  // A step bound too small to converge is reported, not hidden.
+  o = {};
+  o.maxLanczosSteps = 2;
+  const HeatKernelDiagonal capped = computeHeatKernelDiagonal(m, {0.002}, o);
+  EXPECT_FALSE(capped.converged);
+  EXPECT_GT(capped.unconverged, 0);
+  EXPECT_EQ(capped.maxSteps, 2);
 }
 
 }  // namespace

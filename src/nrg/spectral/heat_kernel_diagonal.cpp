@@ -1,15 +1,23 @@
-// Heat kernel diagonal by probing: Chebyshev approximation of the matrix exponential (Tal-Ezer &
-// Kosloff 1984) applied to probing vectors built from a distance colouring (in the spirit of
-// Tang & Saad 2012, "A probing method for computing the diagonal of a matrix inverse"), here for
-// exp(−t M⁻¹L), whose entries decay like exp(−d²/4t).
+// Heat kernel diagonal without truncation, two ways:
+// - Gauss quadrature by Lanczos per vertex (Golub & Meurant 1994, "Matrices, moments and
+//   quadrature"; Golub & Strakoš 1994 for its stability in floating point): the diagonal entry
+//   e_xᵀ f(S) e_x is a Riemann–Stieltjes integral of f against the spectral measure of e_x, and the
+//   j-step Lanczos tridiagonal holds its j-point Gauss rule.
+// - Chebyshev approximation of the matrix exponential (Tal-Ezer & Kosloff 1984) applied to probing
+//   vectors built from a distance colouring (in the spirit of Tang & Saad 2012, "A probing method
+//   for computing the diagonal of a matrix inverse"), here for exp(−t M⁻¹L), whose entries decay
+//   like exp(−d²/4t).
 #include "nrg/spectral/heat_kernel_diagonal.h"
 
 #include "nrg/core/errors.h"
 #include "nrg/mesh/geometry.h"
 #include "nrg/mesh/point_kd_tree.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <Eigen/Eigenvalues>
 #include <Eigen/SparseCore>
 
 #include <algorithm>
@@ -76,16 +84,205 @@ std::vector<double> chebyshevCoefficients(double beta, double tolerance, int max
   }
 }
 
+/// Runs f on this many threads (0 = the current arena).
+template <class F>
+void inArena(int threads, F&& f) {
+  if (threads > 0) {
+    tbb::task_arena arena(threads);
+    arena.execute(f);
+  } else {
+    f();
+  }
+}
+
+/// S = M^(−1/2) L M^(−1/2) by rows (symmetric; the diagonal entry first is not assumed).
+struct SymmetricOperator {
+  std::vector<int> start, column;
+  std::vector<double> value;
+};
+
+SymmetricOperator symmetricHeatOperator(const Mesh& mesh, const Eigen::VectorXd& mass, const LaplacianOptions& lo) {
+  Eigen::SparseMatrix<double, Eigen::RowMajor> L = cotanLaplacian(mesh, lo);
+  L.makeCompressed();
+  SymmetricOperator S;
+  const auto n = static_cast<std::size_t>(L.rows());
+  S.start.assign(n + 1, 0);
+  S.column.reserve(static_cast<std::size_t>(L.nonZeros()));
+  S.value.reserve(static_cast<std::size_t>(L.nonZeros()));
+  Eigen::VectorXd inv = mass.cwiseSqrt().cwiseInverse();
+  for (Eigen::Index i = 0; i < L.outerSize(); ++i) {
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(L, i); it; ++it) {
+      if (it.value() == 0) continue;
+      S.column.push_back(static_cast<int>(it.col()));
+      S.value.push_back(it.value() * inv[i] * inv[it.col()]);
+    }
+    S.start[static_cast<std::size_t>(i) + 1] = static_cast<int>(S.column.size());
+  }
+  return S;
+}
+
+/// Per-thread Lanczos vectors over the whole mesh, zero outside the current ball.
+struct LanczosWork {
+  std::vector<double> prev, cur, next;
+  std::vector<int> ball, stamp;
+  std::size_t ring = 0;  // ball[ring..] is the last ring added
+  std::vector<double> alpha, beta, rule;
+  explicit LanczosWork(std::size_t n) : prev(n, 0), cur(n, 0), next(n, 0), stamp(n, -1) {}
+};
+
+/// e_xᵀ exp(−t S) e_x for every time by the Gauss rule of Lanczos from e_x. Returns the steps.
+int lanczosRule(const SymmetricOperator& S, int x, const std::vector<double>& times, double tolerance, int maxSteps,
+                LanczosWork& w, double* out, bool& converged) {
+  w.ball.assign(1, x);
+  w.ring = 0;
+  w.stamp[static_cast<std::size_t>(x)] = x;
+  w.cur[static_cast<std::size_t>(x)] = 1;
+  w.alpha.clear();
+  w.beta.clear();
+  w.rule.assign(times.size(), 0.0);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> tri;
+  converged = false;
+  int steps = 0;
+  double betaPrev = 0;
+  for (steps = 1; steps <= maxSteps; ++steps) {
+    // Spread the ball by one ring (the neighbours of the last ring), then next = S cur by rows:
+    // cur is zero outside the ball before the spread.
+    const std::size_t inner = w.ball.size();
+    for (std::size_t k = w.ring; k < inner; ++k) {
+      const auto i = static_cast<std::size_t>(w.ball[k]);
+      for (int e = S.start[i]; e < S.start[i + 1]; ++e) {
+        const int j = S.column[static_cast<std::size_t>(e)];
+        if (w.stamp[static_cast<std::size_t>(j)] != x) {
+          w.stamp[static_cast<std::size_t>(j)] = x;
+          w.ball.push_back(j);
+        }
+      }
+    }
+    w.ring = inner;
+    const double* cur = w.cur.data();
+    double a = 0;
+    for (const int v : w.ball) {
+      const auto i = static_cast<std::size_t>(v);
+      double y = 0;
+      for (int e = S.start[i]; e < S.start[i + 1]; ++e)
+        y += S.value[static_cast<std::size_t>(e)] * cur[S.column[static_cast<std::size_t>(e)]];
+      w.next[i] = y;
+      a += y * cur[i];
+    }
+    double b2 = 0;
+    for (const int v : w.ball) {
+      const auto i = static_cast<std::size_t>(v);
+      w.next[i] -= a * w.cur[i] + betaPrev * w.prev[i];
+      b2 += w.next[i] * w.next[i];
+    }
+    w.alpha.push_back(a);
+    // The Gauss rule of T_steps: Σ_k exp(−t θ_k) u_k(1)².
+    const auto m = static_cast<Eigen::Index>(w.alpha.size());
+    const Eigen::Map<const Eigen::VectorXd> diag(w.alpha.data(), m);
+    const Eigen::Map<const Eigen::VectorXd> sub(w.beta.data(), m - 1);
+    tri.computeFromTridiagonal(diag, sub, Eigen::ComputeEigenvectors);
+    bool settled = steps > 1;
+    for (std::size_t ti = 0; ti < times.size(); ++ti) {
+      double r = 0;
+      for (Eigen::Index k = 0; k < m; ++k) {
+        const double u = tri.eigenvectors()(0, k);
+        r += std::exp(-times[ti] * tri.eigenvalues()[k]) * u * u;
+      }
+      // The exact value is positive; a rule of 0 has its nodes only where exp(−tθ) underflows.
+      settled = settled && r > 0 && std::abs(r - w.rule[ti]) <= tolerance * r;
+      w.rule[ti] = r;
+    }
+    const double b = std::sqrt(b2);
+    // An invariant subspace (the ball is the whole component, or b vanishes): the rule is exact.
+    const bool invariant = b <= 1e-14 * (std::abs(a) + betaPrev + 1e-300);
+    if (settled || invariant) {
+      converged = true;
+      break;
+    }
+    if (steps == maxSteps) break;
+    w.beta.push_back(b);
+    for (const int v : w.ball) {
+      const auto i = static_cast<std::size_t>(v);
+      w.prev[i] = w.cur[i];
+      w.cur[i] = w.next[i] / b;
+      w.next[i] = 0;
+    }
+    betaPrev = b;
+  }
+  for (const int v : w.ball) {
+    const auto i = static_cast<std::size_t>(v);
+    w.prev[i] = w.cur[i] = w.next[i] = 0;
+    w.stamp[i] = -1;
+  }
+  for (std::size_t ti = 0; ti < times.size(); ++ti) out[ti] = w.rule[ti];
+  return std::min(steps, maxSteps);
+}
+
+void lanczosDiagonal(const Mesh& mesh, const std::vector<double>& times, const Eigen::VectorXd& mass,
+                     const HeatKernelDiagonalOptions& o, HeatKernelDiagonal& out) {
+  const SymmetricOperator S = symmetricHeatOperator(mesh, mass, o.laplacian);
+  const auto n = static_cast<std::size_t>(mesh.numVertices());
+  const auto nt = times.size();
+  std::vector<double> rule(n * nt);
+  std::vector<int> steps(n, 0);
+  std::vector<char> ok(n, 0);
+  tbb::enumerable_thread_specific<LanczosWork> work([n] { return LanczosWork(n); });
+  inArena(o.threads, [&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& r) {
+      LanczosWork& w = work.local();
+      for (std::size_t v = r.begin(); v < r.end(); ++v) {
+        bool c = false;
+        steps[v] = lanczosRule(S, static_cast<int>(v), times, o.quadratureTolerance, o.maxLanczosSteps, w,
+                               rule.data() + v * nt, c);
+        ok[v] = c ? 1 : 0;
+      }
+    });
+  });
+  long long total = 0;
+  for (std::size_t v = 0; v < n; ++v) {
+    total += steps[v];
+    out.maxSteps = std::max(out.maxSteps, steps[v]);
+    if (!ok[v]) ++out.unconverged;
+    for (std::size_t ti = 0; ti < nt; ++ti) {
+      // k_t(x, x) = e_xᵀ exp(−tS) e_x / M_x.
+      out.values(static_cast<Eigen::Index>(v), static_cast<Eigen::Index>(ti)) =
+          rule[v * nt + ti] / mass[static_cast<Eigen::Index>(v)];
+    }
+  }
+  out.meanSteps = n > 0 ? static_cast<double>(total) / static_cast<double>(n) : 0;
+  out.converged = out.unconverged == 0;
+  for (const double t : times) out.info.push_back({t, 0, 0});
+}
+
 }  // namespace
 
 HeatKernelDiagonal computeHeatKernelDiagonal(const Mesh& mesh, const std::vector<double>& times,
                                              const HeatKernelDiagonalOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (!(o.separation > 0) || o.blockColumns < 1 || o.maxDegree < 8) {
-    throw InvalidInputError("heat kernel diagonal: need separation > 0, blockColumns ≥ 1, maxDegree ≥ 8");
+  if (!(o.separation > 0) || o.blockColumns < 1 || o.maxDegree < 8 || !(o.quadratureTolerance > 0) ||
+      o.maxLanczosSteps < 1 || o.threads < 0) {
+    throw InvalidInputError(
+        "heat kernel diagonal: need separation > 0, blockColumns ≥ 1, maxDegree ≥ 8, quadratureTolerance > 0, "
+        "maxLanczosSteps ≥ 1, threads ≥ 0");
+  }
+  for (const double t : times) {
+    if (!(t > 0) || !std::isfinite(t))
+      throw InvalidInputError("heat kernel times must be positive, got " + std::to_string(t));
   }
   const Eigen::Index n = mesh.numVertices();
   const Eigen::VectorXd mass = vertexAreas(mesh);
+  for (Eigen::Index v = 0; v < n; ++v) {
+    if (!(mass[v] > 0))
+      throw InvalidInputError("vertex " + std::to_string(v) +
+                              " has zero area (only degenerate faces): its heat kernel is undefined");
+  }
+  HeatKernelDiagonal out;
+  out.values.resize(n, static_cast<Eigen::Index>(times.size()));
+  if (o.method == HeatKernelDiagonalMethod::Lanczos) {
+    lanczosDiagonal(mesh, times, mass, o, out);
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+  }
   Eigen::SparseMatrix<double, Eigen::RowMajor> A = cotanLaplacian(mesh, o.laplacian);
   A = mass.cwiseInverse().asDiagonal() * A;  // M⁻¹L: similar to a symmetric PSD matrix
   double lambdaMax = 0;
@@ -105,13 +302,9 @@ HeatKernelDiagonal computeHeatKernelDiagonal(const Mesh& mesh, const std::vector
   tree.buildIndex();
 
   const double edge = meanEdgeLength(mesh);
-  HeatKernelDiagonal out;
   out.lambdaMax = lambdaMax;
-  out.values.resize(n, static_cast<Eigen::Index>(times.size()));
   for (std::size_t ti = 0; ti < times.size(); ++ti) {
     const double t = times[ti];
-    if (!(t > 0) || !std::isfinite(t))
-      throw InvalidInputError("heat kernel times must be positive, got " + std::to_string(t));
     const std::vector<double> c = chebyshevCoefficients(0.5 * t * lambdaMax, o.tolerance, o.maxDegree);
     int colours = 0;
     // Below the edge length the discrete kernel decays per ring, not per distance: keep at least
@@ -144,13 +337,7 @@ HeatKernelDiagonal computeHeatKernelDiagonal(const Mesh& mesh, const std::vector
         for (const int v : members[static_cast<std::size_t>(first + k)]) diag[v] = U(v, k);
       }
     };
-    auto parallel = [&] { tbb::parallel_for(0, blocks, runBlock); };
-    if (o.threads > 0) {
-      tbb::task_arena arena(o.threads);
-      arena.execute(parallel);
-    } else {
-      parallel();
-    }
+    inArena(o.threads, [&] { tbb::parallel_for(0, blocks, runBlock); });
     // k_t(x, x) = exp(−t M⁻¹L)(x, x) / M_x.
     out.values.col(static_cast<Eigen::Index>(ti)) = diag.cwiseQuotient(mass);
     out.info.push_back({t, static_cast<int>(c.size()) - 1, colours});

@@ -1,5 +1,6 @@
-// The heat kernel diagonal k_t(x, x) without truncating the eigen-expansion: Chebyshev
-// polynomials of the heat operator exp(−t M⁻¹L), applied to probing vectors.
+// The heat kernel diagonal k_t(x, x) without truncating the eigen-expansion: Gauss quadrature by
+// Lanczos from each vertex, or Chebyshev polynomials of the heat operator exp(−t M⁻¹L) applied to
+// probing vectors.
 #pragma once
 
 #include "nrg/mesh/mesh.h"
@@ -11,8 +12,28 @@
 
 namespace nrg {
 
+/// How computeHeatKernelDiagonal() evaluates k_t(x, x).
+enum class HeatKernelDiagonalMethod {
+  /// Per vertex x, Lanczos on S = M^(−1/2) L M^(−1/2) started at the unit vector of x: its
+  /// tridiagonal T_j gives the Gauss rule e_xᵀ exp(−tS) e_x ≈ e_1ᵀ exp(−tT_j) e_1 (Golub & Meurant),
+  /// whose j-step Krylov space lives on the j-ring of x. Steps grow with sqrt(t λ) only where
+  /// the spectral measure of x needs them, so small t costs a few rings per vertex.
+  Lanczos,
+  /// Chebyshev approximation of exp(−t M⁻¹L) on the whole spectrum, applied to sums of vertex
+  /// deltas that are far apart (the cross-check of the Lanczos rule).
+  ChebyshevProbing,
+};
+
 /// Options of computeHeatKernelDiagonal().
 struct HeatKernelDiagonalOptions {
+  HeatKernelDiagonalMethod method = HeatKernelDiagonalMethod::Lanczos;
+  /// Lanczos: a vertex stops when one more step changes its Gauss rule by less than this,
+  /// relative, at every time. The rule increases towards the exact value, and its remaining error
+  /// is larger than the last change: at 1e-6 it was 1.1e-4 on chinese-dragon-10k at the sampling
+  /// time, at 1e-8 it was 1e-6 (see the issue notes).
+  double quadratureTolerance = 1e-6;
+  int maxLanczosSteps = 400;  ///< Lanczos: a safety bound on the steps per vertex
+  // Chebyshev probing:
   /// Vertices probed together are at least this far apart (Euclidean), relative to the
   /// diffusion length sqrt(4t), or to the mean edge length when that is longer. Cross-talk
   /// between them is about exp(−separation²) each.
@@ -21,15 +42,15 @@ struct HeatKernelDiagonalOptions {
   double tolerance = 1e-10;
   int maxDegree = 2000;   ///< a safety bound on the polynomial degree
   int blockColumns = 32;  ///< probing vectors handled per block (memory: #V × 3 × blockColumns doubles)
-  int threads = 0;        ///< blocks run in parallel on this many threads; 0 = all cores
+  int threads = 0;  ///< vertices (Lanczos) or blocks (probing) run in parallel on this many threads; 0 = all cores
   LaplacianOptions laplacian;
 };
 
 /// Diagnostics of one time.
 struct HeatKernelDiagonalInfo {
   double time = 0;
-  int degree = 0;  ///< Chebyshev degree used
-  int probes = 0;  ///< probing vectors (colours)
+  int degree = 0;  ///< Chebyshev degree used (probing)
+  int probes = 0;  ///< probing vectors (colours) (probing)
 };
 
 /// The result: #V × #times, k_t(x, x) in 1 / mesh units² (the same quantity as computeHks()
@@ -37,13 +58,18 @@ struct HeatKernelDiagonalInfo {
 struct HeatKernelDiagonal {
   Eigen::MatrixXd values;
   std::vector<HeatKernelDiagonalInfo> info;
-  double lambdaMax = 0;  ///< the spectral bound used (Gershgorin on M⁻¹L)
+  double lambdaMax = 0;  ///< the spectral bound used (Gershgorin on M⁻¹L; probing)
+  int maxSteps = 0;      ///< Lanczos: the most steps a vertex took
+  double meanSteps = 0;  ///< Lanczos: steps per vertex
+  /// Lanczos: vertices that reached maxLanczosSteps before the tolerance (0 when all converged).
+  int unconverged = 0;
+  bool converged = true;  ///< every vertex met its tolerance (Lanczos); always true for probing
   double seconds = 0;
 };
 
-/// k_t(x, x) for each time, by Chebyshev approximation of exp(−t M⁻¹L) (uniform accuracy over
-/// the whole spectrum, so small t is as accurate as large t) applied to sums of vertex deltas
-/// that are far apart. Throws InvalidInputError for non-positive times.
+/// k_t(x, x) for each time, the full eigen-expansion's value at any t (no truncation): by the
+/// Lanczos Gauss rule per vertex (default), or by Chebyshev probing. Throws InvalidInputError for
+/// non-positive times or bad options, and for a vertex of zero area (its k_t is undefined).
 [[nodiscard]] HeatKernelDiagonal computeHeatKernelDiagonal(const Mesh& mesh, const std::vector<double>& times,
                                                            const HeatKernelDiagonalOptions& options = {});
 

@@ -168,6 +168,8 @@ HksSampleResult computeHksSamples(const Mesh& mesh, const HksSampleOptions& o) {
       r.tailWeight = hksTailWeight(basis, r.hksTime);
     } else {
       HeatKernelDiagonalOptions ho;
+      ho.method = o.method == HksMethod::Lanczos ? HeatKernelDiagonalMethod::Lanczos
+                                                 : HeatKernelDiagonalMethod::ChebyshevProbing;
       ho.threads = o.threads;
       r.hks = computeHeatKernelDiagonal(mesh, {r.hksTime}, ho).values.col(0);
       r.tailWeight = 0;

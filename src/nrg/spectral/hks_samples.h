@@ -16,6 +16,10 @@ enum class HksMethod {
   /// Truncated eigen-expansion (eigenpairs below): fast; inaccurate at small t when the tail
   /// weight exp(−λ_k t) is not small (reported in HksSampleResult::tailWeight).
   Eigen,
+  /// Heat kernel diagonal by the Lanczos Gauss rule per vertex (heat_kernel_diagonal.h): the full
+  /// expansion's value to about 1e-4 at any t, at a cost per vertex that grows with the cube of
+  /// sqrt(λ t) (about 9 s on 10k vertices at the sampling time; minutes on 50k).
+  Lanczos,
   /// Heat kernel diagonal by Chebyshev probing (heat_kernel_diagonal.h): within 1% of the full
   /// expansion at any t, at a cost that grows with sqrt(λ_max t) and the number of probes.
   Probing,

@@ -145,6 +145,14 @@ TEST(Cli, SamplesFileAndJson) {
   EXPECT_EQ(ids, 72);
   EXPECT_EQ(run("samples " + mesh + " --hks-length -1").code, 2);
   EXPECT_EQ(run("samples " + dir.file("missing.off")).code, 2);
+  // The HKS without truncation finds the same 72 bumps and reports no tail; an unknown method is
+  // refused.
+  const CliRun lanczos = run("samples " + mesh + " --hks lanczos --json");
+  ASSERT_EQ(lanczos.code, 0) << lanczos.err;
+  const auto jl = nlohmann::json::parse(lanczos.out);
+  EXPECT_EQ(jl["samples"].size(), 72u);
+  EXPECT_EQ(jl["hks_tail_weight"].get<double>(), 0);
+  EXPECT_EQ(run("samples " + mesh + " --hks lanczoz").code, 2);
 }
 
 TEST(Cli, CandidatesOnTheBumpLattice) {

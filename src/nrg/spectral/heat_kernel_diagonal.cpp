@@ -121,22 +121,30 @@ SymmetricOperator symmetricHeatOperator(const Mesh& mesh, const Eigen::VectorXd&
   return S;
 }
 
-/// Per-thread Lanczos vectors over the whole mesh, zero outside the current ball.
+/// Per-thread Lanczos state in local numbering: the vertices reached so far get ids in order of
+/// their ring, the rows of the active rings are copied in local ids, and the vectors are dense
+/// over the local ids (contiguous, whatever the mesh's vertex order).
 struct LanczosWork {
+  std::vector<int> local;   // per mesh vertex: its local id, or -1
+  std::vector<int> global;  // per local id: the mesh vertex
+  std::vector<int> rowStart, column;
+  std::vector<double> value;
   std::vector<double> prev, cur, next;
-  std::vector<int> ball, stamp;
-  std::size_t ring = 0;  // ball[ring..] is the last ring added
   std::vector<double> alpha, beta, rule;
-  explicit LanczosWork(std::size_t n) : prev(n, 0), cur(n, 0), next(n, 0), stamp(n, -1) {}
+  explicit LanczosWork(std::size_t n) : local(n, -1) {}
 };
 
 /// e_xᵀ exp(−t S) e_x for every time by the Gauss rule of Lanczos from e_x. Returns the steps.
 int lanczosRule(const SymmetricOperator& S, int x, const std::vector<double>& times, double tolerance, int maxSteps,
                 LanczosWork& w, double* out, bool& converged) {
-  w.ball.assign(1, x);
-  w.ring = 0;
-  w.stamp[static_cast<std::size_t>(x)] = x;
-  w.cur[static_cast<std::size_t>(x)] = 1;
+  w.global.assign(1, x);
+  w.local[static_cast<std::size_t>(x)] = 0;
+  w.rowStart.assign(1, 0);
+  w.column.clear();
+  w.value.clear();
+  w.prev.assign(1, 0.0);
+  w.cur.assign(1, 1.0);
+  w.next.assign(1, 0.0);
   w.alpha.clear();
   w.beta.clear();
   w.rule.assign(times.size(), 0.0);
@@ -144,34 +152,45 @@ int lanczosRule(const SymmetricOperator& S, int x, const std::vector<double>& ti
   converged = false;
   int steps = 0;
   double betaPrev = 0;
-  for (steps = 1; steps <= maxSteps; ++steps) {
-    // Spread the ball by one ring (the neighbours of the last ring), then next = S cur by rows:
-    // cur is zero outside the ball before the spread.
-    const std::size_t inner = w.ball.size();
-    for (std::size_t k = w.ring; k < inner; ++k) {
-      const auto i = static_cast<std::size_t>(w.ball[k]);
+  std::size_t active = 0;  // local ids below this have their rows
+  // Activates the last ring numbered: numbers its neighbours (the next ring) and copies its rows.
+  auto activate = [&] {
+    const std::size_t reached = w.global.size();
+    for (std::size_t k = active; k < reached; ++k) {
+      const auto i = static_cast<std::size_t>(w.global[k]);
       for (int e = S.start[i]; e < S.start[i + 1]; ++e) {
-        const int j = S.column[static_cast<std::size_t>(e)];
-        if (w.stamp[static_cast<std::size_t>(j)] != x) {
-          w.stamp[static_cast<std::size_t>(j)] = x;
-          w.ball.push_back(j);
+        const auto j = static_cast<std::size_t>(S.column[static_cast<std::size_t>(e)]);
+        if (w.local[j] < 0) {
+          w.local[j] = static_cast<int>(w.global.size());
+          w.global.push_back(static_cast<int>(j));
         }
+        w.column.push_back(w.local[j]);
+        w.value.push_back(S.value[static_cast<std::size_t>(e)]);
       }
+      w.rowStart.push_back(static_cast<int>(w.column.size()));
     }
-    w.ring = inner;
+    active = reached;
+  };
+  activate();  // ring 0
+  for (steps = 1; steps <= maxSteps; ++steps) {
+    // cur lives on rings < steps: with the rows of ring `steps` active, next = S cur is exact, and
+    // the rows only reach the ring after it, where cur is zero.
+    activate();
+    const std::size_t size = w.global.size();
+    w.prev.resize(size, 0.0);
+    w.cur.resize(size, 0.0);
+    w.next.resize(size, 0.0);
     const double* cur = w.cur.data();
     double a = 0;
-    for (const int v : w.ball) {
-      const auto i = static_cast<std::size_t>(v);
+    for (std::size_t i = 0; i < active; ++i) {
       double y = 0;
-      for (int e = S.start[i]; e < S.start[i + 1]; ++e)
-        y += S.value[static_cast<std::size_t>(e)] * cur[S.column[static_cast<std::size_t>(e)]];
+      for (int e = w.rowStart[i]; e < w.rowStart[i + 1]; ++e)
+        y += w.value[static_cast<std::size_t>(e)] * cur[w.column[static_cast<std::size_t>(e)]];
       w.next[i] = y;
       a += y * cur[i];
     }
     double b2 = 0;
-    for (const int v : w.ball) {
-      const auto i = static_cast<std::size_t>(v);
+    for (std::size_t i = 0; i < active; ++i) {
       w.next[i] -= a * w.cur[i] + betaPrev * w.prev[i];
       b2 += w.next[i] * w.next[i];
     }
@@ -201,19 +220,14 @@ int lanczosRule(const SymmetricOperator& S, int x, const std::vector<double>& ti
     }
     if (steps == maxSteps) break;
     w.beta.push_back(b);
-    for (const int v : w.ball) {
-      const auto i = static_cast<std::size_t>(v);
+    for (std::size_t i = 0; i < active; ++i) {
       w.prev[i] = w.cur[i];
       w.cur[i] = w.next[i] / b;
       w.next[i] = 0;
     }
     betaPrev = b;
   }
-  for (const int v : w.ball) {
-    const auto i = static_cast<std::size_t>(v);
-    w.prev[i] = w.cur[i] = w.next[i] = 0;
-    w.stamp[i] = -1;
-  }
+  for (const int v : w.global) w.local[static_cast<std::size_t>(v)] = -1;
   for (std::size_t ti = 0; ti < times.size(); ++ti) out[ti] = w.rule[ti];
   return std::min(steps, maxSteps);
 }

@@ -10,13 +10,11 @@
 #include "nrg/spectral/heat_kernel_diagonal.h"
 
 #include "nrg/core/errors.h"
+#include "nrg/core/parallel_for.h"
 #include "nrg/mesh/geometry.h"
 #include "nrg/mesh/point_kd_tree.h"
 
-#include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/SparseCore>
 
@@ -81,17 +79,6 @@ std::vector<double> chebyshevCoefficients(double beta, double tolerance, int max
       c.resize(static_cast<std::size_t>(std::min(last + 1, maxDegree)));
       return c;
     }
-  }
-}
-
-/// Runs f on this many threads (0 = the current arena).
-template <class F>
-void inArena(int threads, F&& f) {
-  if (threads > 0) {
-    tbb::task_arena arena(threads);
-    arena.execute(f);
-  } else {
-    f();
   }
 }
 
@@ -241,16 +228,11 @@ void lanczosDiagonal(const Mesh& mesh, const std::vector<double>& times, const E
   std::vector<int> steps(n, 0);
   std::vector<char> ok(n, 0);
   tbb::enumerable_thread_specific<LanczosWork> work([n] { return LanczosWork(n); });
-  inArena(o.threads, [&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& r) {
-      LanczosWork& w = work.local();
-      for (std::size_t v = r.begin(); v < r.end(); ++v) {
-        bool c = false;
-        steps[v] = lanczosRule(S, static_cast<int>(v), times, o.quadratureTolerance, o.maxLanczosSteps, w,
-                               rule.data() + v * nt, c);
-        ok[v] = c ? 1 : 0;
-      }
-    });
+  detail::parallelFor(n, o.threads, [&](std::size_t v) {
+    bool c = false;
+    steps[v] = lanczosRule(S, static_cast<int>(v), times, o.quadratureTolerance, o.maxLanczosSteps, work.local(),
+                           rule.data() + v * nt, c);
+    ok[v] = c ? 1 : 0;
   });
   long long total = 0;
   for (std::size_t v = 0; v < n; ++v) {
@@ -351,7 +333,8 @@ HeatKernelDiagonal computeHeatKernelDiagonal(const Mesh& mesh, const std::vector
         for (const int v : members[static_cast<std::size_t>(first + k)]) diag[v] = U(v, k);
       }
     };
-    inArena(o.threads, [&] { tbb::parallel_for(0, blocks, runBlock); });
+    detail::parallelFor(static_cast<std::size_t>(blocks), o.threads,
+                        [&](std::size_t k) { runBlock(static_cast<int>(k)); });
     // k_t(x, x) = exp(−t M⁻¹L)(x, x) / M_x.
     out.values.col(static_cast<Eigen::Index>(ti)) = diag.cwiseQuotient(mass);
     out.info.push_back({t, static_cast<int>(c.size()) - 1, colours});

@@ -1,9 +1,10 @@
 // Eigenpairs plus HKS on stanford-dragon-50k: time, k, and the HKS error of k eigenpairs against
 // a denser reference (2k eigenpairs), at a time the expansion resolves and at the default
 // sampling time (where the truncation shows); and the banded solver against one band, in the
-// same process (100 and 200 pairs: the HKS samples use 200). Then, on chinese-dragon-10k at its
-// sampling time, the HKS of 200 eigenpairs and of the Lanczos Gauss rule against the rule at a
-// 100× tighter tolerance.
+// same process (100 and 200 pairs). Then the HKS the samples use (the contour integral of
+// resolvents, 6 pairs of nodes) at the sampling time against the same rule with 12 pairs (a
+// 1.6e-12 rule), with 200 eigenpairs for comparison, on stanford-dragon-50k and chinese-dragon-10k;
+// on the latter also the Lanczos Gauss rule, and the contour against it at a tight tolerance.
 #include "nrg/mesh/mesh_io.h"
 #include "nrg/spectral/heat_kernel_diagonal.h"
 #include "nrg/spectral/heat_kernel_signature.h"
@@ -54,28 +55,50 @@ int main(int argc, char** argv) {
     std::printf("k = %3d: one band %.2f s, %d bands %.2f s: %.2fx faster, max eigenvalue change %.2g (relative)\n", k,
                 one.seconds, banded.bands, banded.seconds, one.seconds / banded.seconds, change);
   }
+  // The HKS in use: the samples' contour rule at their own sampling time.
+  auto contourSection = [](const nrg::Mesh& mesh, const char* name) {
+    const nrg::HksSampleResult samples = nrg::computeHksSamples(mesh);
+    const double t = samples.hksTime;
+    nrg::HeatKernelDiagonalOptions fine;
+    fine.contourPairs = 12;
+    const nrg::HeatKernelDiagonal ref = nrg::computeHeatKernelDiagonal(mesh, {t}, fine);
+    const nrg::HeatKernelDiagonal rule = nrg::computeHeatKernelDiagonal(mesh, {t});
+    auto err = [&](const Eigen::VectorXd& h) {
+      return ((h - ref.values.col(0)).cwiseAbs().array() / ref.values.col(0).array()).maxCoeff();
+    };
+    nrg::EigenpairOptions o;
+    o.count = 200;
+    const nrg::Eigenbasis b = nrg::LaplaceEigensolver(mesh).compute(o);
+    std::printf(
+        "%s: samples (HKS by contour, 3 rounds, extrema, d_s) %.2f s; sampling t = %.4g (sqrt(4t) = %.3g)\n"
+        "  contour, 6 pairs: %.2f s (LDLT factor %lld nonzeros), max rel. error %.3g against 12 pairs (%.2f s)\n"
+        "  200 eigenpairs: %.2f s, max rel. error %.3g\n",
+        name, samples.seconds, t, std::sqrt(4 * t), rule.seconds, static_cast<long long>(rule.factorNonZeros),
+        err(rule.values.col(0)), ref.seconds, b.seconds, err(nrg::computeHks(b, {t}).col(0)));
+    return t;
+  };
+  contourSection(m, "stanford-dragon-50k");
   const std::string small = data + "/chinese-dragon-10k.off";
   if (!std::filesystem::exists(small)) {
     std::printf("%s is absent: no Lanczos HKS run\n", small.c_str());
     return 0;
   }
   const nrg::Mesh c = nrg::loadMesh(small).mesh;
-  const nrg::HksSampleResult samples = nrg::computeHksSamples(c);  // 200 eigenpairs; gives the sampling t
-  const double t = samples.hksTime;
+  const double t = contourSection(c, "chinese-dragon-10k");
   nrg::HeatKernelDiagonalOptions tight;
+  tight.method = nrg::HeatKernelDiagonalMethod::Lanczos;
   tight.quadratureTolerance = 1e-8;
   const nrg::HeatKernelDiagonal ref = nrg::computeHeatKernelDiagonal(c, {t}, tight);
-  const nrg::HeatKernelDiagonal rule = nrg::computeHeatKernelDiagonal(c, {t});
+  nrg::HeatKernelDiagonalOptions lo;
+  lo.method = nrg::HeatKernelDiagonalMethod::Lanczos;
+  const nrg::HeatKernelDiagonal rule = nrg::computeHeatKernelDiagonal(c, {t}, lo);
+  const nrg::HeatKernelDiagonal contour = nrg::computeHeatKernelDiagonal(c, {t});
   auto err = [&](const Eigen::VectorXd& h) {
     return ((h - ref.values.col(0)).cwiseAbs().array() / ref.values.col(0).array()).maxCoeff();
   };
-  nrg::EigenpairOptions o;
-  o.count = 200;
-  const nrg::Eigenbasis b = nrg::LaplaceEigensolver(c).compute(o);
-  std::printf("chinese-dragon-10k, sampling t = %.4g (sqrt(4t) = %.3g): 200 eigenpairs %.2f s, max rel. error %.3g\n",
-              t, std::sqrt(4 * t), b.seconds, err(nrg::computeHks(b, {t}).col(0)));
   std::printf(
-      "  Lanczos rule (tolerance 1e-6) %.2f s, %.1f steps per vertex (max %d), max rel. error %.3g; at 1e-8 %.2f s\n",
-      rule.seconds, rule.meanSteps, rule.maxSteps, err(rule.values.col(0)), ref.seconds);
+      "  Lanczos rule (tolerance 1e-6) %.2f s, %.1f steps per vertex (max %d), max rel. error %.3g against the rule "
+      "at 1e-8 (%.2f s); the contour's against it %.3g\n",
+      rule.seconds, rule.meanSteps, rule.maxSteps, err(rule.values.col(0)), ref.seconds, err(contour.values.col(0)));
   return 0;
 }

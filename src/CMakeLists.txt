@@ -61,6 +61,7 @@ add_library(nrg STATIC
   nrg/spectral/hks_samples.cpp
   nrg/spectral/laplace_eigenpairs.cpp
   nrg/spectral/laplacian.cpp
+  nrg/spectral/sparse_inverse_diagonal.cpp
   nrg/structure/detect_structure.cpp
   nrg/structure/structure_output.cpp
   nrg/synth/synthetic_output.cpp

@@ -58,6 +58,7 @@ nrg_add_test_suite(test_spectral
   spectral/hks_samples_test.cpp
   spectral/hks_test.cpp
   spectral/laplacian_test.cpp
+  spectral/sparse_inverse_diagonal_test.cpp
 )
 
 nrg_add_test_suite(test_cli cli/cli_test.cpp)

@@ -28,7 +28,7 @@ struct SamplesSettings {
 int runSamples(const SamplesSettings& s, const GlobalOptions& g) {
   const Console console(g);
   const LoadedMesh m = loadMesh(s.mesh);
-  console.progress("computing eigenpairs, HKS and extrema ...");
+  console.progress("computing the HKS and its extrema ...");
   const HksSampleResult r = computeHksSamples(m.mesh, s.options);
   console.endProgress();
   if (r.samples.empty()) throw InvalidInputError(s.mesh + ": no HKS extrema found; try a smaller --spacing");
@@ -82,13 +82,15 @@ void registerSamples(CLI::App& app, const GlobalOptions& global, Command* select
   sub->add_flag("--minima", s->options.minima, "Also take local minima of the HKS");
   sub->add_option("--eigenpairs", s->options.eigenpairs, "Eigenpairs of the HKS expansion")->check(CLI::PositiveNumber);
   sub->add_option("--hks", s->options.method,
-                  "HKS method: eigen (truncated expansion, fast), lanczos (Gauss rule per vertex, the full expansion "
-                  "to ~1e-4) or probing (Chebyshev, to 1%; slower than lanczos)")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, HksMethod>{
-              {"eigen", HksMethod::Eigen}, {"lanczos", HksMethod::Lanczos}, {"probing", HksMethod::Probing}},
-          CLI::ignore_case))
-      ->option_text("eigen|lanczos|probing");
+                  "HKS method: contour (default: resolvents by selected inversion, the full expansion to ~3e-4), "
+                  "eigen (truncated expansion; wrong at small t), lanczos (Gauss rule per vertex, to ~1e-4; slow on "
+                  "large meshes) or probing (Chebyshev, to 1%; slower)")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, HksMethod>{{"contour", HksMethod::Contour},
+                                                                           {"eigen", HksMethod::Eigen},
+                                                                           {"lanczos", HksMethod::Lanczos},
+                                                                           {"probing", HksMethod::Probing}},
+                                          CLI::ignore_case))
+      ->option_text("contour|eigen|lanczos|probing");
   sub->callback([s, &global, selected] { *selected = [s, &global] { return runSamples(*s, global); }; });
 }
 

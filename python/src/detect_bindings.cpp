@@ -97,10 +97,14 @@ void bindDetection(py::module_& m) {
                                             "Options of samples(): HKS extrema as sample points.");
   hksSamples
       .choice("method", &HksSampleOptions::method,
-              {{"eigen", HksMethod::Eigen}, {"lanczos", HksMethod::Lanczos}, {"probing", HksMethod::Probing}},
-              "How the HKS is computed: truncated eigen-expansion (fast; inaccurate at small t when tail_weight is "
-              "not small), the Lanczos Gauss rule per vertex (the full expansion to about 1e-4 at any t; seconds on "
-              "10k vertices, minutes on 50k) or Chebyshev probing (within 1%, slower than lanczos).")
+              {{"contour", HksMethod::Contour},
+               {"eigen", HksMethod::Eigen},
+               {"lanczos", HksMethod::Lanczos},
+               {"probing", HksMethod::Probing}},
+              "How the HKS is computed: a contour integral of resolvents by selected inversion (the full expansion "
+              "to about 3e-4 at any t; 0.3 s on 10k vertices, 1.6 s on 50k), the truncated eigen-expansion "
+              "(inaccurate at small t when tail_weight is not small), the Lanczos Gauss rule per vertex (to about "
+              "1e-4; seconds on 10k vertices, minutes on 50k) or Chebyshev probing (within 1%, slower).")
       .field("spacing", &HksSampleOptions::spacing,
              "Expected sample spacing d_s (absolute, mesh units). 0 starts from 10 x the mean edge length and "
              "re-estimates d_s from the samples `refinements` times.")
@@ -188,7 +192,14 @@ void bindDetection(py::module_& m) {
              "first of the given samples in their order.")
       .field("neighbour_factor", &DetectOptions::neighbourFactor,
              "Refinement adds the samples closer to the structure than this x its mean curve length (the paper's 2).")
-      .field("eigenpairs", &DetectOptions::eigenpairs, "Eigenpairs of the HKS descriptors of the edge score.")
+      .choice("hks_method", &DetectOptions::hksMethod,
+              {{"contour", HksMethod::Contour},
+               {"eigen", HksMethod::Eigen},
+               {"lanczos", HksMethod::Lanczos},
+               {"probing", HksMethod::Probing}},
+              "How the HKS descriptors of the edge score are computed (see HksSampleOptions.method).")
+      .field("eigenpairs", &DetectOptions::eigenpairs,
+             "Eigenpairs of the HKS descriptors of the edge score (hks_method 'eigen').")
       .field("hks_lengths", &DetectOptions::hksLengths,
              "Diffusion lengths sqrt(4t) of the HKS descriptors, relative to d_s.")
       .field("threads", &DetectOptions::threads, "Worker threads; 0 uses every core.")

@@ -125,8 +125,8 @@ py::object hks(const HksClasses& classes, const py::object& V, const py::object&
   const bool scalar = py::array::ensure(t) && py::array::ensure(t).ndim() == 0;
   const std::vector<double> times = toTimes(t);
   if (times.empty()) throw InvalidInputError("t is empty: give one diffusion time or a list of them");
-  if (method != "eigen" && method != "lanczos" && method != "probing") {
-    throw InvalidInputError("method must be 'eigen', 'lanczos' or 'probing'; got '" + method + "'");
+  if (method != "contour" && method != "eigen" && method != "lanczos" && method != "probing") {
+    throw InvalidInputError("method must be 'contour', 'eigen', 'lanczos' or 'probing'; got '" + method + "'");
   }
   if (normalization != "none" && normalization != "area") {
     throw InvalidInputError("normalization must be 'none' or 'area'; got '" + normalization + "'");
@@ -134,7 +134,9 @@ py::object hks(const HksClasses& classes, const py::object& V, const py::object&
   if (eigenpairs < 1) throw InvalidInputError("eigenpairs must be at least 1");
   EigenpairOptions eo = optionsFrom(classes.eigen, eigen, "eigen");
   HeatKernelDiagonalOptions po = optionsFrom(classes.probing, probing, "probing");
-  po.method = method == "lanczos" ? HeatKernelDiagonalMethod::Lanczos : HeatKernelDiagonalMethod::ChebyshevProbing;
+  po.method = method == "contour"   ? HeatKernelDiagonalMethod::Contour
+              : method == "lanczos" ? HeatKernelDiagonalMethod::Lanczos
+                                    : HeatKernelDiagonalMethod::ChebyshevProbing;
   Eigen::MatrixXd values;
   double tail = 0;
   LoadedMesh m;
@@ -157,7 +159,7 @@ py::object hks(const HksClasses& classes, const py::object& V, const py::object&
     const std::string msg =
         "the HKS from " + std::to_string(eo.count) +
         " eigenpairs is truncated at this t (tail weight exp(-lambda_k t) = " + std::to_string(tail) +
-        "); use method='lanczos' or more eigenpairs";
+        "); use method='contour' or more eigenpairs";
     if (PyErr_WarnEx(PyExc_RuntimeWarning, msg.c_str(), 1) != 0) throw py::error_already_set();
   }
   // Rows of the mesh's vertices, spread to the input's ids (NaN at isolated vertices).
@@ -443,9 +445,13 @@ PYBIND11_MODULE(nrg, m) {
       .finish();
   OptionsClass<HeatKernelDiagonalOptions> probing(
       m, "HeatKernelDiagonalOptions",
-      "Options of the heat kernel diagonal without truncation (hks(method='lanczos' or 'probing')), and of the "
-      "Laplacian.");
+      "Options of the heat kernel diagonal without truncation (hks(method='contour', 'lanczos' or 'probing')), and "
+      "of the Laplacian.");
   probing
+      .field(
+          "contour_pairs", &HeatKernelDiagonalOptions::contourPairs,
+          "contour: conjugate pairs of quadrature nodes, 3 to 12 (the rule's largest error per eigenmode: 4e-4 at 3, "
+          "2.2e-6 at 5, 3.5e-7 at 6, 1.6e-12 at 12); each costs one complex sparse factorization per time.")
       .field("quadrature_tolerance", &HeatKernelDiagonalOptions::quadratureTolerance,
              "lanczos: a vertex stops when one more step changes its Gauss rule by less than this, relative (the "
              "remaining error is larger: about 1e-4 at 1e-6).")
@@ -460,7 +466,8 @@ PYBIND11_MODULE(nrg, m) {
       .field("block_columns", &HeatKernelDiagonalOptions::blockColumns,
              "Probing vectors per block (memory: #V x 3 x block_columns doubles).")
       .field("threads", &HeatKernelDiagonalOptions::threads,
-             "Vertices (lanczos) or blocks (probing) run in parallel on this many threads; 0 = all cores.")
+             "Resolvents (contour), vertices (lanczos) or blocks (probing) run in parallel on this many threads; 0 = "
+             "all cores.")
       .property<double>(
           "max_cotangent", [](const HeatKernelDiagonalOptions& o) { return o.laplacian.maxCotangent; },
           [](HeatKernelDiagonalOptions& o, double v) { o.laplacian.maxCotangent = v; },
@@ -474,20 +481,21 @@ PYBIND11_MODULE(nrg, m) {
                    const py::object& probingOptions) {
         return hks(hksClasses, V, F, t, method, normalization, eigenpairs, eigenOptions, probingOptions);
       },
-      py::arg("V"), py::arg("F"), py::arg("t"), py::kw_only(), py::arg("method") = "eigen",
+      py::arg("V"), py::arg("F"), py::arg("t"), py::kw_only(), py::arg("method") = "contour",
       py::arg("normalization") = "none", py::arg("eigenpairs") = 200, py::arg("eigen") = py::none(),
       py::arg("probing") = py::none(),
       ("The heat kernel signature k_t(x, x) = sum_i exp(-lambda_i t) phi_i(x)^2 (Sun et al. 2009).\n\n"
        "t: one diffusion time (mesh units^2; the diffusion length is sqrt(4 t)) or a list of them.\n"
        "Returns float64 (#V,) for one time, (#V, len(t)) for a list (NaN at isolated vertices).\n"
-       "method: 'eigen' (truncated expansion over `eigenpairs` Laplace-Beltrami eigenpairs; a\n"
-       "RuntimeWarning says when exp(-lambda_k t) > 0.01, i.e. the truncation shows), 'lanczos'\n"
-       "(the heat kernel diagonal by a Lanczos Gauss rule per vertex: the full expansion to about\n"
-       "1e-4 at any t) or 'probing' (Chebyshev probing, within 1%; slower than 'lanczos').\n"
+       "method: 'contour' (the heat kernel diagonal as a contour integral of resolvents, by selected\n"
+       "inversion: the full expansion to about 3e-4 at any t, for 6 sparse factorizations per time),\n"
+       "'eigen' (truncated expansion over `eigenpairs` Laplace-Beltrami eigenpairs; a RuntimeWarning\n"
+       "says when exp(-lambda_k t) > 0.01, i.e. the truncation shows), 'lanczos' (a Lanczos Gauss\n"
+       "rule per vertex: the full expansion to about 1e-4) or 'probing' (Chebyshev probing, within 1%).\n"
        "normalization: 'none' (1 / mesh units^2) or 'area' (times the surface area: scale-invariant).\n\n"
        "eigen: an EigenpairOptions or a dict of its fields:\n\n" +
        eigen.doc() +
-       "\nprobing: a HeatKernelDiagonalOptions or a dict of its fields, for 'lanczos' and 'probing' (its "
+       "\nprobing: a HeatKernelDiagonalOptions or a dict of its fields, for 'contour', 'lanczos' and 'probing' (its "
        "max_cotangent applies to every method):\n\n" +
        probing.doc())
           .c_str());

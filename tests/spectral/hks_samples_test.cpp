@@ -50,9 +50,10 @@ TEST(HksSamples, EveryBumpOfALatticeAndNothingElse) {
   EXPECT_LT(r.spacing, 0.6);
 }
 
-TEST(HksSamples, ProbingHksFindsTheSameBumps) {
+TEST(HksSamples, EveryHksMethodFindsTheSameBumps) {
   const LatticeSurface s = makeBumpyTorus();
   HksSampleOptions o;
+  o.method = HksMethod::Eigen;
   const HksSampleResult eigen = computeHksSamples(s.mesh, o);
   o.method = HksMethod::Probing;
   const HksSampleResult probe = computeHksSamples(s.mesh, o);
@@ -64,6 +65,11 @@ TEST(HksSamples, ProbingHksFindsTheSameBumps) {
   EXPECT_EQ(std::set<int>(lanczos.samples.begin(), lanczos.samples.end()),
             std::set<int>(eigen.samples.begin(), eigen.samples.end()));
   EXPECT_LT(((lanczos.hks - probe.hks).cwiseAbs().array() / probe.hks.array()).maxCoeff(), 0.01);
+  o.method = HksMethod::Contour;
+  const HksSampleResult contour = computeHksSamples(s.mesh, o);
+  EXPECT_EQ(std::set<int>(contour.samples.begin(), contour.samples.end()),
+            std::set<int>(eigen.samples.begin(), eigen.samples.end()));
+  EXPECT_LT(((contour.hks - lanczos.hks).cwiseAbs().array() / lanczos.hks.array()).maxCoeff(), 1e-3);
 }
 
 TEST(HksSamples, SpacingOfAKnownLattice) {

@@ -130,10 +130,15 @@ TEST(HeatKernelDiagonal, MatchesTheDenseReferenceAtSmallAndLargeTimes) {
   const Eigenbasis full = denseEigenbasis(solver);
   const std::vector<double> times = {0.0005, 0.002, 0.02, 0.1};
   const Eigen::MatrixXd ref = computeHks(full, times);
-  const HeatKernelDiagonal lanczos = computeHeatKernelDiagonal(m, times);
+  HeatKernelDiagonalOptions lo;
+  lo.method = HeatKernelDiagonalMethod::Lanczos;
+  const HeatKernelDiagonal lanczos = computeHeatKernelDiagonal(m, times, lo);
   EXPECT_TRUE(lanczos.converged);
   EXPECT_EQ(lanczos.unconverged, 0);
   EXPECT_GT(lanczos.meanSteps, 2);
+  const HeatKernelDiagonal contour = computeHeatKernelDiagonal(m, times);  // the default
+  EXPECT_EQ(contour.resolvents, 6);
+  EXPECT_GT(contour.factorNonZeros, m.numVertices());
   HeatKernelDiagonalOptions po;
   po.method = HeatKernelDiagonalMethod::ChebyshevProbing;
   const HeatKernelDiagonal probe = computeHeatKernelDiagonal(m, times, po);
@@ -141,25 +146,33 @@ TEST(HeatKernelDiagonal, MatchesTheDenseReferenceAtSmallAndLargeTimes) {
     const auto col = static_cast<Eigen::Index>(j);
     const double errL = maxRelative(lanczos.values.col(col), ref.col(col));
     const double errP = maxRelative(probe.values.col(col), ref.col(col));
+    const double errC = maxRelative(contour.values.col(col), ref.col(col));
+    EXPECT_LT(errC, 1e-4) << "t = " << times[j] << " (contour)";
+    RecordProperty("contour_error_t" + std::to_string(times[j]), std::to_string(errC));
     EXPECT_LT(errL, 1e-3) << "t = " << times[j] << " (Lanczos, at most " << lanczos.maxSteps << " steps)";
     EXPECT_LT(errP, 0.01) << "t = " << times[j] << " (degree " << probe.info[j].degree << ", " << probe.info[j].probes
                           << " probes)";
     RecordProperty("lanczos_error_t" + std::to_string(times[j]), std::to_string(errL));
     RecordProperty("probe_error_t" + std::to_string(times[j]), std::to_string(errP));
   }
-  // A tighter tolerance tightens the answer.
-  HeatKernelDiagonalOptions tight;
+  // A tighter tolerance, or more contour nodes, tighten the answer.
+  HeatKernelDiagonalOptions tight = lo;
   tight.quadratureTolerance = 1e-10;
   const HeatKernelDiagonal exact = computeHeatKernelDiagonal(m, times, tight);
+  HeatKernelDiagonalOptions fine;
+  fine.contourPairs = 12;
+  const HeatKernelDiagonal contour12 = computeHeatKernelDiagonal(m, times, fine);
   for (std::size_t j = 0; j < times.size(); ++j) {
     const auto col = static_cast<Eigen::Index>(j);
     EXPECT_LT(maxRelative(exact.values.col(col), ref.col(col)), 1e-7) << "t = " << times[j];
+    EXPECT_LT(maxRelative(contour12.values.col(col), ref.col(col)), 1e-9) << "t = " << times[j];
   }
 }
 
 // Obtuse and needle triangles and a boundary: a jittered grid, some of its vertices pushed almost
-// onto a neighbour. Their huge local eigenvalues do not upset the Gauss rule.
-TEST(HeatKernelDiagonal, LanczosOnObtuseTrianglesWithBoundary) {
+// onto a neighbour. Their huge local eigenvalues upset neither the Gauss rule nor the
+// factorizations of the contour's resolvents (no pivoting).
+TEST(HeatKernelDiagonal, ContourAndLanczosOnObtuseTrianglesWithBoundary) {
   const Mesh g = makeGrid(24, 24, 1.0, 1.0);
   Positions V = g.V();
   std::mt19937 rng(11);
@@ -177,26 +190,46 @@ TEST(HeatKernelDiagonal, LanczosOnObtuseTrianglesWithBoundary) {
   const Eigenbasis full = denseEigenbasis(LaplaceEigensolver(m));
   const std::vector<double> times = {1e-5, 1e-4, 1e-3};
   const Eigen::MatrixXd ref = computeHks(full, times);
-  const HeatKernelDiagonal lanczos = computeHeatKernelDiagonal(m, times);
+  HeatKernelDiagonalOptions lo;
+  lo.method = HeatKernelDiagonalMethod::Lanczos;
+  const HeatKernelDiagonal lanczos = computeHeatKernelDiagonal(m, times, lo);
   EXPECT_TRUE(lanczos.converged);
+  const HeatKernelDiagonal contour = computeHeatKernelDiagonal(m, times);
   for (std::size_t j = 0; j < times.size(); ++j) {
     const auto col = static_cast<Eigen::Index>(j);
     EXPECT_LT(maxRelative(lanczos.values.col(col), ref.col(col)), 1e-3) << "t = " << times[j];
+    EXPECT_LT(maxRelative(contour.values.col(col), ref.col(col)), 1e-4) << "t = " << times[j] << " (contour)";
   }
 }
 
-// The HKS that the samples use, at the sampling time, against every eigenpair.
-TEST(HeatKernelDiagonal, LanczosSamplesUseTheFullExpansionAtTheSamplingTime) {
+// The HKS that the samples use by default (contour), and Lanczos's, at the sampling time against
+// every eigenpair; and the HKS of the mesh-level entry with area normalization.
+TEST(HeatKernelDiagonal, SamplesUseTheFullExpansionAtTheSamplingTime) {
   const Mesh m = noisyTorus();
+  const Eigenbasis full = denseEigenbasis(LaplaceEigensolver(m));
   HksSampleOptions o;
-  o.method = HksMethod::Lanczos;
-  const HksSampleResult r = computeHksSamples(m, o);
-  ASSERT_GT(r.hksTime, 0);
-  ASSERT_FALSE(r.samples.empty());
-  const Eigen::MatrixXd ref = computeHks(denseEigenbasis(LaplaceEigensolver(m)), {r.hksTime});
-  const double err = maxRelative(r.hks, ref.col(0));
-  EXPECT_LT(err, 0.01);
-  RecordProperty("sampling_time_error", std::to_string(err));
+  for (const HksMethod method : {HksMethod::Contour, HksMethod::Lanczos}) {
+    o.method = method;
+    const HksSampleResult r = computeHksSamples(m, o);
+    ASSERT_GT(r.hksTime, 0);
+    ASSERT_FALSE(r.samples.empty());
+    EXPECT_TRUE(r.eigenConverged);
+    const Eigen::MatrixXd ref = computeHks(full, {r.hksTime});
+    const double err = maxRelative(r.hks, ref.col(0));
+    EXPECT_LT(err, method == HksMethod::Contour ? 1e-4 : 0.01);
+    RecordProperty(std::string("sampling_time_error_") + (method == HksMethod::Contour ? "contour" : "lanczos"),
+                   std::to_string(err));
+  }
+  EXPECT_EQ(HksSampleOptions{}.method, HksMethod::Contour);
+  const std::vector<double> times = {0.001, 0.01};
+  const Eigen::MatrixXd area = computeMeshHks(m, times, {HksMethod::Contour, 0, HksNormalization::Area, 0});
+  const Eigen::MatrixXd refArea = computeHks(full, times, HksNormalization::Area);
+  for (Eigen::Index j = 0; j < 2; ++j) EXPECT_LT(maxRelative(area.col(j), refArea.col(j)), 1e-4);
+  // The truncated expansion through the same entry is what computeHks gives.
+  EigenpairOptions eo;
+  eo.count = 40;
+  const Eigen::MatrixXd eig = computeMeshHks(m, times, {HksMethod::Eigen, 40, HksNormalization::None, 0});
+  EXPECT_LT(maxRelative(eig.col(1), computeHks(computeEigenbasis(m, eo), times).col(1)), 1e-8);
 }
 
 TEST(HeatKernelDiagonal, BadOptions) {
@@ -212,8 +245,15 @@ TEST(HeatKernelDiagonal, BadOptions) {
   o = {};
   o.threads = -1;
   EXPECT_THROW((void)computeHeatKernelDiagonal(m, {0.01}, o), InvalidInputError);
+  for (const int pairs : {2, 13}) {
+    o = {};
+    o.contourPairs = pairs;
+    EXPECT_THROW((void)computeHeatKernelDiagonal(m, {0.01}, o), InvalidInputError) << pairs << " contour pairs";
+  }
+  EXPECT_THROW((void)computeMeshHks(m, {-1.0}), InvalidInputError);
   // A step bound too small to converge is reported, not hidden.
   o = {};
+  o.method = HeatKernelDiagonalMethod::Lanczos;
   o.maxLanczosSteps = 2;
   const HeatKernelDiagonal capped = computeHeatKernelDiagonal(m, {0.002}, o);
   EXPECT_FALSE(capped.converged);

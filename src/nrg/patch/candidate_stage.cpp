@@ -43,12 +43,10 @@ CandidateResult computeCandidates(const Mesh& mesh, const std::vector<int>& samp
   if (o.sampleDescriptors.size() > 0) {
     r.sampleDescriptors = o.sampleDescriptors;
   } else if (o.hks) {
-    EigenpairOptions eo;
-    eo.count = std::min(o.eigenpairs, mesh.numVertices() - 1);
-    const Eigenbasis basis = computeEigenbasis(mesh, eo);
     std::vector<double> times;
     for (const double len : o.hksLengths) times.push_back(diffusionTime(len * r.spacing));
-    const Eigen::MatrixXd hks = computeHks(basis, times, HksNormalization::Area);
+    const Eigen::MatrixXd hks =
+        computeMeshHks(mesh, times, {o.hksMethod, o.eigenpairs, HksNormalization::Area, o.threads});
     r.sampleDescriptors.resize(static_cast<Eigen::Index>(samples.size()), hks.cols());
     for (std::size_t i = 0; i < samples.size(); ++i)
       r.sampleDescriptors.row(static_cast<Eigen::Index>(i)) = hks.row(samples[i]);

@@ -6,6 +6,8 @@
 #include "nrg/mesh/mesh.h"
 #include "nrg/patch/candidate_patches.h"
 
+#include "nrg/spectral/heat_kernel_signature.h"
+
 #include <Eigen/Core>
 #include <vector>
 
@@ -17,12 +19,13 @@ struct CandidateOptions {
   double maxDistanceFactor = 3;  ///< d_max = this × d_s (the paper's 3)
   double maxDistance = 0;        ///< d_max (absolute); overrides the factor when > 0
   std::vector<PatchPattern> patterns = {PatchPattern::Triangle};  ///< one candidate set each
-  /// Per-sample descriptors for s_edge (#samples × k). Empty: computed as the HKS at the diffusion
-  /// lengths `hksLengths` × d_s from `eigenpairs` Laplace–Beltrami eigenpairs, unless `hks` is off.
+  /// Per-sample descriptors for s_edge (#samples × k). Empty: computed as the area-normalized HKS
+  /// at the diffusion lengths `hksLengths` × d_s by `hksMethod`, unless `hks` is off.
   Eigen::MatrixXd sampleDescriptors;
   bool hks = true;                                   ///< compute HKS descriptors (else s_edge = 1)
   std::vector<double> hksLengths = {0.5, 1.0, 2.0};  ///< diffusion lengths sqrt(4t), relative to d_s
-  int eigenpairs = 50;                               ///< eigenpairs of the HKS expansion
+  HksMethod hksMethod = HksMethod::Contour;          ///< how the descriptors' HKS is computed
+  int eigenpairs = 50;                               ///< eigenpairs of the HKS expansion (HksMethod::Eigen)
   CandidatePatchOptions patch;  ///< corner pruning, score, threads (its pattern and descriptors are set per run)
   int threads = 0;              ///< worker threads; 0 uses every core
   /// Optional (not owned): curves kept from earlier calls (see CandidateCurveCache; its d_max must

@@ -1,4 +1,9 @@
-// Heat kernel diagonal without truncation, two ways:
+// Heat kernel diagonal without truncation, three ways:
+// - the trapezoid rule of Cauchy's integral e^(−x) = (1/2πi) ∫ e^z / (z + x) dz on a parabolic
+//   contour around the negative real axis (Weideman & Trefethen 2007, "Parabolic and hyperbolic
+//   contours for computing the Bromwich integral"; Trefethen, Weideman & Schmelzer 2006, "Talbot
+//   quadratures and rational approximations"), with the diagonals of the resolvents by selected
+//   inversion (sparse_inverse_diagonal.cpp), as Lin, Lu, Ying & E (2009) do for Fermi functions;
 // - Gauss quadrature by Lanczos per vertex (Golub & Meurant 1994, "Matrices, moments and
 //   quadrature"; Golub & Strakoš 1994 for its stability in floating point): the diagonal entry
 //   e_xᵀ f(S) e_x is a Riemann–Stieltjes integral of f against the spectral measure of e_x, and the
@@ -13,14 +18,17 @@
 #include "nrg/core/parallel_for.h"
 #include "nrg/mesh/geometry.h"
 #include "nrg/mesh/point_kd_tree.h"
+#include "nrg/spectral/sparse_inverse_diagonal.h"
 
 #include <tbb/enumerable_thread_specific.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/SparseCore>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <complex>
 #include <numbers>
 #include <string>
 
@@ -250,16 +258,77 @@ void lanczosDiagonal(const Mesh& mesh, const std::vector<double>& times, const E
   for (const double t : times) out.info.push_back({t, 0, 0});
 }
 
+/// The nodes z_k and weights w_k of e^(−x) ≈ Σ_k Re(w_k / (z_k + x)) for x ≥ 0: the trapezoid rule
+/// with step h at u = (k + ½)h on the parabola z(u) = μ(1 + iu)², which passes right of the poles
+/// −x, the conjugate nodes (u < 0) folded into the real part. μ and h minimize the largest error
+/// over x ≥ 0 for each count (found by a grid search; the errors are in the option's comment).
+struct ContourRule {
+  std::vector<std::complex<double>> z, w;
+};
+
+ContourRule parabolicContour(int pairs) {
+  static constexpr std::array<std::array<double, 2>, 10> kMuH{{{1.088102, 0.743909},
+                                                               {2.168000, 0.464000},
+                                                               {2.117214, 0.437077},
+                                                               {2.122610, 0.404511},
+                                                               {2.195126, 0.365511},
+                                                               {3.186798, 0.285397},
+                                                               {3.172309, 0.274023},
+                                                               {3.207905, 0.260000},
+                                                               {3.276170, 0.243800},
+                                                               {4.181388, 0.207367}}};
+  const auto [mu, h] = kMuH[static_cast<std::size_t>(pairs - 3)];
+  ContourRule rule;
+  const std::complex<double> i(0, 1);
+  for (int k = 0; k < pairs; ++k) {
+    const double u = (k + 0.5) * h;
+    const std::complex<double> z = mu * (1.0 + i * u) * (1.0 + i * u), dz = 2.0 * i * mu * (1.0 + i * u);
+    rule.z.push_back(z);
+    rule.w.push_back(h / (std::numbers::pi * i) * std::exp(z) * dz);
+  }
+  return rule;
+}
+
+/// k_t(x, x) = Σ_i φ_i(x)² e^(−tλ_i) ≈ Σ_k Re(w_k Σ_i φ_i(x)² / (z_k + tλ_i)) = Σ_k Re(w_k [(z_k M + tL)⁻¹]_xx),
+/// for M-orthonormal eigenvectors φ_i of L φ = λ M φ.
+void contourDiagonal(const Mesh& mesh, const std::vector<double>& times, const Eigen::VectorXd& mass,
+                     const HeatKernelDiagonalOptions& o, HeatKernelDiagonal& out) {
+  const Eigen::SparseMatrix<double> L = cotanLaplacian(mesh, o.laplacian);
+  const SparseInverseDiagonal inverse(L);
+  const ContourRule rule = parabolicContour(o.contourPairs);
+  const std::size_t pairs = rule.z.size(), jobs = times.size() * pairs;
+  std::vector<Eigen::VectorXd> part(jobs);
+  detail::parallelFor(jobs, o.threads, [&](std::size_t job) {
+    const double t = times[job / pairs];
+    const std::complex<double> z = rule.z[job % pairs], w = rule.w[job % pairs];
+    Eigen::SparseMatrix<std::complex<double>> A = (t * L).cast<std::complex<double>>();
+    for (Eigen::Index c = 0; c < A.outerSize(); ++c) {
+      for (Eigen::SparseMatrix<std::complex<double>>::InnerIterator it(A, c); it; ++it) {
+        if (it.row() == c) it.valueRef() += z * mass[c];
+      }
+    }
+    part[job] = (w * inverse.inverseDiagonal(A).array()).real();
+  });
+  for (std::size_t ti = 0; ti < times.size(); ++ti) {
+    Eigen::VectorXd sum = Eigen::VectorXd::Zero(mesh.numVertices());
+    for (std::size_t k = 0; k < pairs; ++k) sum += part[ti * pairs + k];
+    out.values.col(static_cast<Eigen::Index>(ti)) = sum;
+    out.info.push_back({times[ti], 0, 0});
+  }
+  out.resolvents = static_cast<int>(pairs);
+  out.factorNonZeros = inverse.factorNonZeros();
+}
+
 }  // namespace
 
 HeatKernelDiagonal computeHeatKernelDiagonal(const Mesh& mesh, const std::vector<double>& times,
                                              const HeatKernelDiagonalOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   if (!(o.separation > 0) || o.blockColumns < 1 || o.maxDegree < 8 || !(o.quadratureTolerance > 0) ||
-      o.maxLanczosSteps < 1 || o.threads < 0) {
+      o.maxLanczosSteps < 1 || o.threads < 0 || o.contourPairs < 3 || o.contourPairs > 12) {
     throw InvalidInputError(
         "heat kernel diagonal: need separation > 0, blockColumns ≥ 1, maxDegree ≥ 8, quadratureTolerance > 0, "
-        "maxLanczosSteps ≥ 1, threads ≥ 0");
+        "maxLanczosSteps ≥ 1, threads ≥ 0, contourPairs in 3..12");
   }
   for (const double t : times) {
     if (!(t > 0) || !std::isfinite(t))
@@ -274,6 +343,11 @@ HeatKernelDiagonal computeHeatKernelDiagonal(const Mesh& mesh, const std::vector
   }
   HeatKernelDiagonal out;
   out.values.resize(n, static_cast<Eigen::Index>(times.size()));
+  if (o.method == HeatKernelDiagonalMethod::Contour) {
+    contourDiagonal(mesh, times, mass, o, out);
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+  }
   if (o.method == HeatKernelDiagonalMethod::Lanczos) {
     lanczosDiagonal(mesh, times, mass, o, out);
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -3,7 +3,10 @@
 #include "nrg/spectral/heat_kernel_signature.h"
 
 #include "nrg/core/errors.h"
+#include "nrg/spectral/heat_kernel_diagonal.h"
+#include "nrg/spectral/laplacian.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -25,6 +28,26 @@ Eigen::MatrixXd computeHks(const Eigenbasis& basis, const std::vector<double>& t
 
 double hksTailWeight(const Eigenbasis& basis, double time) {
   return basis.values.size() == 0 ? 1.0 : std::exp(-time * basis.values[basis.values.size() - 1]);
+}
+
+Eigen::MatrixXd computeMeshHks(const Mesh& mesh, const std::vector<double>& times, const HksOptions& o) {
+  if (o.method == HksMethod::Eigen) {
+    EigenpairOptions eo;
+    eo.count = std::max(1, std::min(o.eigenpairs, mesh.numVertices() - 2));
+    const Eigenbasis basis = computeEigenbasis(mesh, eo);
+    if (!basis.converged) throw SolverError("HKS: the eigensolver did not converge");
+    return computeHks(basis, times, o.normalization);
+  }
+  HeatKernelDiagonalOptions ho;
+  ho.method = o.method == HksMethod::Contour   ? HeatKernelDiagonalMethod::Contour
+              : o.method == HksMethod::Lanczos ? HeatKernelDiagonalMethod::Lanczos
+                                               : HeatKernelDiagonalMethod::ChebyshevProbing;
+  ho.threads = o.threads;
+  HeatKernelDiagonal d = computeHeatKernelDiagonal(mesh, times, ho);
+  if (!d.converged)
+    throw SolverError("HKS: " + std::to_string(d.unconverged) + " vertices did not meet the Lanczos tolerance");
+  if (o.normalization == HksNormalization::Area) d.values *= vertexAreas(mesh).sum();
+  return d.values;
 }
 
 }  // namespace nrg

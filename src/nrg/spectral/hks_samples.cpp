@@ -168,10 +168,13 @@ HksSampleResult computeHksSamples(const Mesh& mesh, const HksSampleOptions& o) {
       r.tailWeight = hksTailWeight(basis, r.hksTime);
     } else {
       HeatKernelDiagonalOptions ho;
-      ho.method = o.method == HksMethod::Lanczos ? HeatKernelDiagonalMethod::Lanczos
-                                                 : HeatKernelDiagonalMethod::ChebyshevProbing;
+      ho.method = o.method == HksMethod::Contour   ? HeatKernelDiagonalMethod::Contour
+                  : o.method == HksMethod::Lanczos ? HeatKernelDiagonalMethod::Lanczos
+                                                   : HeatKernelDiagonalMethod::ChebyshevProbing;
       ho.threads = o.threads;
-      r.hks = computeHeatKernelDiagonal(mesh, {r.hksTime}, ho).values.col(0);
+      const HeatKernelDiagonal diagonal = computeHeatKernelDiagonal(mesh, {r.hksTime}, ho);
+      r.hks = diagonal.values.col(0);
+      r.eigenConverged = r.eigenConverged && diagonal.converged;
       r.tailWeight = 0;
     }
     std::vector<int> maxima = geodesicExtrema(mesh, r.hks, o.suppressionRadius * spacing, true, o.threads);

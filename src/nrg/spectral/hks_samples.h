@@ -4,6 +4,7 @@
 #pragma once
 
 #include "nrg/mesh/mesh.h"
+#include "nrg/spectral/heat_kernel_signature.h"
 
 #include <Eigen/Core>
 
@@ -11,23 +12,9 @@
 
 namespace nrg {
 
-/// How the HKS of the samples is computed.
-enum class HksMethod {
-  /// Truncated eigen-expansion (eigenpairs below): fast; inaccurate at small t when the tail
-  /// weight exp(−λ_k t) is not small (reported in HksSampleResult::tailWeight).
-  Eigen,
-  /// Heat kernel diagonal by the Lanczos Gauss rule per vertex (heat_kernel_diagonal.h): the full
-  /// expansion's value to about 1e-4 at any t, at a cost per vertex that grows with the cube of
-  /// sqrt(λ t) (about 9 s on 10k vertices at the sampling time; minutes on 50k).
-  Lanczos,
-  /// Heat kernel diagonal by Chebyshev probing (heat_kernel_diagonal.h): within 1% of the full
-  /// expansion at any t, at a cost that grows with sqrt(λ_max t) and the number of probes.
-  Probing,
-};
-
 /// Options of computeHksSamples().
 struct HksSampleOptions {
-  HksMethod method = HksMethod::Eigen;  ///< see HksMethod
+  HksMethod method = HksMethod::Contour;  ///< see HksMethod
   /// Expected sample spacing d_s (absolute, mesh units). 0 starts from 10 × the mean edge length
   /// and re-estimates d_s from the samples `refinements` times.
   double spacing = 0;
@@ -36,7 +23,7 @@ struct HksSampleOptions {
   double hksLength = 0.5;
   double suppressionRadius = 0.5;  ///< non-maximum suppression radius r, relative to d_s
   bool minima = false;             ///< also take local minima of the HKS
-  int eigenpairs = 200;            ///< eigenpairs of the HKS expansion
+  int eigenpairs = 200;            ///< eigenpairs of the HKS expansion (HksMethod::Eigen)
   int threads = 0;                 ///< worker threads for the geodesic neighbourhoods; 0 = all
 };
 
@@ -49,6 +36,8 @@ struct HksSampleResult {
   double hksTime = 0;            ///< the t used (mesh units²)
   double tailWeight = 1;         ///< exp(−λ_k t): near 0 when k eigenpairs resolve t (see issue notes)
   Eigen::VectorXd hks;           ///< #V, the HKS used
+  /// The HKS solver met its tolerance: the eigensolver (Eigen) or every vertex's Gauss rule
+  /// (Lanczos); always true for the contour and probing.
   bool eigenConverged = false;
   double seconds = 0;
 };

@@ -148,12 +148,10 @@ StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
   // HKS descriptors of every vertex, once (edge consistency, Sec. 4.1).
   t = Clock::now();
   progress("computing HKS descriptors");
-  EigenpairOptions eo;
-  eo.count = std::max(1, std::min(o.eigenpairs, mesh.numVertices() - 2));
-  const Eigenbasis basis = computeEigenbasis(mesh, eo);
   std::vector<double> times;
   for (const double len : o.hksLengths) times.push_back(diffusionTime(len * spacing));
-  const Eigen::MatrixXd hks = computeHks(basis, times, HksNormalization::Area);
+  const Eigen::MatrixXd hks =
+      computeMeshHks(mesh, times, {o.hksMethod, o.eigenpairs, HksNormalization::Area, o.threads});
   addTime("descriptors", since(t));
 
   std::vector<PatchPattern> patterns;

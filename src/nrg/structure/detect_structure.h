@@ -40,7 +40,8 @@ struct DetectOptions {
   /// Refinement adds the samples whose geodesic distance to the structure's vertices is below
   /// this × the mean curve length of the structure (the paper's 2).
   double neighbourFactor = 2.0;
-  int eigenpairs = 50;                               ///< eigenpairs of the HKS descriptors of the edge score
+  HksMethod hksMethod = HksMethod::Contour;          ///< how the HKS descriptors of the edge score are computed
+  int eigenpairs = 50;                               ///< their eigenpairs (HksMethod::Eigen)
   std::vector<double> hksLengths = {0.5, 1.0, 2.0};  ///< their diffusion lengths, relative to d_s
   CandidatePatchOptions patch;                       ///< corner pruning and score (pattern and descriptors set per run)
   SelectionProgramOptions program;                   ///< λ_v, λ_c, uniqueness (mode and η are set per pattern)

@@ -417,4 +417,18 @@ HeatKernelDiagonal computeHeatKernelDiagonal(const Mesh& mesh, const std::vector
   return out;
 }
 
+HeatKernelDiagonalMethod heatKernelDiagonalMethod(HksMethod method) {
+  switch (method) {
+    case HksMethod::Contour:
+      return HeatKernelDiagonalMethod::Contour;
+    case HksMethod::Lanczos:
+      return HeatKernelDiagonalMethod::Lanczos;
+    case HksMethod::Probing:
+      return HeatKernelDiagonalMethod::ChebyshevProbing;
+    case HksMethod::Eigen:
+      break;
+  }
+  throw InvalidInputError("the truncated eigen-expansion HKS has no heat kernel diagonal method");
+}
+
 }  // namespace nrg

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "nrg/mesh/mesh.h"
+#include "nrg/spectral/heat_kernel_signature.h"
 #include "nrg/spectral/laplacian.h"
 
 #include <Eigen/Core>
@@ -87,5 +88,9 @@ struct HeatKernelDiagonal {
 /// zero area (its k_t is undefined).
 [[nodiscard]] HeatKernelDiagonal computeHeatKernelDiagonal(const Mesh& mesh, const std::vector<double>& times,
                                                            const HeatKernelDiagonalOptions& options = {});
+
+/// The heat kernel diagonal method behind an HKS method (Contour, Lanczos, Probing). Throws
+/// InvalidInputError for HksMethod::Eigen, which has none.
+[[nodiscard]] HeatKernelDiagonalMethod heatKernelDiagonalMethod(HksMethod method);
 
 }  // namespace nrg

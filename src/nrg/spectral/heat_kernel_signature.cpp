@@ -39,9 +39,7 @@ Eigen::MatrixXd computeMeshHks(const Mesh& mesh, const std::vector<double>& time
     return computeHks(basis, times, o.normalization);
   }
   HeatKernelDiagonalOptions ho;
-  ho.method = o.method == HksMethod::Contour   ? HeatKernelDiagonalMethod::Contour
-              : o.method == HksMethod::Lanczos ? HeatKernelDiagonalMethod::Lanczos
-                                               : HeatKernelDiagonalMethod::ChebyshevProbing;
+  ho.method = heatKernelDiagonalMethod(o.method);
   ho.threads = o.threads;
   HeatKernelDiagonal d = computeHeatKernelDiagonal(mesh, times, ho);
   if (!d.converged)

@@ -168,9 +168,7 @@ HksSampleResult computeHksSamples(const Mesh& mesh, const HksSampleOptions& o) {
       r.tailWeight = hksTailWeight(basis, r.hksTime);
     } else {
       HeatKernelDiagonalOptions ho;
-      ho.method = o.method == HksMethod::Contour   ? HeatKernelDiagonalMethod::Contour
-                  : o.method == HksMethod::Lanczos ? HeatKernelDiagonalMethod::Lanczos
-                                                   : HeatKernelDiagonalMethod::ChebyshevProbing;
+      ho.method = heatKernelDiagonalMethod(o.method);
       ho.threads = o.threads;
       const HeatKernelDiagonal diagonal = computeHeatKernelDiagonal(mesh, {r.hksTime}, ho);
       r.hks = diagonal.values.col(0);

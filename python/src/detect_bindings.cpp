@@ -244,8 +244,9 @@ void bindDetection(py::module_& m) {
       py::arg("V"), py::arg("F"), py::kw_only(), py::arg("options") = py::none(),
       ("Sample points: local maxima of the heat kernel signature by geodesic non-maximum suppression\n"
        "(Sec. 4.1), the samples `nrg samples` writes. Returns a dict: samples (vertex ids by decreasing\n"
-       "saliency), saliency, is_minimum, spacing (d_s), hks_time, tail_weight (exp(-lambda_k t): near 0\n"
-       "when the eigenpairs resolve t), hks (#V,), eigen_converged, seconds.\n\n"
+       "saliency), saliency, is_minimum, spacing (d_s), hks_time, tail_weight (method 'eigen':\n"
+       "exp(-lambda_k t), near 0 when the eigenpairs resolve t; 0 for the other methods), hks (#V,),\n"
+       "eigen_converged (the HKS solver met its tolerance), seconds.\n\n"
        "options: a HksSampleOptions; any of its fields can also be given as a keyword argument:\n\n" +
        hksSamples.doc())
           .c_str());

@@ -5,6 +5,7 @@
 #include "nrg/spectral/heat_kernel_diagonal.h"
 #include "nrg/spectral/heat_kernel_signature.h"
 #include "nrg/spectral/hks_samples.h"
+#include "nrg/spectral/laplacian.h"
 
 #include <gtest/gtest.h>
 #include <Eigen/Eigenvalues>
@@ -251,6 +252,14 @@ TEST(HeatKernelDiagonal, BadOptions) {
     EXPECT_THROW((void)computeHeatKernelDiagonal(m, {0.01}, o), InvalidInputError) << pairs << " contour pairs";
   }
   EXPECT_THROW((void)computeMeshHks(m, {-1.0}), InvalidInputError);
+  // The contour at a large time: right up to its bound (the heat has spread: k_t = 1/area), then
+  // refused rather than wrong.
+  const double lambdaMax = computeHeatKernelDiagonal(m, {0.01}).lambdaMax;
+  ASSERT_GT(lambdaMax, 0);
+  const double area = vertexAreas(m).sum();
+  const HeatKernelDiagonal spread = computeHeatKernelDiagonal(m, {0.9e12 / lambdaMax});
+  EXPECT_LT((spread.values.array() * area - 1).abs().maxCoeff(), 1e-5);
+  EXPECT_THROW((void)computeHeatKernelDiagonal(m, {1.1e12 / lambdaMax}), InvalidInputError);
   // A step bound too small to converge is reported, not hidden.
   o = {};
   o.method = HeatKernelDiagonalMethod::Lanczos;

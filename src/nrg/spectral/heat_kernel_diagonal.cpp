@@ -29,12 +29,17 @@
 #include <chrono>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <numbers>
 #include <string>
 
 namespace nrg {
 
 namespace {
+
+/// The largest t λ_max the contour method accepts (see contourDiagonal). On a bumpy torus
+/// (λ_max = 261) the error against 1/area was 7.8e-6 at 2.6e12, 1.3e-4 at 2.6e13 and 3.4e-2 at 2.6e15.
+constexpr double kMaxContourStiffness = 1e12;
 
 using detail::PositionCloud;
 using detail::PositionTree;
@@ -258,6 +263,17 @@ void lanczosDiagonal(const Mesh& mesh, const std::vector<double>& times, const E
   for (const double t : times) out.info.push_back({t, 0, 0});
 }
 
+/// The largest absolute row sum of a matrix: a bound on its spectral radius (Gershgorin).
+double gershgorinBound(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A) {
+  double bound = 0;
+  for (Eigen::Index i = 0; i < A.outerSize(); ++i) {
+    double row = 0;
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(A, i); it; ++it) row += std::abs(it.value());
+    bound = std::max(bound, row);
+  }
+  return bound;
+}
+
 /// The nodes z_k and weights w_k of e^(−x) ≈ Σ_k Re(w_k / (z_k + x)) for x ≥ 0: the trapezoid rule
 /// with step h at u = (k + ½)h on the parabola z(u) = μ(1 + iu)², which passes right of the poles
 /// −x, the conjugate nodes (u < 0) folded into the real part. μ and h minimize the largest error
@@ -294,6 +310,20 @@ ContourRule parabolicContour(int pairs) {
 void contourDiagonal(const Mesh& mesh, const std::vector<double>& times, const Eigen::VectorXd& mass,
                      const HeatKernelDiagonalOptions& o, HeatKernelDiagonal& out) {
   const Eigen::SparseMatrix<double> L = cotanLaplacian(mesh, o.laplacian);
+  // The resolvent's constant mode, 1/z, is what remains at large t, and the factorization
+  // resolves it to about ε t λ_max / |z|: refuse times where that loses the answer.
+  out.lambdaMax = gershgorinBound(mass.cwiseInverse().asDiagonal() * L);
+  for (const double t : times) {
+    if (t * out.lambdaMax > kMaxContourStiffness) {
+      char msg[320];
+      std::snprintf(msg, sizeof msg,
+                    "heat kernel time %.6g is too large for the contour method (t λ_max = %.3g > %.0e): its "
+                    "factorizations would lose the answer; at such times the heat has spread over the whole surface "
+                    "(k_t ≈ 1/area), and the eigen-expansion with a few eigenpairs applies",
+                    t, t * out.lambdaMax, kMaxContourStiffness);
+      throw InvalidInputError(msg);
+    }
+  }
   const SparseInverseDiagonal inverse(L);
   const ContourRule rule = parabolicContour(o.contourPairs);
   const std::size_t pairs = rule.z.size(), jobs = times.size() * pairs;
@@ -355,12 +385,7 @@ HeatKernelDiagonal computeHeatKernelDiagonal(const Mesh& mesh, const std::vector
   }
   Eigen::SparseMatrix<double, Eigen::RowMajor> A = cotanLaplacian(mesh, o.laplacian);
   A = mass.cwiseInverse().asDiagonal() * A;  // M⁻¹L: similar to a symmetric PSD matrix
-  double lambdaMax = 0;
-  for (Eigen::Index i = 0; i < A.outerSize(); ++i) {
-    double row = 0;
-    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(A, i); it; ++it) row += std::abs(it.value());
-    lambdaMax = std::max(lambdaMax, row);
-  }
+  const double lambdaMax = gershgorinBound(A);
   // B = (2/λmax) A − I maps the spectrum into [−1, 1].
   Eigen::SparseMatrix<double, Eigen::RowMajor> B = (2.0 / lambdaMax) * A;
   Eigen::SparseMatrix<double, Eigen::RowMajor> I(n, n);
@@ -419,14 +444,10 @@ HeatKernelDiagonal computeHeatKernelDiagonal(const Mesh& mesh, const std::vector
 
 HeatKernelDiagonalMethod heatKernelDiagonalMethod(HksMethod method) {
   switch (method) {
-    case HksMethod::Contour:
-      return HeatKernelDiagonalMethod::Contour;
-    case HksMethod::Lanczos:
-      return HeatKernelDiagonalMethod::Lanczos;
-    case HksMethod::Probing:
-      return HeatKernelDiagonalMethod::ChebyshevProbing;
-    case HksMethod::Eigen:
-      break;
+    case HksMethod::Contour: return HeatKernelDiagonalMethod::Contour;
+    case HksMethod::Lanczos: return HeatKernelDiagonalMethod::Lanczos;
+    case HksMethod::Probing: return HeatKernelDiagonalMethod::ChebyshevProbing;
+    case HksMethod::Eigen: break;
   }
   throw InvalidInputError("the truncated eigen-expansion HKS has no heat kernel diagonal method");
 }

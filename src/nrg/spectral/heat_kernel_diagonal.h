@@ -71,7 +71,7 @@ struct HeatKernelDiagonalInfo {
 struct HeatKernelDiagonal {
   Eigen::MatrixXd values;
   std::vector<HeatKernelDiagonalInfo> info;
-  double lambdaMax = 0;             ///< the spectral bound used (Gershgorin on M⁻¹L; probing)
+  double lambdaMax = 0;             ///< the spectral bound used (Gershgorin on M⁻¹L; contour and probing)
   int resolvents = 0;               ///< contour: complex factorizations per time
   Eigen::Index factorNonZeros = 0;  ///< contour: strictly lower nonzeros of each LDLᵀ factor
   int maxSteps = 0;                 ///< Lanczos: the most steps a vertex took
@@ -85,7 +85,8 @@ struct HeatKernelDiagonal {
 /// k_t(x, x) for each time, the full eigen-expansion's value at any t (no truncation): by a
 /// contour integral of resolvents (default), by the Lanczos Gauss rule per vertex, or by Chebyshev
 /// probing. Throws InvalidInputError for non-positive times or bad options, and for a vertex of
-/// zero area (its k_t is undefined).
+/// zero area (its k_t is undefined), and, for the contour, for t λ_max > 1e12, where its
+/// factorizations lose the answer (the heat has long spread over the surface: k_t ≈ 1/area).
 [[nodiscard]] HeatKernelDiagonal computeHeatKernelDiagonal(const Mesh& mesh, const std::vector<double>& times,
                                                            const HeatKernelDiagonalOptions& options = {});
 

@@ -131,7 +131,11 @@ void registerDetect(CLI::App& app, const GlobalOptions& global, Command* selecte
       ->check(CLI::PositiveNumber);
   sub->add_option("--spacing", s->options.spacing, "Sample spacing d_s (mesh units); default: estimated")
       ->check(CLI::PositiveNumber);
-  sub->add_option("--dmax", s->options.maxDistance, "Longest candidate curve d_max (mesh units); default 3 d_s")
+  sub->add_option("--dmax", s->options.maxDistance,
+                  "Longest candidate curve d_max (mesh units); default --dmax-factor x d_s")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--dmax-factor", s->options.maxDistanceFactor,
+                  "d_max as a multiple of d_s when --dmax is not given (default 3, the paper's)")
       ->check(CLI::PositiveNumber);
   sub->callback([s, &global, selected] { *selected = [s, &global] { return runDetect(*s, global); }; });
 }

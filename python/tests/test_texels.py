@@ -49,7 +49,7 @@ def test_texel_options_and_errors():
 
 def test_synthetic_pattern_gives_its_truth_and_detects():
     p = nrg.synthetic_pattern(genus=1, pattern="quad", refinement=8, seed=3)
-    assert p["pattern"] == "quad" and p["genus"] == 1 and len(p["location_points"]) == 72
+    assert p["pattern"] == "quad" and p["genus"] == 1 and len(p["location_points"]) == 64
     assert p["V"].shape == (p["vertices"], 3) and p["F"].shape == (p["faces"], 3)
     assert sorted(p["samples"]) == sorted(p["location_points"])
     s = nrg.detect(p["V"], p["F"], samples=p["samples"], pattern="quad")

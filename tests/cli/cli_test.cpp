@@ -228,6 +228,13 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   writeMesh(mesh, makeTorus(24, 12));
   writeTextFileAtomically(bad, "1\n2\n100000\n");
   EXPECT_EQ(run("detect " + mesh + " --samples " + bad).code, 2);
+  EXPECT_EQ(run("detect --dmax-factor 0").code, 2);
+  EXPECT_EQ(run("detect --dmax-factor -1").code, 2);
+  EXPECT_DOUBLE_EQ(j["parameters"]["max_distance"].get<double>(), 3 * j["parameters"]["spacing"].get<double>());
+  const std::string wider = dir.file("wider");
+  ASSERT_EQ(run("detect --dmax-factor 3.5 --out " + wider).code, 0);
+  const auto w = nlohmann::json::parse(readFileBytes(wider + "/structure.json"));
+  EXPECT_DOUBLE_EQ(w["parameters"]["max_distance"].get<double>(), 3.5 * w["parameters"]["spacing"].get<double>());
 
   // view.html: written by detect --out, self-contained, with the structure embedded.
   if (!structureViewAvailable()) GTEST_SKIP() << "this build has no viewer (NRG_BUILD_VIEWER=OFF)";
@@ -540,11 +547,18 @@ TEST(Cli, EvalSyntheticWritesTheTableAndThePlots) {
   const auto summary = nlohmann::json::parse(readFileBytes(out + "/summary.json"));
   EXPECT_EQ(summary["runs"].get<int>(), 1);
   EXPECT_TRUE(summary["mean_ratio"]["quad"]["a"][0].is_number());
+  EXPECT_EQ(summary["dmax_factor"].get<double>(), 4.0);  // the study's default
   EXPECT_EQ(readFileBytes(out + "/fig14.png").substr(1, 3), "PNG");
   EXPECT_EQ(readFileBytes(out + "/fig14.svg").rfind("<svg", 0), 0U);
   EXPECT_EQ(run("eval synthetic --tests z --deltas 0 --genus 1").code, 2);
   EXPECT_EQ(run("eval synthetic --patterns 0 --deltas 0 --genus 1").code, 2);
   EXPECT_EQ(run("eval synthetic --jobs -1 --deltas 0 --genus 1").code, 2);
+  EXPECT_EQ(run("eval synthetic --dmax-factor 0 --deltas 0 --genus 1").code, 2);
+  // A manifest carries a d_max factor other than the study's default to its jobs.
+  const CliRun m = run("eval synthetic --genus 1 --tests a --deltas 0 --pattern quad --dmax-factor 3 --manifest " +
+                       dir.file("m.jsonl"));
+  ASSERT_EQ(m.code, 0) << m.err;
+  EXPECT_NE(readFileBytes(dir.file("m.jsonl")).find(R"("dmax-factor":3.0)"), std::string::npos);
   // A folder that cannot be made is refused before any run (this would take minutes otherwise).
   const CliRun file = run("eval synthetic --genus 0 1 2 3 --out " + out + "/runs.csv");
   EXPECT_EQ(file.code, 2);

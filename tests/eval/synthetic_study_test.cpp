@@ -56,8 +56,8 @@ TEST(SyntheticStudy, RunsScoresAndPlots) {
   EXPECT_EQ(calls, 2);
   for (const SyntheticRunRecord& r : study.runs) {
     EXPECT_TRUE(r.error.empty()) << r.error;
-    EXPECT_EQ(r.score.truth, 72);
-    EXPECT_EQ(r.samples, 144);
+    EXPECT_EQ(r.score.truth, 64);
+    EXPECT_EQ(r.samples, 128);
     EXPECT_GT(r.score.detected, 0);
     EXPECT_LE(r.score.ratio, 1.0);
     EXPECT_EQ(r.score.correct + r.score.incorrect, r.score.detected);
@@ -88,6 +88,27 @@ TEST(SyntheticStudy, RunsScoresAndPlots) {
 
 namespace nrg {
 namespace {
+
+// The regression check of Fig. 14 on the torus: at δ = 0 and 0.1 s, with 100% extra elements (a),
+// 200% (b), and 200% with scales in [0.5, 1] (c), tri and quad, the detection ratio is at least
+// 0.95 in every run (measured: 1 in 11 of the 12 runs, 0.97 in one). Not yet here: test (d)'s 1%
+// normal noise (ratios near 0.2) and the sphere's and plates' lattices (#8).
+TEST(SyntheticStudy, TheTorusIsDetectedAmongDistractorsAtSmallDisplacements) {
+  SyntheticStudyOptions o;
+  o.genera = {1};
+  o.tests = "abc";
+  o.deltas = {0.0, 0.1};
+  o.patterns = 1;
+  o.refinement = 8;
+  const SyntheticStudy study = runSyntheticStudy(o);
+  ASSERT_EQ(study.runs.size(), 12U);
+  for (const SyntheticRunRecord& r : study.runs) {
+    EXPECT_TRUE(r.error.empty()) << r.error;
+    EXPECT_GE(r.score.ratio, 0.95) << (r.lattice == SyntheticLattice::Tri ? "tri" : "quad") << " test " << r.test
+                                   << " delta " << r.delta << ": " << r.score.correct << " correct, "
+                                   << r.score.incorrect << " incorrect of " << r.score.truth;
+  }
+}
 
 TEST(SyntheticStudy, RunsCsvRoundTripsAndTheManifestCoversEverySetting) {
   SyntheticStudy study;

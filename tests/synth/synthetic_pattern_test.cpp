@@ -11,8 +11,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <set>
 
 namespace nrg {
@@ -20,6 +23,37 @@ namespace {
 
 double distance(const Mesh& m, int a, int b) {
   return (m.position(a) - m.position(b)).norm();
+}
+
+// The torus's lattice is regular in the torus's conformal coordinates on a thin tube: every lattice
+// edge's chord is within 35% of the spacing, and every corner (the angle between the chords to its
+// two neighbours) within 15° of the regular angle. The former 12 × 6 lattice on a fat tube, regular
+// in the tube angle, had inner edges at 0.56 s and corners 26° off.
+TEST(SyntheticPattern, TheTorusLatticeIsNearRegular) {
+  for (const SyntheticLattice lattice : {SyntheticLattice::Tri, SyntheticLattice::Quad}) {
+    SyntheticPatternOptions o;
+    o.genus = 1;
+    o.lattice = lattice;
+    o.refinement = 6;
+    const SyntheticPattern p = makeSyntheticPattern(o);
+    const double alpha = lattice == SyntheticLattice::Tri ? 60.0 : 90.0;
+    double worstLength = 0, worstAngle = 0;
+    for (const auto& f : p.patches) {
+      const std::size_t n = f.size();
+      for (std::size_t k = 0; k < n; ++k) {
+        const Eigen::Vector3d c = p.mesh.position(f[k]);
+        const Eigen::Vector3d a = p.mesh.position(f[(k + 1) % n]) - c, b = p.mesh.position(f[(k + n - 1) % n]) - c;
+        worstLength = std::max(worstLength, std::abs(a.norm() / p.spacing - 1));
+        const double angle =
+            std::acos(std::clamp(a.dot(b) / (a.norm() * b.norm()), -1.0, 1.0)) * 180 / std::numbers::pi;
+        worstAngle = std::max(worstAngle, std::abs(angle - alpha));
+      }
+    }
+    EXPECT_LT(worstLength, 0.35) << (lattice == SyntheticLattice::Tri ? "tri" : "quad");
+    EXPECT_LT(worstAngle, 15.0) << (lattice == SyntheticLattice::Tri ? "tri" : "quad");
+    std::printf("torus %s: worst edge %.3f off the spacing, worst corner %.1f degrees off\n",
+                lattice == SyntheticLattice::Tri ? "tri" : "quad", worstLength, worstAngle);
+  }
 }
 
 class EveryGenusAndLattice : public testing::TestWithParam<std::tuple<int, SyntheticLattice>> {};

@@ -36,6 +36,12 @@ SyntheticPatternOptions syntheticTest(char test) {
   return o;
 }
 
+DetectOptions syntheticStudyDetectOptions() {
+  DetectOptions d;
+  d.maxDistanceFactor = 4;
+  return d;
+}
+
 SyntheticStudyOptions quickSyntheticStudy() {
   SyntheticStudyOptions o;
   o.genera = {1};
@@ -217,14 +223,16 @@ std::string syntheticStudyManifest(const SyntheticStudyOptions& o) {
         for (const double d : o.deltas) {
           char id[96];
           std::snprintf(id, sizeof id, "g%d-%s-%c-d%.4g", g, latticeName(l).c_str(), t, d);
-          const nlohmann::json job = {{"id", id},
-                                      {"command", "eval synthetic"},
-                                      {"options",
-                                       {{"genus", {g}},
-                                        {"pattern", latticeName(l)},
-                                        {"tests", std::string(1, t)},
-                                        {"deltas", {d}},
-                                        {"patterns", o.patterns}}}};
+          nlohmann::json job = {{"id", id},
+                                {"command", "eval synthetic"},
+                                {"options",
+                                 {{"genus", {g}},
+                                  {"pattern", latticeName(l)},
+                                  {"tests", std::string(1, t)},
+                                  {"deltas", {d}},
+                                  {"patterns", o.patterns}}}};
+          if (o.detect.maxDistanceFactor != defaults.detect.maxDistanceFactor)
+            job["options"]["dmax-factor"] = o.detect.maxDistanceFactor;
           out += job.dump() + "\n";
         }
       }

@@ -17,6 +17,9 @@ namespace nrg {
 /// 50% of the elements cropped. Throws InvalidInputError for another letter.
 [[nodiscard]] SyntheticPatternOptions syntheticTest(char test);
 
+/// The study's default detection: DetectOptions with maxDistanceFactor = 4.
+[[nodiscard]] DetectOptions syntheticStudyDetectOptions();
+
 /// Options of runSyntheticStudy().
 struct SyntheticStudyOptions {
   std::vector<int> genera = {0, 1, 2, 3};
@@ -25,10 +28,14 @@ struct SyntheticStudyOptions {
   /// The displacement bounds δ (relative to the spacing s): 0 to 0.5 in 20 steps.
   std::vector<double> deltas = {0,     0.025, 0.05,  0.075, 0.1,   0.125, 0.15,  0.175, 0.2,   0.225, 0.25,
                                 0.275, 0.3,   0.325, 0.35,  0.375, 0.4,   0.425, 0.45,  0.475, 0.5};
-  int patterns = 20;     ///< random patterns per setting (the paper: 20)
-  int refinement = 12;   ///< mesh cells per lattice edge of the surfaces
-  unsigned seed = 1;     ///< the study's seed; each run's pattern seed derives from it
-  DetectOptions detect;  ///< the detection (its samples are set per run)
+  int patterns = 20;    ///< random patterns per setting (the paper: 20)
+  int refinement = 12;  ///< mesh cells per lattice edge of the surfaces
+  unsigned seed = 1;    ///< the study's seed; each run's pattern seed derives from it
+  /// The detection (its samples are set per run). Its d_max is 4 d_s, not the paper's 3: with
+  /// 100–200% random extra elements, d_s (the mean distance to the nearest sample) falls to
+  /// 0.42–0.5 s, and 3 d_s (1.26–1.5 s) misses the longest true curves, which run to 1.55 s over
+  /// the elements' bumps. See syntheticStudyDetectOptions().
+  DetectOptions detect = syntheticStudyDetectOptions();
   DetectionScoreOptions score;
   int jobs = 0;  ///< runs in parallel; 0 uses every core (each run then detects on one thread)
   /// Called after each run with the runs done and the total (from worker threads, serialized).

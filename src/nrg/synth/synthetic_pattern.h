@@ -16,19 +16,23 @@ enum class SyntheticLattice { Tri, Quad };
 /// distance between neighbouring elements before they are moved).
 struct SyntheticPatternOptions {
   /// Genus of the surface, 0 to 3: a sphere (an icosahedral tri lattice, or a cube's 3 × 3 quads
-  /// per face), a torus (12 × 6 quads, or 12 × 6 staggered triangles), or a rounded plate with 2
-  /// or 3 holes (unit-block quads, or the quads split into two triangles each).
+  /// per face), a thin torus (16 × 4 quads, or 13 × 4 staggered triangles, regular in its
+  /// conformal coordinates), or a rounded plate with 2 or 3 holes (unit-block quads, or the quads
+  /// split into two triangles each).
   int genus = 1;
   SyntheticLattice lattice = SyntheticLattice::Quad;
-  double extra = 0;          ///< (i) extra elements at random places, a fraction of the true ones (1 = 100%)
-  double delta = 0;          ///< (ii) each element moved in a random direction by a distance in [0, delta] (× s)
-  double minScale = 1;       ///< (iii) each element scaled by a random factor in [minScale, 1] (in (0, 1])
-  double noise = 0;          ///< (iv) normal noise: standard deviation as a fraction of the bounding-box diagonal
-  double crop = 0;           ///< (v) a contiguous fraction of the elements removed, in [0, 1)
-  unsigned seed = 1;         ///< random seed; the same options and seed give the same surface
-  int refinement = 12;       ///< mesh cells per lattice edge (≥ 4): the fine mesh's resolution
-  double bumpHeight = 0.25;  ///< height of an element of scale 1 (× s)
-  double bumpWidth = 0.18;   ///< Gaussian σ of an element of scale 1 (× s)
+  double extra = 0;     ///< (i) extra elements at random places, a fraction of the true ones (1 = 100%)
+  double delta = 0;     ///< (ii) each element moved in a random direction by a distance in [0, delta] (× s)
+  double minScale = 1;  ///< (iii) each element scaled by a random factor in [minScale, 1] (in (0, 1])
+  double noise = 0;     ///< (iv) normal noise: standard deviation as a fraction of the bounding-box diagonal
+  double crop = 0;      ///< (v) a contiguous fraction of the elements removed, in [0, 1)
+  unsigned seed = 1;    ///< random seed; the same options and seed give the same surface
+  int refinement = 12;  ///< mesh cells per lattice edge (≥ 4): the fine mesh's resolution
+  /// Height of an element of scale 1 (× s). Steeper bumps bend the shortest geodesics between
+  /// elements: on the torus the true quads' corners were off 90° by a median 18° and up to 50° at
+  /// 0.25, against 12° and 27° at 0.1.
+  double bumpHeight = 0.1;
+  double bumpWidth = 0.18;  ///< Gaussian σ of an element of scale 1 (× s)
 };
 
 /// A synthetic surface with its ground truth. Vertex ids index `mesh`.

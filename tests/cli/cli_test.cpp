@@ -230,6 +230,7 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   EXPECT_EQ(run("detect " + mesh + " --samples " + bad).code, 2);
   EXPECT_EQ(run("detect --dmax-factor 0").code, 2);
   EXPECT_EQ(run("detect --dmax-factor -1").code, 2);
+  EXPECT_EQ(run("detect --corner-scale 1.5").code, 2);
   EXPECT_DOUBLE_EQ(j["parameters"]["max_distance"].get<double>(), 3 * j["parameters"]["spacing"].get<double>());
   const std::string wider = dir.file("wider");
   ASSERT_EQ(run("detect --dmax-factor 3.5 --out " + wider).code, 0);

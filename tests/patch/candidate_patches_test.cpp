@@ -3,6 +3,8 @@
 // the count grows linearly; loops around a handle are rejected.
 #include "nrg/patch/candidate_patches.h"
 
+#include "nrg/core/errors.h"
+
 #include "nrg/mesh/procedural_shapes.h"
 #include "sampled_lattices.h"
 
@@ -10,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <set>
 
@@ -136,6 +139,47 @@ TEST(CandidatePatches, CornerAnglesOfASquareAreRight) {
     return;
   }
   FAIL() << "the middle cell is not a candidate";
+}
+
+// Roughness at the corners (the mesh vertices near each lattice point moved off the plane at
+// random) turns the geodesics' tangents there, and so the tangent corner angles; the chords at
+// half the curves' length (cornerScale 0.5) do not see it.
+TEST(CandidatePatches, ChordCornersIgnoreRoughnessAtTheCorners) {
+  SampledLattice L = test::quadLatticeOnGrid(3, 3, 8);
+  Positions V = L.mesh.V();
+  unsigned state = 12345;
+  auto uniform = [&] {
+    state = state * 1664525U + 1013904223U;
+    return static_cast<double>(state >> 8) / static_cast<double>(1U << 24) - 0.5;
+  };
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    for (const int s : L.samples) {
+      const double d = (V.row(v) - L.mesh.V().row(s)).norm();
+      if (d > 0 && d < 0.2) V(v, 2) += 0.2 * uniform();
+    }
+  }
+  L.mesh = Mesh(V, L.mesh.F());
+  auto middleCellDeviation = [&](double cornerScale) {
+    CandidatePatchOptions o;
+    o.cornerScale = cornerScale;
+    const Built b = build(L, 3.0, o);
+    for (const auto& p : b.patches.patches) {
+      if (!test::sameCycle(p.corners, L.patches[4])) continue;
+      double worst = 0;
+      for (const double a : p.cornerAngles) worst = std::max(worst, std::abs(a - std::numbers::pi / 2));
+      return worst;
+    }
+    ADD_FAILURE() << "the middle cell is not a candidate at corner scale " << cornerScale;
+    return 0.0;
+  };
+  const double tangent = middleCellDeviation(0), chord = middleCellDeviation(0.5);
+  std::printf("worst corner: tangent %.4f, chord %.4f rad\n", tangent, chord);
+  EXPECT_GT(tangent, 0.15);  // radians: 12° here
+  EXPECT_LT(chord, 0.1);     // 4° here
+  EXPECT_LT(chord, tangent / 2);
+  CandidatePatchOptions bad;
+  bad.cornerScale = 1.5;
+  EXPECT_THROW((void)build(L, 3.0, bad), InvalidInputError);
 }
 
 TEST(CandidatePatches, CountGrowsLinearlyWithTheSamples) {

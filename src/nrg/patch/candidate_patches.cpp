@@ -31,13 +31,45 @@ const PathEnd& endAt(const CandidateCurve& c, int sample) {
   return c.a == sample ? c.endA : c.endB;
 }
 
+// The unit chord from a curve's end to its point at `fraction` of its length from that end.
+Eigen::Vector3d chordAt(const Mesh& mesh, const CandidateCurve& c, bool fromA, double fraction) {
+  const auto& pts = c.points;
+  const std::size_t n = pts.size();
+  auto at = [&](std::size_t k) { return pts[fromA ? k : n - 1 - k].position(mesh); };
+  const Eigen::Vector3d origin = at(0);
+  double total = 0;
+  for (std::size_t k = 1; k < n; ++k) total += (at(k) - at(k - 1)).norm();
+  const double goal = fraction * total;
+  double run = 0;
+  Eigen::Vector3d target = at(n - 1);
+  for (std::size_t k = 1; k < n; ++k) {
+    const Eigen::Vector3d p = at(k - 1), q = at(k);
+    const double len = (q - p).norm();
+    if (run + len >= goal) {
+      target = len > 0 ? Eigen::Vector3d(p + (goal - run) / len * (q - p)) : q;
+      break;
+    }
+    run += len;
+  }
+  const Eigen::Vector3d d = target - origin;
+  return d.norm() > 0 ? Eigen::Vector3d(d.normalized()) : Eigen::Vector3d::Zero();
+}
+
 struct Corners {
   const Mesh& mesh;
   const CandidateCurveSet& set;
   std::vector<char> boundary;  // per sample
+  // With a corner scale: the chord of each curve at its end a and at its end b.
+  std::vector<std::array<Eigen::Vector3d, 2>> chords;
 
+  [[nodiscard]] double chordAngle(int s, int c1, int c2) const {
+    const auto& k1 = chords[static_cast<std::size_t>(c1)][set.curves[static_cast<std::size_t>(c1)].a == s ? 0 : 1];
+    const auto& k2 = chords[static_cast<std::size_t>(c2)][set.curves[static_cast<std::size_t>(c2)].a == s ? 0 : 1];
+    return std::acos(std::clamp(k1.dot(k2), -1.0, 1.0));
+  }
   // The unsigned angle at sample s between curves c1 and c2 (both end at s), in [0, π].
   [[nodiscard]] double unsignedAngle(int s, int c1, int c2) const {
+    if (!chords.empty()) return chordAngle(s, c1, c2);
     const PathEnd& e1 = endAt(set.curves[static_cast<std::size_t>(c1)], s);
     const PathEnd& e2 = endAt(set.curves[static_cast<std::size_t>(c2)], s);
     const double S = e1.angleSum;
@@ -53,10 +85,17 @@ struct Corners {
     const PathEnd& back = endAt(set.curves[static_cast<std::size_t>(in)], s);
     const PathEnd& fwd = endAt(set.curves[static_cast<std::size_t>(out)], s);
     const double S = back.angleSum;
-    if (boundary[static_cast<std::size_t>(s)]) return std::abs(back.polarAngle - fwd.polarAngle);
-    double t = std::fmod(fwd.polarAngle - back.polarAngle, S);  // polar angles run clockwise
-    if (t < 0) t += S;
-    return t * kTwoPi / S;
+    double t = 0;
+    if (boundary[static_cast<std::size_t>(s)]) {
+      t = std::abs(back.polarAngle - fwd.polarAngle);
+    } else {
+      t = std::fmod(fwd.polarAngle - back.polarAngle, S);  // polar angles run clockwise
+      if (t < 0) t += S;
+      t *= kTwoPi / S;
+    }
+    if (chords.empty()) return t;
+    const double c = chordAngle(s, in, out);
+    return t <= std::numbers::pi ? c : kTwoPi - c;
   }
 };
 
@@ -76,7 +115,16 @@ CandidatePatchSet computeCandidatePatches(const Mesh& mesh, const CandidateCurve
   const int n = static_cast<int>(options.pattern);
   const double alpha = std::numbers::pi - kTwoPi / n;
   const int ns = static_cast<int>(set.samples.size());
-  Corners corners{mesh, set, std::vector<char>(static_cast<std::size_t>(ns))};
+  if (!(options.cornerScale >= 0 && options.cornerScale <= 1))
+    throw InvalidInputError("the corner scale must be a fraction of the curve length in [0, 1]");
+  Corners corners{mesh, set, std::vector<char>(static_cast<std::size_t>(ns)), {}};
+  if (options.cornerScale > 0) {
+    corners.chords.resize(set.curves.size());
+    for (std::size_t c = 0; c < set.curves.size(); ++c) {
+      corners.chords[c] = {chordAt(mesh, set.curves[c], true, options.cornerScale),
+                           chordAt(mesh, set.curves[c], false, options.cornerScale)};
+    }
+  }
   for (int s = 0; s < ns; ++s)
     corners.boundary[static_cast<std::size_t>(s)] = mesh.isBoundaryVertex(set.samples[static_cast<std::size_t>(s)]);
   auto angleOk = [&](int s, int c1, int c2) {

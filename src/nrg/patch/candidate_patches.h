@@ -27,6 +27,12 @@ struct CandidatePatchOptions {
   /// the cube of the number of curves per sample; its s_shape is exp(−(π/3)²/2σ²) = 0.41 at the
   /// default with σ = π/4. π or more keeps every cycle.
   double maxCornerDeviation = std::numbers::pi / 3;
+  /// Where the corner angles look along each curve, as a fraction of its length in [0, 1]. 0 takes
+  /// the geodesic's tangent at the corner (the paper's Sec. 4.1). f > 0 takes the chord from the
+  /// corner to the curve's point at f × its length, so that roughness near the corner (normal
+  /// noise, a sharp bump) does not turn the tangent; the angle is then the chords' angle in space,
+  /// on the side of the loop's interior (a reflex corner stays reflex).
+  double cornerScale = 0;
   /// Keep a candidate only when, for every one of its curves, it is among the this-many best
   /// scored candidates on its side of that curve (left or right; ties kept). A patch that K others
   /// out-score on each of its curves is not part of a regular structure, and without this bound

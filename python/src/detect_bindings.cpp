@@ -126,6 +126,10 @@ void bindDetection(py::module_& m) {
       .field("max_corner_deviation", &CandidatePatchOptions::maxCornerDeviation,
              "Cycles with a corner angle farther than this from the regular angle (pi/3 or pi/2) are not "
              "candidates (radians; pi or more keeps every cycle).")
+      .field("corner_scale", &CandidatePatchOptions::cornerScale,
+             "Where corner angles look along each curve, as a fraction of its length in [0, 1]: 0 takes the "
+             "geodesics' tangents (the paper's), f > 0 the chords to the curves' points at f x their length "
+             "(robust to roughness at the corners).")
       .field("max_per_curve_side", &CandidatePatchOptions::maxPerCurveSide,
              "Keep a candidate only when, on each of its curves, it is among this many best-scored candidates on "
              "its side of the curve (ties kept); 0 keeps every candidate.")

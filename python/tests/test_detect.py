@@ -87,6 +87,9 @@ def test_options_object_and_keywords(small):
     with pytest.raises(TypeError, match="patch must be a CandidatePatchOptions or a dict"):
         o.patch = nrg.SelectionSolveOptions()
     assert "max_corner_deviation" in nrg.CandidatePatchOptions.fields
+    assert nrg.CandidatePatchOptions().corner_scale == 0
+    with pytest.raises(nrg.InvalidInputError, match="corner scale"):
+        nrg.detect(V, F, samples=bumps, patch={"corner_scale": 2.0})
 
 
 def test_empty_structure_is_a_result(small):

@@ -236,6 +236,8 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   ASSERT_EQ(run("detect --dmax-factor 3.5 --out " + wider).code, 0);
   const auto w = nlohmann::json::parse(readFileBytes(wider + "/structure.json"));
   EXPECT_DOUBLE_EQ(w["parameters"]["max_distance"].get<double>(), 3.5 * w["parameters"]["spacing"].get<double>());
+  EXPECT_EQ(w["parameters"]["max_distance_factor"].get<double>(), 3.5);
+  EXPECT_EQ(w["parameters"]["corner_scale"].get<double>(), 0.0);
 
   // view.html: written by detect --out, self-contained, with the structure embedded.
   if (!structureViewAvailable()) GTEST_SKIP() << "this build has no viewer (NRG_BUILD_VIEWER=OFF)";

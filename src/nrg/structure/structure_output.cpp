@@ -33,6 +33,7 @@ nlohmann::json detectParameters(const DetectOptions& o, const std::string& meshN
           {"exact", o.solve.exact},
           {"max_corner_deviation", o.patch.maxCornerDeviation},
           {"max_per_curve_side", o.patch.maxPerCurveSide},
+          {"corner_scale", o.patch.cornerScale},
           {"lambda_v", o.program.lambdaV},
           {"lambda_c", o.program.lambdaC}};
 }

@@ -33,8 +33,9 @@ struct EvalSyntheticSettings {
   std::vector<double> deltas;
   std::string pattern;
   double dmaxFactor = 0;  // 0: not given, the study's default
-  std::string manifest;   // write the study as a batch manifest instead of running it
-  std::string merge;      // a batch folder of the study's jobs: merge their runs instead of running
+  bool patternGiven = false;
+  std::string manifest;  // write the study as a batch manifest instead of running it
+  std::string merge;     // a batch folder of the study's jobs: merge their runs instead of running
   bool json = false;
 };
 
@@ -81,6 +82,7 @@ int runEvalSynthetic(const EvalSyntheticSettings& s, const GlobalOptions& global
   if (s.pattern == "tri") o.lattices = {SyntheticLattice::Tri};
   if (s.pattern == "quad") o.lattices = {SyntheticLattice::Quad};
   if (s.dmaxFactor > 0) o.detect.maxDistanceFactor = s.dmaxFactor;
+  o.patternGiven = s.patternGiven;
   o.jobs = s.jobs;
   o.progress = [&console](int done, int total) {
     console.progress("run " + std::to_string(done) + " of " + std::to_string(total));
@@ -124,10 +126,15 @@ int runEvalSynthetic(const EvalSyntheticSettings& s, const GlobalOptions& global
     console.note("warning: job " + id + " of the batch did not succeed: its runs are missing");
   int failed = 0;
   for (const SyntheticRunRecord& r : study.runs) failed += r.error.empty() ? 0 : 1;
-  nlohmann::json summary = {{"runs", study.runs.size()}, {"failed", failed},
-                            {"seconds", study.seconds},  {"genera", o.genera},
-                            {"tests", o.tests},          {"deltas", o.deltas},
-                            {"patterns", o.patterns},    {"dmax_factor", o.detect.maxDistanceFactor}};
+  nlohmann::json summary = {{"runs", study.runs.size()},
+                            {"failed", failed},
+                            {"seconds", study.seconds},
+                            {"genera", o.genera},
+                            {"tests", o.tests},
+                            {"deltas", o.deltas},
+                            {"patterns", o.patterns},
+                            {"dmax_factor", o.detect.maxDistanceFactor},
+                            {"pattern_given", o.patternGiven}};
   if (!s.merge.empty()) summary["missing_jobs"] = missing;
   for (const SyntheticLattice l : o.lattices) {
     for (const char t : o.tests) {
@@ -273,6 +280,8 @@ void registerEval(CLI::App& app, const GlobalOptions& global, Command* selected)
   sub->add_option("--dmax-factor", s->dmaxFactor,
                   "Each detection's d_max as a multiple of d_s (default 4; nrg detect's default is 3)")
       ->check(CLI::PositiveNumber);
+  sub->add_flag("--pattern-given", s->patternGiven,
+                "Detect each lattice with its own pattern (tri or quad) instead of choosing (auto)");
   sub->add_flag("--json", s->json, "Print the summary as JSON instead of a table");
   auto* manifest = sub->add_option(
       "--manifest", s->manifest,

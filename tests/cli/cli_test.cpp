@@ -551,6 +551,7 @@ TEST(Cli, EvalSyntheticWritesTheTableAndThePlots) {
   EXPECT_EQ(summary["runs"].get<int>(), 1);
   EXPECT_TRUE(summary["mean_ratio"]["quad"]["a"][0].is_number());
   EXPECT_EQ(summary["dmax_factor"].get<double>(), 4.0);  // the study's default
+  EXPECT_FALSE(summary["pattern_given"].get<bool>());
   EXPECT_EQ(readFileBytes(out + "/fig14.png").substr(1, 3), "PNG");
   EXPECT_EQ(readFileBytes(out + "/fig14.svg").rfind("<svg", 0), 0U);
   EXPECT_EQ(run("eval synthetic --tests z --deltas 0 --genus 1").code, 2);
@@ -558,10 +559,12 @@ TEST(Cli, EvalSyntheticWritesTheTableAndThePlots) {
   EXPECT_EQ(run("eval synthetic --jobs -1 --deltas 0 --genus 1").code, 2);
   EXPECT_EQ(run("eval synthetic --dmax-factor 0 --deltas 0 --genus 1").code, 2);
   // A manifest carries a d_max factor other than the study's default to its jobs.
-  const CliRun m = run("eval synthetic --genus 1 --tests a --deltas 0 --pattern quad --dmax-factor 3 --manifest " +
-                       dir.file("m.jsonl"));
+  const CliRun m =
+      run("eval synthetic --genus 1 --tests a --deltas 0 --pattern quad --dmax-factor 3 --pattern-given --manifest " +
+          dir.file("m.jsonl"));
   ASSERT_EQ(m.code, 0) << m.err;
   EXPECT_NE(readFileBytes(dir.file("m.jsonl")).find(R"("dmax-factor":3.0)"), std::string::npos);
+  EXPECT_NE(readFileBytes(dir.file("m.jsonl")).find(R"("pattern-given":true)"), std::string::npos);
   // A folder that cannot be made is refused before any run (this would take minutes otherwise).
   const CliRun file = run("eval synthetic --genus 0 1 2 3 --out " + out + "/runs.csv");
   EXPECT_EQ(file.code, 2);

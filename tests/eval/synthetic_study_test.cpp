@@ -46,6 +46,7 @@ TEST(SyntheticStudy, RunsScoresAndPlots) {
   o.deltas = {0.0, 0.2};
   o.patterns = 1;
   o.refinement = 8;
+  o.patternGiven = true;  // detected as quads only
   int calls = 0;
   o.progress = [&](int done, int total) {
     ++calls;
@@ -61,6 +62,7 @@ TEST(SyntheticStudy, RunsScoresAndPlots) {
     EXPECT_GT(r.score.detected, 0);
     EXPECT_LE(r.score.ratio, 1.0);
     EXPECT_EQ(r.score.correct + r.score.incorrect, r.score.detected);
+    EXPECT_EQ(r.detectedPattern, "quad");
   }
   const std::vector<double> m = meanRatios(study, SyntheticLattice::Quad, 'a', o.deltas);
   EXPECT_DOUBLE_EQ(m[0], study.runs[0].score.ratio);

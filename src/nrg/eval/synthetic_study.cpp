@@ -92,6 +92,8 @@ SyntheticStudy runSyntheticStudy(const SyntheticStudyOptions& o) {
       const SyntheticPattern s = makeSyntheticPattern(so);
       DetectOptions dopt = o.detect;
       dopt.samples = s.samples;
+      if (o.patternGiven)
+        dopt.pattern = r.lattice == SyntheticLattice::Tri ? PatternChoice::Triangle : PatternChoice::Quad;
       if (jobs > 1) dopt.threads = 1;
       dopt.progress = nullptr;
       const StructureResult det = detectStructure(s.mesh, dopt);
@@ -233,6 +235,7 @@ std::string syntheticStudyManifest(const SyntheticStudyOptions& o) {
                                   {"patterns", o.patterns}}}};
           if (o.detect.maxDistanceFactor != defaults.detect.maxDistanceFactor)
             job["options"]["dmax-factor"] = o.detect.maxDistanceFactor;
+          if (o.patternGiven) job["options"]["pattern-given"] = true;
           out += job.dump() + "\n";
         }
       }

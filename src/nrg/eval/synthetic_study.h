@@ -36,6 +36,9 @@ struct SyntheticStudyOptions {
   /// 0.42–0.5 s, and 3 d_s (1.26–1.5 s) misses the longest true curves, which run to 1.55 s over
   /// the elements' bumps. See syntheticStudyDetectOptions().
   DetectOptions detect = syntheticStudyDetectOptions();
+  /// Detect each lattice with its own pattern (tri or quad) instead of `detect.pattern`: this
+  /// measures the extraction apart from the choice between the patterns (Fig. 9).
+  bool patternGiven = false;
   DetectionScoreOptions score;
   int jobs = 0;  ///< runs in parallel; 0 uses every core (each run then detects on one thread)
   /// Called after each run with the runs done and the total (from worker threads, serialized).

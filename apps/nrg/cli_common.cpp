@@ -30,6 +30,13 @@ void Console::endProgress() const {
   if (!g_.quiet && stderrIsTty()) std::cerr << "\r\033[K" << std::flush;
 }
 
+void addCornerScaleOption(CLI::App* sub, double& cornerScale) {
+  sub->add_option("--corner-scale", cornerScale,
+                  "Measure corner angles along chords to each curve's point at this fraction of its length "
+                  "(0, the default: the geodesics' tangents; e.g. 0.5 on rough or noisy surfaces)")
+      ->check(CLI::Range(0.0, 1.0));
+}
+
 int runCommand(const Command& body) {
   try {
     return body();

@@ -48,6 +48,9 @@ void printTimings(const std::string& label, const Timings& timings) {
   std::cout << '\n';
 }
 
+/// `--corner-scale F` of the commands that build candidate patches (CandidatePatchOptions::cornerScale).
+void addCornerScaleOption(CLI::App* sub, double& cornerScale);
+
 /// A subcommand body: returns the exit code. It may throw nrg errors; run() maps them.
 using Command = std::function<int()>;
 

@@ -145,10 +145,7 @@ void registerCandidates(CLI::App& app, const GlobalOptions& global, Command* sel
   sub->add_option("--max-angle-deviation", s->options.patch.maxCornerDeviation,
                   "Drop cycles with a corner farther than this from the regular angle (radians)")
       ->check(CLI::NonNegativeNumber);
-  sub->add_option("--corner-scale", s->options.patch.cornerScale,
-                  "Measure corner angles along chords to each curve's point at this fraction of its length "
-                  "(0, the default: the geodesics' tangents; e.g. 0.5 on rough or noisy surfaces)")
-      ->check(CLI::Range(0.0, 1.0));
+  addCornerScaleOption(sub, s->options.patch.cornerScale);
   sub->add_flag("--no-hks", s->noHks, "Skip the HKS edge-consistency score (s_edge = 1; no eigenpairs)");
   sub->callback([s, &global, selected] { *selected = [s, &global] { return runCandidates(*s, global); }; });
 }

@@ -134,10 +134,7 @@ void registerDetect(CLI::App& app, const GlobalOptions& global, Command* selecte
   sub->add_option("--dmax", s->options.maxDistance,
                   "Longest candidate curve d_max (mesh units); default --dmax-factor x d_s")
       ->check(CLI::PositiveNumber);
-  sub->add_option("--corner-scale", s->options.patch.cornerScale,
-                  "Measure corner angles along chords to each curve's point at this fraction of its length "
-                  "(0, the default: the geodesics' tangents; e.g. 0.5 on rough or noisy surfaces)")
-      ->check(CLI::Range(0.0, 1.0));
+  addCornerScaleOption(sub, s->options.patch.cornerScale);
   sub->add_option("--dmax-factor", s->options.maxDistanceFactor,
                   "d_max as a multiple of d_s when --dmax is not given (default 3, the paper's)")
       ->check(CLI::PositiveNumber);

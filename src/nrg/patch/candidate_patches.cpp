@@ -31,25 +31,24 @@ const PathEnd& endAt(const CandidateCurve& c, int sample) {
   return c.a == sample ? c.endA : c.endB;
 }
 
-// The unit chord from a curve's end to its point at `fraction` of its length from that end.
+// The unit chord from a curve's end to its point at `fraction` of its length from that end
+// (the polyline's length is the curve's length).
 Eigen::Vector3d chordAt(const Mesh& mesh, const CandidateCurve& c, bool fromA, double fraction) {
   const auto& pts = c.points;
   const std::size_t n = pts.size();
   auto at = [&](std::size_t k) { return pts[fromA ? k : n - 1 - k].position(mesh); };
   const Eigen::Vector3d origin = at(0);
-  double total = 0;
-  for (std::size_t k = 1; k < n; ++k) total += (at(k) - at(k - 1)).norm();
-  const double goal = fraction * total;
-  double run = 0;
-  Eigen::Vector3d target = at(n - 1);
+  Eigen::Vector3d target = at(n - 1), p = origin;
+  double remaining = fraction * c.length;
   for (std::size_t k = 1; k < n; ++k) {
-    const Eigen::Vector3d p = at(k - 1), q = at(k);
+    const Eigen::Vector3d q = at(k);
     const double len = (q - p).norm();
-    if (run + len >= goal) {
-      target = len > 0 ? Eigen::Vector3d(p + (goal - run) / len * (q - p)) : q;
+    if (len >= remaining) {
+      target = len > 0 ? Eigen::Vector3d(p + remaining / len * (q - p)) : q;
       break;
     }
-    run += len;
+    remaining -= len;
+    p = q;
   }
   const Eigen::Vector3d d = target - origin;
   return d.norm() > 0 ? Eigen::Vector3d(d.normalized()) : Eigen::Vector3d::Zero();

@@ -63,30 +63,30 @@ Eigen::Vector3d torusPoint(double u, double v) {
           kTorusr * std::sin(v)};
 }
 
-// The tube angle v at isothermal coordinate w ∈ [0, W) of the torus, W = 2π r / sqrt(R² − r²):
-// dw = r dv / (R + r cos v), so that (u, w) is conformal and a lattice that is regular in (u, w)
-// keeps its angles on the surface (its scale varies as R + r cos v).
-double torusTubeAngle(double w) {
-  const double c = std::sqrt(kTorusR * kTorusR - kTorusr * kTorusr);
-  const double phi = w * c / (2 * kTorusr);
-  const double v = 2 * std::atan2(std::sqrt((kTorusR + kTorusr) / (kTorusR - kTorusr)) * std::sin(phi), std::cos(phi));
+// The tube angle v at the fraction x ∈ [0, 1) of the torus's isothermal period in w, where
+// dw = r dv / (R + r cos v): (u, w) is conformal, so a lattice that is regular in (u, w) keeps
+// its angles on the surface (its scale varies as R + r cos v). Integrating gives
+// tan(v/2) = sqrt((R + r)/(R − r)) tan(π x).
+double torusTubeAngle(double x) {
+  const double v =
+      2 * std::atan2(std::sqrt((kTorusR + kTorusr) / (kTorusR - kTorusr)) * std::sin(kPi * x), std::cos(kPi * x));
   return v < 0 ? v + 2 * kPi : v;
 }
 
 // A lattice regular in the torus's isothermal coordinates (u, w), so that the lattice keeps its
-// angles on the surface: 16 × 4 squares (row height W/4 = 0.405 against the step 2π/16 = 0.393),
-// or 13 × 4 staggered near-equilateral triangles (row height 0.838 × the step 2π/13, against
-// √3/2 = 0.866). The rows sit half a row off the inner equator, where a row's neighbours would be
-// joined by two shortest geodesics of equal length (one each side of the hole), which are ties.
+// angles on the surface. The period of w is W = 2π r / sqrt(R² − r²) = 1.62: 16 × 4 squares (row
+// height W/4 = 0.405 against the step 2π/16 = 0.393), or 13 × 4 staggered near-equilateral
+// triangles (row height 0.838 × the step 2π/13, against √3/2 = 0.866). The rows sit half a row off the inner equator,
+// where a row's neighbours would be joined by two shortest geodesics of equal length (one each side of the hole), which
+// are ties.
 Lattice torusLattice(bool triangles) {
   const int a = triangles ? 13 : 16, b = 4;
-  const double W = 2 * kPi * kTorusr / std::sqrt(kTorusR * kTorusR - kTorusr * kTorusr);
   Lattice L;
   L.shape = Shape::Torus;
   for (int i = 0; i < a; ++i) {
     for (int j = 0; j < b; ++j) {
       const double shift = triangles && j % 2 == 1 ? 0.5 : 0.0;
-      L.V.push_back(torusPoint(2 * kPi * (i + shift) / a, torusTubeAngle(W * (j + 0.5) / b)));
+      L.V.push_back(torusPoint(2 * kPi * (i + shift) / a, torusTubeAngle((j + 0.5) / b)));
     }
   }
   auto id = [&](int i, int j) { return ((i % a + a) % a) * b + (j % b); };

@@ -4,7 +4,11 @@
 
 #include <unistd.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <iostream>
+#include <optional>
+#include <sstream>
 
 namespace nrg::cli {
 
@@ -30,11 +34,44 @@ void Console::endProgress() const {
   if (!g_.quiet && stderrIsTty()) std::cerr << "\r\033[K" << std::flush;
 }
 
+namespace {
+
+// The number in `text`, or nullopt unless all of it is one finite number.
+std::optional<double> finiteNumber(const std::string& text) {
+  char* end = nullptr;
+  const double x = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(x)) return std::nullopt;
+  return x;
+}
+
+}  // namespace
+
+const CLI::Validator& positiveNumber() {
+  static const CLI::Validator v(
+      [](const std::string& text) {
+        const auto x = finiteNumber(text);
+        return x && *x > 0 ? std::string() : "must be a positive number, not " + text;
+      },
+      "POSITIVE");
+  return v;
+}
+
+CLI::Validator numberIn(double lo, double hi, bool openLow) {
+  std::ostringstream range;
+  range << (openLow ? "(" : "[") << lo << ", " << hi << "]";
+  return {[lo, hi, openLow, r = range.str()](const std::string& text) {
+            const auto x = finiteNumber(text);
+            const bool ok = x && (openLow ? *x > lo : *x >= lo) && *x <= hi;
+            return ok ? std::string() : "must be a number in " + r + ", not " + text;
+          },
+          "in " + range.str()};
+}
+
 void addCornerScaleOption(CLI::App* sub, double& cornerScale) {
   sub->add_option("--corner-scale", cornerScale,
                   "Measure corner angles along chords to each curve's point at this fraction of its length "
                   "(0, the default: the geodesics' tangents; e.g. 0.5 on rough or noisy surfaces)")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(numberIn(0, 1));
 }
 
 int runCommand(const Command& body) {

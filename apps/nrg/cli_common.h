@@ -13,6 +13,13 @@ namespace nrg::cli {
 /// Exit codes: 0 success, 1 internal failure, 2 bad input (including bad command lines).
 enum ExitCode : int { kOk = 0, kInternal = 1, kBadInput = 2 };
 
+/// Accepts a finite number > 0, and says so when it rejects one (CLI11's PositiveNumber names
+/// its range up to DBL_MAX in full, and lets "nan" through).
+[[nodiscard]] const CLI::Validator& positiveNumber();
+
+/// Accepts a finite number in [lo, hi] (with `openLow`, in (lo, hi]), rejecting "nan".
+[[nodiscard]] CLI::Validator numberIn(double lo, double hi, bool openLow = false);
+
 /// Flags every subcommand shares.
 struct GlobalOptions {
   bool quiet = false;    ///< only results and errors

@@ -83,7 +83,7 @@ void registerBatch(CLI::App& app, const GlobalOptions& global, Command* selected
   sub->add_option("--out", s->options.outDir, "Job ID writes into DIR/ID; DIR/summary.json lists every job")
       ->required();
   sub->add_option("--jobs", s->options.jobs, "Jobs at a time (per MPI rank under mpirun; default 1)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   sub->add_option("--threads-per-job", s->options.threadsPerJob,
                   "Threads of each job (default: this machine's cores over the jobs running on it)")
       ->check(CLI::NonNegativeNumber);

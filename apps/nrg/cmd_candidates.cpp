@@ -139,9 +139,9 @@ void registerCandidates(CLI::App& app, const GlobalOptions& global, Command* sel
           CLI::ignore_case))
       ->option_text("tri|quad");
   sub->add_option("--dmax", s->dmax, "Longest candidate curve d_max (mesh units); default 3 d_s")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   sub->add_option("--spacing", s->spacing, "Sample spacing d_s (mesh units); default: estimated from the samples")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   sub->add_option("--max-angle-deviation", s->options.patch.maxCornerDeviation,
                   "Drop cycles with a corner farther than this from the regular angle (radians)")
       ->check(CLI::NonNegativeNumber);

@@ -88,22 +88,22 @@ void registerCorrespond(CLI::App& app, const GlobalOptions& global, Command* sel
       ->check(CLI::Range(4, 1 << 20));
   sub->add_option("--iterations", s->options.iterations,
                   "Rounds of extraction, geometric optimization and re-sampling, at most (default 3)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   sub->add_option("--resample", s->options.resample,
                   "Each later round has this fraction more samples (default 0.05, the paper's 5 %)")
-      ->check(CLI::Range(0.0, 10.0));
+      ->check(numberIn(0.0, 10.0));
   sub->add_option("--target-density", s->options.targetDensity, "Target samples per source sample (default 2)")
-      ->check(CLI::Range(1.0, 16.0));
+      ->check(numberIn(1.0, 16.0));
   sub->add_option("--neighbours", s->options.hyper.neighbours,
                   "Hyper-vertices per source sample: its nearest target samples by HKS (default 20)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   sub->add_option("--max-per-triangle", s->options.hyper.maxPerTriangle,
                   "Keep a hyper-patch only among the K best of its source and of its target triangle; 0 keeps "
                   "all (default 6)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--uniqueness-fraction", s->options.uniquenessFraction,
                   "Partial mode: fraction of the covered faces with a uniqueness row (default 1)")
-      ->check(CLI::Range(1e-6, 1.0));
+      ->check(numberIn(1e-6, 1.0));
   sub->add_option("--uniqueness", s->options.uniqueness,
                   "Partial mode: uniqueness rows on the sampled faces only, or also on one face of every "
                   "overlapping pair (default sample)")

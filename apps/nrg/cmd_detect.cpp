@@ -128,16 +128,20 @@ void registerDetect(CLI::App& app, const GlobalOptions& global, Command* selecte
   sub->add_option("--export-lp", s->exportLp,
                   "Write the last round's LP as MPS (name.tri.mps / name.quad.mps for auto)");
   sub->add_option("--max-iterations", s->options.maxIterations, "Progressive refinement rounds (default 3)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
+  sub->add_option("--initial-fraction", s->options.initialFraction,
+                  "Share of the samples that the first round uses, the most salient HKS samples or the first of "
+                  "--samples (default 1: all)")
+      ->check(numberIn(0, 1, true));
   sub->add_option("--spacing", s->options.spacing, "Sample spacing d_s (mesh units); default: estimated")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   sub->add_option("--dmax", s->options.maxDistance,
                   "Longest candidate curve d_max (mesh units); default --dmax-factor x d_s")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   addCornerScaleOption(sub, s->options.patch.cornerScale);
   sub->add_option("--dmax-factor", s->options.maxDistanceFactor,
                   "d_max as a multiple of d_s when --dmax is not given (default 3, the paper's)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   sub->callback([s, &global, selected] { *selected = [s, &global] { return runDetect(*s, global); }; });
 }
 

@@ -195,9 +195,9 @@ void addCorrespondenceOptions(CLI::App* sub, TexelCorrespondenceOptions& o) {
   sub->add_option("--max-distance", o.maxDistance,
                   "Texel vertices farther than this from the registered base texel keep their place, relative to "
                   "the spacing (default 0.1)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   sub->add_option("--icp-iterations", o.iterations, "Non-rigid ICP iterations of the texel correspondence (default 12)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
 }
 
 }  // namespace

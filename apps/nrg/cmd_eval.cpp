@@ -269,17 +269,17 @@ void registerEval(CLI::App& app, const GlobalOptions& global, Command* selected)
   sub->add_option("--out", s->out, "Write runs.csv, summary.json, fig14.svg and fig14.png into this folder");
   sub->add_option("--jobs", s->jobs, "Runs in parallel (default: every core)")->check(CLI::NonNegativeNumber);
   sub->add_option("--patterns", s->patterns, "Random patterns per setting (default 20; 1 with --quick)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   sub->add_option("--genus", s->genera, "Genera to run (default 0 1 2 3; 1 with --quick)")->check(CLI::Range(0, 3));
   sub->add_option("--tests", s->tests, "Tests to run, as letters (default abcde)");
   sub->add_option("--deltas", s->deltas,
                   "Displacement bounds to run, relative to the spacing (default 0 to 0.5 in 20 steps)")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(numberIn(0.0, 1.0));
   sub->add_option("--pattern", s->pattern, "Lattices to run: tri, quad or both (default both)")
       ->check(CLI::IsMember({"tri", "quad", "both"}));
   sub->add_option("--dmax-factor", s->dmaxFactor,
                   "Each detection's d_max as a multiple of d_s (default 4; nrg detect's default is 3)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   sub->add_flag("--pattern-given", s->patternGiven,
                 "Detect each lattice with its own pattern (tri or quad) instead of choosing (auto)");
   sub->add_flag("--json", s->json, "Print the summary as JSON instead of a table");
@@ -300,13 +300,13 @@ void registerEval(CLI::App& app, const GlobalOptions& global, Command* selected)
   corr->add_option("--out", c->out,
                    "Write summary.csv, summary.md, scores.json and pairs/SOURCE-TARGET.csv into this folder");
   corr->add_option("--peers", c->peers, "Peers' results (default: DATASET_DIR/../peer_results.csv if present)");
-  corr->add_option("--pairs", c->options.maxPairs, "Run the first N pairs only")->check(CLI::PositiveNumber);
+  corr->add_option("--pairs", c->options.maxPairs, "Run the first N pairs only")->check(positiveNumber());
   corr->add_option("--eval-samples", c->options.samples, "Farthest-point samples scored per pair (default 1024)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   corr->add_option("--samples", c->options.correspondence.samples, "Correspondence samples on the source (default 200)")
       ->check(CLI::Range(4, 1 << 20));
   corr->add_option("--iterations", c->options.correspondence.iterations, "Correspondence rounds (default 3)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   corr->add_flag("--json", c->json, "Print the per-pair scores as JSON instead of the table");
   corr->add_option("--pair", c->options.onlyPair, "Run only this pair of pairs.txt (SOURCE TARGET)")->expected(2);
   auto* cm = corr->add_option("--manifest", c->manifest,

@@ -102,7 +102,7 @@ void registerGeodesic(CLI::App& app, const GlobalOptions& global, Command* selec
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--max-distance", s->maxDistance,
                   "Stop at this geodesic distance (mesh units); farther vertices print 'inf'")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   sub->add_option("--path-to", s->pathTo, "Print the shortest path to this vertex instead of the distances")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--out", s->out, "Write to this file (atomically) instead of stdout");

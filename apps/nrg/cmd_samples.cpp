@@ -76,12 +76,12 @@ void registerSamples(CLI::App& app, const GlobalOptions& global, Command* select
   sub->add_option("--spacing", s->options.spacing, "Expected spacing d_s (mesh units); 0 estimates it")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--hks-length", s->options.hksLength, "HKS diffusion length sqrt(4t), relative to d_s")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   sub->add_option("--radius", s->options.suppressionRadius, "Non-maximum suppression radius, relative to d_s")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   sub->add_flag("--minima", s->options.minima, "Also take local minima of the HKS");
   sub->add_option("--eigenpairs", s->options.eigenpairs, "Eigenpairs of the HKS expansion (--hks eigen only)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   sub->add_option("--hks", s->options.method,
                   "HKS method: contour (default: resolvents by selected inversion, the full expansion to ~3e-4), "
                   "eigen (truncated expansion; wrong at small t), lanczos (Gauss rule per vertex, to ~1e-4; slow on "

@@ -148,11 +148,11 @@ void registerTexels(CLI::App& app, const GlobalOptions& global, Command* selecte
   sub->add_option("--out", s->out, "Write texels.json, texels.ply and base_texel.ply into this folder");
   sub->add_flag("--json", s->json, "Print the summary as JSON instead of text");
   sub->add_option("--max-iterations", s->options.maxIterations, "Refinement rounds (default 5)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   sub->add_option(
          "--region-radius", s->options.regionRadius,
          "Texel regions end at this geodesic distance from their centre, relative to the spacing (default 0.75)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   sub->callback([s, &global, selected] { *selected = [s, &global] { return runTexels(*s, global); }; });
 }
 

@@ -231,6 +231,15 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   EXPECT_EQ(run("detect --dmax-factor 0").code, 2);
   EXPECT_EQ(run("detect --dmax-factor -1").code, 2);
   EXPECT_EQ(run("detect --corner-scale 1.5").code, 2);
+  for (const char* value : {"0", "1.5", "nan", "x"}) {
+    const CliRun fr = run(std::string("detect --initial-fraction ") + value);
+    EXPECT_EQ(fr.code, 2) << value;
+    EXPECT_NE(fr.err.find("must be a number in (0, 1]"), std::string::npos) << fr.err;
+  }
+  const CliRun nanFactor = run("detect --dmax-factor nan");
+  EXPECT_EQ(nanFactor.code, 2);
+  EXPECT_NE(nanFactor.err.find("must be a positive number, not nan"), std::string::npos) << nanFactor.err;
+  EXPECT_EQ(j["parameters"]["initial_fraction"].get<double>(), 1.0);
   EXPECT_DOUBLE_EQ(j["parameters"]["max_distance"].get<double>(), 3 * j["parameters"]["spacing"].get<double>());
   const std::string wider = dir.file("wider");
   ASSERT_EQ(run("detect --dmax-factor 3.5 --out " + wider).code, 0);

@@ -169,6 +169,49 @@ TEST(DetectStructure, GridWithBoundaryFromHksSamples) {
   expectMostFromHks(bumpyGrid());
 }
 
+// The tri and quad programs are solved concurrently with more than one thread: the structure,
+// the LP figures and the rounding are those of the sequential run.
+TEST(DetectStructure, ConcurrentProgramsGiveTheSequentialResult) {
+  const SampledLattice L = bumpyGrid();
+  DetectOptions o;
+  o.samples = withDistractors(L, 0.25, 11);
+  o.spacing = L.spacing;
+  o.threads = 1;
+  const StructureResult one = detectStructure(L.mesh, o);
+  o.threads = 2;
+  const StructureResult two = detectStructure(L.mesh, o);
+  ASSERT_EQ(one.lp.solves, two.lp.solves);
+  EXPECT_GE(one.lp.solves, 2);  // both patterns, every round
+  EXPECT_EQ(one.lp.objective, two.lp.objective);
+  EXPECT_EQ(one.lp.roundingSteps, two.lp.roundingSteps);
+  EXPECT_EQ(one.lp.variables, two.lp.variables);
+  EXPECT_EQ(one.pattern, two.pattern);
+  ASSERT_EQ(one.patches.size(), two.patches.size());
+  for (std::size_t i = 0; i < one.patches.size(); ++i) {
+    EXPECT_EQ(one.patches[i].corners, two.patches[i].corners);
+    EXPECT_EQ(one.patches[i].faces, two.patches[i].faces);
+  }
+}
+
+// A first round from part of the samples (Sec. 4.1's progressive start) takes that part, in the
+// samples' order.
+TEST(DetectStructure, InitialFractionTakesTheFirstSamples) {
+  const SampledLattice L = bumpyGrid();
+  DetectOptions o;
+  o.samples = withDistractors(L, 0.25, 11);
+  o.spacing = L.spacing;
+  o.maxIterations = 1;
+  o.initialFraction = 0.5;
+  const StructureResult r = detectStructure(L.mesh, o);
+  std::vector<int> first(o.samples.begin(), o.samples.begin() + static_cast<std::ptrdiff_t>(L.samples.size()));
+  std::sort(first.begin(), first.end());
+  EXPECT_EQ(r.activeSamples, first);  // the lattice: withDistractors puts it first
+  for (const double bad : {0.0, -0.5, 1.5, std::nan("")}) {
+    o.initialFraction = bad;
+    EXPECT_THROW((void)detectStructure(L.mesh, o), InvalidInputError) << bad;
+  }
+}
+
 TEST(DetectStructure, BadInput) {
   const Mesh grid = makeGrid(4, 4);
   DetectOptions o;

@@ -54,6 +54,7 @@ inline void loadClp(ClpSimplex& model, const IntegerProgram& p) {
 inline int runClp(ClpSimplex& model, LpMethod method) {
   ClpSolve options;
   options.setPresolveType(ClpSolve::presolveOn);
+  options.setSpecialOption(2, 1);  // no SIGINT handler: it is process-wide, and programs run concurrently
   options.setSolveType(method == LpMethod::Barrier ? ClpSolve::useBarrier : ClpSolve::useDual);
   model.initialSolve(options);
   return model.status();

@@ -4,6 +4,7 @@
 #include "nrg/structure/detect_structure.h"
 
 #include "nrg/core/errors.h"
+#include "nrg/core/parallel_for.h"
 #include "nrg/geodesic/exact_geodesic.h"
 #include "nrg/patch/candidate_stage.h"
 #include "nrg/spectral/heat_kernel_signature.h"
@@ -198,23 +199,37 @@ StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
     out.programs.clear();
     out.candidates = 0;
     out.candidateCurves = cand.curves.curves.size();
-    for (std::size_t k = 0; k < patterns.size(); ++k) {
+    // The patterns' programs are independent: solve them concurrently (Clp is single-threaded).
+    struct Solved {
+      SelectionResult result;
+      IntegerProgram program;
+      bool ran = false;
+    };
+    std::vector<Solved> solved(patterns.size());
+    const auto lpStart = Clock::now();
+    detail::parallelFor(patterns.size(), o.threads, [&](std::size_t k) {
       const CandidatePatchSet& set = cand.patches[k];
-      out.candidates += set.patches.size();
-      if (set.patches.empty()) continue;
+      if (set.patches.empty()) return;
       const PatchCollection pc = makePatchCollection(mesh, cand.curves, set);
       SelectionProgramOptions po = o.program;
       po.mode = o.mode;
       po.eta = patterns[k] == PatchPattern::Triangle ? 6.0 : 4.0;
-      const SelectionProgram sp = buildSelectionProgram(pc, po);
-      const SelectionResult sr = solveSelection(sp, pc, o.solve);
+      SelectionProgram sp = buildSelectionProgram(pc, po);
+      solved[k].result = solveSelection(sp, pc, o.solve);
+      if (o.keepPrograms) solved[k].program = std::move(sp.program);
+      solved[k].ran = true;
+    });
+    lp.seconds += since(lpStart);
+    for (std::size_t k = 0; k < patterns.size(); ++k) {
+      out.candidates += cand.patches[k].patches.size();
+      if (!solved[k].ran) continue;
+      const SelectionResult& sr = solved[k].result;
       lp.variables += sr.variables;
       lp.constraints += sr.constraints;
       lp.objective += sr.objective;
       if (sr.status != "optimal") lp.status = sr.status;
       lp.integral = lp.integral && sr.integral;
       lp.fractional += sr.fractional;
-      lp.seconds += sr.seconds + sr.exactSeconds;
       lp.relaxationSeconds += sr.relaxationSeconds;
       lp.roundingSteps += static_cast<int>(sr.rounding.size());
       ++lp.solves;
@@ -223,7 +238,7 @@ StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
         lp.integralityGap = std::max(lp.integralityGap, sr.integralityGap);
       }
       selected[k] = sr.exactRun && !sr.exactSelected.empty() ? sr.exactSelected : sr.selected;
-      if (o.keepPrograms) out.programs.emplace_back(patterns[k], sp.program);
+      if (o.keepPrograms) out.programs.emplace_back(patterns[k], std::move(solved[k].program));
     }
     out.lp = lp;
     addTime("lp", since(t));

@@ -74,16 +74,19 @@ struct StructurePatch {
 /// The LP runs of the last round, summed over the patterns solved.
 struct LpSummary {
   int variables = 0, constraints = 0;
-  double objective = 0;          ///< sum of the relaxations' optima
-  std::string status = "none";   ///< "optimal" when every run was
-  bool integral = true;          ///< every first relaxation was integral
-  int fractional = 0;            ///< fractional patch variables over the runs
-  double seconds = 0;            ///< LP wall time over all rounds
-  double relaxationSeconds = 0;  ///< of which the first solves of the programs (the rest is rounding)
-  int roundingSteps = 0;         ///< rounding re-solves over all rounds
-  int solves = 0;                ///< programs solved over all rounds
-  bool exactRun = false;         ///< Cbc ran (then the gaps below are meaningful)
-  double integralityGap = 0;     ///< the largest gap of the Cbc runs
+  double objective = 0;         ///< sum of the relaxations' optima
+  std::string status = "none";  ///< "optimal" when every run was
+  bool integral = true;         ///< every first relaxation was integral
+  int fractional = 0;           ///< fractional patch variables over the runs
+  double seconds = 0;           ///< LP wall time over all rounds (the patterns' programs run concurrently)
+  /// The first solves of the programs, each program's own time summed over the patterns and
+  /// rounds; the rest of a program's time is rounding. With concurrent programs this sum can
+  /// exceed `seconds`.
+  double relaxationSeconds = 0;
+  int roundingSteps = 0;      ///< rounding re-solves over all rounds
+  int solves = 0;             ///< programs solved over all rounds
+  bool exactRun = false;      ///< Cbc ran (then the gaps below are meaningful)
+  double integralityGap = 0;  ///< the largest gap of the Cbc runs
 };
 
 /// The detected structure with its diagnostics.

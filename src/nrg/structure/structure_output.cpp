@@ -30,6 +30,7 @@ nlohmann::json detectParameters(const DetectOptions& o, const std::string& meshN
           {"mode", o.mode == SelectionMode::Partial ? "partial" : "complete"},
           {"max_distance_factor", o.maxDistanceFactor},
           {"max_iterations", o.maxIterations},
+          {"initial_fraction", o.initialFraction},
           {"exact", o.solve.exact},
           {"max_corner_deviation", o.patch.maxCornerDeviation},
           {"max_per_curve_side", o.patch.maxPerCurveSide},

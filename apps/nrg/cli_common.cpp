@@ -56,6 +56,16 @@ const CLI::Validator& positiveNumber() {
   return v;
 }
 
+const CLI::Validator& nonNegativeNumber() {
+  static const CLI::Validator v(
+      [](const std::string& text) {
+        const auto x = finiteNumber(text);
+        return x && *x >= 0 ? std::string() : "must be a number >= 0, not " + text;
+      },
+      "NONNEGATIVE");
+  return v;
+}
+
 CLI::Validator numberIn(double lo, double hi, bool openLow) {
   std::ostringstream range;
   range << (openLow ? "(" : "[") << lo << ", " << hi << "]";
@@ -72,6 +82,13 @@ void addCornerScaleOption(CLI::App* sub, double& cornerScale) {
                   "Measure corner angles along chords to each curve's point at this fraction of its length "
                   "(0, the default: the geodesics' tangents; e.g. 0.5 on rough or noisy surfaces)")
       ->check(numberIn(0, 1));
+}
+
+void addMaxPerCurveSideOption(CLI::App* sub, int& maxPerCurveSide) {
+  sub->add_option("--max-per-curve-side", maxPerCurveSide,
+                  "Keep a candidate only if it is among the K best on each side of each of its curves (default 4; "
+                  "0 keeps all; 2 is several times faster on dense samples at a small loss)")
+      ->check(nonNegativeNumber());
 }
 
 int runCommand(const Command& body) {

@@ -17,6 +17,9 @@ enum ExitCode : int { kOk = 0, kInternal = 1, kBadInput = 2 };
 /// its range up to DBL_MAX in full, and lets "nan" through).
 [[nodiscard]] const CLI::Validator& positiveNumber();
 
+/// Accepts a finite number ≥ 0, and says so when it rejects one.
+[[nodiscard]] const CLI::Validator& nonNegativeNumber();
+
 /// Accepts a finite number in [lo, hi] (with `openLow`, in (lo, hi]), rejecting "nan".
 [[nodiscard]] CLI::Validator numberIn(double lo, double hi, bool openLow = false);
 
@@ -57,6 +60,10 @@ void printTimings(const std::string& label, const Timings& timings) {
 
 /// `--corner-scale F` of the commands that build candidate patches (CandidatePatchOptions::cornerScale).
 void addCornerScaleOption(CLI::App* sub, double& cornerScale);
+
+/// `--max-per-curve-side K` of the commands that build candidate patches
+/// (CandidatePatchOptions::maxPerCurveSide).
+void addMaxPerCurveSideOption(CLI::App* sub, int& maxPerCurveSide);
 
 /// A subcommand body: returns the exit code. It may throw nrg errors; run() maps them.
 using Command = std::function<int()>;

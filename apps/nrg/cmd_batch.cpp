@@ -86,7 +86,7 @@ void registerBatch(CLI::App& app, const GlobalOptions& global, Command* selected
       ->check(positiveNumber());
   sub->add_option("--threads-per-job", s->options.threadsPerJob,
                   "Threads of each job (default: this machine's cores over the jobs running on it)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(nonNegativeNumber());
   sub->add_flag("--retry-failed", s->options.retryFailed,
                 "Rerun jobs whose failure an earlier run recorded (default: keep the record)");
   sub->add_flag("--json", s->json, "Print the summary as JSON instead of text");

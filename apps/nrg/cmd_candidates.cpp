@@ -144,8 +144,9 @@ void registerCandidates(CLI::App& app, const GlobalOptions& global, Command* sel
       ->check(positiveNumber());
   sub->add_option("--max-angle-deviation", s->options.patch.maxCornerDeviation,
                   "Drop cycles with a corner farther than this from the regular angle (radians)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(nonNegativeNumber());
   addCornerScaleOption(sub, s->options.patch.cornerScale);
+  addMaxPerCurveSideOption(sub, s->options.patch.maxPerCurveSide);
   sub->add_flag("--no-hks", s->noHks, "Skip the HKS edge-consistency score (s_edge = 1; no eigenpairs)");
   sub->callback([s, &global, selected] { *selected = [s, &global] { return runCandidates(*s, global); }; });
 }

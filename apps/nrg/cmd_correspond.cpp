@@ -100,7 +100,7 @@ void registerCorrespond(CLI::App& app, const GlobalOptions& global, Command* sel
   sub->add_option("--max-per-triangle", s->options.hyper.maxPerTriangle,
                   "Keep a hyper-patch only among the K best of its source and of its target triangle; 0 keeps "
                   "all (default 6)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(nonNegativeNumber());
   sub->add_option("--uniqueness-fraction", s->options.uniquenessFraction,
                   "Partial mode: fraction of the covered faces with a uniqueness row (default 1)")
       ->check(numberIn(1e-6, 1.0));

@@ -139,6 +139,7 @@ void registerDetect(CLI::App& app, const GlobalOptions& global, Command* selecte
                   "Longest candidate curve d_max (mesh units); default --dmax-factor x d_s")
       ->check(positiveNumber());
   addCornerScaleOption(sub, s->options.patch.cornerScale);
+  addMaxPerCurveSideOption(sub, s->options.patch.maxPerCurveSide);
   sub->add_option("--dmax-factor", s->options.maxDistanceFactor,
                   "d_max as a multiple of d_s when --dmax is not given (default 3, the paper's)")
       ->check(positiveNumber());

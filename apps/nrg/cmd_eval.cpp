@@ -267,7 +267,7 @@ void registerEval(CLI::App& app, const GlobalOptions& global, Command* selected)
                            "(tests a-e), detected and scored");
   sub->add_flag("--quick", s->quick, "The torus only, delta in {0, 0.1, 0.2, 0.3}, one pattern per setting");
   sub->add_option("--out", s->out, "Write runs.csv, summary.json, fig14.svg and fig14.png into this folder");
-  sub->add_option("--jobs", s->jobs, "Runs in parallel (default: every core)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--jobs", s->jobs, "Runs in parallel (default: every core)")->check(nonNegativeNumber());
   sub->add_option("--patterns", s->patterns, "Random patterns per setting (default 20; 1 with --quick)")
       ->check(positiveNumber());
   sub->add_option("--genus", s->genera, "Genera to run (default 0 1 2 3; 1 with --quick)")->check(CLI::Range(0, 3));

@@ -99,12 +99,12 @@ void registerGeodesic(CLI::App& app, const GlobalOptions& global, Command* selec
   sub->add_option("MESH", s->mesh, "Mesh file (.obj, .ply, .off, .stl)")->required();
   sub->add_option("--source", s->source, "Source vertex id (0-based, as in the file)")
       ->required()
-      ->check(CLI::NonNegativeNumber);
+      ->check(nonNegativeNumber());
   sub->add_option("--max-distance", s->maxDistance,
                   "Stop at this geodesic distance (mesh units); farther vertices print 'inf'")
       ->check(positiveNumber());
   sub->add_option("--path-to", s->pathTo, "Print the shortest path to this vertex instead of the distances")
-      ->check(CLI::NonNegativeNumber);
+      ->check(nonNegativeNumber());
   sub->add_option("--out", s->out, "Write to this file (atomically) instead of stdout");
   sub->callback([s, &global, selected] { *selected = [s, &global] { return runGeodesic(*s, global); }; });
 }

@@ -74,7 +74,7 @@ void registerSamples(CLI::App& app, const GlobalOptions& global, Command* select
   sub->add_option("--out", s->out, "Write the samples file (one vertex id per line) here, atomically");
   sub->add_flag("--json", s->json, "Print the samples, saliencies and d_s as JSON");
   sub->add_option("--spacing", s->options.spacing, "Expected spacing d_s (mesh units); 0 estimates it")
-      ->check(CLI::NonNegativeNumber);
+      ->check(nonNegativeNumber());
   sub->add_option("--hks-length", s->options.hksLength, "HKS diffusion length sqrt(4t), relative to d_s")
       ->check(positiveNumber());
   sub->add_option("--radius", s->options.suppressionRadius, "Non-maximum suppression radius, relative to d_s")

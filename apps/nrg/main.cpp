@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   app.add_flag("-v,--verbose", global.verbose, "Print extra diagnostics on stderr");
   int threads = 0;
   app.add_option("--threads", threads, "Threads of the parallel stages (default: every core)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(nonNegativeNumber());
 
   Command selected;
   registerInfo(app, global, &selected);

@@ -242,11 +242,14 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   EXPECT_EQ(j["parameters"]["initial_fraction"].get<double>(), 1.0);
   EXPECT_DOUBLE_EQ(j["parameters"]["max_distance"].get<double>(), 3 * j["parameters"]["spacing"].get<double>());
   const std::string wider = dir.file("wider");
-  ASSERT_EQ(run("detect --dmax-factor 3.5 --out " + wider).code, 0);
+  ASSERT_EQ(run("detect --dmax-factor 3.5 --max-per-curve-side 2 --out " + wider).code, 0);
   const auto w = nlohmann::json::parse(readFileBytes(wider + "/structure.json"));
   EXPECT_DOUBLE_EQ(w["parameters"]["max_distance"].get<double>(), 3.5 * w["parameters"]["spacing"].get<double>());
   EXPECT_EQ(w["parameters"]["max_distance_factor"].get<double>(), 3.5);
   EXPECT_EQ(w["parameters"]["corner_scale"].get<double>(), 0.0);
+  EXPECT_EQ(w["parameters"]["max_per_curve_side"].get<int>(), 2);
+  EXPECT_EQ(j["parameters"]["max_per_curve_side"].get<int>(), 4);
+  EXPECT_EQ(run("detect --max-per-curve-side -1").code, 2);
 
   // view.html: written by detect --out, self-contained, with the structure embedded.
   if (!structureViewAvailable()) GTEST_SKIP() << "this build has no viewer (NRG_BUILD_VIEWER=OFF)";

@@ -169,13 +169,19 @@ TEST(DetectStructure, GridWithBoundaryFromHksSamples) {
   expectMostFromHks(bumpyGrid());
 }
 
+// Options for the lattice given as samples, first, with 100% distractors after it.
+DetectOptions withLatticeFirst(const SampledLattice& L) {
+  DetectOptions o;
+  o.samples = withDistractors(L, 0.25, 11);
+  o.spacing = L.spacing;
+  return o;
+}
+
 // The tri and quad programs are solved concurrently with more than one thread: the structure,
 // the LP figures and the rounding are those of the sequential run.
 TEST(DetectStructure, ConcurrentProgramsGiveTheSequentialResult) {
   const SampledLattice L = bumpyGrid();
-  DetectOptions o;
-  o.samples = withDistractors(L, 0.25, 11);
-  o.spacing = L.spacing;
+  DetectOptions o = withLatticeFirst(L);
   o.threads = 1;
   const StructureResult one = detectStructure(L.mesh, o);
   o.threads = 2;
@@ -197,9 +203,7 @@ TEST(DetectStructure, ConcurrentProgramsGiveTheSequentialResult) {
 // samples' order.
 TEST(DetectStructure, InitialFractionTakesTheFirstSamples) {
   const SampledLattice L = bumpyGrid();
-  DetectOptions o;
-  o.samples = withDistractors(L, 0.25, 11);
-  o.spacing = L.spacing;
+  DetectOptions o = withLatticeFirst(L);
   o.maxIterations = 1;
   o.initialFraction = 0.5;
   const StructureResult r = detectStructure(L.mesh, o);

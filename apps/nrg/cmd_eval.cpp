@@ -16,6 +16,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <tuple>
 
@@ -39,9 +40,20 @@ struct EvalSyntheticSettings {
   bool json = false;
 };
 
-/// The runs of a batch of `eval synthetic` jobs (BATCH/ID/runs.csv), and the ids of the jobs the
-/// batch's summary lists as not ok.
-SyntheticStudy mergeSyntheticBatch(const std::string& dir, std::vector<std::string>& missing) {
+/// The settings that a job's summary.json records and its runs.csv does not.
+struct JobSettings {
+  double dmaxFactor = 0;
+  bool patternGiven = false;
+  [[nodiscard]] std::string describe() const {
+    return "d_max factor " + nlohmann::json(dmaxFactor).dump() + (patternGiven ? ", pattern given" : "");
+  }
+};
+
+/// The runs of a batch of `eval synthetic` jobs (BATCH/ID/runs.csv), the ids of the jobs the
+/// batch's summary lists as not ok, and the settings the jobs' own summaries give (d_max factor,
+/// pattern given), which must agree.
+SyntheticStudy mergeSyntheticBatch(const std::string& dir, std::vector<std::string>& missing,
+                                   std::optional<JobSettings>& settings) {
   namespace fs = std::filesystem;
   if (!fs::is_directory(dir)) throw IoError(dir + ": not a folder");
   SyntheticStudy study;
@@ -57,6 +69,18 @@ SyntheticStudy mergeSyntheticBatch(const std::string& dir, std::vector<std::stri
       throw InvalidInputError(f.string() + "/" + e.what());  // which job's runs.csv
     }
     study.runs.insert(study.runs.end(), runs.begin(), runs.end());
+    const fs::path jobSummary = f / "summary.json";
+    if (!fs::exists(jobSummary)) continue;
+    const nlohmann::json j = nlohmann::json::parse(readFileBytes(jobSummary.string()), nullptr, false);
+    if (!j.is_object() || !j.contains("dmax_factor") || !j["dmax_factor"].is_number()) continue;
+    const auto given = j.find("pattern_given");
+    const JobSettings js{j["dmax_factor"].get<double>(), given != j.end() && given->is_boolean() && given->get<bool>()};
+    if (settings && (settings->dmaxFactor != js.dmaxFactor || settings->patternGiven != js.patternGiven)) {
+      throw InvalidInputError(dir + ": its jobs ran with different settings (" + f.filename().string() + " with " +
+                              js.describe() + ", others with " + settings->describe() +
+                              "); merge one setting at a time");
+    }
+    settings = js;
   }
   if (study.runs.empty()) throw InvalidInputError(dir + ": no job folder with a runs.csv of nrg eval synthetic");
   sortSyntheticRuns(study.runs);
@@ -97,12 +121,23 @@ int runEvalSynthetic(const EvalSyntheticSettings& s, const GlobalOptions& global
                 s.manifest.c_str());
     return kOk;
   }
-  if (!s.out.empty()) createOutputFolder(s.out);  // before the study: a bad folder should not cost its runs
+  // The output folder is made before a study (a bad folder should not cost its runs), after a
+  // merge (a batch that cannot be merged leaves none).
+  if (!s.out.empty() && s.merge.empty()) createOutputFolder(s.out);
   std::vector<std::string> missing;
   SyntheticStudy study;
   if (!s.merge.empty()) {
-    study = mergeSyntheticBatch(s.merge, missing);
-    // The study's settings are those of the merged runs.
+    std::optional<JobSettings> jobs;
+    study = mergeSyntheticBatch(s.merge, missing, jobs);
+    // The study's settings are those of the merged runs and jobs.
+    if (jobs) {
+      o.detect.maxDistanceFactor = jobs->dmaxFactor;
+      o.patternGiven = jobs->patternGiven;
+    } else {
+      console.note("warning: no job of " + s.merge +
+                   " has a summary.json, so dmax_factor and pattern_given are "
+                   "this command's");
+    }
     std::set<int> genera;
     std::set<double> deltas;
     std::set<char> tests;
@@ -118,6 +153,7 @@ int runEvalSynthetic(const EvalSyntheticSettings& s, const GlobalOptions& global
     o.tests.assign(tests.begin(), tests.end());
     o.lattices.assign(lattices.begin(), lattices.end());
     o.patterns = most;
+    if (!s.out.empty()) createOutputFolder(s.out);
   } else {
     study = runSyntheticStudy(o);
   }

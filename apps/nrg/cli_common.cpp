@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -44,37 +45,32 @@ std::optional<double> finiteNumber(const std::string& text) {
   return x;
 }
 
+// A check that `text` is one finite number x with ok(x); its message says the number must be `want`.
+CLI::Validator finiteNumberCheck(std::function<bool(double)> ok, const std::string& want, const std::string& name) {
+  return {[ok = std::move(ok), want](const std::string& text) {
+            const auto x = finiteNumber(text);
+            return x && ok(*x) ? std::string() : "must be " + want + ", not " + text;
+          },
+          name};
+}
+
 }  // namespace
 
 const CLI::Validator& positiveNumber() {
-  static const CLI::Validator v(
-      [](const std::string& text) {
-        const auto x = finiteNumber(text);
-        return x && *x > 0 ? std::string() : "must be a positive number, not " + text;
-      },
-      "POSITIVE");
+  static const CLI::Validator v = finiteNumberCheck([](double x) { return x > 0; }, "a positive number", "POSITIVE");
   return v;
 }
 
 const CLI::Validator& nonNegativeNumber() {
-  static const CLI::Validator v(
-      [](const std::string& text) {
-        const auto x = finiteNumber(text);
-        return x && *x >= 0 ? std::string() : "must be a number >= 0, not " + text;
-      },
-      "NONNEGATIVE");
+  static const CLI::Validator v = finiteNumberCheck([](double x) { return x >= 0; }, "a number >= 0", "NONNEGATIVE");
   return v;
 }
 
 CLI::Validator numberIn(double lo, double hi, bool openLow) {
   std::ostringstream range;
   range << (openLow ? "(" : "[") << lo << ", " << hi << "]";
-  return {[lo, hi, openLow, r = range.str()](const std::string& text) {
-            const auto x = finiteNumber(text);
-            const bool ok = x && (openLow ? *x > lo : *x >= lo) && *x <= hi;
-            return ok ? std::string() : "must be a number in " + r + ", not " + text;
-          },
-          "in " + range.str()};
+  return finiteNumberCheck([=](double x) { return (openLow ? x > lo : x >= lo) && x <= hi; },
+                           "a number in " + range.str(), "in " + range.str());
 }
 
 void addCornerScaleOption(CLI::App* sub, double& cornerScale) {

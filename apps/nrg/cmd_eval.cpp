@@ -44,6 +44,7 @@ struct EvalSyntheticSettings {
 struct JobSettings {
   double dmaxFactor = 0;
   bool patternGiven = false;
+  bool operator==(const JobSettings&) const = default;
   [[nodiscard]] std::string describe() const {
     return "d_max factor " + nlohmann::json(dmaxFactor).dump() + (patternGiven ? ", pattern given" : "");
   }
@@ -75,7 +76,7 @@ SyntheticStudy mergeSyntheticBatch(const std::string& dir, std::vector<std::stri
     if (!j.is_object() || !j.contains("dmax_factor") || !j["dmax_factor"].is_number()) continue;
     const auto given = j.find("pattern_given");
     const JobSettings js{j["dmax_factor"].get<double>(), given != j.end() && given->is_boolean() && given->get<bool>()};
-    if (settings && (settings->dmaxFactor != js.dmaxFactor || settings->patternGiven != js.patternGiven)) {
+    if (settings && *settings != js) {
       throw InvalidInputError(dir + ": its jobs ran with different settings (" + f.filename().string() + " with " +
                               js.describe() + ", others with " + settings->describe() +
                               "); merge one setting at a time");
@@ -134,9 +135,8 @@ int runEvalSynthetic(const EvalSyntheticSettings& s, const GlobalOptions& global
       o.detect.maxDistanceFactor = jobs->dmaxFactor;
       o.patternGiven = jobs->patternGiven;
     } else {
-      console.note("warning: no job of " + s.merge +
-                   " has a summary.json, so dmax_factor and pattern_given are "
-                   "this command's");
+      console.note("warning: no job of " + s.merge + " has a summary.json, so dmax_factor and pattern_given " +
+                   "are this command's");
     }
     std::set<int> genera;
     std::set<double> deltas;

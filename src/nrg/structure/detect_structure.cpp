@@ -203,7 +203,6 @@ StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
     struct Solved {
       SelectionResult result;
       IntegerProgram program;
-      bool ran = false;
     };
     std::vector<Solved> solved(patterns.size());
     const auto lpStart = Clock::now();
@@ -217,12 +216,11 @@ StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
       SelectionProgram sp = buildSelectionProgram(pc, po);
       solved[k].result = solveSelection(sp, pc, o.solve);
       if (o.keepPrograms) solved[k].program = std::move(sp.program);
-      solved[k].ran = true;
     });
     lp.seconds += since(lpStart);
     for (std::size_t k = 0; k < patterns.size(); ++k) {
       out.candidates += cand.patches[k].patches.size();
-      if (!solved[k].ran) continue;
+      if (cand.patches[k].patches.empty()) continue;  // no program
       const SelectionResult& sr = solved[k].result;
       lp.variables += sr.variables;
       lp.constraints += sr.constraints;

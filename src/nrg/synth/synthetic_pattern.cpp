@@ -76,9 +76,9 @@ double torusTubeAngle(double x) {
 // A lattice regular in the torus's isothermal coordinates (u, w), so that the lattice keeps its
 // angles on the surface. The period of w is W = 2π r / sqrt(R² − r²) = 1.62: 16 × 4 squares (row
 // height W/4 = 0.405 against the step 2π/16 = 0.393), or 13 × 4 staggered near-equilateral
-// triangles (row height 0.838 × the step 2π/13, against √3/2 = 0.866). The rows sit half a row off the inner equator,
-// where a row's neighbours would be joined by two shortest geodesics of equal length (one each side of the hole), which
-// are ties.
+// triangles (row height 0.838 × the step 2π/13, against √3/2 = 0.866). The rows sit half a row
+// off the inner equator, where a row's neighbours would be joined by two shortest geodesics of
+// equal length (one each side of the hole), which are ties.
 Lattice torusLattice(bool triangles) {
   const int a = triangles ? 13 : 16, b = 4;
   Lattice L;

@@ -126,8 +126,10 @@ CandidatePatchSet computeCandidatePatches(const Mesh& mesh, const CandidateCurve
   }
   for (int s = 0; s < ns; ++s)
     corners.boundary[static_cast<std::size_t>(s)] = mesh.isBoundaryVertex(set.samples[static_cast<std::size_t>(s)]);
+  // With a rounding slack: at the default bound (α = π/3 for triangles), a corner whose two curves
+  // leave in one direction (angle 0) deviates by exactly the bound, and π − 2π/3 rounds above π/3.
   auto angleOk = [&](int s, int c1, int c2) {
-    return std::abs(corners.unsignedAngle(s, c1, c2) - alpha) <= options.maxCornerDeviation;
+    return std::abs(corners.unsignedAngle(s, c1, c2) - alpha) <= options.maxCornerDeviation + 1e-12;
   };
 
   CandidatePatchSet out;

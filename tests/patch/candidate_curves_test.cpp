@@ -92,41 +92,47 @@ TEST(CandidateCurves, ACacheGivesTheFreshCurvesAndPropagatesOnlyNewSamples) {
   std::vector<int> second(pool.begin() + static_cast<std::ptrdiff_t>(pool.size() / 3), pool.end());
   std::reverse(second.begin(), second.end());  // cached pairs come back flipped
   const double dmax = 2.6;
-  CandidateCurveCache cache(m.numVertices(), pool);
-  CandidateCurveOptions o{.maxDistance = dmax};
-  o.cache = &cache;
-  const CandidateCurveSet a = computeCandidateCurves(m, first, o);
-  EXPECT_EQ(a.stats.propagations, static_cast<std::int64_t>(first.size()));
-  const CandidateCurveSet b = computeCandidateCurves(m, second, o);
-  EXPECT_EQ(b.stats.propagations, static_cast<std::int64_t>(pool.size() - first.size())) << "only the new samples";
-  const CandidateCurveSet fresh = computeCandidateCurves(m, second, {.maxDistance = dmax});
-  EXPECT_EQ(fresh.stats.propagations, static_cast<std::int64_t>(second.size()));
-  // Every pool vertex is now a propagated source, and each pair in range was found once.
-  EXPECT_EQ(static_cast<std::int64_t>(cache.size()),
-            computeCandidateCurves(m, pool, {.maxDistance = dmax}).stats.pairsInRange);
-  EXPECT_EQ(b.stats.pairsInRange, fresh.stats.pairsInRange);
-  EXPECT_EQ(b.stats.tiesDropped, fresh.stats.tiesDropped);
-  EXPECT_GT(b.stats.boundaryCurves, 0) << "the pool reaches the boundary";
-  ASSERT_EQ(b.curves.size(), fresh.curves.size());
-  EXPECT_EQ(b.adjacency, fresh.adjacency);
-  for (std::size_t k = 0; k < b.curves.size(); ++k) {
-    SCOPED_TRACE(k);
-    const CandidateCurve &x = b.curves[k], &y = fresh.curves[k];
-    EXPECT_EQ(x.a, y.a);
-    EXPECT_EQ(x.b, y.b);
-    EXPECT_EQ(x.boundary, y.boundary);
-    EXPECT_NEAR(x.length, y.length, 1e-9);
-    EXPECT_EQ(x.snapped, y.snapped);
-    ASSERT_EQ(x.points.size(), y.points.size());
-    for (std::size_t i = 0; i < x.points.size(); ++i)
-      EXPECT_LT((x.points[i].position(m) - y.points[i].position(m)).norm(), 1e-9);
-    EXPECT_LT((x.endA.tangent - y.endA.tangent).norm(), 1e-7);
-    EXPECT_LT((x.endB.tangent - y.endB.tangent).norm(), 1e-7);
+  for (const bool meet : {true, false}) {
+    SCOPED_TRACE(meet ? "meeting in the middle" : "one run per sample");
+    CandidateCurveCache cache(m.numVertices(), pool);
+    CandidateCurveOptions o{.maxDistance = dmax, .meetInTheMiddle = meet};
+    o.cache = &cache;
+    const CandidateCurveSet a = computeCandidateCurves(m, first, o);
+    // Meeting in the middle runs the whole pool at the first call; one run per sample runs the
+    // call's samples, and later only the new ones.
+    const std::size_t firstRuns = meet ? pool.size() : first.size();
+    EXPECT_EQ(a.stats.propagations, static_cast<std::int64_t>(firstRuns));
+    const CandidateCurveSet b = computeCandidateCurves(m, second, o);
+    EXPECT_EQ(b.stats.propagations, static_cast<std::int64_t>(pool.size() - firstRuns)) << "only the new samples";
+    const CandidateCurveSet fresh = computeCandidateCurves(m, second, {.maxDistance = dmax, .meetInTheMiddle = meet});
+    EXPECT_EQ(fresh.stats.propagations, static_cast<std::int64_t>(second.size()));
+    // Every pool vertex is now a propagated source, and each pair in range was found once.
+    EXPECT_EQ(static_cast<std::int64_t>(cache.size()),
+              computeCandidateCurves(m, pool, {.maxDistance = dmax}).stats.pairsInRange);
+    EXPECT_EQ(b.stats.pairsInRange, fresh.stats.pairsInRange);
+    EXPECT_EQ(b.stats.tiesDropped, fresh.stats.tiesDropped);
+    EXPECT_GT(b.stats.boundaryCurves, 0) << "the pool reaches the boundary";
+    ASSERT_EQ(b.curves.size(), fresh.curves.size());
+    EXPECT_EQ(b.adjacency, fresh.adjacency);
+    for (std::size_t k = 0; k < b.curves.size(); ++k) {
+      SCOPED_TRACE(k);
+      const CandidateCurve &x = b.curves[k], &y = fresh.curves[k];
+      EXPECT_EQ(x.a, y.a);
+      EXPECT_EQ(x.b, y.b);
+      EXPECT_EQ(x.boundary, y.boundary);
+      EXPECT_NEAR(x.length, y.length, 1e-9);
+      EXPECT_EQ(x.snapped, y.snapped);
+      ASSERT_EQ(x.points.size(), y.points.size());
+      for (std::size_t i = 0; i < x.points.size(); ++i)
+        EXPECT_LT((x.points[i].position(m) - y.points[i].position(m)).norm(), 1e-9);
+      EXPECT_LT((x.endA.tangent - y.endA.tangent).norm(), 1e-7);
+      EXPECT_LT((x.endB.tangent - y.endB.tangent).norm(), 1e-7);
+    }
+    // A sample outside the pool, or another d_max, is refused.
+    EXPECT_THROW((void)computeCandidateCurves(m, {1, 2, 3}, o), InvalidInputError);
+    o.maxDistance = 2.0;
+    EXPECT_THROW((void)computeCandidateCurves(m, first, o), InvalidInputError);
   }
-  // A sample outside the pool, or another d_max, is refused.
-  EXPECT_THROW((void)computeCandidateCurves(m, {1, 2, 3}, o), InvalidInputError);
-  o.maxDistance = 2.0;
-  EXPECT_THROW((void)computeCandidateCurves(m, first, o), InvalidInputError);
 }
 
 TEST(CandidateCurves, BadInput) {

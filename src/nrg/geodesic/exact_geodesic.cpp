@@ -25,6 +25,7 @@
 #include <cmath>
 #include <numbers>
 #include <numeric>
+#include <optional>
 #include <string>
 #include <tuple>
 
@@ -774,7 +775,39 @@ PathEnd GeodesicPropagator::vertexEnd(int v, const Eigen::Vector3d& toward) cons
   return end;
 }
 
+/// Run state as path tracing reads it, from the propagator itself.
+struct GeodesicPropagator::LiveState {
+  const GeodesicPropagator& g;
+  [[nodiscard]] const Window& window(int id) const { return g.windows_[static_cast<std::size_t>(id)]; }
+  [[nodiscard]] std::size_t windowCount() const { return g.windows_.size(); }
+  [[nodiscard]] const Parent& parent(int v) const { return g.parent_[static_cast<std::size_t>(v)]; }
+  [[nodiscard]] bool isSource(int v) const { return g.isSource_[static_cast<std::size_t>(v)] != 0; }
+  [[nodiscard]] const SurfacePoint& source(int k) const { return g.sources_[static_cast<std::size_t>(k)]; }
+};
+
+/// Run state as path tracing reads it, from a detached tree (one vertex source).
+struct GeodesicPropagator::TreeState {
+  const Tree& t;
+  [[nodiscard]] const Window& window(int id) const { return t.windows_[static_cast<std::size_t>(id)]; }
+  [[nodiscard]] std::size_t windowCount() const { return t.windows_.size(); }
+  [[nodiscard]] const Parent& parent(int v) const {
+    const auto it = std::lower_bound(t.vertices_.begin(), t.vertices_.end(), v);
+    if (it == t.vertices_.end() || *it != v) throw SolverError("geodesic tree lost a vertex (internal error)");
+    return t.parent_[static_cast<std::size_t>(it - t.vertices_.begin())];
+  }
+  [[nodiscard]] bool isSource(int v) const { return v == t.source_; }
+  [[nodiscard]] const SurfacePoint& source(int /*k*/) const {
+    throw SolverError("a geodesic tree has no face-point source (internal error)");
+  }
+};
+
 GeodesicPath GeodesicPropagator::trace(const Parent& start, const SurfacePoint& target, double length, bool tie) const {
+  return traceIn(LiveState{*this}, start, target, length, tie);
+}
+
+template <class State>
+GeodesicPath GeodesicPropagator::traceIn(const State& state, const Parent& start, const SurfacePoint& target,
+                                         double length, bool tie) const {
   std::vector<SurfacePoint> pts{target};
   std::vector<Eigen::Vector3d> pos{target.position(mesh_)};
   auto pushVertex = [&](int v) {
@@ -783,11 +816,11 @@ GeodesicPath GeodesicPropagator::trace(const Parent& start, const SurfacePoint& 
     pos.push_back(mesh_.position(v));
   };
   Parent p = start;
-  const std::size_t guard = windows_.size() + static_cast<std::size_t>(mesh_.numVertices()) + 8;
+  const std::size_t guard = state.windowCount() + static_cast<std::size_t>(mesh_.numVertices()) + 8;
   for (std::size_t step = 0;; ++step) {
     if (step > guard) throw SolverError("geodesic path tracing did not reach the source (internal error)");
     if (p.window >= 0) {
-      const Window& w = windows_[static_cast<std::size_t>(p.window)];
+      const Window& w = state.window(p.window);
       const int h = w.h;
       const double L = halfedgeLength(h);
       const Eigen::Vector3d A = mesh_.position(mesh_.tail(h));
@@ -806,7 +839,7 @@ GeodesicPath GeodesicPropagator::trace(const Parent& start, const SurfacePoint& 
           pushVertex(mesh_.edgeVertices(e).second);
         } else {
           pts.push_back(SurfacePoint::onEdge(e, t));
-          pos.push_back(A + x * e1);
+          pos.emplace_back(A + x * e1);
         }
       }
       if (w.parent >= 0) {
@@ -822,25 +855,29 @@ GeodesicPath GeodesicPropagator::trace(const Parent& start, const SurfacePoint& 
     }
     if (p.vertex >= 0) {
       pushVertex(p.vertex);
-      if (isSource_[p.vertex]) break;
-      p = parent_[p.vertex];
+      if (state.isSource(p.vertex)) break;
+      p = state.parent(p.vertex);
       continue;
     }
     if (p.source >= 0) {
-      pts.push_back(sources_[static_cast<std::size_t>(p.source)]);
-      pos.push_back(sources_[static_cast<std::size_t>(p.source)].position(mesh_));
+      pts.push_back(state.source(p.source));
       break;
     }
     throw SolverError("geodesic path tracing lost its way (internal error)");
   }
   std::reverse(pts.begin(), pts.end());
-  std::reverse(pos.begin(), pos.end());
+  return finishPath(std::move(pts), length, tie);
+}
+
+GeodesicPath GeodesicPropagator::finishPath(std::vector<SurfacePoint> points, double length, bool tie) const {
   GeodesicPath path;
-  path.points = std::move(pts);
+  path.points = std::move(points);
   path.length = length;
   path.tie = tie;
-  if (pos.size() >= 2) {
-    const Eigen::Vector3d ds = pos[1] - pos[0], dt = pos[pos.size() - 2] - pos.back();
+  if (path.points.size() >= 2) {
+    const std::size_t n = path.points.size();
+    const Eigen::Vector3d ds = path.points[1].position(mesh_) - path.points[0].position(mesh_);
+    const Eigen::Vector3d dt = path.points[n - 2].position(mesh_) - path.points[n - 1].position(mesh_);
     if (path.points.front().kind == SurfacePoint::Kind::Vertex) {
       path.source = vertexEnd(path.points.front().element, ds);
     } else {
@@ -853,6 +890,241 @@ GeodesicPath GeodesicPropagator::trace(const Parent& start, const SurfacePoint& 
     }
   }
   return path;
+}
+
+std::size_t GeodesicPropagator::Tree::bytes() const {
+  return windows_.capacity() * sizeof(Window) +
+         (faces_.capacity() + faceStart_.capacity() + faceWindows_.capacity() + vertices_.capacity()) * sizeof(int) +
+         (faceLow_.capacity() + dist_.capacity()) * sizeof(double) + parent_.capacity() * sizeof(Parent);
+}
+
+double GeodesicPropagator::Tree::distanceOf(int v) const {
+  const auto it = std::lower_bound(vertices_.begin(), vertices_.end(), v);
+  return it != vertices_.end() && *it == v ? dist_[static_cast<std::size_t>(it - vertices_.begin())] : kInf;
+}
+
+GeodesicPropagator::Tree GeodesicPropagator::snapshot() const {
+  if (sources_.size() != 1 || sources_[0].kind != SurfacePoint::Kind::Vertex) {
+    throw InvalidInputError("only a run from one source vertex can be detached as a geodesic tree");
+  }
+  Tree t;
+  t.source_ = sources_[0].element;
+  t.maxDistance_ = options_.maxDistance;
+  t.windows_ = windows_;
+  t.vertices_ = reachedVertices();
+  t.dist_.reserve(t.vertices_.size());
+  t.parent_.reserve(t.vertices_.size());
+  for (const int v : t.vertices_) {
+    t.dist_.push_back(dist_[static_cast<std::size_t>(v)]);
+    t.parent_.push_back(parent_[static_cast<std::size_t>(v)]);
+  }
+  // (face, window id) of each window left, and (face, −1) for each face at a reached vertex.
+  std::vector<std::pair<int, int>> byFace;
+  byFace.reserve(windows_.size() + 6 * t.vertices_.size());
+  for (std::size_t id = 0; id < windows_.size(); ++id) {
+    const Window& w = windows_[id];
+    if (w.b1 > w.b0) byFace.emplace_back(mesh_.face(w.h), static_cast<int>(id));
+  }
+  for (const int v : t.vertices_) {
+    mesh_.forEachOutgoing(v, [&](int h) {
+      if (!mesh_.isBoundaryHalfedge(h)) byFace.emplace_back(mesh_.face(h), -1);
+    });
+  }
+  std::sort(byFace.begin(), byFace.end());
+  byFace.erase(std::unique(byFace.begin(), byFace.end()), byFace.end());
+  for (const auto& [f, id] : byFace) {
+    if (t.faces_.empty() || t.faces_.back() != f) {
+      t.faces_.push_back(f);
+      t.faceStart_.push_back(static_cast<int>(t.faceWindows_.size()));
+      double low = kInf;
+      for (int k = 0; k < 3; ++k) low = std::min(low, t.distanceOf(mesh_.F()(f, k)));
+      t.faceLow_.push_back(low);
+    }
+    if (id >= 0) {
+      t.faceWindows_.push_back(id);
+      t.faceLow_.back() = std::min(t.faceLow_.back(), windowKey(windows_[static_cast<std::size_t>(id)]));
+    }
+  }
+  t.faceStart_.push_back(static_cast<int>(t.faceWindows_.size()));
+  return t;
+}
+
+Eigen::Vector2d GeodesicPropagator::toFaceFrame(int h, const Eigen::Vector2d& p) const {
+  const int r = 3 * mesh_.face(h);
+  if (h == r) return p;
+  const Eigen::Vector2d B(halfedgeLength(r), 0), C(cx_[r], cy_[r]);
+  const Eigen::Vector2d o = h == mesh_.next(r) ? B : C;
+  const Eigen::Vector2d u = ((h == mesh_.next(r) ? C : Eigen::Vector2d(0, 0)) - o).normalized();
+  return o + p.x() * u + p.y() * perp(u);
+}
+
+Eigen::Vector2d GeodesicPropagator::fromFaceFrame(int h, const Eigen::Vector2d& p) const {
+  const int r = 3 * mesh_.face(h);
+  if (h == r) return p;
+  const Eigen::Vector2d B(halfedgeLength(r), 0), C(cx_[r], cy_[r]);
+  const Eigen::Vector2d o = h == mesh_.next(r) ? B : C;
+  const Eigen::Vector2d u = ((h == mesh_.next(r) ? C : Eigen::Vector2d(0, 0)) - o).normalized();
+  return {(p - o).dot(u), (p - o).dot(perp(u))};
+}
+
+std::optional<GeodesicPath> GeodesicPropagator::meet(const Tree& a, const Tree& b,
+                                                     const ExactGeodesicOptions& options) const {
+  if (a.source_ < 0 || b.source_ < 0) throw InvalidInputError("cannot meet an empty geodesic tree");
+  const double tieTol = options.tieTolerance * meanEdge_;
+  std::vector<Meeting> near;  // meetings within the tie tolerance of the best so far
+  double best = kInf;
+  auto consider = [&](const Meeting& m) {
+    if (!(m.distance <= best + tieTol)) return;
+    best = std::min(best, m.distance);
+    near.push_back(m);
+  };
+  // Vertices both runs reached.
+  for (std::size_t i = 0, j = 0; i < a.vertices_.size() && j < b.vertices_.size();) {
+    if (a.vertices_[i] < b.vertices_[j]) {
+      ++i;
+    } else if (b.vertices_[j] < a.vertices_[i]) {
+      ++j;
+    } else {
+      const MeetingEnd end{a.vertices_[i], -1, -1, 0.0};
+      consider({a.dist_[i] + b.dist_[j], end, end});
+      ++i, ++j;
+    }
+  }
+  const double tolerance = 1e-10 * meanEdge_;
+  // Faces both runs reached. Each run's distance field in a face is given by the windows that
+  // propagate into it and by its reached corners, each a (pseudo-)source in the face's plane; a
+  // source of one run and one of the other meet along the segment between them when that
+  // segment enters the face through the interval of each window involved.
+  struct End {
+    Eigen::Vector2d at;  // the source, in the face's frame
+    double sigma;        // its distance
+    MeetingEnd end;      // the window, or the corner vertex
+  };
+  std::vector<End> ea, eb;
+  auto gather = [&](const Tree& t, std::size_t k, int f, std::vector<End>& out) {
+    out.clear();
+    const int r = 3 * f;
+    const Eigen::Vector2d corners[3] = {{0, 0}, {halfedgeLength(r), 0}, {cx_[r], cy_[r]}};
+    const int cv[3] = {mesh_.tail(r), mesh_.head(r), mesh_.tail(mesh_.prev(r))};
+    for (int c = 0; c < 3; ++c) {
+      const double d = t.distanceOf(cv[c]);
+      if (d < kInf) out.push_back({corners[c], d, {cv[c], -1, -1, 0.0}});
+    }
+    for (int q = t.faceStart_[k]; q < t.faceStart_[k + 1]; ++q) {
+      const int id = t.faceWindows_[static_cast<std::size_t>(q)];
+      const Window& w = t.windows_[static_cast<std::size_t>(id)];
+      out.push_back({toFaceFrame(w.h, {w.sx, w.sy}), w.sigma, {-1, id, mesh_.edge(w.h), 0.0}});
+    }
+  };
+  // Where the segment from p to q enters face(h) through the window w of halfedge h: the edge
+  // parameter of the crossing, or a negative number when it does not cross inside [b0, b1].
+  auto crossing = [&](const Window& w, const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
+    const Eigen::Vector2d p = fromFaceFrame(w.h, from), q = fromFaceFrame(w.h, to);
+    const double L = halfedgeLength(w.h);
+    if (!(q.y() > p.y()) || q.y() < -1e-12 * L) return -1.0;  // the segment must reach the edge
+    const double x = p.x() + (q.x() - p.x()) * (-p.y()) / (q.y() - p.y());
+    const double slack = 1e-12 * L;
+    if (x < w.b0 - slack || x > w.b1 + slack) return -1.0;
+    const double xc = std::clamp(x, 0.0, L);
+    const int e = mesh_.edge(w.h);
+    return mesh_.edgeVertices(e).first == mesh_.tail(w.h) ? xc / L : 1 - xc / L;
+  };
+  for (std::size_t i = 0, j = 0; i < a.faces_.size() && j < b.faces_.size();) {
+    const int f = a.faces_[i];
+    if (f < b.faces_[j]) {
+      ++i;
+      continue;
+    }
+    if (b.faces_[j] < f) {
+      ++j;
+      continue;
+    }
+    // Every path of length v is met in the face of its midpoint (with a slack for rounding),
+    // where both runs' least distances are at most v / 2: faces farther from the middle are skipped.
+    if (std::max(a.faceLow_[i], b.faceLow_[j]) <= 0.5 * (best + tieTol) + tolerance) {
+      gather(a, i, f, ea);
+      gather(b, j, f, eb);
+      for (const End& x : ea) {
+        for (const End& y : eb) {
+          if (x.end.vertex >= 0 && x.end.vertex == y.end.vertex) continue;  // a vertex meeting
+          const double d = x.sigma + y.sigma + (x.at - y.at).norm();
+          if (!(d <= best + tieTol)) continue;
+          Meeting m{d, x.end, y.end};
+          if (x.end.window >= 0) {
+            m.a.t = crossing(a.windows_[static_cast<std::size_t>(x.end.window)], x.at, y.at);
+            if (m.a.t < 0) continue;
+          }
+          if (y.end.window >= 0) {
+            m.b.t = crossing(b.windows_[static_cast<std::size_t>(y.end.window)], y.at, x.at);
+            if (m.b.t < 0) continue;
+          }
+          consider(m);
+        }
+      }
+    }
+    ++i;
+    ++j;
+  }
+  if (!(best < options.maxDistance)) return std::nullopt;
+  std::size_t bi = 0;
+  for (std::size_t k = 0; k < near.size(); ++k) {
+    if (near[k].distance < near[bi].distance) bi = k;
+  }
+  GeodesicPath path = joinAt(a, b, near[bi]);
+  path.length = best;
+  std::vector<Eigen::Vector3d> pos;
+  for (const auto& p : path.points) pos.push_back(p.position(mesh_));
+  auto distanceToPath = [&](const Eigen::Vector3d& q) {
+    double d = pos.size() == 1 ? (q - pos[0]).norm() : kInf;
+    for (std::size_t i = 0; i + 1 < pos.size(); ++i) d = std::min(d, pointSegmentDistance(q, pos[i], pos[i + 1]));
+    return d;
+  };
+  auto where = [&](const MeetingEnd& e) {
+    return e.window < 0 ? mesh_.position(e.vertex) : SurfacePoint::onEdge(e.edge, e.t).position(mesh_);
+  };
+  const double separation = options.tieSeparation * meanEdge_;
+  for (std::size_t k = 0; k < near.size() && !path.tie; ++k) {
+    const Meeting& m = near[k];
+    if (k == bi || m.distance > best + tieTol) continue;
+    const double off = std::max(distanceToPath(where(m.a)), distanceToPath(where(m.b)));
+    if (off <= 1e-9 * meanEdge_) continue;  // the same path, met in another face
+    if (off > separation) {
+      path.tie = true;
+      break;
+    }
+    const GeodesicPath other = joinAt(a, b, m);
+    std::vector<Eigen::Vector3d> po;
+    for (const auto& p : other.points) po.push_back(p.position(mesh_));
+    if (polylineHausdorff(pos, po) > separation) path.tie = true;
+  }
+  return path;
+}
+
+GeodesicPath GeodesicPropagator::joinAt(const Tree& a, const Tree& b, const Meeting& m) const {
+  auto half = [&](const TreeState& s, const MeetingEnd& e) {
+    if (e.window >= 0) {
+      // As traceIn() does for the points it crosses, an edge point at rounding distance from an
+      // end is that end vertex.
+      const auto [v0, v1] = mesh_.edgeVertices(e.edge);
+      const SurfacePoint at = e.t <= 1e-12       ? SurfacePoint::atVertex(v0)
+                              : e.t >= 1 - 1e-12 ? SurfacePoint::atVertex(v1)
+                                                 : SurfacePoint::onEdge(e.edge, e.t);
+      return traceIn(s, Parent{e.window, -1, -1}, at, 0.0, false);
+    }
+    if (s.isSource(e.vertex)) return finishPath({SurfacePoint::atVertex(e.vertex)}, 0.0, false);
+    return traceIn(s, s.parent(e.vertex), SurfacePoint::atVertex(e.vertex), 0.0, false);
+  };
+  GeodesicPath ha = half(TreeState{a}, m.a);
+  const GeodesicPath hb = half(TreeState{b}, m.b);
+  std::vector<SurfacePoint> pts = std::move(ha.points);
+  for (std::size_t k = hb.points.size(); k-- > 0;) {
+    const SurfacePoint& p = hb.points[k];
+    const SurfacePoint& last = pts.back();
+    const bool repeat =
+        p.kind == SurfacePoint::Kind::Vertex && last.kind == SurfacePoint::Kind::Vertex && p.element == last.element;
+    if (!repeat) pts.push_back(p);
+  }
+  return finishPath(std::move(pts), m.distance, false);
 }
 
 GeodesicPath GeodesicPropagator::pathTo(int v) const {

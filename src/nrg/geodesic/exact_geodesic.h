@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <vector>
 
 namespace nrg {
@@ -95,6 +96,23 @@ class GeodesicPropagator {
   /// The shortest path to a surface point. Throws InvalidInputError when it is beyond the bound.
   [[nodiscard]] GeodesicPath pathTo(const SurfacePoint& p) const;
 
+  /// A finished run from one source vertex, detached from its propagator: its windows and the
+  /// distances and parents of the vertices it reached. Path tracing and meet() need nothing else,
+  /// so many runs can be kept at a few hundred kB each (a bounded run) and met pairwise later.
+  class Tree;
+  /// Detaches the last run. It must have had exactly one source, a vertex (else InvalidInputError).
+  [[nodiscard]] Tree snapshot() const;
+  /// The shortest path between the sources of two detached runs on this mesh, found where their
+  /// distance fields meet: the minimum of d_a + d_b over the vertices and the edge points both runs
+  /// reached, and the path joined from both halves. Exact when some point of the shortest path
+  /// within half the longest edge of its midpoint's face from the midpoint is within both runs'
+  /// bounds (the caller's guarantee: each bound ≥ d/2 + ℓ/2). Returns no path when the minimum is
+  /// not below `options.maxDistance`. The tie flag is set when another meeting within
+  /// `options.tieTolerance` lies on a path farther than `options.tieSeparation` from this one
+  /// (both relative to the mean edge length).
+  [[nodiscard]] std::optional<GeodesicPath> meet(const Tree& a, const Tree& b,
+                                                 const ExactGeodesicOptions& options) const;
+
   /// Counters of the last propagation.
   [[nodiscard]] const GeodesicStats& stats() const { return stats_; }
   /// The mesh this propagator works on.
@@ -124,6 +142,29 @@ class GeodesicPropagator {
     double distance;
     Parent parent;
   };
+
+  struct LiveState;
+  struct TreeState;
+  /// One end of a meeting: a vertex the run reached, or the point where the meeting segment
+  /// crosses the edge of a window of the run (edge parameter t from edgeVertices(edge).first).
+  struct MeetingEnd {
+    int vertex = -1, window = -1, edge = -1;
+    double t = 0;
+  };
+  /// Two runs meet at a vertex (a.vertex == b.vertex), or on a straight segment inside a face from
+  /// the first run's end to the second's.
+  struct Meeting {
+    double distance;
+    MeetingEnd a, b;
+  };
+  /// The point (in the frame of halfedge 3f of face f) of a point given in the frame of halfedge h of f.
+  [[nodiscard]] Eigen::Vector2d toFaceFrame(int h, const Eigen::Vector2d& p) const;
+  [[nodiscard]] Eigen::Vector2d fromFaceFrame(int h, const Eigen::Vector2d& p) const;
+  [[nodiscard]] GeodesicPath joinAt(const Tree& a, const Tree& b, const Meeting& m) const;
+  template <class State>
+  [[nodiscard]] GeodesicPath traceIn(const State& state, const Parent& start, const SurfacePoint& target, double length,
+                                     bool tie) const;
+  [[nodiscard]] GeodesicPath finishPath(std::vector<SurfacePoint> points, double length, bool tie) const;
 
   void reset();
   void touch(int v);
@@ -185,6 +226,31 @@ class GeodesicPropagator {
   // Windows by the face they propagate into, built on the first point query after a run.
   mutable bool faceIndexBuilt_ = false;
   mutable std::vector<int> faceWindowStart_, faceWindowIds_;
+};
+
+class GeodesicPropagator::Tree {
+ public:
+  /// The source vertex (−1 for an empty tree).
+  [[nodiscard]] int source() const { return source_; }
+  /// The distance bound of the run.
+  [[nodiscard]] double maxDistance() const { return maxDistance_; }
+  /// Heap memory held (bytes).
+  [[nodiscard]] std::size_t bytes() const;
+
+ private:
+  friend class GeodesicPropagator;
+  int source_ = -1;
+  double maxDistance_ = 0;
+  std::vector<Window> windows_;  // every window of the run, by id
+  // The faces that windows propagate into or that have a reached corner, increasing; per face,
+  // the windows that propagate into it (ids, from faceStart_[k] to faceStart_[k + 1] in
+  // faceWindows_) and the least distance these windows and the reached corners give in it.
+  std::vector<int> faces_, faceStart_, faceWindows_;
+  std::vector<double> faceLow_;
+  [[nodiscard]] double distanceOf(int v) const;  // +inf when not reached
+  std::vector<int> vertices_;                    // reached vertices, increasing
+  std::vector<double> dist_;                     // per entry of vertices_
+  std::vector<Parent> parent_;                   // per entry of vertices_
 };
 
 /// Distances (and tie flags) of one propagation, for callers that need no paths.

@@ -1,11 +1,13 @@
 // Candidate curves (Huang, Guibas & Mitra 2014, Sec. 3.1(a) and the curve part of 3.1(c)), from
-// bounded exact geodesics (Xin & Wang 2009) run in parallel, one per sample not propagated in an
-// earlier call on the same cache.
+// bounded exact geodesics (Xin & Wang 2009) run in parallel: by default every pool vertex
+// propagates to d_max/2 and the pairs meet in the middle (pairwise_geodesic.h); otherwise one
+// propagation to d_max per sample not propagated in an earlier call on the same cache.
 #include "nrg/patch/candidate_curves.h"
 
 #include "nrg/core/errors.h"
 #include "nrg/geodesic/boundary_curve.h"
 #include "nrg/geodesic/geodesic_batch.h"
+#include "nrg/geodesic/pairwise_geodesic.h"
 
 #include <algorithm>
 #include <chrono>
@@ -112,68 +114,97 @@ CandidateCurveSet computeCandidateCurves(const Mesh& mesh, const std::vector<int
       throw InvalidInputError("sample vertex " + std::to_string(v) + " is not in the curve cache's pool");
   }
 
-  // Sources: the samples never propagated, in sample order. Source k records each pool vertex in
-  // range unless that vertex was propagated before (its record holds the pair) or is source k' < k.
-  std::vector<int> sources;
-  std::vector<int> sourceOf(static_cast<std::size_t>(nv), -1);
-  for (const int v : samples) {
-    if (cache.propagated[static_cast<std::size_t>(v)]) continue;
-    sourceOf[static_cast<std::size_t>(v)] = static_cast<int>(sources.size());
-    sources.push_back(v);
-  }
   const BoundaryCurveFinder boundary(mesh);
-  std::vector<std::vector<std::pair<int, CandidateCurveRecord>>> found(sources.size());
-  GeodesicBatchOptions batch;
-  batch.geodesic.maxDistance = options.maxDistance;
-  batch.geodesic.tieTolerance = options.tieTolerance;
-  batch.threads = options.threads;
-  runGeodesicBatch(mesh, sources, batch, [&](std::size_t k, const GeodesicPropagator& g) {
-    auto& slot = found[k];
-    const int si = sources[k];
-    for (const int v : g.reachedVertices()) {
-      const auto uv = static_cast<std::size_t>(v);
-      if (v == si || !cache.inPool[uv] || cache.propagated[uv] ||
-          (sourceOf[uv] >= 0 && sourceOf[uv] < static_cast<int>(k)) || !(g.distance(v) < options.maxDistance)) {
-        continue;
+  // The record of the pair (si, v) within d_max; `path` gives their shortest geodesic, from si.
+  auto recordFor = [&](const GeodesicPropagator& g, int si, int v, auto&& path) {
+    CandidateCurveRecord rec;
+    CandidateCurve& c = rec.curve;
+    c.a = si;
+    c.b = v;
+    const int loop = boundary.loopOf(si);
+    if (loop >= 0 && loop == boundary.loopOf(v)) {
+      const auto bc = boundary.find(si, v);
+      if (!bc || !(bc->length < options.maxDistance)) {
+        rec.kind = CandidateCurveRecord::Kind::TooLong;
+        return rec;
       }
-      CandidateCurveRecord rec;
-      CandidateCurve& c = rec.curve;
-      c.a = si;
-      c.b = v;
-      const int loop = boundary.loopOf(si);
-      if (loop >= 0 && loop == boundary.loopOf(v)) {
-        const auto bc = boundary.find(si, v);
-        if (!bc || !(bc->length < options.maxDistance)) {
-          rec.kind = CandidateCurveRecord::Kind::TooLong;
-          slot.emplace_back(v, std::move(rec));
-          continue;
-        }
-        c.boundary = true;
-        c.length = bc->length;
-        for (const int u : bc->vertices) c.points.push_back(SurfacePoint::atVertex(u));
-        c.snapped = bc->vertices;
-        const auto& bv = bc->vertices;
-        c.endA = boundaryEnd(mesh, g, bv.front(), bv[1]);
-        c.endB = boundaryEnd(mesh, g, bv.back(), bv[bv.size() - 2]);
-      } else {
-        GeodesicPath path = g.pathTo(v);  // path.tie: GeodesicPropagator::hasTie(v)
-        if (path.tie) {
-          rec.kind = CandidateCurveRecord::Kind::Tie;
-          slot.emplace_back(v, std::move(rec));
-          continue;
-        }
-        c.length = path.length;
-        c.endA = path.source;
-        c.endB = path.target;
-        c.snapped = snapToMeshEdges(mesh, path.points);
-        c.points = std::move(path.points);
-      }
-      slot.emplace_back(v, std::move(rec));
+      c.boundary = true;
+      c.length = bc->length;
+      for (const int u : bc->vertices) c.points.push_back(SurfacePoint::atVertex(u));
+      c.snapped = bc->vertices;
+      const auto& bv = bc->vertices;
+      c.endA = boundaryEnd(mesh, g, bv.front(), bv[1]);
+      c.endB = boundaryEnd(mesh, g, bv.back(), bv[bv.size() - 2]);
+      return rec;
     }
-  });
-  for (std::size_t k = 0; k < sources.size(); ++k) {
-    cache.records[static_cast<std::size_t>(sources[k])] = std::move(found[k]);
-    cache.propagated[static_cast<std::size_t>(sources[k])] = 1;
+    GeodesicPath p = path();
+    if (p.tie) {
+      rec.kind = CandidateCurveRecord::Kind::Tie;
+      return rec;
+    }
+    c.length = p.length;
+    c.endA = p.source;
+    c.endB = p.target;
+    c.snapped = snapToMeshEdges(mesh, p.points);
+    c.points = std::move(p.points);
+    return rec;
+  };
+
+  std::size_t propagations = 0;
+  if (options.meetInTheMiddle) {
+    // Every pool vertex never propagated meets every other one; pairs with an end propagated
+    // before are held by that end already.
+    std::vector<int> fresh;
+    for (int v = 0; v < nv; ++v) {
+      if (cache.inPool[static_cast<std::size_t>(v)] && !cache.propagated[static_cast<std::size_t>(v)]) {
+        fresh.push_back(v);
+      }
+    }
+    PairwiseGeodesicOptions po;
+    po.maxDistance = options.maxDistance;
+    po.tieTolerance = options.tieTolerance;
+    po.threads = options.threads;
+    PairwiseGeodesicResult met = computePairwiseGeodesics(mesh, fresh, po);
+    const GeodesicPropagator context(mesh);
+    for (VertexPairGeodesic& pair : met.pairs) {
+      const int si = fresh[static_cast<std::size_t>(pair.a)], v = fresh[static_cast<std::size_t>(pair.b)];
+      cache.records[static_cast<std::size_t>(si)].emplace_back(
+          v, recordFor(context, si, v, [&] { return std::move(pair.path); }));
+    }
+    for (const int v : fresh) cache.propagated[static_cast<std::size_t>(v)] = 1;
+    propagations = fresh.size();
+  } else {
+    // Sources: the samples never propagated, in sample order. Source k records each pool vertex
+    // in range unless that vertex was propagated before (its record holds the pair) or is source
+    // k' < k.
+    std::vector<int> sources;
+    std::vector<int> sourceOf(static_cast<std::size_t>(nv), -1);
+    for (const int v : samples) {
+      if (cache.propagated[static_cast<std::size_t>(v)]) continue;
+      sourceOf[static_cast<std::size_t>(v)] = static_cast<int>(sources.size());
+      sources.push_back(v);
+    }
+    std::vector<std::vector<std::pair<int, CandidateCurveRecord>>> found(sources.size());
+    GeodesicBatchOptions batch;
+    batch.geodesic.maxDistance = options.maxDistance;
+    batch.geodesic.tieTolerance = options.tieTolerance;
+    batch.threads = options.threads;
+    runGeodesicBatch(mesh, sources, batch, [&](std::size_t k, const GeodesicPropagator& g) {
+      const int si = sources[k];
+      for (const int v : g.reachedVertices()) {
+        const auto uv = static_cast<std::size_t>(v);
+        if (v == si || !cache.inPool[uv] || cache.propagated[uv] ||
+            (sourceOf[uv] >= 0 && sourceOf[uv] < static_cast<int>(k)) || !(g.distance(v) < options.maxDistance)) {
+          continue;
+        }
+        found[k].emplace_back(v, recordFor(g, si, v, [&] { return g.pathTo(v); }));  // tie: hasTie(v)
+      }
+    });
+    for (std::size_t k = 0; k < sources.size(); ++k) {
+      cache.records[static_cast<std::size_t>(sources[k])] = std::move(found[k]);
+      cache.propagated[static_cast<std::size_t>(sources[k])] = 1;
+    }
+    propagations = sources.size();
   }
 
   // The pairs of this call's samples, each held by one of its ends, oriented from the smaller
@@ -182,7 +213,7 @@ CandidateCurveSet computeCandidateCurves(const Mesh& mesh, const std::vector<int
   out.samples = samples;
   out.maxDistance = options.maxDistance;
   out.adjacency.resize(samples.size());
-  out.stats.propagations = static_cast<std::int64_t>(sources.size());
+  out.stats.propagations = static_cast<std::int64_t>(propagations);
   for (std::size_t i = 0; i < samples.size(); ++i) {
     for (const auto& [v, rec] : cache.records[static_cast<std::size_t>(samples[i])]) {
       const int j = sampleOf[static_cast<std::size_t>(v)];

@@ -23,9 +23,15 @@ struct CandidateCurveOptions {
   /// dropped (relative to the mean edge length; see ExactGeodesicOptions::tieTolerance).
   double tieTolerance = 1e-6;
   int threads = 0;  ///< worker threads of the geodesic propagations; 0 uses every core
-  /// Optional (not owned): curves of earlier calls on the same mesh, reused where both ends were
-  /// samples then; only samples never propagated before are propagated. Every call on one cache
-  /// must use the d_max and tie tolerance of its first.
+  /// Find each pair's geodesic where the runs of both ends meet, each run bounded at d_max/2
+  /// (computePairwiseGeodesics; with a cache, the first call then propagates the whole pool).
+  /// False: one run to d_max per sample, the pair found from one end (the reference method).
+  /// Both give the same curves up to paths of equal length within the tie separation.
+  bool meetInTheMiddle = true;
+  /// Optional (not owned): curves of earlier calls on the same mesh, reused where one end was
+  /// propagated then; only vertices never propagated before are propagated (with meetInTheMiddle,
+  /// all of the pool's at the first call). Every call on one cache must use the d_max and tie
+  /// tolerance of its first.
   CandidateCurveCache* cache = nullptr;
 };
 

@@ -2,6 +2,7 @@
 // bounds, ties, and bad inputs.
 #include "nrg/geodesic/exact_geodesic.h"
 #include "cgal_geodesic_oracle.h"
+#include "geodesic_test_meshes.h"
 #include "nrg/core/errors.h"
 #include "nrg/mesh/geometry.h"
 #include "nrg/mesh/mesh_io.h"
@@ -22,38 +23,8 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-Mesh withPositions(const Mesh& m, const Positions& V) {
-  return {V, m.F()};
-}
-
-/// A grid with jittered interior vertices and a height field: obtuse, non-flat triangles.
-Mesh bumpyJitteredGrid(int n, double jitter, unsigned seed) {
-  const Mesh g = makeGrid(n, n, 1.0, 1.0);
-  Positions V = g.V();
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-jitter / n, jitter / n);
-  for (int v = 0; v < g.numVertices(); ++v) {
-    if (!g.isBoundaryVertex(v)) {
-      V(v, 0) += u(rng);
-      V(v, 1) += u(rng);
-    }
-    V(v, 2) = 0.15 * std::sin(6 * V(v, 0)) * std::cos(5 * V(v, 1));
-  }
-  return withPositions(g, V);
-}
-
-/// A hyperbolic paraboloid: every interior vertex is a saddle (angle sum above 2π).
-Mesh saddleSurface(int n) {
-  const Mesh g = makeGrid(n, n, 2.0, 2.0);
-  Positions V = g.V();
-  for (int v = 0; v < g.numVertices(); ++v) {
-    const double x = V(v, 0) - 1, y = V(v, 1) - 1;
-    V(v, 0) = x;
-    V(v, 1) = y;
-    V(v, 2) = 0.6 * (x * x - y * y);
-  }
-  return withPositions(g, V);
-}
+using test::bumpyJitteredGrid;
+using test::saddleSurface;
 
 /// Long open cylinder with one row: long, thin, obtuse triangles (needles).
 Mesh needleCylinder() {

@@ -2,6 +2,7 @@
 // paths and ties as one full run per vertex, thread independence, and bad inputs.
 #include "nrg/geodesic/pairwise_geodesic.h"
 #include "cgal_geodesic_oracle.h"
+#include "geodesic_test_meshes.h"
 #include "nrg/core/errors.h"
 #include "nrg/mesh/procedural_shapes.h"
 
@@ -9,40 +10,14 @@
 
 #include <cmath>
 #include <map>
-#include <random>
 #include <string>
 #include <utility>
 
 namespace nrg {
 namespace {
 
-/// A grid with jittered interior vertices and a height field: boundary, obtuse and generic
-/// (no two paths of equal length).
-Mesh bumpyJitteredGrid(int n, double jitter, unsigned seed) {
-  const Mesh g = makeGrid(n, n, 1.0, 1.0);
-  Positions V = g.V();
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-jitter / n, jitter / n);
-  for (int v = 0; v < g.numVertices(); ++v) {
-    if (!g.isBoundaryVertex(v)) {
-      V(v, 0) += u(rng);
-      V(v, 1) += u(rng);
-    }
-    V(v, 2) = 0.15 * std::sin(6 * V(v, 0)) * std::cos(5 * V(v, 1));
-  }
-  return {V, g.F()};
-}
-
-/// A hyperbolic paraboloid: every interior vertex is a saddle.
-Mesh saddleSurface(int n) {
-  const Mesh g = makeGrid(n, n, 2.0, 2.0);
-  Positions V = g.V();
-  for (int v = 0; v < g.numVertices(); ++v) {
-    const double x = V(v, 0) - 1, y = V(v, 1) - 1;
-    V.row(v) << x, y, 0.6 * (x * x - y * y);
-  }
-  return {V, g.F()};
-}
+using test::bumpyJitteredGrid;
+using test::saddleSurface;
 
 double polylineLength(const Mesh& m, const GeodesicPath& p) {
   double len = 0;

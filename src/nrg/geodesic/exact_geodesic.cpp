@@ -949,21 +949,22 @@ GeodesicPropagator::Tree GeodesicPropagator::snapshot() const {
   return t;
 }
 
-Eigen::Vector2d GeodesicPropagator::toFaceFrame(int h, const Eigen::Vector2d& p) const {
+std::pair<Eigen::Vector2d, Eigen::Vector2d> GeodesicPropagator::faceFrameOf(int h) const {
   const int r = 3 * mesh_.face(h);
-  if (h == r) return p;
+  if (h == r) return {Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 0)};
   const Eigen::Vector2d B(halfedgeLength(r), 0), C(cx_[r], cy_[r]);
-  const Eigen::Vector2d o = h == mesh_.next(r) ? B : C;
-  const Eigen::Vector2d u = ((h == mesh_.next(r) ? C : Eigen::Vector2d(0, 0)) - o).normalized();
+  const bool fromB = h == mesh_.next(r);  // h runs B → C, else C → A
+  const Eigen::Vector2d o = fromB ? B : C;
+  return {o, ((fromB ? C : Eigen::Vector2d(0, 0)) - o).normalized()};
+}
+
+Eigen::Vector2d GeodesicPropagator::toFaceFrame(int h, const Eigen::Vector2d& p) const {
+  const auto [o, u] = faceFrameOf(h);
   return o + p.x() * u + p.y() * perp(u);
 }
 
 Eigen::Vector2d GeodesicPropagator::fromFaceFrame(int h, const Eigen::Vector2d& p) const {
-  const int r = 3 * mesh_.face(h);
-  if (h == r) return p;
-  const Eigen::Vector2d B(halfedgeLength(r), 0), C(cx_[r], cy_[r]);
-  const Eigen::Vector2d o = h == mesh_.next(r) ? B : C;
-  const Eigen::Vector2d u = ((h == mesh_.next(r) ? C : Eigen::Vector2d(0, 0)) - o).normalized();
+  const auto [o, u] = faceFrameOf(h);
   return {(p - o).dot(u), (p - o).dot(perp(u))};
 }
 

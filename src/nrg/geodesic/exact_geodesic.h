@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace nrg {
@@ -157,8 +158,11 @@ class GeodesicPropagator {
     double distance;
     MeetingEnd a, b;
   };
-  /// The point (in the frame of halfedge 3f of face f) of a point given in the frame of halfedge h of f.
+  /// The frame of halfedge h in that of halfedge 3f of its face f: its origin and x axis.
+  [[nodiscard]] std::pair<Eigen::Vector2d, Eigen::Vector2d> faceFrameOf(int h) const;
+  /// A point given in the frame of halfedge h, in the frame of halfedge 3f of its face f.
   [[nodiscard]] Eigen::Vector2d toFaceFrame(int h, const Eigen::Vector2d& p) const;
+  /// The inverse of toFaceFrame().
   [[nodiscard]] Eigen::Vector2d fromFaceFrame(int h, const Eigen::Vector2d& p) const;
   [[nodiscard]] GeodesicPath joinAt(const Tree& a, const Tree& b, const Meeting& m) const;
   template <class State>

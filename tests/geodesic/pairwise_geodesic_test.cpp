@@ -182,6 +182,28 @@ TEST(PairwiseGeodesics, DoesNotDependOnTheThreadCount) {
   EXPECT_GT(one.stats.peakTreeBytes, 0);
 }
 
+TEST(PairwiseGeodesics, OverTheMemoryBudgetEachVertexRunsToTheBound) {
+  const Mesh m = bumpyJitteredGrid(20, 0.6, 11);
+  const std::vector<int> vs = everyKth(m, 9);
+  PairwiseGeodesicOptions o;
+  o.maxDistance = 0.45;
+  const PairwiseGeodesicResult met = computePairwiseGeodesics(m, vs, o);
+  EXPECT_FALSE(met.stats.fullRuns);
+  o.memoryBudget = 1000;  // bytes: no run fits
+  const PairwiseGeodesicResult full = computePairwiseGeodesics(m, vs, o);
+  EXPECT_TRUE(full.stats.fullRuns);
+  EXPECT_EQ(full.stats.peakTreeBytes, 0);
+  ASSERT_EQ(full.pairs.size(), met.pairs.size());
+  ASSERT_GT(full.pairs.size(), 20U);
+  for (std::size_t k = 0; k < full.pairs.size(); ++k) {
+    EXPECT_EQ(full.pairs[k].a, met.pairs[k].a);
+    EXPECT_EQ(full.pairs[k].b, met.pairs[k].b);
+    EXPECT_NEAR(full.pairs[k].path.length, met.pairs[k].path.length, 1e-12);
+    EXPECT_EQ(full.pairs[k].path.tie, met.pairs[k].path.tie);
+    EXPECT_EQ(full.pairs[k].path.points.size(), met.pairs[k].path.points.size());
+  }
+}
+
 TEST(PairwiseGeodesics, BadInput) {
   const Mesh m = makeGrid(6, 6);
   PairwiseGeodesicOptions o;

@@ -10,6 +10,7 @@
 #include "nrg/geodesic/pairwise_geodesic.h"
 
 #include "nrg/core/errors.h"
+#include "nrg/geodesic/geodesic_batch.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -23,6 +24,7 @@
 #include <numeric>
 #include <optional>
 #include <string>
+#include <tuple>
 
 namespace nrg {
 
@@ -36,6 +38,43 @@ void runWithThreads(int threads, Body&& body) {
   } else {
     body();
   }
+}
+
+/// The pairs from one run to D per vertex, each pair found from its first end (the fallback when
+/// the runs to D/2 would not fit the memory budget).
+PairwiseGeodesicResult fullRuns(const Mesh& mesh, const std::vector<int>& vertices,
+                                const PairwiseGeodesicOptions& options, PairwiseGeodesicResult out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<int> index(static_cast<std::size_t>(mesh.numVertices()), -1);
+  for (std::size_t i = 0; i < vertices.size(); ++i) index[static_cast<std::size_t>(vertices[i])] = static_cast<int>(i);
+  std::vector<std::vector<VertexPairGeodesic>> found(vertices.size());
+  std::atomic<std::int64_t> windows{0};
+  GeodesicBatchOptions batch;
+  batch.geodesic.maxDistance = options.maxDistance;
+  batch.geodesic.tieTolerance = options.tieTolerance;
+  batch.geodesic.tieSeparation = options.tieSeparation;
+  batch.threads = options.threads;
+  runGeodesicBatch(mesh, vertices, batch, [&](std::size_t i, const GeodesicPropagator& g) {
+    windows += g.stats().windowsCreated;
+    for (const int v : g.reachedVertices()) {
+      const int j = index[static_cast<std::size_t>(v)];
+      if (j <= static_cast<int>(i) || !(g.distance(v) < options.maxDistance)) continue;
+      found[i].push_back({static_cast<int>(i), j, g.pathTo(v)});
+    }
+  });
+  out.pairs.clear();
+  for (auto& f : found) {
+    for (auto& p : f) out.pairs.push_back(std::move(p));
+  }
+  std::sort(out.pairs.begin(), out.pairs.end(), [](const VertexPairGeodesic& x, const VertexPairGeodesic& y) {
+    return std::tie(x.a, x.b) < std::tie(y.a, y.b);
+  });
+  out.stats.fullRuns = true;
+  out.stats.peakTreeBytes = 0;
+  out.stats.propagations = static_cast<std::int64_t>(vertices.size());
+  out.stats.windows = windows;
+  out.stats.propagationSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
 }
 
 }  // namespace
@@ -70,12 +109,15 @@ PairwiseGeodesicResult computePairwiseGeodesics(const Mesh& mesh, const std::vec
   std::vector<std::size_t> rank(n);
   for (std::size_t k = 0; k < n; ++k) rank[order[k]] = k;
   std::vector<std::pair<int, int>> pairs;
+  const double near = D * (1 + 1e-9);
   for (std::size_t k = 0; k < n; ++k) {
     const Eigen::Vector3d p = mesh.position(vertices[order[k]]);
     for (std::size_t m = k + 1; m < n; ++m) {
       const Eigen::Vector3d q = mesh.position(vertices[order[m]]);
-      if (q.x() - p.x() >= D) break;
-      if ((q - p).norm() < D) {
+      // In space the pair must be closer than D too, up to rounding (a straight path on a flat part
+      // has its geodesic and Euclidean lengths equal).
+      if (q.x() - p.x() >= near) break;
+      if ((q - p).norm() < near) {
         pairs.emplace_back(static_cast<int>(std::min(order[k], order[m])),
                            static_cast<int>(std::max(order[k], order[m])));
       }
@@ -127,6 +169,19 @@ PairwiseGeodesicResult computePairwiseGeodesics(const Mesh& mesh, const std::vec
     runSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - tr).count();
     for (std::size_t k = k0; k < k1; ++k) liveBytes += static_cast<std::int64_t>(trees[order[k]].bytes());
     out.stats.peakTreeBytes = std::max(out.stats.peakTreeBytes, liveBytes);
+    if (blk == 0 && options.memoryBudget > 0) {
+      // The most runs alive at once: those of a slab D wide in x, plus a block either side.
+      std::size_t slab = 0;
+      for (std::size_t lo = 0, hi = 0; lo < n; ++lo) {
+        while (hi < n && mesh.position(vertices[order[hi]]).x() - mesh.position(vertices[order[lo]]).x() < D) ++hi;
+        slab = std::max(slab, hi - lo);
+      }
+      const double perRun = static_cast<double>(liveBytes) / static_cast<double>(k1 - k0);
+      if (perRun * static_cast<double>(std::min(n, slab + 2 * kBlock)) > static_cast<double>(options.memoryBudget)) {
+        trees.clear();
+        return fullRuns(mesh, vertices, options, std::move(out));
+      }
+    }
     const auto& mine = pairsOfBlock[blk];
     runWithThreads(options.threads, [&] {
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mine.size(), 16),

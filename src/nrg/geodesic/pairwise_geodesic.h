@@ -20,6 +20,10 @@ struct PairwiseGeodesicOptions {
   double tieTolerance = 1e-6;
   double tieSeparation = 0.5;
   int threads = 0;  ///< worker threads; 0 uses every core
+  /// Bytes of detached runs to keep at once, as estimated after the first block (0: no limit).
+  /// Above it (D spans most of the mesh, so few runs can be freed early), each vertex instead runs
+  /// to D and finds its pairs from its own end, which needs no runs kept.
+  std::int64_t memoryBudget = std::int64_t{2} << 30;
 };
 
 /// The shortest geodesic between two vertices of the set.
@@ -34,6 +38,7 @@ struct PairwiseGeodesicStats {
   std::int64_t windows = 0;        ///< windows created, over all propagations
   std::int64_t pairsMet = 0;       ///< pairs closer than D in space, whose runs were met
   std::int64_t peakTreeBytes = 0;  ///< memory of the detached runs kept at once, at the peak
+  bool fullRuns = false;           ///< the memory budget was exceeded: one run to D per vertex
   double propagationSeconds = 0;   ///< wall time of the propagations
   double meetingSeconds = 0;       ///< wall time of the meetings and the paths
 };

@@ -94,12 +94,17 @@ int runCandidates(CandidatesSettings s, const GlobalOptions& g) {
                 {"boundary_too_long", cs.boundaryTooLong},
                 {"interior_curves", cs.interiorCurves},
                 {"boundary_curves", cs.boundaryCurves},
+                {"propagations", cs.propagations},
+                {"geodesic_windows", cs.windows},
+                {"peak_run_bytes", cs.peakRunBytes},
+                {"full_runs", cs.fullRuns},
                 {"cycles", ps.cycles},
                 {"pruned_by_angle", ps.prunedByAngle},
                 {"crossing", ps.crossing},
                 {"not_separating", ps.notSeparating},
                 {"degenerate", ps.degenerate},
                 {"empty_side", ps.emptySide},
+                {"dominated", ps.dominated},
                 {"candidates", ps.candidates},
                 {"timings",
                  {{"spacing", r.timings.spacing},
@@ -108,17 +113,17 @@ int runCandidates(CandidatesSettings s, const GlobalOptions& g) {
                   {"patches", r.timings.patches},
                   {"total", r.timings.total}}}};
   writeTextFileAtomically(s.out, j.dump() + "\n");
-  char buf[320];
+  char buf[512];
   std::snprintf(buf, sizeof buf,
                 "%zu samples, d_s = %.6g, d_max = %.6g: %lld curves (%lld ties dropped), %lld %s cycles, %lld "
-                "candidates (%lld pruned by angle, %lld crossing, %lld not separating, %lld degenerate or empty) in "
-                "%.2f s\n",
+                "candidates (%lld pruned by angle, %lld crossing, %lld not separating, %lld degenerate or empty, "
+                "%lld out-scored on a curve side) in %.2f s\n",
                 samples.size(), r.spacing, r.maxDistance, static_cast<long long>(r.curves.curves.size()),
                 static_cast<long long>(cs.tiesDropped), static_cast<long long>(ps.cycles),
                 s.pattern == PatchPattern::Triangle ? "3-" : "4-", static_cast<long long>(ps.candidates),
                 static_cast<long long>(ps.prunedByAngle), static_cast<long long>(ps.crossing),
                 static_cast<long long>(ps.notSeparating), static_cast<long long>(ps.degenerate + ps.emptySide),
-                r.timings.total);
+                static_cast<long long>(ps.dominated), r.timings.total);
   std::cout << buf;
   console.note("wrote " + s.out);
   return kOk;

@@ -170,6 +170,17 @@ TEST(Cli, CandidatesOnTheBumpLattice) {
     EXPECT_TRUE(j.contains(key)) << key;
   ASSERT_GT(j["patches"].size(), 72u);  // the 72 lattice cells and their competitors
   EXPECT_EQ(j["stats"]["candidates"].get<std::size_t>(), j["patches"].size());
+  // Every cycle is accounted for, and the curves met in the middle (one run per sample).
+  const auto& st = j["stats"];
+  std::int64_t accounted = 0;
+  for (const char* key :
+       {"pruned_by_angle", "crossing", "not_separating", "degenerate", "empty_side", "dominated", "candidates"})
+    accounted += st[key].get<std::int64_t>();
+  EXPECT_EQ(accounted, st["cycles"].get<std::int64_t>());
+  EXPECT_EQ(st["propagations"].get<int>(), 72);
+  EXPECT_GT(st["geodesic_windows"].get<std::int64_t>(), 0);
+  EXPECT_GT(st["peak_run_bytes"].get<std::int64_t>(), 0);
+  EXPECT_FALSE(st["full_runs"].get<bool>());
   EXPECT_EQ(j["samples"].size(), 72u);
   for (const auto& p : j["patches"]) {
     EXPECT_EQ(p["corners"].size(), 4u);

@@ -151,6 +151,8 @@ CandidateCurveSet computeCandidateCurves(const Mesh& mesh, const std::vector<int
   };
 
   std::size_t propagations = 0;
+  std::int64_t windows = 0, peakRunBytes = 0;
+  bool fullRuns = false;
   if (options.meetInTheMiddle) {
     // Every pool vertex never propagated meets every other one; pairs with an end propagated
     // before are held by that end already.
@@ -173,6 +175,9 @@ CandidateCurveSet computeCandidateCurves(const Mesh& mesh, const std::vector<int
     }
     for (const int v : fresh) cache.propagated[static_cast<std::size_t>(v)] = 1;
     propagations = fresh.size();
+    windows = met.stats.windows;
+    peakRunBytes = met.stats.peakTreeBytes;
+    fullRuns = met.stats.fullRuns;
   } else {
     // Sources: the samples never propagated, in sample order. Source k records each pool vertex
     // in range unless that vertex was propagated before (its record holds the pair) or is source
@@ -185,12 +190,14 @@ CandidateCurveSet computeCandidateCurves(const Mesh& mesh, const std::vector<int
       sources.push_back(v);
     }
     std::vector<std::vector<std::pair<int, CandidateCurveRecord>>> found(sources.size());
+    std::vector<std::int64_t> windowsOf(sources.size(), 0);
     GeodesicBatchOptions batch;
     batch.geodesic.maxDistance = options.maxDistance;
     batch.geodesic.tieTolerance = options.tieTolerance;
     batch.threads = options.threads;
     runGeodesicBatch(mesh, sources, batch, [&](std::size_t k, const GeodesicPropagator& g) {
       const int si = sources[k];
+      windowsOf[k] = g.stats().windowsCreated;
       for (const int v : g.reachedVertices()) {
         const auto uv = static_cast<std::size_t>(v);
         if (v == si || !cache.inPool[uv] || cache.propagated[uv] ||
@@ -205,6 +212,7 @@ CandidateCurveSet computeCandidateCurves(const Mesh& mesh, const std::vector<int
       cache.propagated[static_cast<std::size_t>(sources[k])] = 1;
     }
     propagations = sources.size();
+    for (const std::int64_t w : windowsOf) windows += w;
   }
 
   // The pairs of this call's samples, each held by one of its ends, oriented from the smaller
@@ -214,6 +222,9 @@ CandidateCurveSet computeCandidateCurves(const Mesh& mesh, const std::vector<int
   out.maxDistance = options.maxDistance;
   out.adjacency.resize(samples.size());
   out.stats.propagations = static_cast<std::int64_t>(propagations);
+  out.stats.windows = windows;
+  out.stats.peakRunBytes = peakRunBytes;
+  out.stats.fullRuns = fullRuns;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     for (const auto& [v, rec] : cache.records[static_cast<std::size_t>(samples[i])]) {
       const int j = sampleOf[static_cast<std::size_t>(v)];

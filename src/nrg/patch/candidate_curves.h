@@ -79,7 +79,12 @@ struct CandidateCurveStats {
   std::int64_t interiorCurves = 0;
   std::int64_t boundaryCurves = 0;
   std::int64_t propagations = 0;  ///< geodesic propagations run (fewer than the samples with a cache)
-  double seconds = 0;             ///< wall time, geodesics included
+  std::int64_t windows = 0;       ///< geodesic windows created, over all propagations
+  /// Meeting in the middle: memory of the runs kept at once, at the peak (bytes).
+  std::int64_t peakRunBytes = 0;
+  /// Meeting in the middle gave way to one run to d_max per vertex (its memory budget).
+  bool fullRuns = false;
+  double seconds = 0;  ///< wall time, geodesics included
 };
 
 /// The candidate curves and the graph G = (V_s, C).

@@ -69,6 +69,24 @@ TEST(ExactGeodesic, PlaneMatchesEuclideanDistance) {
   }
 }
 
+TEST(ExactGeodesic, EverySourceOnARegularGridGivesTheEuclideanDistance) {
+  // On a regular grid, window boundary rays pass exactly through vertices. A grid corner lies in
+  // one face only, and must be reached by a window whose end ray passes through it (from 122 to
+  // the corner 210 of this grid, a strict test gave 0.456083 instead of 0.451754).
+  for (const int n : {10, 14, 20}) {
+    const Mesh m = makeGrid(n, n);
+    GeodesicPropagator g(m);
+    int bad = 0;
+    for (int s = 0; s < m.numVertices(); ++s) {
+      g.propagate(s);
+      for (int v = 0; v < m.numVertices(); ++v) {
+        if (std::abs(g.distance(v) - (m.position(v) - m.position(s)).norm()) > 1e-12) ++bad;
+      }
+    }
+    EXPECT_EQ(bad, 0) << n << " x " << n << " grid";
+  }
+}
+
 TEST(ExactGeodesic, FacePointSourceOnAPlane) {
   const Mesh m = makeGrid(10, 10);
   const SurfacePoint src = SurfacePoint::inFace(57, Eigen::Vector3d(0.2, 0.5, 0.3));

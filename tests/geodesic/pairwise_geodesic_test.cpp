@@ -44,6 +44,9 @@ TEST(PairwiseGeodesics, MatchTheOracleOnEveryPairWithinTheBound) {
       {"jittered bumpy grid with boundary", bumpyJitteredGrid(18, 0.6, 7), 7, 0.45},
       {"saddle surface", saddleSurface(14), 5, 0.9},
       {"needle cylinder", makeCylinder(48, 1, 1.0, 6.0), 3, 2.5},
+      // Paths along columns of edges through flat vertices: window sources on their edges' lines.
+      {"cylinder", makeCylinder(16, 6, 1.0, 2.0), 1, 1.9},
+      {"regular grid", makeGrid(14, 14), 3, 0.6},
       {"icosphere", makeIcosphere(3), 9, 1.2},
       {"torus", makeTorus(40, 16, 1.0, 0.4), 11, 1.3},
   };

@@ -495,7 +495,11 @@ void GeodesicPropagator::propagateWindow(int id) {
   // Where the ray from I through C crosses the window's edge.
   const double xC = w.sx + (C.x() - w.sx) * (-w.sy) / (C.y() - w.sy);
 
-  if (w.b0 < xC && xC < w.b1) {
+  // Closed, with a rounding slack: a corner on the ray through an end of the window (as on
+  // regular grids) must be offered by one of the two windows that share that ray. A corner of a
+  // single face gets no other window: its two edges are on the boundary.
+  const double cornerSlack = 1e-12 * L;
+  if (w.b0 - cornerSlack <= xC && xC <= w.b1 + cornerSlack) {
     offer(c, w.sigma + (I - C).norm(), Parent{id, -1, -1}, [&] { return polarInFrame(h, c, I - C); });
   }
   // Rays through [b0, min(b1, xC)] leave the face through AC.
@@ -1022,8 +1026,11 @@ std::optional<GeodesicPath> GeodesicPropagator::meet(const Tree& a, const Tree& 
   auto crossing = [&](const Window& w, const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
     const Eigen::Vector2d p = fromFaceFrame(w.h, from), q = fromFaceFrame(w.h, to);
     const double L = halfedgeLength(w.h);
-    if (!(q.y() > p.y()) || q.y() < -1e-12 * L) return -1.0;  // the segment must reach the edge
-    const double x = p.x() + (q.x() - p.x()) * (-p.y()) / (q.y() - p.y());
+    // A source on the edge's line sends its rays along the edge to an end, which is a corner
+    // source of its own; taken here, rounding would let the segment cross anywhere.
+    if (p.y() > -1e-12 * (L + p.norm())) return -1.0;
+    if (q.y() < -1e-12 * L) return -1.0;  // the segment must reach the edge
+    const double x = p.x() + (q.x() - p.x()) * (-p.y()) / (std::max(q.y(), 0.0) - p.y());
     const double slack = 1e-12 * L;
     if (x < w.b0 - slack || x > w.b1 + slack) return -1.0;
     const double xc = std::clamp(x, 0.0, L);

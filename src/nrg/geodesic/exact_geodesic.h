@@ -110,7 +110,8 @@ class GeodesicPropagator {
   /// bounds (the caller's guarantee: each bound ≥ d/2 + ℓ/2). Returns no path when the minimum is
   /// not below `options.maxDistance`. The tie flag is set when another meeting within
   /// `options.tieTolerance` lies on a path farther than `options.tieSeparation` from this one
-  /// (both relative to the mean edge length).
+  /// (both relative to the mean edge length). That is symmetric in a and b, and also catches
+  /// near-equal paths that reach the far end from one side, which hasTie() there does not.
   [[nodiscard]] std::optional<GeodesicPath> meet(const Tree& a, const Tree& b,
                                                  const ExactGeodesicOptions& options) const;
 

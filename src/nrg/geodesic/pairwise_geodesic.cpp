@@ -182,6 +182,10 @@ PairwiseGeodesicResult computePairwiseGeodesics(const Mesh& mesh, const std::vec
         return fullRuns(mesh, vertices, options, std::move(out));
       }
     }
+    if (options.memoryBudget > 0 && liveBytes > options.memoryBudget) {  // the estimate was low
+      trees.clear();
+      return fullRuns(mesh, vertices, options, std::move(out));
+    }
     const auto& mine = pairsOfBlock[blk];
     runWithThreads(options.threads, [&] {
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mine.size(), 16),

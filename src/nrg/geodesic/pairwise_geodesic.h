@@ -20,9 +20,10 @@ struct PairwiseGeodesicOptions {
   double tieTolerance = 1e-6;
   double tieSeparation = 0.5;
   int threads = 0;  ///< worker threads; 0 uses every core
-  /// Bytes of detached runs to keep at once, as estimated after the first block (0: no limit).
-  /// Above it (D spans most of the mesh, so few runs can be freed early), each vertex instead runs
-  /// to D and finds its pairs from its own end, which needs no runs kept.
+  /// Bytes of detached runs to keep at once (0: no limit), estimated after the first block and
+  /// checked after each. Above it (D spans most of the mesh, so few runs can be freed early), each
+  /// vertex instead runs to D and finds its pairs from its own end, which keeps no runs; its ties
+  /// are then those of one run (GeodesicPropagator::hasTie at the far end).
   std::int64_t memoryBudget = std::int64_t{2} << 30;
 };
 

@@ -26,7 +26,9 @@ struct CandidateCurveOptions {
   /// Find each pair's geodesic where the runs of both ends meet, each run bounded at d_max/2
   /// (computePairwiseGeodesics; with a cache, the first call then propagates the whole pool).
   /// False: one run to d_max per sample, the pair found from one end (the reference method).
-  /// Both give the same curves up to paths of equal length within the tie separation.
+  /// Both give the same curves up to paths of equal length within the tie separation; meeting
+  /// in the middle also drops as ties the mirror-image pairs whose paths reach the far end from
+  /// one side, which one run there does not see (GeodesicPropagator::meet).
   bool meetInTheMiddle = true;
   /// Optional (not owned): curves of earlier calls on the same mesh, reused where one end was
   /// propagated then; only vertices never propagated before are propagated (with meetInTheMiddle,

@@ -806,12 +806,12 @@ struct GeodesicPropagator::TreeState {
 };
 
 GeodesicPath GeodesicPropagator::trace(const Parent& start, const SurfacePoint& target, double length, bool tie) const {
-  return traceIn(LiveState{*this}, start, target, length, tie);
+  return finishPath(tracePoints(LiveState{*this}, start, target), length, tie);
 }
 
 template <class State>
-GeodesicPath GeodesicPropagator::traceIn(const State& state, const Parent& start, const SurfacePoint& target,
-                                         double length, bool tie) const {
+std::vector<SurfacePoint> GeodesicPropagator::tracePoints(const State& state, const Parent& start,
+                                                          const SurfacePoint& target) const {
   std::vector<SurfacePoint> pts{target};
   std::vector<Eigen::Vector3d> pos{target.position(mesh_)};
   auto pushVertex = [&](int v) {
@@ -870,7 +870,7 @@ GeodesicPath GeodesicPropagator::traceIn(const State& state, const Parent& start
     throw SolverError("geodesic path tracing lost its way (internal error)");
   }
   std::reverse(pts.begin(), pts.end());
-  return finishPath(std::move(pts), length, tie);
+  return pts;
 }
 
 GeodesicPath GeodesicPropagator::finishPath(std::vector<SurfacePoint> points, double length, bool tie) const {
@@ -913,7 +913,6 @@ GeodesicPropagator::Tree GeodesicPropagator::snapshot() const {
   }
   Tree t;
   t.source_ = sources_[0].element;
-  t.maxDistance_ = options_.maxDistance;
   t.windows_ = windows_;
   t.vertices_ = reachedVertices();
   t.dist_.reserve(t.vertices_.size());
@@ -1111,22 +1110,21 @@ std::optional<GeodesicPath> GeodesicPropagator::meet(const Tree& a, const Tree& 
 GeodesicPath GeodesicPropagator::joinAt(const Tree& a, const Tree& b, const Meeting& m) const {
   auto half = [&](const TreeState& s, const MeetingEnd& e) {
     if (e.window >= 0) {
-      // As traceIn() does for the points it crosses, an edge point at rounding distance from an
-      // end is that end vertex.
+      // As tracePoints() does for the points it crosses, an edge point at rounding distance from
+      // an end is that end vertex.
       const auto [v0, v1] = mesh_.edgeVertices(e.edge);
       const SurfacePoint at = e.t <= 1e-12       ? SurfacePoint::atVertex(v0)
                               : e.t >= 1 - 1e-12 ? SurfacePoint::atVertex(v1)
                                                  : SurfacePoint::onEdge(e.edge, e.t);
-      return traceIn(s, Parent{e.window, -1, -1}, at, 0.0, false);
+      return tracePoints(s, Parent{e.window, -1, -1}, at);
     }
-    if (s.isSource(e.vertex)) return finishPath({SurfacePoint::atVertex(e.vertex)}, 0.0, false);
-    return traceIn(s, s.parent(e.vertex), SurfacePoint::atVertex(e.vertex), 0.0, false);
+    if (s.isSource(e.vertex)) return std::vector<SurfacePoint>{SurfacePoint::atVertex(e.vertex)};
+    return tracePoints(s, s.parent(e.vertex), SurfacePoint::atVertex(e.vertex));
   };
-  GeodesicPath ha = half(TreeState{a}, m.a);
-  const GeodesicPath hb = half(TreeState{b}, m.b);
-  std::vector<SurfacePoint> pts = std::move(ha.points);
-  for (std::size_t k = hb.points.size(); k-- > 0;) {
-    const SurfacePoint& p = hb.points[k];
+  std::vector<SurfacePoint> pts = half(TreeState{a}, m.a);
+  const std::vector<SurfacePoint> hb = half(TreeState{b}, m.b);
+  for (std::size_t k = hb.size(); k-- > 0;) {
+    const SurfacePoint& p = hb[k];
     const SurfacePoint& last = pts.back();
     const bool repeat =
         p.kind == SurfacePoint::Kind::Vertex && last.kind == SurfacePoint::Kind::Vertex && p.element == last.element;

@@ -166,9 +166,10 @@ class GeodesicPropagator {
   /// The inverse of toFaceFrame().
   [[nodiscard]] Eigen::Vector2d fromFaceFrame(int h, const Eigen::Vector2d& p) const;
   [[nodiscard]] GeodesicPath joinAt(const Tree& a, const Tree& b, const Meeting& m) const;
+  /// The points of the path from the source to `target`, back along the parents from `start`.
   template <class State>
-  [[nodiscard]] GeodesicPath traceIn(const State& state, const Parent& start, const SurfacePoint& target, double length,
-                                     bool tie) const;
+  [[nodiscard]] std::vector<SurfacePoint> tracePoints(const State& state, const Parent& start,
+                                                      const SurfacePoint& target) const;
   [[nodiscard]] GeodesicPath finishPath(std::vector<SurfacePoint> points, double length, bool tie) const;
 
   void reset();
@@ -237,15 +238,12 @@ class GeodesicPropagator::Tree {
  public:
   /// The source vertex (−1 for an empty tree).
   [[nodiscard]] int source() const { return source_; }
-  /// The distance bound of the run.
-  [[nodiscard]] double maxDistance() const { return maxDistance_; }
   /// Heap memory held (bytes).
   [[nodiscard]] std::size_t bytes() const;
 
  private:
   friend class GeodesicPropagator;
   int source_ = -1;
-  double maxDistance_ = 0;
   std::vector<Window> windows_;  // every window of the run, by id
   // The faces that windows propagate into or that have a reached corner, increasing; per face,
   // the windows that propagate into it (ids, from faceStart_[k] to faceStart_[k + 1] in

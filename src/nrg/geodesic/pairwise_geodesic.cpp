@@ -10,12 +10,10 @@
 #include "nrg/geodesic/pairwise_geodesic.h"
 
 #include "nrg/core/errors.h"
+#include "nrg/core/parallel_for.h"
 #include "nrg/geodesic/geodesic_batch.h"
 
-#include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <atomic>
@@ -29,16 +27,6 @@
 namespace nrg {
 
 namespace {
-
-template <class Body>
-void runWithThreads(int threads, Body&& body) {
-  if (threads > 0) {
-    tbb::task_arena arena(threads);
-    arena.execute(body);
-  } else {
-    body();
-  }
-}
 
 /// The pairs from one run to D per vertex, each pair found from its first end (the fallback when
 /// the runs to D/2 would not fit the memory budget).
@@ -155,47 +143,39 @@ PairwiseGeodesicResult computePairwiseGeodesics(const Mesh& mesh, const std::vec
   for (std::size_t blk = 0; blk < blocks; ++blk) {
     const std::size_t k0 = blk * kBlock, k1 = std::min(n, k0 + kBlock);
     const auto tr = std::chrono::steady_clock::now();
-    runWithThreads(options.threads, [&] {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(k0, k1, 1), [&](const tbb::blocked_range<std::size_t>& r) {
-        auto& g = workers.local();
-        if (!g) g.emplace(mesh);
-        for (std::size_t k = r.begin(); k != r.end(); ++k) {
-          g->propagate(vertices[order[k]], runOptions);
-          windows += g->stats().windowsCreated;
-          trees[order[k]] = g->snapshot();
-        }
-      });
+    detail::parallelFor(k1 - k0, options.threads, [&](std::size_t q) {
+      auto& g = workers.local();
+      if (!g) g.emplace(mesh);
+      const std::size_t i = order[k0 + q];
+      g->propagate(vertices[i], runOptions);
+      windows += g->stats().windowsCreated;
+      trees[i] = g->snapshot();
     });
     runSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - tr).count();
     for (std::size_t k = k0; k < k1; ++k) liveBytes += static_cast<std::int64_t>(trees[order[k]].bytes());
     out.stats.peakTreeBytes = std::max(out.stats.peakTreeBytes, liveBytes);
-    if (blk == 0 && options.memoryBudget > 0) {
-      // The most runs alive at once: those of a slab D wide in x, plus a block either side.
-      std::size_t slab = 0;
-      for (std::size_t lo = 0, hi = 0; lo < n; ++lo) {
-        while (hi < n && mesh.position(vertices[order[hi]]).x() - mesh.position(vertices[order[lo]]).x() < D) ++hi;
-        slab = std::max(slab, hi - lo);
+    if (options.memoryBudget > 0) {
+      // Over the budget now, or by the estimate after the first block: the most runs alive at once
+      // are those of a slab D wide in x, plus a block either side.
+      double expected = static_cast<double>(liveBytes);
+      if (blk == 0) {
+        std::size_t slab = 0;
+        for (std::size_t lo = 0, hi = 0; lo < n; ++lo) {
+          while (hi < n && mesh.position(vertices[order[hi]]).x() - mesh.position(vertices[order[lo]]).x() < D) ++hi;
+          slab = std::max(slab, hi - lo);
+        }
+        expected *= static_cast<double>(std::min(n, slab + 2 * kBlock)) / static_cast<double>(k1 - k0);
       }
-      const double perRun = static_cast<double>(liveBytes) / static_cast<double>(k1 - k0);
-      if (perRun * static_cast<double>(std::min(n, slab + 2 * kBlock)) > static_cast<double>(options.memoryBudget)) {
+      if (expected > static_cast<double>(options.memoryBudget)) {
         trees.clear();
         return fullRuns(mesh, vertices, options, std::move(out));
       }
     }
-    if (options.memoryBudget > 0 && liveBytes > options.memoryBudget) {  // the estimate was low
-      trees.clear();
-      return fullRuns(mesh, vertices, options, std::move(out));
-    }
     const auto& mine = pairsOfBlock[blk];
-    runWithThreads(options.threads, [&] {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mine.size(), 16),
-                        [&](const tbb::blocked_range<std::size_t>& r) {
-                          for (std::size_t q = r.begin(); q != r.end(); ++q) {
-                            const std::size_t k = mine[q];
-                            paths[k] = context.meet(trees[static_cast<std::size_t>(pairs[k].first)],
-                                                    trees[static_cast<std::size_t>(pairs[k].second)], meetOptions);
-                          }
-                        });
+    detail::parallelFor(mine.size(), options.threads, [&](std::size_t q) {
+      const std::size_t k = mine[q];
+      paths[k] = context.meet(trees[static_cast<std::size_t>(pairs[k].first)],
+                              trees[static_cast<std::size_t>(pairs[k].second)], meetOptions);
     });
     for (std::size_t k = 0; k < k1; ++k) {
       const std::size_t i = order[k];

@@ -116,8 +116,8 @@ CandidateCurveSet computeCandidateCurves(const Mesh& mesh, const std::vector<int
 
   const BoundaryCurveFinder boundary(mesh);
   // The record of the pair (si, v) within d_max; `path` gives their shortest geodesic, from si,
-  // and `g` the angles of boundary curves' ends (it is only read for a boundary pair).
-  auto recordFor = [&](const GeodesicPropagator* g, int si, int v, auto&& path) {
+  // and `angles` a propagator for the angles at a boundary curve's ends (asked for only then).
+  auto recordFor = [&](auto&& angles, int si, int v, auto&& path) {
     CandidateCurveRecord rec;
     CandidateCurve& c = rec.curve;
     c.a = si;
@@ -134,8 +134,9 @@ CandidateCurveSet computeCandidateCurves(const Mesh& mesh, const std::vector<int
       for (const int u : bc->vertices) c.points.push_back(SurfacePoint::atVertex(u));
       c.snapped = bc->vertices;
       const auto& bv = bc->vertices;
-      c.endA = boundaryEnd(mesh, *g, bv.front(), bv[1]);
-      c.endB = boundaryEnd(mesh, *g, bv.back(), bv[bv.size() - 2]);
+      const GeodesicPropagator& g = angles();
+      c.endA = boundaryEnd(mesh, g, bv.front(), bv[1]);
+      c.endB = boundaryEnd(mesh, g, bv.back(), bv[bv.size() - 2]);
       return rec;
     }
     GeodesicPath p = path();
@@ -168,13 +169,16 @@ CandidateCurveSet computeCandidateCurves(const Mesh& mesh, const std::vector<int
     po.tieTolerance = options.tieTolerance;
     po.threads = options.threads;
     PairwiseGeodesicResult met = computePairwiseGeodesics(mesh, fresh, po);
-    // The ends of boundary curves need the per-mesh angles of a propagator; a closed mesh has none.
+    // Built at the first boundary curve (a closed mesh needs none).
     std::optional<GeodesicPropagator> angles;
-    if (mesh.numHalfedges() > mesh.numInteriorHalfedges()) angles.emplace(mesh);
+    auto anglesOnce = [&]() -> const GeodesicPropagator& {
+      if (!angles) angles.emplace(mesh);
+      return *angles;
+    };
     for (VertexPairGeodesic& pair : met.pairs) {
       const int si = fresh[static_cast<std::size_t>(pair.a)], v = fresh[static_cast<std::size_t>(pair.b)];
       cache.records[static_cast<std::size_t>(si)].emplace_back(
-          v, recordFor(angles ? &*angles : nullptr, si, v, [&] { return std::move(pair.path); }));
+          v, recordFor(anglesOnce, si, v, [&] { return std::move(pair.path); }));
     }
     for (const int v : fresh) cache.propagated[static_cast<std::size_t>(v)] = 1;
     propagations = fresh.size();
@@ -207,7 +211,8 @@ CandidateCurveSet computeCandidateCurves(const Mesh& mesh, const std::vector<int
             (sourceOf[uv] >= 0 && sourceOf[uv] < static_cast<int>(k)) || !(g.distance(v) < options.maxDistance)) {
           continue;
         }
-        found[k].emplace_back(v, recordFor(&g, si, v, [&] { return g.pathTo(v); }));  // tie: hasTie(v)
+        found[k].emplace_back(v, recordFor([&]() -> const GeodesicPropagator& { return g; }, si, v,
+                                           [&] { return g.pathTo(v); }));  // tie: hasTie(v)
       }
     });
     for (std::size_t k = 0; k < sources.size(); ++k) {

@@ -50,6 +50,7 @@ add_library(nrg STATIC
   nrg/lp/integer_program.cpp
   nrg/lp/patch_selection_program.cpp
   nrg/lp/patch_selection_solver.cpp
+  nrg/lp/block_selection.cpp
   nrg/patch/candidate_curves.cpp
   nrg/patch/candidate_patches.cpp
   nrg/patch/candidate_stage.cpp

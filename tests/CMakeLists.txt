@@ -42,7 +42,7 @@ nrg_add_test_suite(test_geodesic
 )
 target_link_libraries(test_geodesic PRIVATE nrg_cgal_oracle)
 
-nrg_add_test_suite(test_lp lp/patch_selection_test.cpp)
+nrg_add_test_suite(test_lp lp/patch_selection_test.cpp lp/block_selection_test.cpp)
 
 nrg_add_test_suite(test_patch
   patch/candidate_curves_test.cpp

@@ -13,6 +13,7 @@
 
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 
@@ -125,6 +126,14 @@ void registerDetect(CLI::App& app, const GlobalOptions& global, Command* selecte
   sub->add_flag("--json", s->json, "Print the summary as JSON instead of text");
   sub->add_flag("--exact", s->options.solve.exact,
                 "Also solve the integer program exactly with Cbc and use its answer");
+  sub->add_option("--lp-blocks-above", s->options.solve.decomposeAbove,
+                  "Solve a program with more candidate patches than this by overlapping blocks instead of whole "
+                  "(default 0: always whole; 5000 takes stanford-dragon-50k from 55 s to 24 s, see the README)")
+      ->check(CLI::Range(0, std::numeric_limits<int>::max()));
+  sub->add_flag(
+      "--whole-rounding", [s](std::int64_t) { s->options.solve.localRounding = false; },
+      "Re-solve the whole program at each rounding step (the reference; slow on large programs) "
+      "instead of the fixed patch's neighbourhood");
   sub->add_option("--export-lp", s->exportLp,
                   "Write the last round's LP as MPS (name.tri.mps / name.quad.mps for auto)");
   sub->add_option("--max-iterations", s->options.maxIterations, "Progressive refinement rounds (default 3)")

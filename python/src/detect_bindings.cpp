@@ -170,7 +170,15 @@ void bindDetection(py::module_& m) {
       .field("round", &SelectionSolveOptions::round, "Round a fractional solution (Sec. 3.4).")
       .field("max_rounding_steps", &SelectionSolveOptions::maxRoundingSteps, "A safety bound on rounding steps.")
       .field("rounding_batch", &SelectionSolveOptions::roundingBatch,
-             "Fractional patches fixed per rounding re-solve (1 is the paper's procedure exactly).")
+             "Fractional patches fixed per rounding re-solve (1, the default, is the paper's step).")
+      .field("local_rounding", &SelectionSolveOptions::localRounding,
+             "Partial mode: re-solve only the fixed patches' neighbourhood after each rounding step.")
+      .field("rounding_hops", &SelectionSolveOptions::roundingHops,
+             "Depth of a local re-solve, in rows crossed from the fixed patches.")
+      .field("decompose_above", &SelectionSolveOptions::decomposeAbove,
+             "Relax a partial program with more candidates than this by overlapping blocks (0: never).")
+      .field("block_patches", &SelectionSolveOptions::blockPatches, "Candidate patches of a block's own.")
+      .field("block_sweeps", &SelectionSolveOptions::blockSweeps, "Relaxation sweeps over the blocks, at most.")
       .field("exact", &SelectionSolveOptions::exact,
              "Also solve the integer program with Cbc, and use its selection when it finds one (else the rounded "
              "LP's); lp['exact'] and lp['integrality_gap'] report it.")

@@ -103,4 +103,69 @@ inline std::pair<PatchCollection, std::set<int>> triGrid(int n) {
   return {b.pc, truth};
 }
 
+/// A disc around one interior vertex, tiled two ways: 5 sectors (valence 5) or 7 (valence 7),
+/// each with the same total score. With η = 6 the LP mixes them half and half (valence 6 on
+/// average, no vertex penalty): the appendix's case of competing vertex and patch terms.
+inline PatchCollection competingFans() {
+  PatchCollection pc;
+  const int rim = 35;
+  pc.vertices.push_back({0, false});  // the centre
+  for (int i = 0; i < rim; ++i) pc.vertices.push_back({i + 1, true});
+  pc.numCells = rim;  // the 35 sectors (centre, p_i, p_{i+1})
+  std::map<std::pair<int, int>, int> curves;
+  auto curve = [&](int u, int w) {
+    const auto key = std::minmax(u, w);
+    const auto it = curves.find(key);
+    if (it != curves.end()) return it->second;
+    const bool boundary = u != 0 && w != 0;
+    pc.curves.push_back({key.first, key.second, boundary});
+    curves.emplace(key, static_cast<int>(pc.curves.size()) - 1);
+    return static_cast<int>(pc.curves.size()) - 1;
+  };
+  for (const int parts : {5, 7}) {
+    const int span = rim / parts;
+    for (int k = 0; k < parts; ++k) {
+      PatchCollection::Patch p;
+      p.corners.push_back(0);
+      for (int i = k * span; i <= (k + 1) * span; ++i) p.corners.push_back(1 + i % rim);
+      for (std::size_t s = 0; s < p.corners.size(); ++s) {
+        const int u = p.corners[s], w = p.corners[(s + 1) % p.corners.size()];
+        const int c = curve(u, w);
+        p.curves.emplace_back(c, pc.curves[static_cast<std::size_t>(c)].a == u ? 1 : -1);
+      }
+      for (int i = k * span; i < (k + 1) * span; ++i) p.cells.push_back(i);
+      p.score = 1.0 / parts;
+      pc.patches.push_back(p);
+    }
+  }
+  pc.buildIncidences();
+  return pc;
+}
+
+/// The disjoint union of collections: ids of each part offset past the parts before it, and one
+/// cell group per part when `separateGroups`, else one group for all.
+inline PatchCollection disjointUnion(const std::vector<PatchCollection>& parts, bool separateGroups = false) {
+  PatchCollection u;
+  for (const PatchCollection& part : parts) {
+    const auto v0 = static_cast<int>(u.vertices.size()), c0 = static_cast<int>(u.curves.size());
+    const int f0 = u.numCells;
+    if (separateGroups) u.cellGroupStart.push_back(f0);
+    u.vertices.insert(u.vertices.end(), part.vertices.begin(), part.vertices.end());
+    for (PatchCollection::Curve c : part.curves) {
+      c.a += v0;
+      c.b += v0;
+      u.curves.push_back(c);
+    }
+    for (PatchCollection::Patch p : part.patches) {
+      for (int& v : p.corners) v += v0;
+      for (auto& [c, s] : p.curves) c += c0;
+      for (int& f : p.cells) f += f0;
+      u.patches.push_back(std::move(p));
+    }
+    u.numCells += part.numCells;
+  }
+  u.buildIncidences();
+  return u;
+}
+
 }  // namespace nrg::test

@@ -19,6 +19,7 @@
 namespace nrg {
 namespace {
 
+using test::competingFans;
 using test::quadGrid;
 using test::triGrid;
 
@@ -90,45 +91,6 @@ TEST(PatchSelection, BarrierAndDualAgree) {
   const SelectionResult a = solveSelection(sp, pc, dual), b = solveSelection(sp, pc, barrier);
   EXPECT_NEAR(a.objective, b.objective, 1e-6 * std::max(1.0, std::abs(a.objective)));
   EXPECT_EQ(a.selected, b.selected);
-}
-
-/// A disc around one interior vertex, tiled two ways: 5 sectors (valence 5) or 7 (valence 7),
-/// each with the same total score. With η = 6 the LP mixes them half and half (valence 6 on
-/// average, no vertex penalty): the appendix's case of competing vertex and patch terms.
-PatchCollection competingFans() {
-  PatchCollection pc;
-  const int rim = 35;
-  pc.vertices.push_back({0, false});  // the centre
-  for (int i = 0; i < rim; ++i) pc.vertices.push_back({i + 1, true});
-  pc.numCells = rim;  // the 35 sectors (centre, p_i, p_{i+1})
-  std::map<std::pair<int, int>, int> curves;
-  auto curve = [&](int u, int w) {
-    const auto key = std::minmax(u, w);
-    const auto it = curves.find(key);
-    if (it != curves.end()) return it->second;
-    const bool boundary = u != 0 && w != 0;
-    pc.curves.push_back({key.first, key.second, boundary});
-    curves.emplace(key, static_cast<int>(pc.curves.size()) - 1);
-    return static_cast<int>(pc.curves.size()) - 1;
-  };
-  for (const int parts : {5, 7}) {
-    const int span = rim / parts;
-    for (int k = 0; k < parts; ++k) {
-      PatchCollection::Patch p;
-      p.corners.push_back(0);
-      for (int i = k * span; i <= (k + 1) * span; ++i) p.corners.push_back(1 + i % rim);
-      for (std::size_t s = 0; s < p.corners.size(); ++s) {
-        const int u = p.corners[s], w = p.corners[(s + 1) % p.corners.size()];
-        const int c = curve(u, w);
-        p.curves.emplace_back(c, pc.curves[static_cast<std::size_t>(c)].a == u ? 1 : -1);
-      }
-      for (int i = k * span; i < (k + 1) * span; ++i) p.cells.push_back(i);
-      p.score = 1.0 / parts;
-      pc.patches.push_back(p);
-    }
-  }
-  pc.buildIncidences();
-  return pc;
 }
 
 TEST(PatchSelection, FractionalInstanceIsRoundedToAValidSubdivision) {

@@ -63,7 +63,17 @@ struct CorrespondenceOptions {
   double uniquenessFraction = 1.0;
   /// Partial mode: which faces get uniqueness rows (see UniquenessCells).
   UniquenessCells uniqueness = UniquenessCells::Sample;
-  SelectionSolveOptions solve;  ///< LP method, rounding, exact certificate
+  /// LP method, rounding, exact certificate. The hyper-patch programs keep the whole re-solves
+  /// of 32 patches per rounding step: local re-solves one at a time moved 2 of 34 matches of a
+  /// renumbered copy off their images (ShapeCorrespondence.RecoversAMovedRenumberedCopy).
+  SelectionSolveOptions solve = wholeRounding();
+
+  static SelectionSolveOptions wholeRounding() {
+    SelectionSolveOptions o;
+    o.localRounding = false;
+    o.roundingBatch = 32;
+    return o;
+  }
   /// Geometric optimization: how far (relative to d_s) a matched target sample may move to agree
   /// with the geodesic distances to its matched neighbours.
   double refineRadius = 0.5;

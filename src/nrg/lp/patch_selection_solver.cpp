@@ -3,7 +3,9 @@
 #include "nrg/lp/patch_selection_solver.h"
 
 #include "nrg/core/errors.h"
+#include "nrg/lp/block_selection.h"
 #include "nrg/lp/coin_bridge.h"
+#include "nrg/lp/rounding_detail.h"
 
 #include <CbcModel.hpp>
 #include <OsiClpSolverInterface.hpp>
@@ -11,7 +13,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <set>
 
 namespace nrg {
 
@@ -35,19 +36,12 @@ std::vector<double> solveLpRelaxation(const IntegerProgram& p, LpMethod method, 
 
 // ------------------------------------------------------------------------- patch selection
 
-namespace {
-
-int countFractional(const std::vector<double>& z, double tol) {
-  return static_cast<int>(std::count_if(z.begin(), z.end(), [tol](double v) { return v > tol && v < 1 - tol; }));
-}
-
-}  // namespace
-
 SelectionResult solveSelection(const SelectionProgram& sp, const PatchCollection& pc, const SelectionSolveOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const IntegerProgram& ip = sp.program;
   const auto np = static_cast<int>(sp.patchColumn.size());
   if (np != static_cast<int>(pc.patches.size())) throw InvalidInputError("the program does not match the collection");
+  if (!o.exact && detail::decomposesSelection(sp, o)) return detail::solveSelectionByBlocks(sp, pc, o);
   SelectionResult r;
   r.variables = ip.numCols();
   r.constraints = ip.numRows();
@@ -71,55 +65,33 @@ SelectionResult solveSelection(const SelectionProgram& sp, const PatchCollection
   };
   std::vector<double> z = patchValues();
   const double tol = o.integralityTolerance;
-  r.fractional = countFractional(z, tol);
+  r.fractional = detail::countFractional(z, tol);
   r.integral = r.fractional == 0;
 
-  // Rounding (Sec. 3.4): fix the largest fractional indicator next to the patches at 1, re-solve.
-  if (!r.integral && o.round) {
+  // Rounding (Sec. 3.4): fix the largest fractional indicator next to the patches at 1, re-solve
+  // (locally only in partial mode: there fixing a patch is feasible once its overlaps are at 0).
+  const bool local = o.localRounding && sp.mode == SelectionMode::Partial;
+  if (!r.integral && o.round && local) {
+    std::vector<double> x(model.primalColumnSolution(), model.primalColumnSolution() + ip.numCols());
+    detail::roundLocally(sp, pc, o, x, r);
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  } else if (!r.integral && o.round) {
     std::vector<char> fixed(static_cast<std::size_t>(np), 0);
-    for (int step = 0; countFractional(z, tol) > 0; ++step) {
+    for (int step = 0; detail::countFractional(z, tol) > 0; ++step) {
       if (step >= o.maxRoundingSteps) throw SolverError("patch selection: rounding did not finish");
-      std::set<int> near;  // patches sharing a curve or a corner with a patch at 1
-      bool anyOne = false;
-      for (int p = 0; p < np; ++p) {
-        if (z[static_cast<std::size_t>(p)] < 1 - tol) continue;
-        anyOne = true;
-        const auto& P = pc.patches[static_cast<std::size_t>(p)];
-        for (const auto& [c, s] : P.curves) {
-          for (int q : pc.leftPatches[static_cast<std::size_t>(c)]) near.insert(q);
-          for (int q : pc.rightPatches[static_cast<std::size_t>(c)]) near.insert(q);
-        }
-        for (int v : P.corners) {
-          for (int q : pc.vertexPatches[static_cast<std::size_t>(v)]) near.insert(q);
-        }
-      }
-      // The fractional patches next to the selection (else anywhere), by decreasing value. Up to
-      // roundingBatch of them that share no cell are fixed together; the first is the paper's
-      // single choice, and it alone is kept when the batch makes the program infeasible.
-      std::vector<int> pool;
-      auto consider = [&](int q) {
+      // The fractional patches next to the selection (else anywhere). Up to roundingBatch of
+      // them that share no cell are fixed together; the first is the paper's single choice, and
+      // it alone is kept when the batch makes the program infeasible.
+      std::vector<int> pool, near;
+      for (int q = 0; q < np; ++q) {
         const double v = z[static_cast<std::size_t>(q)];
-        if (v > tol && v < 1 - tol && !fixed[static_cast<std::size_t>(q)]) pool.push_back(q);
-      };
-      if (anyOne) {
-        for (int q : near) consider(q);
-      }
-      if (pool.empty()) {
-        for (int q = 0; q < np; ++q) consider(q);
+        if (!(v > tol && v < 1 - tol) || fixed[static_cast<std::size_t>(q)]) continue;
+        pool.push_back(q);
+        if (detail::nextToSelected(pc, z, q, tol)) near.push_back(q);
       }
       if (pool.empty()) break;
-      std::stable_sort(pool.begin(), pool.end(),
-                       [&](int a, int b) { return z[static_cast<std::size_t>(a)] > z[static_cast<std::size_t>(b)]; });
-      std::vector<int> batch;
-      std::set<int> usedCells;
-      for (const int q : pool) {
-        if (static_cast<int>(batch.size()) >= std::max(1, o.roundingBatch)) break;
-        const auto& cells = pc.patches[static_cast<std::size_t>(q)].cells;
-        if (std::any_of(cells.begin(), cells.end(), [&](int c) { return usedCells.count(c) > 0; })) continue;
-        usedCells.insert(cells.begin(), cells.end());
-        batch.push_back(q);
-      }
-      const int best = pool.front();  // batch[0]
+      const std::vector<int> batch = detail::roundingBatch(near.empty() ? pool : near, pc, z, o.roundingBatch);
+      const int best = batch.front();
       RoundingStep rs;
       rs.patch = best;
       rs.value = z[static_cast<std::size_t>(best)];
@@ -165,16 +137,18 @@ SelectionResult solveSelection(const SelectionProgram& sp, const PatchCollection
       }
       z = patchValues();
       rs.objective = model.objectiveValue();
-      rs.fractional = countFractional(z, tol);
+      rs.fractional = detail::countFractional(z, tol);
       r.rounding.push_back(rs);
     }
   }
-  r.finalObjective = model.objectiveValue();
-  r.patchValue = z;
-  for (int p = 0; p < np; ++p) {
-    if (z[static_cast<std::size_t>(p)] >= 1 - tol) r.selected.push_back(p);
+  if (r.rounding.empty() || !local) {
+    r.finalObjective = model.objectiveValue();
+    r.patchValue = z;
+    for (int p = 0; p < np; ++p) {
+      if (z[static_cast<std::size_t>(p)] >= 1 - tol) r.selected.push_back(p);
+    }
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   if (o.exact) {
     const auto t1 = std::chrono::steady_clock::now();

@@ -22,9 +22,27 @@ struct SelectionSolveOptions {
   bool round = true;                   ///< round a fractional solution (Sec. 3.4)
   int maxRoundingSteps = 100000;       ///< a safety bound on rounding steps
   /// Fractional patches fixed per rounding re-solve: the best one (the paper's step) plus others
-  /// that share no cell with it, by decreasing value. 1 is the paper's procedure exactly; a batch
-  /// that makes the program infeasible falls back to the single best.
-  int roundingBatch = 32;
+  /// that share no cell with it, by decreasing value. 1 is the paper's procedure; a batch that
+  /// makes the program infeasible falls back to the single best. Larger batches save re-solves
+  /// and lose objective (whole re-solves, stanford-dragon-50k's first quad program: 32 per step
+  /// ended at −296.3, local re-solves one at a time at −295.1, from the same relaxation).
+  int roundingBatch = 1;
+  /// Partial mode: after each rounding step, re-solve only the program of the fixed patches'
+  /// neighbourhood (`roundingHops` rows deep; the other columns keep their values) instead of
+  /// the whole one. Complete mode always re-solves the whole program, whose equalities a local
+  /// re-solve could not keep.
+  bool localRounding = true;
+  int roundingHops = 2;  ///< depth of a local re-solve, in rows crossed from the fixed patches
+  /// A partial program with more candidate patches than this is solved by overlapping blocks
+  /// of `blockPatches` patches each (block coordinate descent, then local rounding; see
+  /// SelectionResult::blocks): its first relaxation is then a feasible point of the LP, not its
+  /// optimum. 0 (the default) solves every program whole. Blocks win on large smeared programs
+  /// (stanford-dragon-50k's first round: 13,092 and 7,722 candidates, 36 s of whole dual
+  /// simplex for the quads) and lose badly on clean lattices, whose whole LP is easy and whose
+  /// blocks are degenerate (a torus test: 4.7 s whole, 57 s in blocks of 400).
+  int decomposeAbove = 0;
+  int blockPatches = 400;      ///< candidate patches of a block's own (it also frees their neighbours)
+  int blockSweeps = 1;         ///< at most this many relaxation sweeps over the blocks
   bool exact = false;          ///< also solve the integer program with Cbc
   double exactTimeLimit = 60;  ///< seconds for Cbc
 };
@@ -52,6 +70,12 @@ struct SelectionResult {
   bool integral = false;           ///< the first relaxation was integral (within tolerance)
   std::vector<RoundingStep> rounding;
   int variables = 0, constraints = 0;
+  /// 0 when the program was solved whole. Else the number of blocks it was solved by: then
+  /// `objective` is the value the block sweeps reached (at or above the LP optimum, which was
+  /// not computed), `iterations` sums the blocks' simplex iterations, and `status` "optimal"
+  /// means every block's program was solved.
+  int blocks = 0;
+  int sweeps = 0;  ///< relaxation sweeps over the blocks run
   // Exact mode (Cbc):
   bool exactRun = false;
   std::string exactStatus;    ///< "optimal", "time limit", "infeasible"

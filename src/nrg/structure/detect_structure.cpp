@@ -230,6 +230,7 @@ StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
       lp.fractional += sr.fractional;
       lp.relaxationSeconds += sr.relaxationSeconds;
       lp.roundingSteps += static_cast<int>(sr.rounding.size());
+      lp.blocks += sr.blocks;
       ++lp.solves;
       if (sr.exactRun) {
         lp.exactRun = true;

@@ -74,7 +74,7 @@ struct StructurePatch {
 /// The LP runs of the last round, summed over the patterns solved.
 struct LpSummary {
   int variables = 0, constraints = 0;
-  double objective = 0;         ///< sum of the relaxations' optima
+  double objective = 0;         ///< sum of the relaxations' values (optima, unless `blocks` > 0)
   std::string status = "none";  ///< "optimal" when every run was
   bool integral = true;         ///< every first relaxation was integral
   int fractional = 0;           ///< fractional patch variables over the runs
@@ -83,7 +83,9 @@ struct LpSummary {
   /// rounds; the rest of a program's time is rounding. With concurrent programs this sum can
   /// exceed `seconds`.
   double relaxationSeconds = 0;
-  int roundingSteps = 0;      ///< rounding re-solves over all rounds
+  int roundingSteps = 0;  ///< rounding re-solves over all rounds
+  /// Blocks of the last round's programs (SelectionResult::blocks summed; 0: all solved whole)
+  int blocks = 0;
   int solves = 0;             ///< programs solved over all rounds
   bool exactRun = false;      ///< Cbc ran (then the gaps below are meaningful)
   double integralityGap = 0;  ///< the largest gap of the Cbc runs

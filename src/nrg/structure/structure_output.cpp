@@ -32,6 +32,11 @@ nlohmann::json detectParameters(const DetectOptions& o, const std::string& meshN
           {"max_iterations", o.maxIterations},
           {"initial_fraction", o.initialFraction},
           {"exact", o.solve.exact},
+          {"lp_blocks_above", o.solve.decomposeAbove},
+          {"block_patches", o.solve.blockPatches},
+          {"local_rounding", o.solve.localRounding},
+          {"rounding_batch", o.solve.roundingBatch},
+          {"rounding_hops", o.solve.roundingHops},
           {"max_corner_deviation", o.patch.maxCornerDeviation},
           {"max_per_curve_side", o.patch.maxPerCurveSide},
           {"corner_scale", o.patch.cornerScale},
@@ -95,7 +100,8 @@ nlohmann::json structureToJson(const StructureResult& r, const LoadedMesh& m, co
              {"exact", r.lp.exactRun},
              {"integrality_gap", r.lp.integralityGap},
              {"relaxation_seconds", r.lp.relaxationSeconds},
-             {"rounding_steps", r.lp.roundingSteps}};
+             {"rounding_steps", r.lp.roundingSteps},
+             {"blocks", r.lp.blocks}};
   j["iterations"] = r.iterations;
   j["converged"] = r.converged;
   j["regularity"] = r.regularity;

@@ -1,0 +1,144 @@
+// The partial program solved by overlapping blocks, and the rounding with local re-solves
+// (src/nrg/lp/block_selection.cpp): exact when the blocks are the program's disjoint parts,
+// feasible and on the lattice when blocks cut a connected one, the whole rounding's answer
+// when the neighbourhood is the whole program, and a valid integral selection otherwise.
+#include "lattice_collections.h"
+#include "nrg/lp/patch_selection_program.h"
+#include "nrg/lp/patch_selection_solver.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+#include <vector>
+
+namespace nrg {
+namespace {
+
+using test::competingFans;
+using test::disjointUnion;
+using test::quadGrid;
+using test::triGrid;
+
+SelectionSolveOptions inBlocksOf(int patches) {
+  SelectionSolveOptions o;
+  o.decomposeAbove = 1;
+  o.blockPatches = patches;
+  return o;
+}
+
+SelectionSolveOptions whole() {
+  SelectionSolveOptions o;
+  o.decomposeAbove = 0;
+  return o;
+}
+
+SelectionProgram partialProgram(const PatchCollection& pc, double eta) {
+  SelectionProgramOptions o;
+  o.eta = eta;
+  return buildSelectionProgram(pc, o);
+}
+
+/// Every patch value integral, and no cell covered twice by the selection.
+void expectIntegralPacking(const PatchCollection& pc, const SelectionResult& r) {
+  for (const double v : r.patchValue) EXPECT_TRUE(v < 1e-6 || v > 1 - 1e-6) << v;
+  std::vector<int> cover(static_cast<std::size_t>(pc.numCells), 0);
+  for (const int p : r.selected) {
+    for (const int f : pc.patches[static_cast<std::size_t>(p)].cells) ++cover[static_cast<std::size_t>(f)];
+  }
+  for (int f = 0; f < pc.numCells; ++f) EXPECT_LE(cover[static_cast<std::size_t>(f)], 1) << "cell " << f;
+}
+
+// Farthest-first seeds land one in each part, so the blocks are the parts, and block
+// coordinate descent is then exact: the LP optimum and the lattice, integrally.
+TEST(BlockSelection, DisjointPartsAreSolvedExactly) {
+  std::vector<PatchCollection> parts;
+  std::set<int> truth;
+  int offset = 0;
+  for (const int n : {4, 5, 6}) {
+    auto [pc, t] = quadGrid(n);
+    for (const int p : t) truth.insert(offset + p);
+    offset += static_cast<int>(pc.patches.size());
+    parts.push_back(std::move(pc));
+  }
+  const PatchCollection pc = disjointUnion(parts);
+  ASSERT_EQ(pc.patches.size(), 293U);
+  const SelectionProgram sp = partialProgram(pc, 4);
+  const SelectionResult w = solveSelection(sp, pc, whole());
+  const SelectionResult b = solveSelection(sp, pc, inBlocksOf(98));
+  EXPECT_EQ(w.blocks, 0);
+  EXPECT_EQ(b.blocks, 3);
+  EXPECT_EQ(b.sweeps, 1);
+  EXPECT_NEAR(b.objective, w.objective, 1e-7);
+  EXPECT_TRUE(b.integral);
+  EXPECT_EQ(std::set<int>(b.selected.begin(), b.selected.end()), truth);
+  EXPECT_EQ(b.selected, w.selected);
+}
+
+// Blocks cutting one lattice: every iterate is feasible (the solver checks the last), the value
+// is at or above the LP optimum, and here the sweeps still reach the lattice.
+TEST(BlockSelection, BlocksCuttingALatticeFindIt) {
+  const auto [pc, truth] = quadGrid(16);
+  const SelectionProgram sp = partialProgram(pc, 4);
+  const SelectionResult w = solveSelection(sp, pc, whole());
+  SelectionSolveOptions o = inBlocksOf(120);
+  o.blockSweeps = 3;
+  const SelectionResult b = solveSelection(sp, pc, o);
+  EXPECT_GE(b.blocks, 6);
+  EXPECT_GE(b.objective, w.objective - 1e-9);
+  expectIntegralPacking(pc, b);
+  EXPECT_EQ(std::set<int>(b.selected.begin(), b.selected.end()), truth);
+  EXPECT_NEAR(b.finalObjective, w.finalObjective, 1e-7);
+}
+
+// A neighbourhood deep enough to hold the whole program makes each local re-solve a whole one.
+TEST(LocalRounding, WithTheWholeProgramAsNeighbourhoodItIsTheWholeRounding) {
+  const PatchCollection pc = competingFans();
+  const SelectionProgram sp = partialProgram(pc, 6);
+  SelectionSolveOptions local = whole(), global = whole();
+  local.roundingHops = 100;
+  global.localRounding = false;
+  const SelectionResult a = solveSelection(sp, pc, local), b = solveSelection(sp, pc, global);
+  ASSERT_FALSE(a.integral) << "the instance must need rounding to test it";
+  EXPECT_EQ(a.rounding.size(), b.rounding.size());
+  EXPECT_EQ(a.selected, b.selected);
+  EXPECT_NEAR(a.finalObjective, b.finalObjective, 1e-9);
+}
+
+// One row deep, on several fractional fans beside a triangle lattice (valence 6, as the fans'
+// η): integral, a packing, no better than the LP bound, and the lattice untouched.
+TEST(LocalRounding, GivesAnIntegralPackingNoBetterThanTheBound) {
+  auto [grid, truth] = triGrid(5);
+  const PatchCollection pc = disjointUnion({competingFans(), grid, competingFans(), competingFans()});
+  const SelectionProgram sp = partialProgram(pc, 6);
+  SelectionSolveOptions o = whole();
+  o.roundingHops = 1;
+  const SelectionResult r = solveSelection(sp, pc, o);
+  ASSERT_FALSE(r.integral);
+  EXPECT_FALSE(r.rounding.empty());
+  expectIntegralPacking(pc, r);
+  EXPECT_GE(r.finalObjective, r.objective - 1e-9);
+  std::set<int> gridSelected;
+  const auto fans = static_cast<int>(competingFans().patches.size());
+  for (const int p : r.selected) {
+    if (p >= fans && p < fans + static_cast<int>(grid.patches.size())) gridSelected.insert(p - fans);
+  }
+  EXPECT_EQ(gridSelected, truth);
+}
+
+// Complete mode (eq. 11) is neither split nor rounded locally: the answer of the whole solve.
+TEST(BlockSelection, CompleteModeIsSolvedWhole) {
+  const PatchCollection pc = competingFans();
+  SelectionProgramOptions po;
+  po.mode = SelectionMode::Complete;
+  po.eta = 6;
+  const SelectionProgram sp = buildSelectionProgram(pc, po);
+  SelectionSolveOptions reference = whole();
+  reference.localRounding = false;
+  const SelectionResult a = solveSelection(sp, pc, inBlocksOf(2)), b = solveSelection(sp, pc, reference);
+  EXPECT_EQ(a.blocks, 0);
+  EXPECT_EQ(a.selected, b.selected);
+  EXPECT_EQ(a.rounding.size(), b.rounding.size());
+}
+
+}  // namespace
+}  // namespace nrg

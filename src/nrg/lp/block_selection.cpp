@@ -1,7 +1,7 @@
 // The partial patch-selection program (eq. 14 of Huang, Guibas & Mitra, "Near-Regular Structure
-// Discovery Using Linear Programming", TOG 2014) solved by overlapping blocks: block coordinate
-// descent for the relaxation, then the rounding of Sec. 3.4 block by block. Each block's
-// program is solved with COIN-OR Clp.
+// Discovery Using Linear Programming", TOG 2014) by local programs: the relaxation by block
+// coordinate descent over overlapping blocks, and the rounding of Sec. 3.4 with each re-solve
+// restricted to the fixed patches' neighbourhood. Each local program is solved with COIN-OR Clp.
 #include "nrg/lp/block_selection.h"
 
 #include "nrg/core/errors.h"
@@ -52,9 +52,9 @@ Compressed compress(int n, const std::vector<int>& major, const std::vector<int>
 
 constexpr int kFar = std::numeric_limits<int>::max();
 
-class BlockSolver {
+class LocalSolver {
  public:
-  BlockSolver(const SelectionProgram& sp, const PatchCollection& pc, const SelectionSolveOptions& o,
+  LocalSolver(const SelectionProgram& sp, const PatchCollection& pc, const SelectionSolveOptions& o,
               const std::vector<double>& start)
       : sp_(sp),
         ip_(sp.program),
@@ -411,7 +411,7 @@ class BlockSolver {
       const double slack = 1e-5 * scale;
       if (a < ip_.rowLower[static_cast<std::size_t>(row)] - slack ||
           a > ip_.rowUpper[static_cast<std::size_t>(row)] + slack) {
-        throw SolverError("patch selection by blocks: the solution violates row " + ip_.rowNames.at(row) +
+        throw SolverError("patch selection by local programs: the solution violates row " + ip_.rowNames.at(row) +
                           " (internal error)");
       }
     }
@@ -459,7 +459,7 @@ SelectionResult solveSelectionByBlocks(const SelectionProgram& sp, const PatchCo
   r.variables = sp.program.numCols();
   r.constraints = sp.program.numRows();
   r.status = "optimal";
-  BlockSolver solver(sp, pc, o, {});
+  LocalSolver solver(sp, pc, o, {});
   solver.relaxByBlocks(r);
   if (!r.integral && o.round) solver.round(r);
   solver.finish(r);
@@ -469,7 +469,7 @@ SelectionResult solveSelectionByBlocks(const SelectionProgram& sp, const PatchCo
 
 void roundLocally(const SelectionProgram& sp, const PatchCollection& pc, const SelectionSolveOptions& o,
                   const std::vector<double>& relaxation, SelectionResult& r) {
-  BlockSolver solver(sp, pc, o, relaxation);
+  LocalSolver solver(sp, pc, o, relaxation);
   solver.round(r);
   solver.finish(r);
 }

@@ -1,4 +1,5 @@
-// Internal: solveSelection() for a large partial program, by overlapping blocks of its patches.
+// Internal: the local programs of solveSelection(): rounding with local re-solves, and the
+// relaxation of a large partial program by overlapping blocks of its patches.
 #pragma once
 
 #include "nrg/lp/patch_selection_solver.h"

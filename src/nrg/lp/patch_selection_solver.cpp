@@ -71,9 +71,11 @@ SelectionResult solveSelection(const SelectionProgram& sp, const PatchCollection
   // Rounding (Sec. 3.4): fix the largest fractional indicator next to the patches at 1, re-solve
   // (locally only in partial mode: there fixing a patch is feasible once its overlaps are at 0).
   const bool local = o.localRounding && sp.mode == SelectionMode::Partial;
+  bool roundedLocally = false;
   if (!r.integral && o.round && local) {
     std::vector<double> x(model.primalColumnSolution(), model.primalColumnSolution() + ip.numCols());
     detail::roundLocally(sp, pc, o, x, r);
+    roundedLocally = true;
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   } else if (!r.integral && o.round) {
     std::vector<char> fixed(static_cast<std::size_t>(np), 0);
@@ -141,7 +143,7 @@ SelectionResult solveSelection(const SelectionProgram& sp, const PatchCollection
       r.rounding.push_back(rs);
     }
   }
-  if (r.rounding.empty() || !local) {
+  if (!roundedLocally) {
     r.finalObjective = model.objectiveValue();
     r.patchValue = z;
     for (int p = 0; p < np; ++p) {

@@ -133,7 +133,7 @@ void registerDetect(CLI::App& app, const GlobalOptions& global, Command* selecte
   sub->add_flag(
       "--whole-rounding", [s](std::int64_t) { s->options.solve.localRounding = false; },
       "Re-solve the whole program at each rounding step (the reference; slow on large programs) "
-      "instead of the fixed patch's neighbourhood");
+      "instead of the fixed patch's neighbourhood (a program relaxed in blocks still rounds locally)");
   sub->add_option("--export-lp", s->exportLp,
                   "Write the last round's LP as MPS (name.tri.mps / name.quad.mps for auto)");
   sub->add_option("--max-iterations", s->options.maxIterations, "Progressive refinement rounds (default 3)")

@@ -253,7 +253,7 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   EXPECT_EQ(j["parameters"]["initial_fraction"].get<double>(), 1.0);
   EXPECT_DOUBLE_EQ(j["parameters"]["max_distance"].get<double>(), 3 * j["parameters"]["spacing"].get<double>());
   const std::string wider = dir.file("wider");
-  ASSERT_EQ(run("detect --dmax-factor 3.5 --max-per-curve-side 2 --out " + wider).code, 0);
+  ASSERT_EQ(run("detect --dmax-factor 3.5 --max-per-curve-side 2 --whole-rounding --out " + wider).code, 0);
   const auto w = nlohmann::json::parse(readFileBytes(wider + "/structure.json"));
   EXPECT_DOUBLE_EQ(w["parameters"]["max_distance"].get<double>(), 3.5 * w["parameters"]["spacing"].get<double>());
   EXPECT_EQ(w["parameters"]["max_distance_factor"].get<double>(), 3.5);
@@ -261,6 +261,19 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   EXPECT_EQ(w["parameters"]["max_per_curve_side"].get<int>(), 2);
   EXPECT_EQ(j["parameters"]["max_per_curve_side"].get<int>(), 4);
   EXPECT_EQ(run("detect --max-per-curve-side -1").code, 2);
+  EXPECT_EQ(j["parameters"]["lp_blocks_above"].get<int>(), 0);
+  EXPECT_TRUE(j["parameters"]["local_rounding"].get<bool>());
+  EXPECT_FALSE(w["parameters"]["local_rounding"].get<bool>());
+  EXPECT_EQ(j["lp"]["blocks"].get<int>(), 0);
+  // The demo's triangle programs (about 1,400 candidates) relaxed in blocks: the same lattice.
+  const std::string blocks = dir.file("blocks");
+  ASSERT_EQ(run("detect --lp-blocks-above 1000 --out " + blocks).code, 0);
+  const auto b = nlohmann::json::parse(readFileBytes(blocks + "/structure.json"));
+  EXPECT_EQ(b["parameters"]["lp_blocks_above"].get<int>(), 1000);
+  EXPECT_GT(b["lp"]["blocks"].get<int>(), 0);
+  EXPECT_EQ(b["pattern"], "quad");
+  EXPECT_EQ(b["patches"].size(), 72u);
+  EXPECT_EQ(run("detect --lp-blocks-above -1").code, 2);
 
   // view.html: written by detect --out, self-contained, with the structure embedded.
   if (!structureViewAvailable()) GTEST_SKIP() << "this build has no viewer (NRG_BUILD_VIEWER=OFF)";

@@ -36,10 +36,11 @@ struct SelectionSolveOptions {
   /// A partial program with more candidate patches than this is solved by overlapping blocks
   /// of `blockPatches` patches each (block coordinate descent, then local rounding; see
   /// SelectionResult::blocks): its first relaxation is then a feasible point of the LP, not its
-  /// optimum, and its rounding is local whatever `localRounding` says. 0 (the default) solves every program whole.
-  /// Blocks win on large smeared programs (stanford-dragon-50k's first round: 13,092 and 7,722 candidates, 36 s of
-  /// whole dual simplex for the quads) and lose badly on clean lattices, whose whole LP is easy and whose blocks are
-  /// degenerate (a torus test: 4.7 s whole, 57 s in blocks of 400).
+  /// optimum, and its rounding is local whatever `localRounding` says. 0 (the default) solves
+  /// every program whole, and so does an `exact` run. Blocks win on large smeared programs
+  /// (stanford-dragon-50k's first round: 13,092 and 7,722 candidates, 36 s of whole dual
+  /// simplex for the quads) and lose badly on clean lattices, whose whole LP is easy and whose
+  /// blocks are degenerate (a torus test: 4.7 s whole, 57 s in blocks of 400).
   int decomposeAbove = 0;
   int blockPatches = 400;      ///< candidate patches of a block's own (it also frees their neighbours)
   int blockSweeps = 1;         ///< at most this many relaxation sweeps over the blocks

@@ -170,7 +170,8 @@ void bindDetection(py::module_& m) {
       .field("round", &SelectionSolveOptions::round, "Round a fractional solution (Sec. 3.4).")
       .field("max_rounding_steps", &SelectionSolveOptions::maxRoundingSteps, "A safety bound on rounding steps.")
       .field("rounding_batch", &SelectionSolveOptions::roundingBatch,
-             "Fractional patches fixed per rounding re-solve (1, the default, is the paper's step).")
+             "Fractional patches fixed per rounding re-solve (0: 1 with local re-solves, the paper's step; 32 "
+             "with whole ones).")
       .field("local_rounding", &SelectionSolveOptions::localRounding,
              "Partial mode: re-solve only the fixed patches' neighbourhood after each rounding step.")
       .field("rounding_hops", &SelectionSolveOptions::roundingHops,

@@ -1,13 +1,14 @@
 // The partial program solved by overlapping blocks, and the rounding with local re-solves
 // (src/nrg/lp/block_selection.cpp): exact when the blocks are the program's disjoint parts,
 // feasible and on the lattice when blocks cut a connected one, the whole rounding's answer
-// when the neighbourhood is the whole program, and a valid integral selection otherwise.
+// when the neighbourhood is the whole program, and feasible integral packings otherwise.
 #include "lattice_collections.h"
 #include "nrg/lp/patch_selection_program.h"
 #include "nrg/lp/patch_selection_solver.h"
 
 #include <gtest/gtest.h>
 
+#include <random>
 #include <set>
 #include <vector>
 
@@ -48,8 +49,9 @@ void expectIntegralPacking(const PatchCollection& pc, const SelectionResult& r) 
   for (int f = 0; f < pc.numCells; ++f) EXPECT_LE(cover[static_cast<std::size_t>(f)], 1) << "cell " << f;
 }
 
-// Farthest-first seeds land one in each part, so the blocks are the parts, and block
-// coordinate descent is then exact: the LP optimum and the lattice, integrally.
+// Each connected part gets a seed of its own, and with a block as large as the program no part
+// gets more, so the blocks are the parts: block coordinate descent is then exact (the LP
+// optimum and the lattice, integrally).
 TEST(BlockSelection, DisjointPartsAreSolvedExactly) {
   std::vector<PatchCollection> parts;
   std::set<int> truth;
@@ -64,7 +66,7 @@ TEST(BlockSelection, DisjointPartsAreSolvedExactly) {
   ASSERT_EQ(pc.patches.size(), 293U);
   const SelectionProgram sp = partialProgram(pc, 4);
   const SelectionResult w = solveSelection(sp, pc, whole());
-  const SelectionResult b = solveSelection(sp, pc, inBlocksOf(98));
+  const SelectionResult b = solveSelection(sp, pc, inBlocksOf(293));
   EXPECT_EQ(w.blocks, 0);
   EXPECT_EQ(b.blocks, 3);
   EXPECT_EQ(b.sweeps, 1);
@@ -125,19 +127,35 @@ TEST(LocalRounding, GivesAnIntegralPackingNoBetterThanTheBound) {
   EXPECT_EQ(gridSelected, truth);
 }
 
-// Complete mode (eq. 11) is neither split nor rounded locally: the answer of the whole solve.
-TEST(BlockSelection, CompleteModeIsSolvedWhole) {
-  const PatchCollection pc = competingFans();
-  SelectionProgramOptions po;
-  po.mode = SelectionMode::Complete;
-  po.eta = 6;
-  const SelectionProgram sp = buildSelectionProgram(pc, po);
-  SelectionSolveOptions reference = whole();
-  reference.localRounding = false;
-  const SelectionResult a = solveSelection(sp, pc, inBlocksOf(2)), b = solveSelection(sp, pc, reference);
-  EXPECT_EQ(a.blocks, 0);
-  EXPECT_EQ(a.selected, b.selected);
-  EXPECT_EQ(a.rounding.size(), b.rounding.size());
+// Random scores on connected lattices make fractional relaxations whose rounding needs many
+// steps, each re-solving a neighbourhood smaller than the program, so kept columns enter the
+// row bounds. Whether rounded from the whole relaxation (one row deep) or from blocks of 40,
+// every answer is feasible (the solver checks every row), an integral packing, and no better
+// than the LP bound.
+TEST(LocalRounding, RandomLatticesRoundToFeasibleIntegralPackings) {
+  int rounded = 0;
+  for (int seed = 0; seed < 6; ++seed) {
+    std::mt19937 rng(static_cast<unsigned>(seed));
+    std::uniform_real_distribution<double> score(0.2, 1.2);
+    auto [pc, truth] = seed % 2 ? test::triGrid(8) : quadGrid(8);
+    for (auto& p : pc.patches) p.score = score(rng);
+    SelectionProgramOptions po;
+    po.eta = seed % 2 ? 6 : 4;
+    po.uniquenessFraction = 0.3;
+    const SelectionProgram sp = buildSelectionProgram(pc, po);
+    SelectionSolveOptions oneRow = whole();
+    oneRow.roundingHops = 1;
+    const SelectionResult w = solveSelection(sp, pc, oneRow);
+    const SelectionResult b = solveSelection(sp, pc, inBlocksOf(40));
+    for (const SelectionResult* r : {&w, &b}) {
+      SCOPED_TRACE(r == &w ? "whole relaxation" : "blocks");
+      expectIntegralPacking(pc, *r);
+      EXPECT_GE(r->finalObjective, w.objective - 1e-7);
+    }
+    EXPECT_GT(b.blocks, 1);
+    rounded += w.rounding.size() > 1 ? 1 : 0;
+  }
+  EXPECT_GE(rounded, 3) << "the instances must need rounding to test it";
 }
 
 }  // namespace

@@ -70,8 +70,7 @@ struct CorrespondenceOptions {
 
   static SelectionSolveOptions wholeRounding() {
     SelectionSolveOptions o;
-    o.localRounding = false;
-    o.roundingBatch = 32;
+    o.localRounding = false;  // and so batches of 32 (roundingBatch 0)
     return o;
   }
   /// Geometric optimization: how far (relative to d_s) a matched target sample may move to agree

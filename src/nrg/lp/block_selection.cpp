@@ -140,19 +140,20 @@ class LocalSolver {
       if (pool.empty()) break;
       if (static_cast<int>(r.rounding.size()) >= o_.maxRoundingSteps)
         throw SolverError("patch selection: rounding did not finish");
-      std::vector<int> batch = roundingBatch(near.empty() ? pool : near, pc_, z_, o_.roundingBatch);
+      std::vector<int> batch =
+          roundingBatch(near.empty() ? pool : near, pc_, z_, o_.roundingBatch > 0 ? o_.roundingBatch : 1);
       RoundingStep rs;
       rs.patch = batch.front();
       rs.value = z_[static_cast<std::size_t>(rs.patch)];
       std::vector<int> zeroed = fix(batch);
-      auto sub = build(batch, std::max(1, o_.roundingHops));
+      auto sub = build(batch, o_.roundingHops);
       int status = coin::runClp(*sub, o_.method);
       if (status != 0 && batch.size() > 1) {
         release();
         unfix(batch, zeroed);
         batch = {rs.patch};
         zeroed = fix(batch);
-        sub = build(batch, std::max(1, o_.roundingHops));
+        sub = build(batch, o_.roundingHops);
         status = coin::runClp(*sub, o_.method);
       }
       if (status != 0) {
@@ -219,6 +220,8 @@ class LocalSolver {
   }
 
   /// Farthest-first seeds, then each patch joins its nearest seed's block (ties: earlier seed).
+  /// Every connected part of the program gets a seed of its own, beyond the np / blockPatches
+  /// seeds that the parts share out by distance.
   void partition() {
     const int wanted = std::max(1, static_cast<int>(std::lround(static_cast<double>(np_) / o_.blockPatches)));
     auto farthest = [&](const std::vector<int>& d) {
@@ -230,10 +233,12 @@ class LocalSolver {
     };
     std::vector<int> seeds{farthest(grow({col(0)}).first)};
     std::vector<int> nearest = grow({col(seeds[0])}).first;
+    int counted = 1;  // seeds within a component already seeded: a new component's first is free
     for (;;) {
       const int next = farthest(nearest);
       const bool unreached = nearest[static_cast<std::size_t>(col(next))] == kFar;
-      if (!unreached && static_cast<int>(seeds.size()) >= wanted) break;
+      if (!unreached && counted >= wanted) break;
+      if (!unreached) ++counted;
       if (nearest[static_cast<std::size_t>(col(next))] == 0) break;  // every patch is a seed
       seeds.push_back(next);
       const std::vector<int> d = grow({col(next)}).first;

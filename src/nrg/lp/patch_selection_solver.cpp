@@ -41,6 +41,11 @@ SelectionResult solveSelection(const SelectionProgram& sp, const PatchCollection
   const IntegerProgram& ip = sp.program;
   const auto np = static_cast<int>(sp.patchColumn.size());
   if (np != static_cast<int>(pc.patches.size())) throw InvalidInputError("the program does not match the collection");
+  if (o.roundingHops < 1 || o.blockPatches < 1 || o.blockSweeps < 1 || o.decomposeAbove < 0 || o.roundingBatch < 0) {
+    throw InvalidInputError(
+        "patch selection: rounding hops, block patches and block sweeps must be at least 1, and the decomposition "
+        "threshold and the rounding batch at least 0");
+  }
   if (!o.exact && detail::decomposesSelection(sp, o)) return detail::solveSelectionByBlocks(sp, pc, o);
   SelectionResult r;
   r.variables = ip.numCols();
@@ -69,7 +74,8 @@ SelectionResult solveSelection(const SelectionProgram& sp, const PatchCollection
   r.integral = r.fractional == 0;
 
   // Rounding (Sec. 3.4): fix the largest fractional indicator next to the patches at 1, re-solve
-  // (locally only in partial mode: there fixing a patch is feasible once its overlaps are at 0).
+  // (locally only in partial mode: there fixing a patch is feasible once its overlaps are at 0,
+  // while complete mode's curve equalities have no deviation columns to absorb a local change).
   const bool local = o.localRounding && sp.mode == SelectionMode::Partial;
   bool roundedLocally = false;
   if (!r.integral && o.round && local) {
@@ -92,7 +98,8 @@ SelectionResult solveSelection(const SelectionProgram& sp, const PatchCollection
         if (detail::nextToSelected(pc, z, q, tol)) near.push_back(q);
       }
       if (pool.empty()) break;
-      const std::vector<int> batch = detail::roundingBatch(near.empty() ? pool : near, pc, z, o.roundingBatch);
+      const std::vector<int> batch =
+          detail::roundingBatch(near.empty() ? pool : near, pc, z, o.roundingBatch > 0 ? o.roundingBatch : 32);
       const int best = batch.front();
       RoundingStep rs;
       rs.patch = best;

@@ -22,17 +22,18 @@ struct SelectionSolveOptions {
   bool round = true;                   ///< round a fractional solution (Sec. 3.4)
   int maxRoundingSteps = 100000;       ///< a safety bound on rounding steps
   /// Fractional patches fixed per rounding re-solve: the best one (the paper's step) plus others
-  /// that share no cell with it, by decreasing value. 1 is the paper's procedure; a batch that
-  /// makes the program infeasible falls back to the single best. Larger batches save re-solves
-  /// and lose objective (whole re-solves, stanford-dragon-50k's first quad program: 32 per step
-  /// ended at −296.3, local re-solves one at a time at −295.1, from the same relaxation).
-  int roundingBatch = 1;
+  /// that share no cell with it, by decreasing value; a batch that makes the program infeasible
+  /// falls back to the single best. 0 (the default) is 1 with local re-solves, the paper's
+  /// procedure, and 32 with whole ones, which are expensive. Larger batches save re-solves and
+  /// lose objective (stanford-dragon-50k's first quad program, from the same relaxation: whole
+  /// re-solves of 32 ended at −296.3, local ones of 1 at −295.1).
+  int roundingBatch = 0;
   /// Partial mode: after each rounding step, re-solve only the program of the fixed patches'
   /// neighbourhood (`roundingHops` rows deep; the other columns keep their values) instead of
-  /// the whole one. Complete mode always re-solves the whole program, whose equalities a local
-  /// re-solve could not keep.
+  /// the whole one. Complete mode always re-solves the whole program: its curve equalities have
+  /// no deviation columns, so a local re-solve could be infeasible where the whole one is not.
   bool localRounding = true;
-  int roundingHops = 2;  ///< depth of a local re-solve, in rows crossed from the fixed patches
+  int roundingHops = 2;  ///< depth of a local re-solve, in rows crossed from the fixed patches (≥ 1)
   /// A partial program with more candidate patches than this is solved by overlapping blocks
   /// of `blockPatches` patches each (block coordinate descent, then local rounding; see
   /// SelectionResult::blocks): its first relaxation is then a feasible point of the LP, not its

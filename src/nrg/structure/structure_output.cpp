@@ -34,6 +34,7 @@ nlohmann::json detectParameters(const DetectOptions& o, const std::string& meshN
           {"exact", o.solve.exact},
           {"lp_blocks_above", o.solve.decomposeAbove},
           {"block_patches", o.solve.blockPatches},
+          {"block_sweeps", o.solve.blockSweeps},
           {"local_rounding", o.solve.localRounding},
           {"rounding_batch", o.solve.roundingBatch},
           {"rounding_hops", o.solve.roundingHops},

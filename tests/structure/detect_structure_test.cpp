@@ -228,6 +228,9 @@ TEST(DetectStructure, BadInput) {
   o.samples = {0, 1, 2};
   o.maxIterations = 0;
   EXPECT_THROW((void)detectStructure(grid, o), InvalidInputError);
+  o.maxIterations = 3;
+  o.solve.roundingHops = 0;  // refused at the entry, before any samples or candidates
+  EXPECT_THROW((void)detectStructure(grid, o), InvalidInputError);
 }
 
 TEST(DetectStructure, CompleteModeFailsWithoutACover) {

@@ -36,16 +36,20 @@ std::vector<double> solveLpRelaxation(const IntegerProgram& p, LpMethod method, 
 
 // ------------------------------------------------------------------------- patch selection
 
-SelectionResult solveSelection(const SelectionProgram& sp, const PatchCollection& pc, const SelectionSolveOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const IntegerProgram& ip = sp.program;
-  const auto np = static_cast<int>(sp.patchColumn.size());
-  if (np != static_cast<int>(pc.patches.size())) throw InvalidInputError("the program does not match the collection");
+void validateSelectionSolveOptions(const SelectionSolveOptions& o) {
   if (o.roundingHops < 1 || o.blockPatches < 1 || o.blockSweeps < 1 || o.decomposeAbove < 0 || o.roundingBatch < 0) {
     throw InvalidInputError(
         "patch selection: rounding hops, block patches and block sweeps must be at least 1, and the decomposition "
         "threshold and the rounding batch at least 0");
   }
+}
+
+SelectionResult solveSelection(const SelectionProgram& sp, const PatchCollection& pc, const SelectionSolveOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const IntegerProgram& ip = sp.program;
+  const auto np = static_cast<int>(sp.patchColumn.size());
+  if (np != static_cast<int>(pc.patches.size())) throw InvalidInputError("the program does not match the collection");
+  validateSelectionSolveOptions(o);
   if (!o.exact && detail::decomposesSelection(sp, o)) return detail::solveSelectionByBlocks(sp, pc, o);
   SelectionResult r;
   r.variables = ip.numCols();

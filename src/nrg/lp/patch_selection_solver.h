@@ -88,6 +88,10 @@ struct SelectionResult {
   std::vector<int> exactSelected;  ///< patches of Cbc's best integer solution
 };
 
+/// Throws InvalidInputError when an option is out of range (solveSelection() checks this first;
+/// callers that do much work before it can check at their own entry).
+void validateSelectionSolveOptions(const SelectionSolveOptions& options);
+
 /// Solves the relaxation (and rounds, and certifies, as asked). Throws SolverError when the
 /// relaxation is infeasible or unbounded, or rounding reaches an infeasible program.
 [[nodiscard]] SelectionResult solveSelection(const SelectionProgram& program, const PatchCollection& collection,

@@ -99,6 +99,7 @@ StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
     throw InvalidInputError("d_s, d_max and the neighbour factor must be positive (or 0 to estimate d_s and d_max)");
   }
   if (o.threads < 0) throw InvalidInputError("the thread count must be 0 (all cores) or positive");
+  validateSelectionSolveOptions(o.solve);
   auto progress = [&](const std::string& s) {
     if (o.progress) o.progress(s);
   };

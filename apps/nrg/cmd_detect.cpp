@@ -127,9 +127,13 @@ void registerDetect(CLI::App& app, const GlobalOptions& global, Command* selecte
   sub->add_flag("--exact", s->options.solve.exact,
                 "Also solve the integer program exactly with Cbc and use its answer");
   sub->add_option("--lp-blocks-above", s->options.solve.decomposeAbove,
-                  "Solve a program with more candidate patches than this by overlapping blocks instead of whole "
-                  "(default 0: always whole; 5000 takes stanford-dragon-50k from 55 s to 24 s, see the README)")
+                  "Relax a program with more candidate patches than this by overlapping blocks instead of whole, "
+                  "when the blocks are loosely coupled (see --lp-block-overlap; default 5000, 0: always whole)")
       ->check(CLI::Range(0, std::numeric_limits<int>::max()));
+  sub->add_option("--lp-block-overlap", s->options.solve.maxBlockOverlap,
+                  "Use blocks only when their programs together hold at most this many times the program's "
+                  "columns (default 2.5; about 2 on scanned meshes, 2.8-5.9 on dense lattices; 0: no limit)")
+      ->check(CLI::Range(0.0, 1e9));
   sub->add_flag(
       "--whole-rounding", [s](std::int64_t) { s->options.solve.localRounding = false; },
       "Re-solve the whole program at each rounding step (the reference; slow on large programs) "

@@ -261,19 +261,28 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   EXPECT_EQ(w["parameters"]["max_per_curve_side"].get<int>(), 2);
   EXPECT_EQ(j["parameters"]["max_per_curve_side"].get<int>(), 4);
   EXPECT_EQ(run("detect --max-per-curve-side -1").code, 2);
-  EXPECT_EQ(j["parameters"]["lp_blocks_above"].get<int>(), 0);
+  EXPECT_EQ(j["parameters"]["lp_blocks_above"].get<int>(), 5000);
+  EXPECT_EQ(j["parameters"]["max_block_overlap"].get<double>(), 2.5);
   EXPECT_TRUE(j["parameters"]["local_rounding"].get<bool>());
   EXPECT_FALSE(w["parameters"]["local_rounding"].get<bool>());
   EXPECT_EQ(j["lp"]["blocks"].get<int>(), 0);
   // The demo's triangle programs (about 1,400 candidates) relaxed in blocks: the same lattice.
+  // Its dense lattice programs overlap more than the default limit allows: blocks only when forced.
+  const std::string coupled = dir.file("coupled");
+  ASSERT_EQ(run("detect --lp-blocks-above 1000 --out " + coupled).code, 0);
+  const auto c = nlohmann::json::parse(readFileBytes(coupled + "/structure.json"));
+  EXPECT_EQ(c["lp"]["blocks"].get<int>(), 0);
+  EXPECT_GT(c["lp"]["block_overlap"].get<double>(), 2.5);
   const std::string blocks = dir.file("blocks");
-  ASSERT_EQ(run("detect --lp-blocks-above 1000 --out " + blocks).code, 0);
+  ASSERT_EQ(run("detect --lp-blocks-above 1000 --lp-block-overlap 0 --out " + blocks).code, 0);
   const auto b = nlohmann::json::parse(readFileBytes(blocks + "/structure.json"));
   EXPECT_EQ(b["parameters"]["lp_blocks_above"].get<int>(), 1000);
+  EXPECT_EQ(b["parameters"]["max_block_overlap"].get<double>(), 0.0);
   EXPECT_GT(b["lp"]["blocks"].get<int>(), 0);
   EXPECT_EQ(b["pattern"], "quad");
   EXPECT_EQ(b["patches"].size(), 72u);
   EXPECT_EQ(run("detect --lp-blocks-above -1").code, 2);
+  EXPECT_EQ(run("detect --lp-block-overlap -1").code, 2);
 
   // view.html: written by detect --out, self-contained, with the structure embedded.
   if (!structureViewAvailable()) GTEST_SKIP() << "this build has no viewer (NRG_BUILD_VIEWER=OFF)";

@@ -3,6 +3,7 @@
 // feasible and on the lattice when blocks cut a connected one, the whole rounding's answer
 // when the neighbourhood is the whole program, and feasible integral packings otherwise.
 #include "lattice_collections.h"
+#include "nrg/core/errors.h"
 #include "nrg/lp/patch_selection_program.h"
 #include "nrg/lp/patch_selection_solver.h"
 
@@ -23,6 +24,7 @@ using test::triGrid;
 SelectionSolveOptions inBlocksOf(int patches) {
   SelectionSolveOptions o;
   o.decomposeAbove = 1;
+  o.maxBlockOverlap = 0;  // these lattices are dense: blocks only when forced
   o.blockPatches = patches;
   return o;
 }
@@ -70,6 +72,7 @@ TEST(BlockSelection, DisjointPartsAreSolvedExactly) {
   EXPECT_EQ(w.blocks, 0);
   EXPECT_EQ(b.blocks, 3);
   EXPECT_EQ(b.sweeps, 1);
+  EXPECT_NEAR(b.blockOverlap, 1.0, 1e-12);  // each column is in one block's program
   EXPECT_NEAR(b.objective, w.objective, 1e-7);
   EXPECT_TRUE(b.integral);
   EXPECT_EQ(std::set<int>(b.selected.begin(), b.selected.end()), truth);
@@ -90,6 +93,31 @@ TEST(BlockSelection, BlocksCuttingALatticeFindIt) {
   expectIntegralPacking(pc, b);
   EXPECT_EQ(std::set<int>(b.selected.begin(), b.selected.end()), truth);
   EXPECT_NEAR(b.finalObjective, w.finalObjective, 1e-7);
+}
+
+// Blocks of 40 on a 16 × 16 lattice with its competing patches each free a ring of neighbours
+// larger than their own: their programs together hold the program's columns more than 2.5
+// times. Above the overlap limit the program is solved whole, exactly as without a threshold;
+// with the limit at its overlap, by blocks.
+TEST(BlockSelection, TheOverlapLimitKeepsDenselyCoupledProgramsWhole) {
+  const auto [pc, truth] = quadGrid(16);
+  const SelectionProgram sp = partialProgram(pc, 4);
+  const SelectionResult w = solveSelection(sp, pc, whole());
+  SelectionSolveOptions o = inBlocksOf(40);
+  o.maxBlockOverlap = 2.5;
+  const SelectionResult r = solveSelection(sp, pc, o);
+  EXPECT_EQ(r.blocks, 0);
+  EXPECT_GT(r.blockOverlap, 2.5);
+  EXPECT_EQ(w.blockOverlap, 0);  // not measured below the threshold
+  EXPECT_EQ(r.selected, w.selected);
+  EXPECT_DOUBLE_EQ(r.objective, w.objective);
+  EXPECT_EQ(r.iterations, w.iterations);
+  o.maxBlockOverlap = r.blockOverlap;
+  const SelectionResult b = solveSelection(sp, pc, o);
+  EXPECT_GT(b.blocks, 0);
+  EXPECT_DOUBLE_EQ(b.blockOverlap, r.blockOverlap);
+  o.maxBlockOverlap = -1;
+  EXPECT_THROW((void)solveSelection(sp, pc, o), InvalidInputError);
 }
 
 // A neighbourhood deep enough to hold the whole program makes each local re-solve a whole one.

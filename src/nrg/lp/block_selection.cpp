@@ -80,10 +80,21 @@ class LocalSolver {
     coin::loadClp(whole_, ip_);
   }
 
-  /// The relaxation by block coordinate descent from the feasible point 0.
+  /// Splits the patches into blocks; returns Σ over the blocks of their free columns / all columns.
+  double splitIntoBlocks() {
+    partition();
+    double free = 0;
+    for (const auto& own : core_) {
+      gather(own, 1);
+      free += static_cast<double>(cols_.size());
+      release();
+    }
+    return free / std::max(1, nc_);
+  }
+
+  /// The relaxation by block coordinate descent from the feasible point 0 (after splitIntoBlocks()).
   void relaxByBlocks(SelectionResult& r) {
     const auto t0 = std::chrono::steady_clock::now();
-    partition();
     r.blocks = static_cast<int>(core_.size());
     double previous = 0;
     for (int s = 0; s < std::max(1, o_.blockSweeps); ++s) {
@@ -260,10 +271,9 @@ class LocalSolver {
     cols_.push_back(c);
   }
 
-  /// The program of the patches `own` and of those up to `hops` rows away, with the auxiliary
-  /// columns of every row these touch (closed: all rows of a free column are in). The other
-  /// columns keep their values, which move into the row bounds.
-  std::unique_ptr<ClpSimplex> build(const std::vector<int>& own, int hops) {
+  /// Frees the patches `own` and those up to `hops` rows away, with the auxiliary columns of
+  /// every row these touch (closed: all rows of a free column are in): fills cols_ and rows_.
+  void gather(const std::vector<int>& own, int hops) {
     std::vector<int> frontier;
     for (const int p : own) {
       if (!isFree(col(p))) frontier.push_back(p);
@@ -298,6 +308,12 @@ class LocalSolver {
         }
       }
     }
+  }
+
+  /// The program of gather(own, hops). The other columns keep their values, which move into the
+  /// row bounds.
+  std::unique_ptr<ClpSimplex> build(const std::vector<int>& own, int hops) {
+    gather(own, hops);
     auto sub = std::make_unique<ClpSimplex>(&whole_, static_cast<int>(rows_.size()), rows_.data(),
                                             static_cast<int>(cols_.size()), cols_.data());
     sub->setLogLevel(0);
@@ -457,14 +473,17 @@ bool decomposesSelection(const SelectionProgram& sp, const SelectionSolveOptions
   return true;
 }
 
-SelectionResult solveSelectionByBlocks(const SelectionProgram& sp, const PatchCollection& pc,
-                                       const SelectionSolveOptions& o) {
+std::optional<SelectionResult> solveSelectionByBlocks(const SelectionProgram& sp, const PatchCollection& pc,
+                                                      const SelectionSolveOptions& o, double& overlap) {
   const auto t0 = std::chrono::steady_clock::now();
+  LocalSolver solver(sp, pc, o, {});
+  overlap = solver.splitIntoBlocks();
+  if (o.maxBlockOverlap > 0 && overlap > o.maxBlockOverlap) return std::nullopt;
   SelectionResult r;
   r.variables = sp.program.numCols();
   r.constraints = sp.program.numRows();
   r.status = "optimal";
-  LocalSolver solver(sp, pc, o, {});
+  r.blockOverlap = overlap;
   solver.relaxByBlocks(r);
   if (!r.integral && o.round) solver.round(r);
   solver.finish(r);

@@ -4,12 +4,14 @@
 
 #include "nrg/lp/patch_selection_solver.h"
 
+#include <optional>
 #include <vector>
 
 namespace nrg::detail {
 
-/// True when solveSelection() splits this program into blocks: partial mode, more candidate
-/// patches than `options.decomposeAbove` (> 0), and the all-zero point feasible.
+/// True when solveSelection() may split this program into blocks: partial mode, more candidate
+/// patches than `options.decomposeAbove` (> 0), and the all-zero point feasible. Whether it does
+/// depends on the blocks' overlap, which solveSelectionByBlocks() measures.
 [[nodiscard]] bool decomposesSelection(const SelectionProgram& program, const SelectionSolveOptions& options);
 
 /// The rounding of Sec. 3.4 with local re-solves (SelectionSolveOptions::localRounding), from
@@ -26,8 +28,12 @@ void roundLocally(const SelectionProgram& program, const PatchCollection& collec
 ///   1. Relaxation: starting from z = 0, each sweep solves the blocks in turn (block coordinate
 ///      descent); the objective never rises.
 ///   2. Rounding with local re-solves, as roundLocally().
+/// Returns nullopt, having solved nothing, when the blocks' programs together hold more than
+/// `options.maxBlockOverlap` times the program's columns; `overlap` receives that ratio.
 /// Throws SolverError when a block's program fails.
-[[nodiscard]] SelectionResult solveSelectionByBlocks(const SelectionProgram& program, const PatchCollection& collection,
-                                                     const SelectionSolveOptions& options);
+[[nodiscard]] std::optional<SelectionResult> solveSelectionByBlocks(const SelectionProgram& program,
+                                                                    const PatchCollection& collection,
+                                                                    const SelectionSolveOptions& options,
+                                                                    double& overlap);
 
 }  // namespace nrg::detail

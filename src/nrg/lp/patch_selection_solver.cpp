@@ -37,10 +37,11 @@ std::vector<double> solveLpRelaxation(const IntegerProgram& p, LpMethod method, 
 // ------------------------------------------------------------------------- patch selection
 
 void validateSelectionSolveOptions(const SelectionSolveOptions& o) {
-  if (o.roundingHops < 1 || o.blockPatches < 1 || o.blockSweeps < 1 || o.decomposeAbove < 0 || o.roundingBatch < 0) {
+  if (o.roundingHops < 1 || o.blockPatches < 1 || o.blockSweeps < 1 || o.decomposeAbove < 0 || o.roundingBatch < 0 ||
+      !(o.maxBlockOverlap >= 0) || !std::isfinite(o.maxBlockOverlap)) {
     throw InvalidInputError(
         "patch selection: rounding hops, block patches and block sweeps must be at least 1, and the decomposition "
-        "threshold and the rounding batch at least 0");
+        "threshold, the block overlap limit and the rounding batch at least 0");
   }
 }
 
@@ -50,8 +51,12 @@ SelectionResult solveSelection(const SelectionProgram& sp, const PatchCollection
   const auto np = static_cast<int>(sp.patchColumn.size());
   if (np != static_cast<int>(pc.patches.size())) throw InvalidInputError("the program does not match the collection");
   validateSelectionSolveOptions(o);
-  if (!o.exact && detail::decomposesSelection(sp, o)) return detail::solveSelectionByBlocks(sp, pc, o);
+  double overlap = 0;
+  if (!o.exact && detail::decomposesSelection(sp, o)) {
+    if (auto blocks = detail::solveSelectionByBlocks(sp, pc, o, overlap)) return std::move(*blocks);
+  }
   SelectionResult r;
+  r.blockOverlap = overlap;
   r.variables = ip.numCols();
   r.constraints = ip.numRows();
 

@@ -36,13 +36,19 @@ struct SelectionSolveOptions {
   int roundingHops = 2;  ///< depth of a local re-solve, in rows crossed from the fixed patches (≥ 1)
   /// A partial program with more candidate patches than this is solved by overlapping blocks
   /// of `blockPatches` patches each (block coordinate descent, then local rounding; see
-  /// SelectionResult::blocks): its first relaxation is then a feasible point of the LP, not its
-  /// optimum, and its rounding is local whatever `localRounding` says. 0 (the default) solves
-  /// every program whole, and so does an `exact` run. Blocks win on large smeared programs
-  /// (stanford-dragon-50k's first round: 13,092 and 7,722 candidates, 36 s of whole dual
-  /// simplex for the quads) and lose badly on clean lattices, whose whole LP is easy and whose
-  /// blocks are degenerate (a torus test: 4.7 s whole, 57 s in blocks of 400).
-  int decomposeAbove = 0;
+  /// SelectionResult::blocks), when those blocks are loosely coupled (`maxBlockOverlap`): its
+  /// first relaxation is then a feasible point of the LP, not its optimum, and its rounding is
+  /// local whatever `localRounding` says. 0 solves every program whole, and so does an `exact`
+  /// run. Blocks win on large smeared programs (stanford-dragon-50k's first round: 13,092 and
+  /// 7,722 candidates, 27–36 s of whole dual simplex for the quads, 3.5 s in 19 blocks).
+  int decomposeAbove = 5000;
+  /// Blocks are used only when their programs together hold at most this many times the
+  /// program's columns (SelectionResult::blockOverlap; 0 = no limit). Each block frees the
+  /// patches sharing a row with its own, so the overlap is about 2 (1.9–2.2) where candidates
+  /// overlap sparsely, as on scanned meshes, and 2.8–5.9 on the dense lattices of the tests,
+  /// where a block's program is a third to a half of the whole, the blocks cost several times
+  /// the whole dual simplex (a torus: 2.7 s whole, 9 s of blocks) and their descent can stall.
+  double maxBlockOverlap = 2.5;
   int blockPatches = 400;      ///< candidate patches of a block's own (it also frees their neighbours)
   int blockSweeps = 1;         ///< at most this many relaxation sweeps over the blocks
   bool exact = false;          ///< also solve the integer program with Cbc
@@ -78,6 +84,9 @@ struct SelectionResult {
   /// means every block's program was solved.
   int blocks = 0;
   int sweeps = 0;  ///< relaxation sweeps over the blocks run
+  /// Above `decomposeAbove` (else 0): Σ over the blocks of their free columns / the program's
+  /// columns, which decided whether blocks were used (see SelectionSolveOptions::maxBlockOverlap).
+  double blockOverlap = 0;
   // Exact mode (Cbc):
   bool exactRun = false;
   std::string exactStatus;    ///< "optimal", "time limit", "infeasible"

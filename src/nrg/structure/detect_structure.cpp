@@ -232,6 +232,7 @@ StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
       lp.relaxationSeconds += sr.relaxationSeconds;
       lp.roundingSteps += static_cast<int>(sr.rounding.size());
       lp.blocks += sr.blocks;
+      lp.blockOverlap = std::max(lp.blockOverlap, sr.blockOverlap);
       ++lp.solves;
       if (sr.exactRun) {
         lp.exactRun = true;

@@ -86,6 +86,9 @@ struct LpSummary {
   int roundingSteps = 0;  ///< rounding re-solves over all rounds
   /// Blocks of the last round's programs (SelectionResult::blocks summed; 0: all solved whole)
   int blocks = 0;
+  /// The largest block overlap measured in the last round (SelectionResult::blockOverlap; 0
+  /// when no program was above SelectionSolveOptions::decomposeAbove).
+  double blockOverlap = 0;
   int solves = 0;             ///< programs solved over all rounds
   bool exactRun = false;      ///< Cbc ran (then the gaps below are meaningful)
   double integralityGap = 0;  ///< the largest gap of the Cbc runs

@@ -33,6 +33,7 @@ nlohmann::json detectParameters(const DetectOptions& o, const std::string& meshN
           {"initial_fraction", o.initialFraction},
           {"exact", o.solve.exact},
           {"lp_blocks_above", o.solve.decomposeAbove},
+          {"max_block_overlap", o.solve.maxBlockOverlap},
           {"block_patches", o.solve.blockPatches},
           {"block_sweeps", o.solve.blockSweeps},
           {"local_rounding", o.solve.localRounding},
@@ -102,7 +103,8 @@ nlohmann::json structureToJson(const StructureResult& r, const LoadedMesh& m, co
              {"integrality_gap", r.lp.integralityGap},
              {"relaxation_seconds", r.lp.relaxationSeconds},
              {"rounding_steps", r.lp.roundingSteps},
-             {"blocks", r.lp.blocks}};
+             {"blocks", r.lp.blocks},
+             {"block_overlap", r.lp.blockOverlap}};
   j["iterations"] = r.iterations;
   j["converged"] = r.converged;
   j["regularity"] = r.regularity;

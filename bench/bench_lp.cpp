@@ -19,6 +19,7 @@ int main() {
       const nrg::SelectionProgram sp = nrg::buildSelectionProgram(pc, po);
       const double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       nrg::SelectionSolveOptions dual, barrier, exact;
+      dual.decomposeAbove = barrier.decomposeAbove = 0;  // the whole relaxation by each method
       barrier.method = nrg::LpMethod::Barrier;
       exact.exact = true;
       const auto a = nrg::solveSelection(sp, pc, dual);

@@ -132,8 +132,9 @@ void registerDetect(CLI::App& app, const GlobalOptions& global, Command* selecte
       ->check(CLI::Range(0, std::numeric_limits<int>::max()));
   sub->add_option("--lp-block-overlap", s->options.solve.maxBlockOverlap,
                   "Use blocks only when their programs together hold at most this many times the program's "
-                  "columns (default 2.5; about 2 on scanned meshes, 2.8-5.9 on dense lattices; 0: no limit)")
-      ->check(CLI::Range(0.0, 1e9));
+                  "columns (default 2.5; about 2 on scanned meshes, 2.8-5.9 on dense lattices; 0: no limit, "
+                  "below 1: never)")
+      ->check(nonNegativeNumber());
   sub->add_flag(
       "--whole-rounding", [s](std::int64_t) { s->options.solve.localRounding = false; },
       "Re-solve the whole program at each rounding step (the reference; slow on large programs) "

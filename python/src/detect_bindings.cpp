@@ -177,10 +177,11 @@ void bindDetection(py::module_& m) {
       .field("rounding_hops", &SelectionSolveOptions::roundingHops,
              "Depth of a local re-solve, in rows crossed from the fixed patches.")
       .field("decompose_above", &SelectionSolveOptions::decomposeAbove,
-             "Relax a partial program with more candidates than this by overlapping blocks, when their overlap is "
-             "at most max_block_overlap (0: never).")
+             "Relax a partial program with more candidates than this (default 5000) by overlapping blocks, when "
+             "their overlap is at most max_block_overlap (0: never).")
       .field("max_block_overlap", &SelectionSolveOptions::maxBlockOverlap,
-             "Use blocks only when their programs together hold at most this many times the columns (0: no limit).")
+             "Use blocks only when their programs together hold at most this many times the columns (default 2.5; "
+             "0: no limit; below 1: never).")
       .field("block_patches", &SelectionSolveOptions::blockPatches, "Candidate patches of a block's own.")
       .field("block_sweeps", &SelectionSolveOptions::blockSweeps, "Relaxation sweeps over the blocks, at most.")
       .field("exact", &SelectionSolveOptions::exact,

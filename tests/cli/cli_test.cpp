@@ -266,23 +266,33 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   EXPECT_TRUE(j["parameters"]["local_rounding"].get<bool>());
   EXPECT_FALSE(w["parameters"]["local_rounding"].get<bool>());
   EXPECT_EQ(j["lp"]["blocks"].get<int>(), 0);
-  // The demo's triangle programs (about 1,400 candidates) relaxed in blocks: the same lattice.
-  // Its dense lattice programs overlap more than the default limit allows: blocks only when forced.
+  EXPECT_TRUE(j["lp"]["block_splits"].empty());  // no program above 5,000 candidates
+  // The demo's programs above 1,000 candidates (its first round's) are dense lattices whose
+  // blocks overlap more than the default limit allows: measured, and solved whole.
   const std::string coupled = dir.file("coupled");
   ASSERT_EQ(run("detect --lp-blocks-above 1000 --out " + coupled).code, 0);
   const auto c = nlohmann::json::parse(readFileBytes(coupled + "/structure.json"));
   EXPECT_EQ(c["lp"]["blocks"].get<int>(), 0);
-  EXPECT_GT(c["lp"]["block_overlap"].get<double>(), 2.5);
+  ASSERT_FALSE(c["lp"]["block_splits"].empty());
+  for (const auto& s : c["lp"]["block_splits"]) {
+    EXPECT_GT(s["overlap"].get<double>(), 2.5);
+    EXPECT_GT(s["candidates"].get<int>(), 1000);
+    EXPECT_EQ(s["blocks"].get<int>(), 0);
+  }
+  EXPECT_EQ(c["patches"].size(), 72u);
+  // With no overlap limit they are relaxed in blocks, and give the same lattice.
   const std::string blocks = dir.file("blocks");
   ASSERT_EQ(run("detect --lp-blocks-above 1000 --lp-block-overlap 0 --out " + blocks).code, 0);
   const auto b = nlohmann::json::parse(readFileBytes(blocks + "/structure.json"));
   EXPECT_EQ(b["parameters"]["lp_blocks_above"].get<int>(), 1000);
   EXPECT_EQ(b["parameters"]["max_block_overlap"].get<double>(), 0.0);
   EXPECT_GT(b["lp"]["blocks"].get<int>(), 0);
+  EXPECT_GT(b["lp"]["block_splits"][0]["blocks"].get<int>(), 0);
   EXPECT_EQ(b["pattern"], "quad");
   EXPECT_EQ(b["patches"].size(), 72u);
   EXPECT_EQ(run("detect --lp-blocks-above -1").code, 2);
   EXPECT_EQ(run("detect --lp-block-overlap -1").code, 2);
+  EXPECT_EQ(run("detect --lp-block-overlap nan").code, 2);
 
   // view.html: written by detect --out, self-contained, with the structure embedded.
   if (!structureViewAvailable()) GTEST_SKIP() << "this build has no viewer (NRG_BUILD_VIEWER=OFF)";

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <random>
 #include <set>
 #include <vector>
@@ -116,8 +118,14 @@ TEST(BlockSelection, TheOverlapLimitKeepsDenselyCoupledProgramsWhole) {
   const SelectionResult b = solveSelection(sp, pc, o);
   EXPECT_GT(b.blocks, 0);
   EXPECT_DOUBLE_EQ(b.blockOverlap, r.blockOverlap);
-  o.maxBlockOverlap = -1;
-  EXPECT_THROW((void)solveSelection(sp, pc, o), InvalidInputError);
+  o.maxBlockOverlap = std::nextafter(r.blockOverlap, 0.0);
+  EXPECT_EQ(solveSelection(sp, pc, o).blocks, 0);
+  o.maxBlockOverlap = 0.99;  // every column is in some block's program: never
+  EXPECT_EQ(solveSelection(sp, pc, o).blocks, 0);
+  for (const double bad : {-1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    o.maxBlockOverlap = bad;
+    EXPECT_THROW((void)solveSelection(sp, pc, o), InvalidInputError) << bad;
+  }
 }
 
 // A neighbourhood deep enough to hold the whole program makes each local re-solve a whole one.

@@ -274,6 +274,7 @@ class LocalSolver {
   /// Frees the patches `own` and those up to `hops` rows away, with the auxiliary columns of
   /// every row these touch (closed: all rows of a free column are in): fills cols_ and rows_.
   void gather(const std::vector<int>& own, int hops) {
+    if (!cols_.empty() || !rows_.empty()) throw std::logic_error("patch selection: a local program was not released");
     std::vector<int> frontier;
     for (const int p : own) {
       if (!isFree(col(p))) frontier.push_back(p);

@@ -52,8 +52,10 @@ SelectionResult solveSelection(const SelectionProgram& sp, const PatchCollection
   if (np != static_cast<int>(pc.patches.size())) throw InvalidInputError("the program does not match the collection");
   validateSelectionSolveOptions(o);
   double overlap = 0;
+  auto relaxStart = t0;  // after a rejected block split, its end
   if (!o.exact && detail::decomposesSelection(sp, o)) {
     if (auto blocks = detail::solveSelectionByBlocks(sp, pc, o, overlap)) return std::move(*blocks);
+    relaxStart = std::chrono::steady_clock::now();
   }
   SelectionResult r;
   r.blockOverlap = overlap;
@@ -69,7 +71,7 @@ SelectionResult solveSelection(const SelectionProgram& sp, const PatchCollection
                       (status == 1 ? " (the candidate patches cannot satisfy the constraints; try partial mode)" : ""));
   }
   r.iterations = model.numberIterations();
-  r.relaxationSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.relaxationSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - relaxStart).count();
   r.objective = model.objectiveValue();
   auto patchValues = [&] {
     std::vector<double> z(static_cast<std::size_t>(np));

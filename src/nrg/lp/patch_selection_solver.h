@@ -43,11 +43,16 @@ struct SelectionSolveOptions {
   /// 7,722 candidates, 27–36 s of whole dual simplex for the quads, 3.5 s in 19 blocks).
   int decomposeAbove = 5000;
   /// Blocks are used only when their programs together hold at most this many times the
-  /// program's columns (SelectionResult::blockOverlap; 0 = no limit). Each block frees the
-  /// patches sharing a row with its own, so the overlap is about 2 (1.9–2.2) where candidates
-  /// overlap sparsely, as on scanned meshes, and 2.8–5.9 on the dense lattices of the tests,
-  /// where a block's program is a third to a half of the whole, the blocks cost several times
-  /// the whole dual simplex (a torus: 2.7 s whole, 9 s of blocks) and their descent can stall.
+  /// program's columns (SelectionResult::blockOverlap; 0 = no limit; below 1, never, as every
+  /// column is in some block's program). A block's program holds its own patches and the ring of
+  /// patches sharing a row with them, so the ratio is about 1 + ring/own: it falls as blocks
+  /// grow (`blockPatches`). With blocks of 400 it is 1.9–2.2 on the programs of the scanned
+  /// meshes (stanford-dragon-50k's first round: 2.0 and 2.2; chinese-dragon-10k and gargoyle,
+  /// measured with a lower `decomposeAbove`), and 2.8–5.9 on the tests' dense lattices with
+  /// distractors, where a block's program is a third to a half of the whole, blocks cost
+  /// several times the whole dual simplex (a torus: 2.7 s whole, 9 s of blocks) and their
+  /// descent can stall. Clean lattices of 5,000–20,000 patches measure 1.5–1.6 and are split;
+  /// their relaxation by blocks comes within 0.01% of the optimum, in about 1.5–2× the time.
   double maxBlockOverlap = 2.5;
   int blockPatches = 400;      ///< candidate patches of a block's own (it also frees their neighbours)
   int blockSweeps = 1;         ///< at most this many relaxation sweeps over the blocks
@@ -84,8 +89,10 @@ struct SelectionResult {
   /// means every block's program was solved.
   int blocks = 0;
   int sweeps = 0;  ///< relaxation sweeps over the blocks run
-  /// Above `decomposeAbove` (else 0): Σ over the blocks of their free columns / the program's
-  /// columns, which decided whether blocks were used (see SelectionSolveOptions::maxBlockOverlap).
+  /// When decomposesSelection() held (more than `decomposeAbove` candidates, partial mode, not
+  /// exact; else 0): Σ over the blocks of their free columns / the program's columns, which
+  /// decided whether blocks were used (see SelectionSolveOptions::maxBlockOverlap). The time of
+  /// measuring it counts in `seconds`, not in `relaxationSeconds`.
   double blockOverlap = 0;
   // Exact mode (Cbc):
   bool exactRun = false;

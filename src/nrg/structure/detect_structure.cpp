@@ -196,6 +196,8 @@ StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
     lp.solves = out.lp.solves;
     lp.relaxationSeconds = out.lp.relaxationSeconds;
     lp.roundingSteps = out.lp.roundingSteps;
+    lp.blocks = out.lp.blocks;
+    lp.blockSplits = out.lp.blockSplits;
     lp.status = "optimal";
     out.programs.clear();
     out.candidates = 0;
@@ -232,7 +234,10 @@ StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
       lp.relaxationSeconds += sr.relaxationSeconds;
       lp.roundingSteps += static_cast<int>(sr.rounding.size());
       lp.blocks += sr.blocks;
-      lp.blockOverlap = std::max(lp.blockOverlap, sr.blockOverlap);
+      if (sr.blockOverlap > 0) {
+        lp.blockSplits.push_back(
+            {round, patterns[k], static_cast<int>(cand.patches[k].patches.size()), sr.blockOverlap, sr.blocks});
+      }
       ++lp.solves;
       if (sr.exactRun) {
         lp.exactRun = true;

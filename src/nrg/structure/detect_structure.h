@@ -84,14 +84,21 @@ struct LpSummary {
   /// exceed `seconds`.
   double relaxationSeconds = 0;
   int roundingSteps = 0;  ///< rounding re-solves over all rounds
-  /// Blocks of the last round's programs (SelectionResult::blocks summed; 0: all solved whole)
+  /// Blocks the programs were relaxed by, over all rounds (SelectionResult::blocks summed; 0:
+  /// every program was solved whole).
   int blocks = 0;
-  /// The largest block overlap measured in the last round (SelectionResult::blockOverlap; 0
-  /// when no program was above SelectionSolveOptions::decomposeAbove).
-  double blockOverlap = 0;
-  int solves = 0;             ///< programs solved over all rounds
-  bool exactRun = false;      ///< Cbc ran (then the gaps below are meaningful)
-  double integralityGap = 0;  ///< the largest gap of the Cbc runs
+  /// A program whose block split was measured (see SelectionSolveOptions::maxBlockOverlap).
+  struct BlockSplit {
+    int round = 0;
+    PatchPattern pattern = PatchPattern::Triangle;
+    int candidates = 0;
+    double overlap = 0;  ///< SelectionResult::blockOverlap
+    int blocks = 0;      ///< 0 when the overlap was over the limit and the program was solved whole
+  };
+  std::vector<BlockSplit> blockSplits;  ///< every such program, over all rounds
+  int solves = 0;                       ///< programs solved over all rounds
+  bool exactRun = false;                ///< Cbc ran (then the gaps below are meaningful)
+  double integralityGap = 0;            ///< the largest gap of the Cbc runs
 };
 
 /// The detected structure with its diagnostics.

@@ -103,8 +103,15 @@ nlohmann::json structureToJson(const StructureResult& r, const LoadedMesh& m, co
              {"integrality_gap", r.lp.integralityGap},
              {"relaxation_seconds", r.lp.relaxationSeconds},
              {"rounding_steps", r.lp.roundingSteps},
-             {"blocks", r.lp.blocks},
-             {"block_overlap", r.lp.blockOverlap}};
+             {"blocks", r.lp.blocks}};
+  j["lp"]["block_splits"] = nlohmann::json::array();
+  for (const auto& b : r.lp.blockSplits) {
+    j["lp"]["block_splits"].push_back({{"round", b.round},
+                                       {"pattern", b.pattern == PatchPattern::Triangle ? "tri" : "quad"},
+                                       {"candidates", b.candidates},
+                                       {"overlap", b.overlap},
+                                       {"blocks", b.blocks}});
+  }
   j["iterations"] = r.iterations;
   j["converged"] = r.converged;
   j["regularity"] = r.regularity;

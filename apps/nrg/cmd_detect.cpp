@@ -98,6 +98,15 @@ int runDetect(DetectSettings s, const GlobalOptions& g) {
                   r.lp.constraints, r.lp.status.c_str(), r.lp.integral ? "integral" : "rounded", r.lp.fractional,
                   r.lp.seconds, r.lp.solves, r.iterations, r.converged ? " (converged)" : "");
     std::cout << buf;
+    if (r.lp.blocks > 0) {
+      int programs = 0;
+      for (const auto& b : r.lp.blockSplits) programs += b.blocks > 0 ? 1 : 0;
+      std::snprintf(buf, sizeof buf,
+                    "blocks:    %d program%s relaxed in %d blocks (a feasible point of the LP, not its optimum; "
+                    "--lp-blocks-above 0 solves whole)\n",
+                    programs, programs == 1 ? "" : "s", r.lp.blocks);
+      std::cout << buf;
+    }
   }
   printTimings("timings:  ", r.timings);
   return kOk;

@@ -270,7 +270,9 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   // The demo's programs above 1,000 candidates (its first round's) are dense lattices whose
   // blocks overlap more than the default limit allows: measured, and solved whole.
   const std::string coupled = dir.file("coupled");
-  ASSERT_EQ(run("detect --lp-blocks-above 1000 --out " + coupled).code, 0);
+  const CliRun coupledRun = run("detect --lp-blocks-above 1000 --out " + coupled);
+  ASSERT_EQ(coupledRun.code, 0);
+  EXPECT_EQ(coupledRun.out.find("blocks:"), std::string::npos) << coupledRun.out;
   const auto c = nlohmann::json::parse(readFileBytes(coupled + "/structure.json"));
   EXPECT_EQ(c["lp"]["blocks"].get<int>(), 0);
   ASSERT_FALSE(c["lp"]["block_splits"].empty());
@@ -282,7 +284,9 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   EXPECT_EQ(c["patches"].size(), 72u);
   // With no overlap limit they are relaxed in blocks, and give the same lattice.
   const std::string blocks = dir.file("blocks");
-  ASSERT_EQ(run("detect --lp-blocks-above 1000 --lp-block-overlap 0 --out " + blocks).code, 0);
+  const CliRun withBlocks = run("detect --lp-blocks-above 1000 --lp-block-overlap 0 --out " + blocks);
+  ASSERT_EQ(withBlocks.code, 0);
+  EXPECT_NE(withBlocks.out.find("relaxed in"), std::string::npos) << withBlocks.out;
   const auto b = nlohmann::json::parse(readFileBytes(blocks + "/structure.json"));
   EXPECT_EQ(b["parameters"]["lp_blocks_above"].get<int>(), 1000);
   EXPECT_EQ(b["parameters"]["max_block_overlap"].get<double>(), 0.0);

@@ -77,7 +77,6 @@ class LocalSolver {
       patchOfCol_[static_cast<std::size_t>(col(p))] = p;
       z_[static_cast<std::size_t>(p)] = x_[static_cast<std::size_t>(col(p))];
     }
-    coin::loadClp(whole_, ip_);
   }
 
   /// Splits the patches into blocks; returns Σ over the blocks of their free columns / all columns.
@@ -315,6 +314,10 @@ class LocalSolver {
   /// row bounds.
   std::unique_ptr<ClpSimplex> build(const std::vector<int>& own, int hops) {
     gather(own, hops);
+    if (!wholeLoaded_) {  // only once a local program is solved: a split over the overlap limit needs none
+      coin::loadClp(whole_, ip_);
+      wholeLoaded_ = true;
+    }
     auto sub = std::make_unique<ClpSimplex>(&whole_, static_cast<int>(rows_.size()), rows_.data(),
                                             static_cast<int>(cols_.size()), cols_.data());
     sub->setLogLevel(0);
@@ -455,7 +458,8 @@ class LocalSolver {
   std::vector<int> onesAround_;               // of them, how many are at 1
   std::vector<char> atOne_;
   std::vector<std::vector<int>> core_;  // the blocks' own patches
-  ClpSimplex whole_;
+  ClpSimplex whole_;                    // the whole program, which local programs are cut from (loaded by build())
+  bool wholeLoaded_ = false;
 };
 
 }  // namespace

@@ -18,6 +18,10 @@ std::string number(double x) {
   return buf;
 }
 
+const char* patternName(PatchPattern p) {
+  return p == PatchPattern::Triangle ? "tri" : "quad";
+}
+
 }  // namespace
 
 nlohmann::json detectParameters(const DetectOptions& o, const std::string& meshName, const std::string& samplesFile) {
@@ -78,7 +82,7 @@ nlohmann::json structureToJson(const StructureResult& r, const LoadedMesh& m, co
     nlohmann::json corners = nlohmann::json::array();
     for (const int v : p.corners) corners.push_back(iv(v));
     patches.push_back({{"id", i},
-                       {"pattern", p.pattern == PatchPattern::Triangle ? "tri" : "quad"},
+                       {"pattern", patternName(p.pattern)},
                        {"corners", std::move(corners)},
                        {"curves", p.curves},
                        {"faces", inputFaceIds(m, p.faces)},
@@ -107,7 +111,7 @@ nlohmann::json structureToJson(const StructureResult& r, const LoadedMesh& m, co
   j["lp"]["block_splits"] = nlohmann::json::array();
   for (const auto& b : r.lp.blockSplits) {
     j["lp"]["block_splits"].push_back({{"round", b.round},
-                                       {"pattern", b.pattern == PatchPattern::Triangle ? "tri" : "quad"},
+                                       {"pattern", patternName(b.pattern)},
                                        {"candidates", b.candidates},
                                        {"overlap", b.overlap},
                                        {"blocks", b.blocks}});

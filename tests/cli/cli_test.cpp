@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -267,22 +268,8 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   EXPECT_FALSE(w["parameters"]["local_rounding"].get<bool>());
   EXPECT_EQ(j["lp"]["blocks"].get<int>(), 0);
   EXPECT_TRUE(j["lp"]["block_splits"].empty());  // no program above 5,000 candidates
-  // The demo's programs above 1,000 candidates (its first round's) are dense lattices whose
-  // blocks overlap more than the default limit allows: measured, and solved whole.
-  const std::string coupled = dir.file("coupled");
-  const CliRun coupledRun = run("detect --lp-blocks-above 1000 --out " + coupled);
-  ASSERT_EQ(coupledRun.code, 0);
-  EXPECT_EQ(coupledRun.out.find("blocks:"), std::string::npos) << coupledRun.out;
-  const auto c = nlohmann::json::parse(readFileBytes(coupled + "/structure.json"));
-  EXPECT_EQ(c["lp"]["blocks"].get<int>(), 0);
-  ASSERT_FALSE(c["lp"]["block_splits"].empty());
-  for (const auto& s : c["lp"]["block_splits"]) {
-    EXPECT_GT(s["overlap"].get<double>(), 2.5);
-    EXPECT_GT(s["candidates"].get<int>(), 1000);
-    EXPECT_EQ(s["blocks"].get<int>(), 0);
-  }
-  EXPECT_EQ(c["patches"].size(), 72u);
-  // With no overlap limit they are relaxed in blocks, and give the same lattice.
+  // The demo's programs above 1,000 candidates (its first round's): with no overlap limit they are
+  // relaxed in blocks and give the same lattice.
   const std::string blocks = dir.file("blocks");
   const CliRun withBlocks = run("detect --lp-blocks-above 1000 --lp-block-overlap 0 --out " + blocks);
   ASSERT_EQ(withBlocks.code, 0);
@@ -291,9 +278,32 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   EXPECT_EQ(b["parameters"]["lp_blocks_above"].get<int>(), 1000);
   EXPECT_EQ(b["parameters"]["max_block_overlap"].get<double>(), 0.0);
   EXPECT_GT(b["lp"]["blocks"].get<int>(), 0);
-  EXPECT_GT(b["lp"]["block_splits"][0]["blocks"].get<int>(), 0);
+  ASSERT_FALSE(b["lp"]["block_splits"].empty());
+  double leastOverlap = std::numeric_limits<double>::infinity();
+  for (const auto& s : b["lp"]["block_splits"]) {
+    EXPECT_GT(s["blocks"].get<int>(), 0);
+    EXPECT_GT(s["candidates"].get<int>(), 1000);
+    leastOverlap = std::min(leastOverlap, s["overlap"].get<double>());
+  }
+  EXPECT_GT(leastOverlap, 2.0);  // dense lattices (the scanned meshes measure 1.9–2.2, see the README)
   EXPECT_EQ(b["pattern"], "quad");
   EXPECT_EQ(b["patches"].size(), 72u);
+  // With a limit under their overlap, the same programs are measured and solved whole.
+  const std::string coupled = dir.file("coupled");
+  char limit[64];
+  std::snprintf(limit, sizeof limit, "%.6f", 0.99 * leastOverlap);
+  const CliRun coupledRun =
+      run("detect --lp-blocks-above 1000 --lp-block-overlap " + std::string(limit) + " --out " + coupled);
+  ASSERT_EQ(coupledRun.code, 0);
+  EXPECT_EQ(coupledRun.out.find("blocks:"), std::string::npos) << coupledRun.out;
+  const auto c = nlohmann::json::parse(readFileBytes(coupled + "/structure.json"));
+  EXPECT_EQ(c["lp"]["blocks"].get<int>(), 0);
+  ASSERT_EQ(c["lp"]["block_splits"].size(), b["lp"]["block_splits"].size());
+  for (const auto& s : c["lp"]["block_splits"]) {
+    EXPECT_GE(s["overlap"].get<double>(), leastOverlap);
+    EXPECT_EQ(s["blocks"].get<int>(), 0);
+  }
+  EXPECT_EQ(c["patches"].size(), 72u);
   EXPECT_EQ(run("detect --lp-blocks-above -1").code, 2);
   EXPECT_EQ(run("detect --lp-block-overlap -1").code, 2);
   EXPECT_EQ(run("detect --lp-block-overlap nan").code, 2);

@@ -298,6 +298,42 @@ TEST(ExactGeodesic, StopAtTheNearestMaskedVertex) {
   EXPECT_LT(early.stats().windowsCreated, full.stats().windowsCreated / 4);
 }
 
+// A run with stop ranks stops exactly when a better-ranked vertex lies within the bound: for each
+// bound around that vertex's distance, as the full run's distances say, and never at the source.
+TEST(ExactGeodesic, StopAtTheFirstBetterRankedVertexWithinTheBound) {
+  const Mesh m = makeTorus(60, 30, 2.0, 0.7);
+  const int source = 0, better = 905;
+  std::vector<int> rank(static_cast<std::size_t>(m.numVertices()), 10);
+  rank[static_cast<std::size_t>(source)] = 0;  // the source ranks above all: it must not stop its own run
+  rank[static_cast<std::size_t>(better)] = 3;
+  GeodesicPropagator full(m), early(m);
+  full.propagate(source);
+  const double d = full.distance(better);
+  ASSERT_GT(d, 0.5);
+  ExactGeodesicOptions o{.stopRank = &rank, .stopRankBelow = 5};
+  for (const double bound : {0.5 * d, d * (1 - 1e-9), d * (1 + 1e-9), 2 * d}) {
+    o.maxDistance = bound;
+    early.propagate(source, o);
+    EXPECT_EQ(early.stoppedEarly(), bound >= d) << bound / d;
+    if (!early.stoppedEarly()) {  // a normal bounded run: every distance within the bound
+      GeodesicPropagator bounded(m);
+      bounded.propagate(source, {.maxDistance = bound});
+      EXPECT_EQ(early.reachedVertices(), bounded.reachedVertices());
+    }
+  }
+  o.maxDistance = 2 * d;
+  o.stopRankBelow = 3;  // 905 is not below 3
+  early.propagate(source, o);
+  EXPECT_FALSE(early.stoppedEarly());
+  o.stopRankBelow = 11;  // every other vertex is better: the first step stops it
+  early.propagate(source, o);
+  EXPECT_TRUE(early.stoppedEarly());
+  EXPECT_LT(early.stats().windowsCreated, full.stats().windowsCreated / 100);
+  std::vector<int> short_(3, 0);
+  o.stopRank = &short_;
+  EXPECT_THROW(early.propagate(source, o), InvalidInputError);
+}
+
 TEST(ExactGeodesic, BadInputsAreRefused) {
   const Mesh m = makeGrid(3, 3);
   GeodesicPropagator g(m);

@@ -143,6 +143,8 @@ TEST(HeatKernelDiagonal, MatchesTheDenseReferenceAtSmallAndLargeTimes) {
   HeatKernelDiagonalOptions po;
   po.method = HeatKernelDiagonalMethod::ChebyshevProbing;
   const HeatKernelDiagonal probe = computeHeatKernelDiagonal(m, times, po);
+  // Two computations of the Gershgorin bound of M⁻¹L: from the product (probing) and from row sums.
+  EXPECT_NEAR(contour.lambdaMax, probe.lambdaMax, 1e-12 * probe.lambdaMax);
   for (std::size_t j = 0; j < times.size(); ++j) {
     const auto col = static_cast<Eigen::Index>(j);
     const double errL = maxRelative(lanczos.values.col(col), ref.col(col));

@@ -62,6 +62,43 @@ TEST(SparseInverseDiagonal, RandomComplexSymmetricMatrix) {
   EXPECT_LT(maxRelativeError(inverse.inverseDiagonal(A), Eigen::MatrixXcd(A)), 1e-10);
 }
 
+// Passes of several matrices (one to six: every batch width and a remainder) give each matrix's
+// own answer, and refuse a batch whose patterns differ or one of whose matrices is singular.
+TEST(SparseInverseDiagonal, BatchesGiveEachMatrixItsOwnDiagonal) {
+  const Mesh m = makeGrid(9, 7, 1.0, 0.8);
+  const Eigen::SparseMatrix<double> L = cotanLaplacian(m), M = massMatrix(m);
+  const SparseInverseDiagonal inverse(L);
+  std::vector<Eigen::SparseMatrix<Complex>> all;
+  for (int k = 0; k < 6; ++k) {
+    const Complex z(1.0 + 0.7 * k, 0.4 + 1.1 * k * k);
+    all.push_back(0.01 * L.cast<Complex>() + z * M.cast<Complex>());
+  }
+  for (std::size_t count = 1; count <= all.size(); ++count) {
+    const std::vector<Eigen::SparseMatrix<Complex>> batch(all.begin(),
+                                                          all.begin() + static_cast<std::ptrdiff_t>(count));
+    const std::vector<Eigen::VectorXcd> diagonals = inverse.inverseDiagonals(batch);
+    ASSERT_EQ(diagonals.size(), count);
+    for (std::size_t k = 0; k < count; ++k) {
+      const Eigen::VectorXcd one = inverse.inverseDiagonal(batch[k]);
+      EXPECT_LT((diagonals[k] - one).cwiseAbs().maxCoeff(), 1e-14 * one.cwiseAbs().maxCoeff()) << count << " " << k;
+      EXPECT_LT(maxRelativeError(diagonals[k], Eigen::MatrixXcd(batch[k])), 1e-10) << count << " " << k;
+    }
+  }
+  EXPECT_TRUE(inverse.inverseDiagonals({}).empty());
+  std::vector<Eigen::SparseMatrix<Complex>> mixed(all.begin(), all.begin() + 3);
+  // Vertex 0's row and column set to zero, kept in the pattern: a zero pivot in the middle of a pass.
+  for (Eigen::Index c = 0; c < mixed[1].outerSize(); ++c) {
+    for (Eigen::SparseMatrix<Complex>::InnerIterator it(mixed[1], c); it; ++it) {
+      if (it.row() == 0 || c == 0) it.valueRef() = 0;
+    }
+  }
+  EXPECT_THROW((void)inverse.inverseDiagonals(mixed), SolverError);
+  std::vector<Eigen::SparseMatrix<Complex>> other(all.begin(), all.begin() + 2);
+  other[1].prune(
+      [](Eigen::Index r, Eigen::Index c, const Complex&) { return !(r == 1 && c == 0) && !(r == 0 && c == 1); });
+  EXPECT_THROW((void)inverse.inverseDiagonals(other), InvalidInputError);
+}
+
 TEST(SparseInverseDiagonal, BadInputs) {
   EXPECT_THROW(SparseInverseDiagonal(Eigen::SparseMatrix<double>(3, 4)), InvalidInputError);
   // A 3-vertex path 0 - 1 - 2, then a matrix with the entry (0, 2) outside it.

@@ -178,6 +178,10 @@ void GeodesicPropagator::offer(int v, double distance, const Parent& parent, Pol
     if (options_.stopAtNearest && (*options_.stopAtNearest)[static_cast<std::size_t>(v)] && !isSource_[v]) {
       stopBest_ = std::min(stopBest_, distance);
     }
+    if (options_.stopRank && (*options_.stopRank)[static_cast<std::size_t>(v)] < options_.stopRankBelow &&
+        !isSource_[v] && distance <= options_.maxDistance) {
+      stoppedEarly_ = true;
+    }
     dist_[v] = distance;
     parent_[v] = parent;
     if ((pseudo_[v] || isSource_[v]) && !emitted_[v]) queue_.push(distance, -(v + 1));
@@ -559,9 +563,13 @@ void GeodesicPropagator::propagate(const std::vector<SurfacePoint>& sources, con
   if (options.stopAtNearest && options.stopAtNearest->size() != static_cast<std::size_t>(mesh_.numVertices())) {
     throw InvalidInputError("the stop mask of a geodesic propagation needs one entry per vertex");
   }
+  if (options.stopRank && options.stopRank->size() != static_cast<std::size_t>(mesh_.numVertices())) {
+    throw InvalidInputError("the stop ranks of a geodesic propagation need one entry per vertex");
+  }
   options_ = options;
   tolerance_ = 1e-10 * meanEdge_;
   stopBest_ = kInf;
+  stoppedEarly_ = false;
   sources_.clear();
   for (const SurfacePoint& s : sources) {
     switch (s.kind) {
@@ -619,7 +627,7 @@ void GeodesicPropagator::propagate(const std::vector<SurfacePoint>& sources, con
   }
   while (!queue_.empty()) {
     const auto [key, id] = queue_.pop();
-    if (key > options_.maxDistance) break;
+    if (key > options_.maxDistance || stoppedEarly_) break;
     if (key > stopBest_) {  // nothing can come nearer than the nearest masked vertex found
       options_.maxDistance = stopBest_;
       break;

@@ -32,6 +32,14 @@ struct ExactGeodesicOptions {
   /// soon as the distance of the nearest masked vertex other than a source is final, and then
   /// behaves as if bounded at that distance: a nearest-neighbour query that costs what it covers.
   const std::vector<char>* stopAtNearest = nullptr;
+  /// Optional per-vertex rank (#V, not owned; must outlive the run), with stopRankBelow: the run
+  /// stops as soon as a vertex other than a source whose rank is below stopRankBelow is given a
+  /// distance within maxDistance (the length of a path, so that vertex is certainly within the
+  /// bound). stoppedEarly() then says so, and the distances are incomplete. This answers "does a
+  /// better-ranked vertex lie within the bound?" (non-maximum suppression) at the cost of the
+  /// part of the disc covered before the first one is met.
+  const std::vector<int>* stopRank = nullptr;
+  int stopRankBelow = 0;  ///< see stopRank
 };
 
 /// Counters and timing of one propagation.
@@ -117,6 +125,9 @@ class GeodesicPropagator {
 
   /// Counters of the last propagation.
   [[nodiscard]] const GeodesicStats& stats() const { return stats_; }
+  /// The last run met a vertex ranked below ExactGeodesicOptions::stopRankBelow within its bound
+  /// and stopped there (its distances are then incomplete).
+  [[nodiscard]] bool stoppedEarly() const { return stoppedEarly_; }
   /// The mesh this propagator works on.
   [[nodiscard]] const Mesh& mesh() const { return mesh_; }
   /// Sum of the corner angles at each vertex (#V, radians).
@@ -227,8 +238,9 @@ class GeodesicPropagator {
   std::vector<int> touchedEdges_;
   RadixHeap<int> queue_;  // by distance key: window id >= 0, vertex event -(v + 1)
   GeodesicStats stats_;
-  double tolerance_ = 0;  // absolute slack of the filters (safe direction: keeps more windows)
-  double stopBest_ = 0;   // with options_.stopAtNearest: the best distance of a masked vertex so far
+  double tolerance_ = 0;       // absolute slack of the filters (safe direction: keeps more windows)
+  double stopBest_ = 0;        // with options_.stopAtNearest: the best distance of a masked vertex so far
+  bool stoppedEarly_ = false;  // with options_.stopRank: a better-ranked vertex was met within the bound
   // Windows by the face they propagate into, built on the first point query after a run.
   mutable bool faceIndexBuilt_ = false;
   mutable std::vector<int> faceWindowStart_, faceWindowIds_;

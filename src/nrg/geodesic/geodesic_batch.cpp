@@ -14,7 +14,8 @@
 namespace nrg {
 
 void runGeodesicBatch(const Mesh& mesh, const std::vector<int>& sources, const GeodesicBatchOptions& options,
-                      const std::function<void(std::size_t, const GeodesicPropagator&)>& visit) {
+                      const std::function<void(std::size_t, const GeodesicPropagator&)>& visit,
+                      const std::function<void(std::size_t, ExactGeodesicOptions&)>& adjust) {
   for (const int s : sources) {
     if (s < 0 || s >= mesh.numVertices()) {
       throw InvalidInputError("source vertex " + std::to_string(s) + " is not in [0, " +
@@ -29,7 +30,13 @@ void runGeodesicBatch(const Mesh& mesh, const std::vector<int>& sources, const G
                         auto& slot = local.local();
                         if (!slot) slot.emplace(mesh);
                         for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                          slot->propagate(sources[i], options.geodesic);
+                          if (adjust) {
+                            ExactGeodesicOptions o = options.geodesic;
+                            adjust(i, o);
+                            slot->propagate(sources[i], o);
+                          } else {
+                            slot->propagate(sources[i], options.geodesic);
+                          }
                           visit(i, *slot);
                         }
                       });

@@ -19,8 +19,11 @@ struct GeodesicBatchOptions {
 /// `visit(i, propagator)` is called right after the propagation from sources[i], on the worker's
 /// thread; it must only write to slot i of its outputs, which makes the results independent of
 /// the thread count and scheduling. Exceptions from `visit` or bad source ids propagate.
+/// `adjust(i, o)`, when given, edits a copy of options.geodesic before the run from sources[i]
+/// (a per-source option, such as ExactGeodesicOptions::stopRankBelow).
 void runGeodesicBatch(const Mesh& mesh, const std::vector<int>& sources, const GeodesicBatchOptions& options,
-                      const std::function<void(std::size_t index, const GeodesicPropagator& propagator)>& visit);
+                      const std::function<void(std::size_t, const GeodesicPropagator&)>& visit,
+                      const std::function<void(std::size_t, ExactGeodesicOptions&)>& adjust = {});
 
 /// The vertices one source reaches within the bound.
 struct SourceReach {

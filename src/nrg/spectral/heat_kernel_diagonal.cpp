@@ -274,6 +274,15 @@ double gershgorinBound(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A) {
   return bound;
 }
 
+/// gershgorinBound(M⁻¹ L) for a column-major L and the diagonal M, without forming the product.
+double scaledGershgorinBound(const Eigen::SparseMatrix<double>& L, const Eigen::VectorXd& mass) {
+  Eigen::VectorXd row = Eigen::VectorXd::Zero(L.rows());
+  for (Eigen::Index c = 0; c < L.outerSize(); ++c) {
+    for (Eigen::SparseMatrix<double>::InnerIterator it(L, c); it; ++it) row[it.row()] += std::abs(it.value());
+  }
+  return row.size() > 0 ? row.cwiseQuotient(mass).maxCoeff() : 0.0;
+}
+
 /// The nodes z_k and weights w_k of e^(−x) ≈ Σ_k Re(w_k / (z_k + x)) for x ≥ 0: the trapezoid rule
 /// with step h at u = (k + ½)h on the parabola z(u) = μ(1 + iu)², which passes right of the poles
 /// −x, the conjugate nodes (u < 0) folded into the real part. μ and h minimize the largest error
@@ -312,7 +321,7 @@ void contourDiagonal(const Mesh& mesh, const std::vector<double>& times, const E
   const Eigen::SparseMatrix<double> L = cotanLaplacian(mesh, o.laplacian);
   // The resolvent's constant mode, 1/z, is what remains at large t, and the factorization
   // resolves it to about ε t λ_max / |z|: refuse times where that loses the answer.
-  out.lambdaMax = gershgorinBound(mass.cwiseInverse().asDiagonal() * L);
+  out.lambdaMax = scaledGershgorinBound(L, mass);
   for (const double t : times) {
     if (t * out.lambdaMax > kMaxContourStiffness) {
       char msg[320];
@@ -326,22 +335,33 @@ void contourDiagonal(const Mesh& mesh, const std::vector<double>& times, const E
   }
   const SparseInverseDiagonal inverse(L);
   const ContourRule rule = parabolicContour(o.contourPairs);
-  const std::size_t pairs = rule.z.size(), jobs = times.size() * pairs;
+  // The resolvents of one time go in passes of `batch` (one pattern walk each), with at least two
+  // passes per time so that a single time still keeps two threads busy.
+  const std::size_t pairs = rule.z.size();
+  const std::size_t batch =
+      std::clamp<std::size_t>((pairs + 1) / 2, 1, static_cast<std::size_t>(SparseInverseDiagonal::kMaxBatch));
+  const std::size_t passes = (pairs + batch - 1) / batch, jobs = times.size() * passes;
   std::vector<Eigen::VectorXd> part(jobs);
   detail::parallelFor(jobs, o.threads, [&](std::size_t job) {
-    const double t = times[job / pairs];
-    const std::complex<double> z = rule.z[job % pairs], w = rule.w[job % pairs];
-    Eigen::SparseMatrix<std::complex<double>> A = (t * L).cast<std::complex<double>>();
-    for (Eigen::Index c = 0; c < A.outerSize(); ++c) {
-      for (Eigen::SparseMatrix<std::complex<double>>::InnerIterator it(A, c); it; ++it) {
-        if (it.row() == c) it.valueRef() += z * mass[c];
+    const double t = times[job / passes];
+    const std::size_t first = (job % passes) * batch, count = std::min(batch, pairs - first);
+    std::vector<Eigen::SparseMatrix<std::complex<double>>> As(count, (t * L).cast<std::complex<double>>());
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::complex<double> z = rule.z[first + k];
+      for (Eigen::Index c = 0; c < As[k].outerSize(); ++c) {
+        for (Eigen::SparseMatrix<std::complex<double>>::InnerIterator it(As[k], c); it; ++it) {
+          if (it.row() == c) it.valueRef() += z * mass[c];
+        }
       }
     }
-    part[job] = (w * inverse.inverseDiagonal(A).array()).real();
+    const std::vector<Eigen::VectorXcd> diagonals = inverse.inverseDiagonals(As);
+    Eigen::VectorXd sum = Eigen::VectorXd::Zero(L.rows());
+    for (std::size_t k = 0; k < count; ++k) sum += (rule.w[first + k] * diagonals[k].array()).real().matrix();
+    part[job] = std::move(sum);
   });
   for (std::size_t ti = 0; ti < times.size(); ++ti) {
     Eigen::VectorXd sum = Eigen::VectorXd::Zero(mesh.numVertices());
-    for (std::size_t k = 0; k < pairs; ++k) sum += part[ti * pairs + k];
+    for (std::size_t k = 0; k < passes; ++k) sum += part[ti * passes + k];
     out.values.col(static_cast<Eigen::Index>(ti)) = sum;
     out.info.push_back({times[ti], 0, 0});
   }

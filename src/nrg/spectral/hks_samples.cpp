@@ -37,18 +37,22 @@ std::vector<int> geodesicExtrema(const Mesh& mesh, const Eigen::VectorXd& f, dou
     });
     if (extremum) candidates.push_back(v);
   }
+  // Each candidate's run stops at the first vertex within r that ranks above it.
+  std::vector<int> byRank(static_cast<std::size_t>(mesh.numVertices()));
+  std::iota(byRank.begin(), byRank.end(), 0);
+  std::sort(byRank.begin(), byRank.end(), beats);
+  std::vector<int> rank(byRank.size());
+  for (std::size_t k = 0; k < byRank.size(); ++k) rank[static_cast<std::size_t>(byRank[k])] = static_cast<int>(k);
   std::vector<char> keep(candidates.size(), 1);
   GeodesicBatchOptions o;
   o.geodesic.maxDistance = r;
+  o.geodesic.stopRank = &rank;
   o.threads = threads;
-  runGeodesicBatch(mesh, candidates, o, [&](std::size_t i, const GeodesicPropagator& g) {
-    for (const int w : g.reachedVertices()) {
-      if (w != candidates[i] && beats(w, candidates[i])) {
-        keep[i] = 0;
-        return;
-      }
-    }
-  });
+  runGeodesicBatch(
+      mesh, candidates, o, [&](std::size_t i, const GeodesicPropagator& g) { keep[i] = g.stoppedEarly() ? 0 : 1; },
+      [&](std::size_t i, ExactGeodesicOptions& go) {
+        go.stopRankBelow = rank[static_cast<std::size_t>(candidates[i])];
+      });
   std::vector<int> out;
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     if (keep[i]) out.push_back(candidates[i]);

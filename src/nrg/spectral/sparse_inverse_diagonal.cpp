@@ -12,8 +12,11 @@
 
 #include <Eigen/OrderingMethods>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
+#include <utility>
 
 namespace nrg {
 
@@ -73,16 +76,47 @@ SparseInverseDiagonal::SparseInverseDiagonal(const Eigen::SparseMatrix<double>& 
 }
 
 Eigen::VectorXcd SparseInverseDiagonal::inverseDiagonal(const Eigen::SparseMatrix<Complex>& A) const {
-  if (A.rows() != n_ || A.cols() != n_)
-    throw InvalidInputError("sparse inverse diagonal: the matrix is " + std::to_string(A.rows()) + "×" +
-                            std::to_string(A.cols()) + ", the analysed pattern " + std::to_string(n_) + "×" +
-                            std::to_string(n_));
+  Eigen::VectorXcd out;
+  solveBatch<1>(&A, &out);
+  return out;
+}
+
+std::vector<Eigen::VectorXcd> SparseInverseDiagonal::inverseDiagonals(
+    const std::vector<Eigen::SparseMatrix<Complex>>& As) const {
+  std::vector<Eigen::VectorXcd> out(As.size());
+  for (std::size_t b = 0; b < As.size();) {
+    const std::size_t k = std::min<std::size_t>(kMaxBatch, As.size() - b);
+    switch (k) {
+      case 1: solveBatch<1>(&As[b], &out[b]); break;
+      case 2: solveBatch<2>(&As[b], &out[b]); break;
+      case 3: solveBatch<3>(&As[b], &out[b]); break;
+      default: solveBatch<4>(&As[b], &out[b]); break;
+    }
+    b += k;
+  }
+  return out;
+}
+
+// K matrices of one pattern at once: the symbolic work (the tree reaches, the column scans and
+// their filter) is shared, and every numeric array holds K values per entry, contiguous.
+template <int K>
+void SparseInverseDiagonal::solveBatch(const Eigen::SparseMatrix<Complex>* As, Eigen::VectorXcd* out) const {
+  static_assert(K >= 1 && K <= kMaxBatch);
+  constexpr auto k1 = static_cast<std::size_t>(K);
+  for (int b = 0; b < K; ++b) {
+    const auto& A = As[b];
+    if (A.rows() != n_ || A.cols() != n_)
+      throw InvalidInputError("sparse inverse diagonal: the matrix is " + std::to_string(A.rows()) + "×" +
+                              std::to_string(A.cols()) + ", the analysed pattern " + std::to_string(n_) + "×" +
+                              std::to_string(n_));
+  }
   const auto n = static_cast<std::size_t>(n_);
   // The permuted upper triangle by columns, from A's lower triangle: A(r, c) with r ≥ c is the
   // entry (min, max) of the permuted matrix.
+  const auto& A0 = As[0];
   std::vector<int> start(n + 1, 0);
-  for (Eigen::Index c = 0; c < A.outerSize(); ++c) {
-    for (Eigen::SparseMatrix<Complex>::InnerIterator it(A, c); it; ++it) {
+  for (Eigen::Index c = 0; c < A0.outerSize(); ++c) {
+    for (Eigen::SparseMatrix<Complex>::InnerIterator it(A0, c); it; ++it) {
       if (it.row() < c) continue;
       const int i = newOf_[static_cast<std::size_t>(it.row())], j = newOf_[static_cast<std::size_t>(c)];
       ++start[static_cast<std::size_t>(std::max(i, j)) + 1];
@@ -90,14 +124,30 @@ Eigen::VectorXcd SparseInverseDiagonal::inverseDiagonal(const Eigen::SparseMatri
   }
   for (std::size_t k = 0; k < n; ++k) start[k + 1] += start[k];
   std::vector<int> row(static_cast<std::size_t>(start[n])), fill(start.begin(), start.end() - 1);
-  std::vector<Complex> val(row.size());
-  for (Eigen::Index c = 0; c < A.outerSize(); ++c) {
-    for (Eigen::SparseMatrix<Complex>::InnerIterator it(A, c); it; ++it) {
-      if (it.row() < c) continue;
-      const int i = newOf_[static_cast<std::size_t>(it.row())], j = newOf_[static_cast<std::size_t>(c)];
-      const auto p = static_cast<std::size_t>(fill[static_cast<std::size_t>(std::max(i, j))]++);
-      row[p] = std::min(i, j);
-      val[p] = it.value();
+  std::vector<Complex> val(row.size() * k1);
+  for (Eigen::Index c = 0; c < A0.outerSize(); ++c) {
+    std::array<Eigen::SparseMatrix<Complex>::InnerIterator, k1> its = [&]<std::size_t... B>(std::index_sequence<B...>) {
+      return std::array<Eigen::SparseMatrix<Complex>::InnerIterator, k1>{
+          Eigen::SparseMatrix<Complex>::InnerIterator(As[B], c)...};
+    }
+    (std::make_index_sequence<k1>{});
+    for (; its[0]; ++its[0]) {
+      for (std::size_t b = 1; b < k1; ++b) {
+        if (!its[b] || its[b].row() != its[0].row())
+          throw InvalidInputError(
+              "sparse inverse diagonal: the matrices of one batch must share their sparsity pattern");
+      }
+      if (its[0].row() >= c) {
+        const int i = newOf_[static_cast<std::size_t>(its[0].row())], j = newOf_[static_cast<std::size_t>(c)];
+        const auto p = static_cast<std::size_t>(fill[static_cast<std::size_t>(std::max(i, j))]++);
+        row[p] = std::min(i, j);
+        for (std::size_t b = 0; b < k1; ++b) val[p * k1 + b] = its[b].value();
+      }
+      for (std::size_t b = 1; b < k1; ++b) ++its[b];
+    }
+    for (std::size_t b = 1; b < k1; ++b) {
+      if (its[b])
+        throw InvalidInputError("sparse inverse diagonal: the matrices of one batch must share their sparsity pattern");
     }
   }
 
@@ -105,14 +155,14 @@ Eigen::VectorXcd SparseInverseDiagonal::inverseDiagonal(const Eigen::SparseMatri
   // the elimination tree. Rows enter each column of L in increasing order, so columns are sorted.
   const auto nnz = static_cast<std::size_t>(colStart_[n]);
   std::vector<int> Li(nnz);
-  std::vector<Complex> Lx(nnz), D(n), y(n, Complex(0));
+  std::vector<Complex> Lx(nnz * k1), Dinv(n * k1), y(n * k1, Complex(0));
   std::vector<int> len(n, 0), flag(n, -1), stack(n);
   for (std::size_t k = 0; k < n; ++k) {
     flag[k] = static_cast<int>(k);
     std::size_t top = n;
     for (auto p = static_cast<std::size_t>(start[k]); p < static_cast<std::size_t>(start[k + 1]); ++p) {
       int i = row[p];
-      y[static_cast<std::size_t>(i)] += val[p];
+      for (std::size_t b = 0; b < k1; ++b) y[static_cast<std::size_t>(i) * k1 + b] += val[p * k1 + b];
       std::size_t depth = 0;
       for (; i >= 0 && flag[static_cast<std::size_t>(i)] != static_cast<int>(k);
            i = parent_[static_cast<std::size_t>(i)]) {
@@ -123,65 +173,88 @@ Eigen::VectorXcd SparseInverseDiagonal::inverseDiagonal(const Eigen::SparseMatri
         throw InvalidInputError("sparse inverse diagonal: the matrix has entries outside the analysed pattern");
       while (depth > 0) stack[--top] = stack[--depth];
     }
-    Complex d = y[k];
-    y[k] = 0;
+    std::array<Complex, k1> d;
+    for (std::size_t b = 0; b < k1; ++b) {
+      d[b] = y[k * k1 + b];
+      y[k * k1 + b] = 0;
+    }
     for (; top < n; ++top) {
       const auto i = static_cast<std::size_t>(stack[top]);
-      const Complex yi = y[i];
-      y[i] = 0;
+      std::array<Complex, k1> yi;
+      for (std::size_t b = 0; b < k1; ++b) {
+        yi[b] = y[i * k1 + b];
+        y[i * k1 + b] = 0;
+      }
       const auto first = static_cast<std::size_t>(colStart_[i]), last = first + static_cast<std::size_t>(len[i]);
       if (last >= static_cast<std::size_t>(colStart_[i + 1]))
         throw InvalidInputError("sparse inverse diagonal: the matrix has entries outside the analysed pattern");
-      for (std::size_t p = first; p < last; ++p) y[static_cast<std::size_t>(Li[p])] -= mul(Lx[p], yi);
-      const Complex lki = yi / D[i];
-      d -= mul(lki, yi);
+      for (std::size_t p = first; p < last; ++p) {
+        Complex* yr = &y[static_cast<std::size_t>(Li[p]) * k1];
+        const Complex* l = &Lx[p * k1];
+        for (std::size_t b = 0; b < k1; ++b) yr[b] -= mul(l[b], yi[b]);
+      }
       Li[last] = static_cast<int>(k);
-      Lx[last] = lki;
+      for (std::size_t b = 0; b < k1; ++b) {
+        const Complex lki = mul(yi[b], Dinv[i * k1 + b]);
+        d[b] -= mul(lki, yi[b]);
+        Lx[last * k1 + b] = lki;
+      }
       ++len[i];
     }
-    if (!(std::abs(d) > 0) || !std::isfinite(d.real()) || !std::isfinite(d.imag()))
-      throw SolverError("sparse inverse diagonal: pivot " + std::to_string(k) + " is " +
-                        (std::isfinite(std::abs(d)) ? "zero" : "not finite") +
-                        "; the matrix needs nonzero leading minors (a definite real or imaginary part)");
-    D[k] = d;
+    for (std::size_t b = 0; b < k1; ++b) {
+      if (!(std::abs(d[b]) > 0) || !std::isfinite(d[b].real()) || !std::isfinite(d[b].imag()))
+        throw SolverError("sparse inverse diagonal: pivot " + std::to_string(k) + " is " +
+                          (std::isfinite(std::abs(d[b])) ? "zero" : "not finite") +
+                          "; the matrix needs nonzero leading minors (a definite real or imaginary part)");
+      Dinv[k * k1 + b] = Complex(1) / d[b];
+    }
   }
 
   // Takahashi: for j from the last column, with S = the rows of L(:, j),
   //   Z(k, j) = −Σ_{m∈S} L(m, j) Z(k, m) for k ∈ S,   Z(j, j) = 1/D_j − Σ_{k∈S} L(k, j) Z(k, j).
   // Z(k, m) for k, m ∈ S lies in the pattern of L (S ∖ {≤ m} ⊆ rows of L(:, m)): the diagonal,
   // or column min(k, m) at row max(k, m).
-  std::vector<Complex> Zx(nnz), Zd(n), acc(n);
+  std::vector<Complex> Zx(nnz * k1), Zd(n * k1), acc(n * k1);
   std::vector<int> pos(n, -1);
   for (std::size_t jj = n; jj-- > 0;) {
     const auto first = static_cast<std::size_t>(colStart_[jj]), last = static_cast<std::size_t>(colStart_[jj + 1]);
     for (std::size_t p = first; p < last; ++p) {
       pos[static_cast<std::size_t>(Li[p])] = static_cast<int>(p - first);
-      acc[p - first] = 0;
+      for (std::size_t b = 0; b < k1; ++b) acc[(p - first) * k1 + b] = 0;
     }
     for (std::size_t p = first; p < last; ++p) {
       const auto m = static_cast<std::size_t>(Li[p]);
-      const Complex lmj = Lx[p];
-      Complex& am = acc[p - first];
-      am -= mul(lmj, Zd[m]);
+      const Complex* lmj = &Lx[p * k1];
+      Complex* am = &acc[(p - first) * k1];
+      for (std::size_t b = 0; b < k1; ++b) am[b] -= mul(lmj[b], Zd[m * k1 + b]);
       for (auto q = static_cast<std::size_t>(colStart_[m]); q < static_cast<std::size_t>(colStart_[m + 1]); ++q) {
         const int r = pos[static_cast<std::size_t>(Li[q])];
         if (r < 0) continue;
-        const Complex zrm = Zx[q];
-        acc[static_cast<std::size_t>(r)] -= mul(lmj, zrm);
-        am -= mul(Lx[first + static_cast<std::size_t>(r)], zrm);
+        const Complex* zrm = &Zx[q * k1];
+        Complex* ar = &acc[static_cast<std::size_t>(r) * k1];
+        const Complex* lrj = &Lx[(first + static_cast<std::size_t>(r)) * k1];
+        for (std::size_t b = 0; b < k1; ++b) {
+          ar[b] -= mul(lmj[b], zrm[b]);
+          am[b] -= mul(lrj[b], zrm[b]);
+        }
       }
     }
-    Complex zjj = Complex(1) / D[jj];
+    std::array<Complex, k1> zjj;
+    for (std::size_t b = 0; b < k1; ++b) zjj[b] = Dinv[jj * k1 + b];
     for (std::size_t p = first; p < last; ++p) {
-      Zx[p] = acc[p - first];
-      zjj -= mul(Lx[p], Zx[p]);
+      for (std::size_t b = 0; b < k1; ++b) {
+        Zx[p * k1 + b] = acc[(p - first) * k1 + b];
+        zjj[b] -= mul(Lx[p * k1 + b], Zx[p * k1 + b]);
+      }
       pos[static_cast<std::size_t>(Li[p])] = -1;
     }
-    Zd[jj] = zjj;
+    for (std::size_t b = 0; b < k1; ++b) Zd[jj * k1 + b] = zjj[b];
   }
-  Eigen::VectorXcd out(n_);
-  for (std::size_t v = 0; v < n; ++v) out[static_cast<Eigen::Index>(v)] = Zd[static_cast<std::size_t>(newOf_[v])];
-  return out;
+  for (std::size_t b = 0; b < k1; ++b) {
+    out[b].resize(n_);
+    for (std::size_t v = 0; v < n; ++v)
+      out[b][static_cast<Eigen::Index>(v)] = Zd[static_cast<std::size_t>(newOf_[v]) * k1 + b];
+  }
 }
 
 }  // namespace nrg

@@ -28,12 +28,24 @@ class SparseInverseDiagonal {
   /// when a pivot is zero or not finite. Thread-safe: concurrent calls share only the analysis.
   [[nodiscard]] Eigen::VectorXcd inverseDiagonal(const Eigen::SparseMatrix<std::complex<double>>& A) const;
 
+  /// diag(A_b⁻¹) for each A_b, as inverseDiagonal() does, in passes of up to kMaxBatch matrices:
+  /// one pass walks the pattern once for all of its matrices, which is about twice as fast per
+  /// matrix at three or more, and holds 2 × (its count) complex numbers per factor nonzero. The
+  /// matrices must share one sparsity pattern, entry for entry (else InvalidInputError).
+  [[nodiscard]] std::vector<Eigen::VectorXcd> inverseDiagonals(
+      const std::vector<Eigen::SparseMatrix<std::complex<double>>>& As) const;
+
+  static constexpr int kMaxBatch = 4;  ///< the most matrices inverseDiagonals() treats in one pass
+
   [[nodiscard]] Eigen::Index size() const { return n_; }
   /// Strictly lower nonzeros of the factor L (the memory of one factorization: 2 × this complex
   /// numbers, with the selected inverse).
   [[nodiscard]] Eigen::Index factorNonZeros() const { return colStart_.empty() ? 0 : colStart_.back(); }
 
  private:
+  template <int K>
+  void solveBatch(const Eigen::SparseMatrix<std::complex<double>>* As, Eigen::VectorXcd* out) const;
+
   Eigen::Index n_ = 0;
   std::vector<int> newOf_;     // per original index: its position in the elimination order
   std::vector<int> parent_;    // elimination tree, -1 at roots (new numbering)

@@ -6,6 +6,7 @@
 #include "nrg/core/errors.h"
 #include "nrg/core/parallel_for.h"
 #include "nrg/geodesic/exact_geodesic.h"
+#include "nrg/geodesic/geodesic_batch.h"
 #include "nrg/patch/candidate_stage.h"
 #include "nrg/spectral/heat_kernel_signature.h"
 #include "nrg/spectral/laplace_eigenpairs.h"
@@ -317,14 +318,31 @@ StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
       double mean = 0;
       for (const auto& c : out.curves) mean += c.length;
       mean /= static_cast<double>(out.curves.size());
-      std::vector<SurfacePoint> sources;
-      for (const int v : out.locationPoints) sources.push_back(SurfacePoint::atVertex(v));
-      const ExactGeodesicResult near = computeExactGeodesic(mesh, sources, {.maxDistance = o.neighbourFactor * mean});
       std::vector<char> wasActive(static_cast<std::size_t>(mesh.numVertices()), 0);
       for (const int v : active) wasActive[static_cast<std::size_t>(v)] = 1;
-      for (const int v : pool) {  // pruned samples stay out: they were active
-        if (!wasActive[static_cast<std::size_t>(v)] && std::isfinite(near.distance[v]) && !covered(v))
-          next.push_back(v);
+      std::vector<int> askers;  // pruned samples stay out: they were active
+      for (const int v : pool) {
+        if (!wasActive[static_cast<std::size_t>(v)] && !covered(v)) askers.push_back(v);
+      }
+      // Is a location point within the radius? One run per asking sample, in parallel, each
+      // stopping at its nearest location point (geodesic distance is symmetric).
+      std::vector<char> isPoint(static_cast<std::size_t>(mesh.numVertices()), 0);
+      for (const int v : out.locationPoints) isPoint[static_cast<std::size_t>(v)] = 1;
+      std::vector<char> near(askers.size(), 0);
+      GeodesicBatchOptions bo;
+      bo.geodesic.maxDistance = o.neighbourFactor * mean;
+      bo.geodesic.stopAtNearest = &isPoint;
+      bo.threads = o.threads;
+      runGeodesicBatch(mesh, askers, bo, [&](std::size_t i, const GeodesicPropagator& g) {
+        for (const int w : g.reachedVertices()) {
+          if (isPoint[static_cast<std::size_t>(w)]) {
+            near[i] = 1;
+            return;
+          }
+        }
+      });
+      for (std::size_t i = 0; i < askers.size(); ++i) {
+        if (near[i]) next.push_back(askers[i]);
       }
     }
     std::sort(next.begin(), next.end(), [&](int a, int b) {

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <limits>
 #include <numbers>
+#include <random>
 #include <set>
 
 namespace nrg {
@@ -48,6 +49,43 @@ TEST(HksSamples, EveryBumpOfALatticeAndNothingElse) {
   EXPECT_TRUE(std::is_sorted(r.saliency.rbegin(), r.saliency.rend()));
   EXPECT_GT(r.spacing, 0.3);
   EXPECT_LT(r.spacing, 0.6);
+}
+
+// On a noisy surface with many HKS extrema, the samples are exactly the one-ring extrema that no
+// other vertex within the suppression radius beats (ties broken by the lower id), maxima and
+// minima, as a brute-force bounded run from every vertex finds them.
+TEST(HksSamples, TheExtremaAreExactlyTheGeodesicNonMaximumSuppression) {
+  const LatticeSurface s = makeBumpyTorus();
+  Positions V = s.mesh.V();
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0, 0.004);
+  for (Eigen::Index i = 0; i < V.rows(); ++i) V.row(i) += Eigen::RowVector3d(noise(rng), noise(rng), noise(rng));
+  const Mesh m(V, s.mesh.F());
+  HksSampleOptions o;
+  o.spacing = 0.2;  // one round, r = 0.1
+  o.minima = true;
+  const HksSampleResult r = computeHksSamples(m, o);
+  const double radius = o.suppressionRadius * o.spacing;
+  std::set<std::pair<int, bool>> found;
+  for (std::size_t i = 0; i < r.samples.size(); ++i) found.insert({r.samples[i], r.isMinimum[i] != 0});
+  std::set<std::pair<int, bool>> reference;
+  GeodesicPropagator g(m);
+  for (int v = 0; v < m.numVertices(); ++v) {
+    g.propagate(v, {.maxDistance = radius});
+    std::vector<int> rivals = g.reachedVertices();  // and the one ring, wherever it is
+    m.forEachOutgoing(v, [&](int h) { rivals.push_back(m.head(h)); });
+    bool isMax = true, isMin = true;
+    for (const int w : rivals) {
+      if (w == v) continue;
+      const double fv = r.hks[v], fw = r.hks[w];
+      if (fw > fv || (fw == fv && w < v)) isMax = false;
+      if (fw < fv || (fw == fv && w < v)) isMin = false;
+    }
+    if (isMax) reference.insert({v, false});
+    if (isMin) reference.insert({v, true});
+  }
+  EXPECT_GT(reference.size(), 2 * s.bumpVertices.size());  // the noise makes extrema between the bumps
+  EXPECT_EQ(found, reference);
 }
 
 TEST(HksSamples, EveryHksMethodFindsTheSameBumps) {

@@ -165,6 +165,23 @@ TEST(HeatKernelDiagonal, MatchesTheDenseReferenceAtSmallAndLargeTimes) {
   HeatKernelDiagonalOptions fine;
   fine.contourPairs = 12;
   const HeatKernelDiagonal contour12 = computeHeatKernelDiagonal(m, times, fine);
+  // Odd pair counts, and one thread or three (other passes of the resolvents), give the same answer.
+  for (const int pairs : {5, 7}) {
+    HeatKernelDiagonalOptions odd;
+    odd.contourPairs = pairs;
+    const HeatKernelDiagonal a = computeHeatKernelDiagonal(m, times, odd);
+    odd.threads = 1;
+    const HeatKernelDiagonal one = computeHeatKernelDiagonal(m, times, odd);
+    odd.threads = 3;
+    const HeatKernelDiagonal three = computeHeatKernelDiagonal(m, times, odd);
+    EXPECT_EQ(one.values, a.values) << pairs;
+    EXPECT_EQ(three.values, a.values) << pairs;
+    EXPECT_EQ(a.resolvents, pairs);
+    for (std::size_t j = 0; j < times.size(); ++j) {
+      const auto col = static_cast<Eigen::Index>(j);
+      EXPECT_LT(maxRelative(a.values.col(col), ref.col(col)), pairs == 5 ? 1e-3 : 1e-5) << pairs << " t = " << times[j];
+    }
+  }
   for (std::size_t j = 0; j < times.size(); ++j) {
     const auto col = static_cast<Eigen::Index>(j);
     EXPECT_LT(maxRelative(exact.values.col(col), ref.col(col)), 1e-7) << "t = " << times[j];

@@ -21,6 +21,8 @@
 #include "nrg/spectral/sparse_inverse_diagonal.h"
 
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/SparseCore>
 
@@ -335,33 +337,44 @@ void contourDiagonal(const Mesh& mesh, const std::vector<double>& times, const E
   }
   const SparseInverseDiagonal inverse(L);
   const ContourRule rule = parabolicContour(o.contourPairs);
-  // The resolvents of one time go in passes of `batch` (one pattern walk each), with at least two
-  // passes per time so that a single time still keeps two threads busy.
-  const std::size_t pairs = rule.z.size();
-  const std::size_t batch =
-      std::clamp<std::size_t>((pairs + 1) / 2, 1, static_cast<std::size_t>(SparseInverseDiagonal::kMaxBatch));
-  const std::size_t passes = (pairs + batch - 1) / batch, jobs = times.size() * passes;
-  std::vector<Eigen::VectorXd> part(jobs);
-  detail::parallelFor(jobs, o.threads, [&](std::size_t job) {
-    const double t = times[job / passes];
-    const std::size_t first = (job % passes) * batch, count = std::min(batch, pairs - first);
-    std::vector<Eigen::SparseMatrix<std::complex<double>>> As(count, (t * L).cast<std::complex<double>>());
-    for (std::size_t k = 0; k < count; ++k) {
-      const std::complex<double> z = rule.z[first + k];
-      for (Eigen::Index c = 0; c < As[k].outerSize(); ++c) {
-        for (Eigen::SparseMatrix<std::complex<double>>::InnerIterator it(As[k], c); it; ++it) {
+  // The times × pairs resolvents share one pattern: they go in passes of up to kMaxBatch (one
+  // pattern walk each), but in at least as many passes as there are threads, so that one time's
+  // six still keep every core busy. Each resolvent's diagonal is the same whatever its pass, and
+  // the sums run in a fixed order, so the result does not depend on the thread count.
+  const std::size_t pairs = rule.z.size(), count = times.size() * pairs;
+  const auto threads =
+      static_cast<std::size_t>(o.threads > 0 ? o.threads
+                                             : std::min<int>(tbb::this_task_arena::max_concurrency(),
+                                                             static_cast<int>(tbb::global_control::active_value(
+                                                                 tbb::global_control::max_allowed_parallelism))));
+  if (count == 0) return;
+  std::size_t batch = std::clamp<std::size_t>((count + threads - 1) / std::max<std::size_t>(1, threads), 1,
+                                              static_cast<std::size_t>(SparseInverseDiagonal::kMaxBatch));
+  std::size_t passes = (count + batch - 1) / batch;
+  passes = std::min(count, (passes + threads - 1) / threads * threads);  // whole rounds over the threads
+  batch = (count + passes - 1) / passes;
+  passes = (count + batch - 1) / batch;
+  std::vector<Eigen::VectorXd> part(count);
+  detail::parallelFor(passes, o.threads, [&](std::size_t pass) {
+    const std::size_t first = pass * batch, size = std::min(batch, count - first);
+    std::vector<Eigen::SparseMatrix<std::complex<double>>> As;
+    As.reserve(size);
+    for (std::size_t r = first; r < first + size; ++r) {
+      As.push_back((times[r / pairs] * L).cast<std::complex<double>>());
+      const std::complex<double> z = rule.z[r % pairs];
+      for (Eigen::Index c = 0; c < As.back().outerSize(); ++c) {
+        for (Eigen::SparseMatrix<std::complex<double>>::InnerIterator it(As.back(), c); it; ++it) {
           if (it.row() == c) it.valueRef() += z * mass[c];
         }
       }
     }
     const std::vector<Eigen::VectorXcd> diagonals = inverse.inverseDiagonals(As);
-    Eigen::VectorXd sum = Eigen::VectorXd::Zero(L.rows());
-    for (std::size_t k = 0; k < count; ++k) sum += (rule.w[first + k] * diagonals[k].array()).real().matrix();
-    part[job] = std::move(sum);
+    for (std::size_t k = 0; k < size; ++k)
+      part[first + k] = (rule.w[(first + k) % pairs] * diagonals[k].array()).real().matrix();
   });
   for (std::size_t ti = 0; ti < times.size(); ++ti) {
     Eigen::VectorXd sum = Eigen::VectorXd::Zero(mesh.numVertices());
-    for (std::size_t k = 0; k < passes; ++k) sum += part[ti * passes + k];
+    for (std::size_t k = 0; k < pairs; ++k) sum += part[ti * pairs + k];
     out.values.col(static_cast<Eigen::Index>(ti)) = sum;
     out.info.push_back({times[ti], 0, 0});
   }

@@ -19,7 +19,8 @@ enum class HeatKernelDiagonalMethod {
   /// & Trefethen 2007): a sum of `contourPairs` conjugate pairs of resolvents, so that
   /// k_t(x, x) = Σ_k Re(w_k [(z_k M + t L)⁻¹]_xx). The diagonal of each complex symmetric
   /// resolvent comes from a sparse LDLᵀ and selected inversion (SparseInverseDiagonal): the cost
-  /// is that of `contourPairs` complex factorizations per time, whatever t.
+  /// is that of `contourPairs` complex factorizations per time, whatever t, done up to four at
+  /// a time in one walk of their shared pattern.
   Contour,
   /// Per vertex x, Lanczos on S = M^(−1/2) L M^(−1/2) started at the unit vector of x: its
   /// tridiagonal T_j gives the Gauss rule e_xᵀ exp(−tS) e_x ≈ e_1ᵀ exp(−tT_j) e_1 (Golub & Meurant),
@@ -53,8 +54,8 @@ struct HeatKernelDiagonalOptions {
   double tolerance = 1e-10;
   int maxDegree = 2000;   ///< a safety bound on the polynomial degree
   int blockColumns = 32;  ///< probing vectors handled per block (memory: #V × 3 × blockColumns doubles)
-  /// Resolvents (contour), vertices (Lanczos) or blocks (probing) run in parallel on this many
-  /// threads; 0 = all cores.
+  /// Resolvents (contour: in passes of up to four, and at least as many passes as threads),
+  /// vertices (Lanczos) or blocks (probing) run in parallel on this many threads; 0 = all cores.
   int threads = 0;
   LaplacianOptions laplacian;
 };

@@ -37,6 +37,9 @@ std::vector<int> geodesicExtrema(const Mesh& mesh, const Eigen::VectorXd& f, dou
     });
     if (extremum) candidates.push_back(v);
   }
+  for (Eigen::Index v = 0; v < f.size(); ++v) {
+    if (!std::isfinite(f[v])) throw SolverError("HKS samples: the HKS is not finite at vertex " + std::to_string(v));
+  }
   // Each candidate's run stops at the first vertex within r that ranks above it.
   std::vector<int> byRank(static_cast<std::size_t>(mesh.numVertices()));
   std::iota(byRank.begin(), byRank.end(), 0);

@@ -77,7 +77,7 @@ SparseInverseDiagonal::SparseInverseDiagonal(const Eigen::SparseMatrix<double>& 
 
 Eigen::VectorXcd SparseInverseDiagonal::inverseDiagonal(const Eigen::SparseMatrix<Complex>& A) const {
   Eigen::VectorXcd out;
-  solveBatch<1>(&A, &out);
+  solveBatch<1>(&A, &out, 0);
   return out;
 }
 
@@ -87,10 +87,10 @@ std::vector<Eigen::VectorXcd> SparseInverseDiagonal::inverseDiagonals(
   for (std::size_t b = 0; b < As.size();) {
     const std::size_t k = std::min<std::size_t>(kMaxBatch, As.size() - b);
     switch (k) {
-      case 1: solveBatch<1>(&As[b], &out[b]); break;
-      case 2: solveBatch<2>(&As[b], &out[b]); break;
-      case 3: solveBatch<3>(&As[b], &out[b]); break;
-      default: solveBatch<4>(&As[b], &out[b]); break;
+      case 1: solveBatch<1>(&As[b], &out[b], b); break;
+      case 2: solveBatch<2>(&As[b], &out[b], b); break;
+      case 3: solveBatch<3>(&As[b], &out[b], b); break;
+      default: solveBatch<4>(&As[b], &out[b], b); break;
     }
     b += k;
   }
@@ -100,7 +100,8 @@ std::vector<Eigen::VectorXcd> SparseInverseDiagonal::inverseDiagonals(
 // K matrices of one pattern at once: the symbolic work (the tree reaches, the column scans and
 // their filter) is shared, and every numeric array holds K values per entry, contiguous.
 template <int K>
-void SparseInverseDiagonal::solveBatch(const Eigen::SparseMatrix<Complex>* As, Eigen::VectorXcd* out) const {
+void SparseInverseDiagonal::solveBatch(const Eigen::SparseMatrix<Complex>* As, Eigen::VectorXcd* out,
+                                       std::size_t offset) const {
   static_assert(K >= 1 && K <= kMaxBatch);
   constexpr auto k1 = static_cast<std::size_t>(K);
   for (int b = 0; b < K; ++b) {
@@ -203,7 +204,9 @@ void SparseInverseDiagonal::solveBatch(const Eigen::SparseMatrix<Complex>* As, E
     }
     for (std::size_t b = 0; b < k1; ++b) {
       if (!(std::abs(d[b]) > 0) || !std::isfinite(d[b].real()) || !std::isfinite(d[b].imag()))
-        throw SolverError("sparse inverse diagonal: pivot " + std::to_string(k) + " is " +
+        throw SolverError("sparse inverse diagonal: " +
+                          (offset + b > 0 || K > 1 ? "in matrix " + std::to_string(offset + b) + ", " : std::string()) +
+                          "pivot " + std::to_string(k) + " is " +
                           (std::isfinite(std::abs(d[b])) ? "zero" : "not finite") +
                           "; the matrix needs nonzero leading minors (a definite real or imaginary part)");
       Dinv[k * k1 + b] = Complex(1) / d[b];

@@ -28,10 +28,12 @@ class SparseInverseDiagonal {
   /// when a pivot is zero or not finite. Thread-safe: concurrent calls share only the analysis.
   [[nodiscard]] Eigen::VectorXcd inverseDiagonal(const Eigen::SparseMatrix<std::complex<double>>& A) const;
 
-  /// diag(A_b⁻¹) for each A_b, as inverseDiagonal() does, in passes of up to kMaxBatch matrices:
-  /// one pass walks the pattern once for all of its matrices, which is about twice as fast per
-  /// matrix at three or more, and holds 2 × (its count) complex numbers per factor nonzero. The
-  /// matrices must share one sparsity pattern, entry for entry (else InvalidInputError).
+  /// diag(A_b⁻¹) for each A_b, as inverseDiagonal() does and bitwise equal to it, in passes of up
+  /// to kMaxBatch matrices: one pass walks the pattern once for all of its matrices (1.5–2× faster
+  /// per matrix at three, on stanford-dragon-50k), and holds, per matrix of the pass, 2 complex
+  /// numbers per factor nonzero and a copy of the matrix's lower triangle. The matrices must
+  /// share one stored sparsity pattern, entry for entry and in both triangles, explicit zeros
+  /// included (else InvalidInputError). A zero pivot in any of them throws SolverError.
   [[nodiscard]] std::vector<Eigen::VectorXcd> inverseDiagonals(
       const std::vector<Eigen::SparseMatrix<std::complex<double>>>& As) const;
 
@@ -44,7 +46,7 @@ class SparseInverseDiagonal {
 
  private:
   template <int K>
-  void solveBatch(const Eigen::SparseMatrix<std::complex<double>>* As, Eigen::VectorXcd* out) const;
+  void solveBatch(const Eigen::SparseMatrix<std::complex<double>>* As, Eigen::VectorXcd* out, std::size_t offset) const;
 
   Eigen::Index n_ = 0;
   std::vector<int> newOf_;     // per original index: its position in the elimination order

@@ -342,16 +342,16 @@ void contourDiagonal(const Mesh& mesh, const std::vector<double>& times, const E
   // six still keep every core busy. Each resolvent's diagonal is the same whatever its pass, and
   // the sums run in a fixed order, so the result does not depend on the thread count.
   const std::size_t pairs = rule.z.size(), count = times.size() * pairs;
-  const auto threads =
-      static_cast<std::size_t>(o.threads > 0 ? o.threads
-                                             : std::min<int>(tbb::this_task_arena::max_concurrency(),
-                                                             static_cast<int>(tbb::global_control::active_value(
-                                                                 tbb::global_control::max_allowed_parallelism))));
+  const int available = o.threads > 0 ? o.threads
+                                      : std::min<int>(tbb::this_task_arena::max_concurrency(),
+                                                      static_cast<int>(tbb::global_control::active_value(
+                                                          tbb::global_control::max_allowed_parallelism)));
+  const auto threads = static_cast<std::size_t>(std::max(1, available));
   if (count == 0) return;
-  std::size_t batch = std::clamp<std::size_t>((count + threads - 1) / std::max<std::size_t>(1, threads), 1,
+  std::size_t batch = std::clamp<std::size_t>((count + threads - 1) / threads, 1,
                                               static_cast<std::size_t>(SparseInverseDiagonal::kMaxBatch));
   std::size_t passes = (count + batch - 1) / batch;
-  passes = std::min(count, (passes + threads - 1) / threads * threads);  // whole rounds over the threads
+  passes = std::max<std::size_t>(1, std::min(count, (passes + threads - 1) / threads * threads));  // whole rounds
   batch = (count + passes - 1) / passes;
   passes = (count + batch - 1) / batch;
   std::vector<Eigen::VectorXd> part(count);
@@ -360,7 +360,7 @@ void contourDiagonal(const Mesh& mesh, const std::vector<double>& times, const E
     std::vector<Eigen::SparseMatrix<std::complex<double>>> As;
     As.reserve(size);
     for (std::size_t r = first; r < first + size; ++r) {
-      As.push_back((times[r / pairs] * L).cast<std::complex<double>>());
+      As.emplace_back((times[r / pairs] * L).cast<std::complex<double>>());
       const std::complex<double> z = rule.z[r % pairs];
       for (Eigen::Index c = 0; c < As.back().outerSize(); ++c) {
         for (Eigen::SparseMatrix<std::complex<double>>::InnerIterator it(As.back(), c); it; ++it) {

@@ -16,12 +16,12 @@
 
 #include "nrg/core/errors.h"
 #include "nrg/core/parallel_for.h"
+#include "nrg/core/thread_limit.h"
 #include "nrg/mesh/geometry.h"
 #include "nrg/mesh/point_kd_tree.h"
 #include "nrg/spectral/sparse_inverse_diagonal.h"
 
 #include <tbb/enumerable_thread_specific.h>
-#include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/SparseCore>
@@ -342,17 +342,15 @@ void contourDiagonal(const Mesh& mesh, const std::vector<double>& times, const E
   // six still keep every core busy. Each resolvent's diagonal is the same whatever its pass, and
   // the sums run in a fixed order, so the result does not depend on the thread count.
   const std::size_t pairs = rule.z.size(), count = times.size() * pairs;
-  const int available = o.threads > 0 ? o.threads
-                                      : std::min<int>(tbb::this_task_arena::max_concurrency(),
-                                                      static_cast<int>(tbb::global_control::active_value(
-                                                          tbb::global_control::max_allowed_parallelism)));
-  const auto threads = static_cast<std::size_t>(std::max(1, available));
-  if (count == 0) return;
-  std::size_t batch = std::clamp<std::size_t>((count + threads - 1) / threads, 1,
-                                              static_cast<std::size_t>(SparseInverseDiagonal::kMaxBatch));
-  std::size_t passes = (count + batch - 1) / batch;
-  passes = std::max<std::size_t>(1, std::min(count, (passes + threads - 1) / threads * threads));  // whole rounds
-  batch = (count + passes - 1) / passes;
+  const int cores = tbb::this_task_arena::max_concurrency();
+  const auto threads = static_cast<std::size_t>(std::max(1, o.threads > 0       ? o.threads
+                                                            : threadLimit() > 0 ? std::min(cores, threadLimit())
+                                                                                : cores));
+  // Enough passes for at most kMaxBatch resolvents each, rounded up to whole rounds over the threads.
+  const auto most = static_cast<std::size_t>(SparseInverseDiagonal::kMaxBatch);
+  std::size_t passes =
+      std::max<std::size_t>(1, std::min(count, ((count + most - 1) / most + threads - 1) / threads * threads));
+  const std::size_t batch = std::max<std::size_t>(1, (count + passes - 1) / passes);
   passes = (count + batch - 1) / batch;
   std::vector<Eigen::VectorXd> part(count);
   detail::parallelFor(passes, o.threads, [&](std::size_t pass) {

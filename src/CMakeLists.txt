@@ -11,6 +11,7 @@ add_library(nrg_mesh STATIC
   nrg/mesh/mesh_io.cpp
   nrg/mesh/mesh_summary.cpp
   nrg/mesh/procedural_shapes.cpp
+  nrg/mesh/taubin_smoothing.cpp
   nrg/mesh/topology.cpp
   nrg/mesh/validation.cpp
   nrg/mesh/vertex_list_file.cpp

@@ -21,6 +21,7 @@ nrg_add_test_suite(test_mesh
   mesh/mesh_io_test.cpp
   mesh/mesh_test.cpp
   mesh/real_data_test.cpp
+  mesh/taubin_smoothing_test.cpp
   mesh/topology_test.cpp
   mesh/validation_test.cpp
   mesh/vertex_list_test.cpp

@@ -80,6 +80,16 @@ void addCornerScaleOption(CLI::App* sub, double& cornerScale) {
       ->check(numberIn(0, 1));
 }
 
+void addSmoothOption(CLI::App* sub, int& smoothing) {
+  sub->add_option_function<std::string>(
+         "--smooth", [&smoothing](const std::string& v) { smoothing = v == "auto" ? -1 : std::stoi(v); },
+         "Taubin smoothing pairs applied to a copy of the geometry first, for noisy scans: auto (the default) "
+         "smooths 16 pairs when the input's roughness exceeds 0.25 (clean meshes measure 0.05-0.14), 0 never, N "
+         "always N. Ids are kept; lengths and angles are the smoothed surface's")
+      ->check(CLI::IsMember({"auto"}) | CLI::Range(0, 100000))
+      ->type_name("auto|N");
+}
+
 void addMaxPerCurveSideOption(CLI::App* sub, int& maxPerCurveSide) {
   sub->add_option("--max-per-curve-side", maxPerCurveSide,
                   "Keep a candidate only if it is among the K best on each side of each of its curves (default 4; "

@@ -60,6 +60,8 @@ void printTimings(const std::string& label, const Timings& timings) {
 
 /// `--corner-scale F` of the commands that build candidate patches (CandidatePatchOptions::cornerScale).
 void addCornerScaleOption(CLI::App* sub, double& cornerScale);
+/// --smooth auto|N of detect and eval synthetic (DetectOptions::smoothing: -1 auto, 0 off, N pairs).
+void addSmoothOption(CLI::App* sub, int& smoothing);
 
 /// `--max-per-curve-side K` of the commands that build candidate patches
 /// (CandidatePatchOptions::maxPerCurveSide).

@@ -98,6 +98,11 @@ int runDetect(DetectSettings s, const GlobalOptions& g) {
                   r.lp.constraints, r.lp.status.c_str(), r.lp.integral ? "integral" : "rounded", r.lp.fractional,
                   r.lp.seconds, r.lp.solves, r.iterations, r.converged ? " (converged)" : "");
     std::cout << buf;
+    if (r.smoothingIterations > 0) {
+      std::snprintf(buf, sizeof buf, "smoothed:  %d Taubin pairs (input roughness %.3g%s)\n", r.smoothingIterations,
+                    r.roughness, s.options.smoothing < 0 ? ", over the auto threshold" : "");
+      std::cout << buf;
+    }
     if (r.lp.blocks > 0) {
       int programs = 0;
       for (const auto& b : r.lp.blockSplits) programs += b.blocks > 0 ? 1 : 0;
@@ -156,6 +161,7 @@ void registerDetect(CLI::App& app, const GlobalOptions& global, Command* selecte
                   "Share of the samples that the first round uses, the most salient HKS samples or the first of "
                   "--samples (default 1: all)")
       ->check(numberIn(0, 1, true));
+  addSmoothOption(sub, s->options.smoothing);
   sub->add_option("--spacing", s->options.spacing, "Sample spacing d_s (mesh units); default: estimated")
       ->check(positiveNumber());
   sub->add_option("--dmax", s->options.maxDistance,

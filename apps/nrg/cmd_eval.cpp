@@ -34,6 +34,7 @@ struct EvalSyntheticSettings {
   std::vector<double> deltas;
   std::string pattern;
   double dmaxFactor = 0;  // 0: not given, the study's default
+  int smoothing = -1;     // DetectOptions::smoothing: -1 auto, the study's default
   bool patternGiven = false;
   std::string manifest;  // write the study as a batch manifest instead of running it
   std::string merge;     // a batch folder of the study's jobs: merge their runs instead of running
@@ -43,10 +44,12 @@ struct EvalSyntheticSettings {
 /// The settings that a job's summary.json records and its runs.csv does not.
 struct JobSettings {
   double dmaxFactor = 0;
+  int smoothing = -1;  // DetectOptions::smoothing: -1 auto
   bool patternGiven = false;
   bool operator==(const JobSettings&) const = default;
   [[nodiscard]] std::string describe() const {
-    return "d_max factor " + nlohmann::json(dmaxFactor).dump() + (patternGiven ? ", pattern given" : "");
+    return "d_max factor " + nlohmann::json(dmaxFactor).dump() + ", smoothing " +
+           (smoothing < 0 ? std::string("auto") : std::to_string(smoothing)) + (patternGiven ? ", pattern given" : "");
   }
 };
 
@@ -75,7 +78,13 @@ SyntheticStudy mergeSyntheticBatch(const std::string& dir, std::vector<std::stri
     const nlohmann::json j = nlohmann::json::parse(readFileBytes(jobSummary.string()), nullptr, false);
     if (!j.is_object() || !j.contains("dmax_factor") || !j["dmax_factor"].is_number()) continue;
     const auto given = j.find("pattern_given");
-    const JobSettings js{j["dmax_factor"].get<double>(), given != j.end() && given->is_boolean() && given->get<bool>()};
+    const auto smooth = j.find("smoothing");
+    const JobSettings js{j["dmax_factor"].get<double>(),
+                         // Jobs of an nrg without smoothing record none, and ran without it.
+                         smooth == j.end()             ? 0
+                         : smooth->is_number_integer() ? smooth->get<int>()
+                                                       : -1,
+                         given != j.end() && given->is_boolean() && given->get<bool>()};
     if (settings && *settings != js) {
       throw InvalidInputError(dir + ": its jobs ran with different settings (" + f.filename().string() + " with " +
                               js.describe() + ", others with " + settings->describe() +
@@ -107,6 +116,7 @@ int runEvalSynthetic(const EvalSyntheticSettings& s, const GlobalOptions& global
   if (s.pattern == "tri") o.lattices = {SyntheticLattice::Tri};
   if (s.pattern == "quad") o.lattices = {SyntheticLattice::Quad};
   if (s.dmaxFactor > 0) o.detect.maxDistanceFactor = s.dmaxFactor;
+  o.detect.smoothing = s.smoothing;
   o.patternGiven = s.patternGiven;
   o.jobs = s.jobs;
   o.progress = [&console](int done, int total) {
@@ -133,10 +143,11 @@ int runEvalSynthetic(const EvalSyntheticSettings& s, const GlobalOptions& global
     // The study's settings are those of the merged runs and jobs.
     if (jobs) {
       o.detect.maxDistanceFactor = jobs->dmaxFactor;
+      o.detect.smoothing = jobs->smoothing;
       o.patternGiven = jobs->patternGiven;
     } else {
-      console.note("warning: no job of " + s.merge + " has a summary.json, so dmax_factor and pattern_given " +
-                   "are this command's");
+      console.note("warning: no job of " + s.merge + " has a summary.json, so dmax_factor, smoothing and " +
+                   "pattern_given are this command's");
     }
     std::set<int> genera;
     std::set<double> deltas;
@@ -162,15 +173,17 @@ int runEvalSynthetic(const EvalSyntheticSettings& s, const GlobalOptions& global
     console.note("warning: job " + id + " of the batch did not succeed: its runs are missing");
   int failed = 0;
   for (const SyntheticRunRecord& r : study.runs) failed += r.error.empty() ? 0 : 1;
-  nlohmann::json summary = {{"runs", study.runs.size()},
-                            {"failed", failed},
-                            {"seconds", study.seconds},
-                            {"genera", o.genera},
-                            {"tests", o.tests},
-                            {"deltas", o.deltas},
-                            {"patterns", o.patterns},
-                            {"dmax_factor", o.detect.maxDistanceFactor},
-                            {"pattern_given", o.patternGiven}};
+  nlohmann::json summary = {
+      {"runs", study.runs.size()},
+      {"failed", failed},
+      {"seconds", study.seconds},
+      {"genera", o.genera},
+      {"tests", o.tests},
+      {"deltas", o.deltas},
+      {"patterns", o.patterns},
+      {"dmax_factor", o.detect.maxDistanceFactor},
+      {"smoothing", o.detect.smoothing < 0 ? nlohmann::json("auto") : nlohmann::json(o.detect.smoothing)},
+      {"pattern_given", o.patternGiven}};
   if (!s.merge.empty()) summary["missing_jobs"] = missing;
   for (const SyntheticLattice l : o.lattices) {
     for (const char t : o.tests) {
@@ -316,6 +329,7 @@ void registerEval(CLI::App& app, const GlobalOptions& global, Command* selected)
   sub->add_option("--dmax-factor", s->dmaxFactor,
                   "Each detection's d_max as a multiple of d_s (default 4; nrg detect's default is 3)")
       ->check(positiveNumber());
+  addSmoothOption(sub, s->smoothing);
   sub->add_flag("--pattern-given", s->patternGiven,
                 "Detect each lattice with its own pattern (tri or quad) instead of choosing (auto)");
   sub->add_flag("--json", s->json, "Print the summary as JSON instead of a table");

@@ -29,9 +29,9 @@ struct Structure {
 };
 
 /// The keys of structure.json, each an attribute of Structure.
-const char* const kStructureKeys[] = {"mesh",       "pattern", "location_points", "curves",    "patches",
-                                      "samples",    "lp",      "iterations",      "converged", "regularity",
-                                      "candidates", "timings", "parameters"};
+const char* const kStructureKeys[] = {"mesh",      "pattern",    "location_points", "curves",    "patches",
+                                      "samples",   "lp",         "iterations",      "converged", "regularity",
+                                      "smoothing", "candidates", "timings",         "parameters"};
 
 std::vector<int> toMeshSamples(const LoadedMesh& m, const std::vector<std::int64_t>& ids) {
   std::vector<int> out;
@@ -204,6 +204,14 @@ void bindDetection(py::module_& m) {
       .field("max_distance_factor", &DetectOptions::maxDistanceFactor, "d_max = this x d_s (the paper's 3).")
       .field("max_distance", &DetectOptions::maxDistance, "d_max; overrides the factor when > 0.")
       .field("max_iterations", &DetectOptions::maxIterations, "Progressive refinement rounds (Sec. 4.1), at least 1.")
+      .field("smoothing", &DetectOptions::smoothing,
+             "Taubin smoothing pairs applied to a copy of the geometry first, for noisy scans: -1 (auto) smooths "
+             "auto_smoothing_iterations pairs when the input's roughness exceeds auto_smoothing_roughness, 0 never, "
+             "N always N. Ids are kept; lengths, areas and angles are the smoothed surface's.")
+      .field("auto_smoothing_roughness", &DetectOptions::autoSmoothingRoughness,
+             "The roughness above which auto smoothing applies (clean meshes measure 0.05-0.14).")
+      .field("auto_smoothing_iterations", &DetectOptions::autoSmoothingIterations,
+             "The Taubin pairs auto smoothing runs.")
       .field("initial_fraction", &DetectOptions::initialFraction,
              "Fraction of the samples that the first round uses (1 = all): the most salient HKS samples, or the "
              "first of the given samples in their order.")

@@ -10,7 +10,7 @@ import pytest
 import nrg
 
 KEYS = ["mesh", "pattern", "location_points", "curves", "patches", "samples", "lp", "iterations", "converged",
-        "regularity", "candidates", "timings", "parameters"]
+        "regularity", "smoothing", "candidates", "timings", "parameters"]
 
 
 def comparable(j):
@@ -90,6 +90,9 @@ def test_options_object_and_keywords(small):
     assert nrg.CandidatePatchOptions().corner_scale == 0
     with pytest.raises(nrg.InvalidInputError, match="corner scale"):
         nrg.detect(V, F, samples=bumps, patch={"corner_scale": 2.0})
+    assert nrg.DetectOptions().smoothing == -1  # auto
+    with pytest.raises(nrg.InvalidInputError, match="smoothing"):
+        nrg.detect(V, F, samples=bumps, smoothing=-2)
 
 
 def test_empty_structure_is_a_result(small):

@@ -376,6 +376,8 @@ TEST(Batch, TheSyntheticStudyAsABatchMergesIntoTheSameRuns) {
   EXPECT_EQ(merged["runs"], 2);
   EXPECT_TRUE(merged["missing_jobs"].empty());
   EXPECT_EQ(merged["dmax_factor"], direct["dmax_factor"]);
+  EXPECT_EQ(merged["smoothing"], "auto");
+  EXPECT_EQ(direct["smoothing"], "auto");
   EXPECT_NE(shell(nrgCommand("eval synthetic --merge " + dir.file("nowhere"), dir.file("x"))), 0);
 
   // The settings that runs.csv does not hold come from the jobs' own summaries: all of them, or
@@ -384,24 +386,29 @@ TEST(Batch, TheSyntheticStudyAsABatchMergesIntoTheSameRuns) {
   for (const auto& e : std::filesystem::directory_iterator(dir.file("b")))
     if (std::filesystem::exists(e.path() / "runs.csv")) jobSummaries.push_back((e.path() / "summary.json").string());
   ASSERT_EQ(jobSummaries.size(), 2u);
-  auto setJob = [](const std::string& path, double factor, bool given) {
+  auto setJob = [](const std::string& path, double factor, bool given, int smoothing) {
     auto j = nlohmann::json::parse(readFileBytes(path));
     j["dmax_factor"] = factor;
     j["pattern_given"] = given;
+    j["smoothing"] = smoothing;
     writeTextFileAtomically(path, j.dump());
   };
-  setJob(jobSummaries[0], 3.0, true);
+  setJob(jobSummaries[0], 3.0, true, 5);
   EXPECT_EQ(
       shell(nrgCommand("eval synthetic --merge " + dir.file("b") + " --out " + dir.file("mixed"), dir.file("mx"))), 2);
   EXPECT_NE(readFileBytes(dir.file("mx.err")).find("different settings"), std::string::npos)
       << readFileBytes(dir.file("mx.err"));
   EXPECT_FALSE(std::filesystem::exists(dir.file("mixed")));
-  setJob(jobSummaries[1], 3.0, true);
+  setJob(jobSummaries[1], 3.0, true, 4);
+  EXPECT_EQ(
+      shell(nrgCommand("eval synthetic --merge " + dir.file("b") + " --out " + dir.file("mixed"), dir.file("mx"))), 2);
+  setJob(jobSummaries[1], 3.0, true, 5);
   ASSERT_EQ(shell(nrgCommand("eval synthetic --merge " + dir.file("b") + " --out " + dir.file("m3"), dir.file("m3"))),
             0);
   const auto m3 = nlohmann::json::parse(readFileBytes(dir.file("m3/summary.json")));
   EXPECT_EQ(m3["dmax_factor"], 3.0);
   EXPECT_EQ(m3["pattern_given"], true);
+  EXPECT_EQ(m3["smoothing"], 5);
 }
 
 TEST(Batch, TheCorrespondenceBenchmarkAsABatchMergesIntoTheSameScores) {

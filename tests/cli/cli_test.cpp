@@ -243,6 +243,15 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   EXPECT_EQ(run("detect --dmax-factor 0").code, 2);
   EXPECT_EQ(run("detect --dmax-factor -1").code, 2);
   EXPECT_EQ(run("detect --corner-scale 1.5").code, 2);
+  for (const char* value : {"-1", "1.5", "x", "nan"}) {
+    const CliRun sm = run(std::string("detect --smooth ") + value);
+    EXPECT_EQ(sm.code, 2) << value;
+    EXPECT_NE(sm.err.find("--smooth"), std::string::npos) << sm.err;
+  }
+  // The demo is clean (roughness 0.06), so auto smoothing leaves it alone.
+  EXPECT_EQ(j["parameters"]["smoothing"].get<std::string>(), "auto");
+  EXPECT_EQ(j["smoothing"]["iterations"].get<int>(), 0);
+  EXPECT_LT(j["smoothing"]["roughness"].get<double>(), 0.25);
   for (const char* value : {"0", "1.5", "nan", "x"}) {
     const CliRun fr = run(std::string("detect --initial-fraction ") + value);
     EXPECT_EQ(fr.code, 2) << value;
@@ -254,12 +263,14 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   EXPECT_EQ(j["parameters"]["initial_fraction"].get<double>(), 1.0);
   EXPECT_DOUBLE_EQ(j["parameters"]["max_distance"].get<double>(), 3 * j["parameters"]["spacing"].get<double>());
   const std::string wider = dir.file("wider");
-  ASSERT_EQ(run("detect --dmax-factor 3.5 --max-per-curve-side 2 --whole-rounding --out " + wider).code, 0);
+  ASSERT_EQ(run("detect --dmax-factor 3.5 --max-per-curve-side 2 --whole-rounding --smooth 2 --out " + wider).code, 0);
   const auto w = nlohmann::json::parse(readFileBytes(wider + "/structure.json"));
   EXPECT_DOUBLE_EQ(w["parameters"]["max_distance"].get<double>(), 3.5 * w["parameters"]["spacing"].get<double>());
   EXPECT_EQ(w["parameters"]["max_distance_factor"].get<double>(), 3.5);
   EXPECT_EQ(w["parameters"]["corner_scale"].get<double>(), 0.0);
   EXPECT_EQ(w["parameters"]["max_per_curve_side"].get<int>(), 2);
+  EXPECT_EQ(w["parameters"]["smoothing"].get<int>(), 2);
+  EXPECT_EQ(w["smoothing"]["iterations"].get<int>(), 2);
   EXPECT_EQ(j["parameters"]["max_per_curve_side"].get<int>(), 4);
   EXPECT_EQ(run("detect --max-per-curve-side -1").code, 2);
   EXPECT_EQ(j["parameters"]["lp_blocks_above"].get<int>(), 5000);
@@ -627,13 +638,17 @@ TEST(Cli, EvalSyntheticWritesTheTableAndThePlots) {
   EXPECT_EQ(run("eval synthetic --patterns 0 --deltas 0 --genus 1").code, 2);
   EXPECT_EQ(run("eval synthetic --jobs -1 --deltas 0 --genus 1").code, 2);
   EXPECT_EQ(run("eval synthetic --dmax-factor 0 --deltas 0 --genus 1").code, 2);
-  // A manifest carries a d_max factor other than the study's default to its jobs.
+  EXPECT_EQ(run("eval synthetic --smooth -3 --deltas 0 --genus 1").code, 2);
+  EXPECT_EQ(summary["smoothing"].get<std::string>(), "auto");
+  // A manifest carries a d_max factor and smoothing other than the study's defaults to its jobs.
   const CliRun m =
-      run("eval synthetic --genus 1 --tests a --deltas 0 --pattern quad --dmax-factor 3 --pattern-given --manifest " +
+      run("eval synthetic --genus 1 --tests a --deltas 0 --pattern quad --dmax-factor 3 --smooth 5 --pattern-given "
+          "--manifest " +
           dir.file("m.jsonl"));
   ASSERT_EQ(m.code, 0) << m.err;
   EXPECT_NE(readFileBytes(dir.file("m.jsonl")).find(R"("dmax-factor":3.0)"), std::string::npos);
   EXPECT_NE(readFileBytes(dir.file("m.jsonl")).find(R"("pattern-given":true)"), std::string::npos);
+  EXPECT_NE(readFileBytes(dir.file("m.jsonl")).find(R"("smooth":"5")"), std::string::npos);
   // A folder that cannot be made is refused before any run (this would take minutes otherwise).
   const CliRun file = run("eval synthetic --genus 0 1 2 3 --out " + out + "/runs.csv");
   EXPECT_EQ(file.code, 2);

@@ -93,8 +93,8 @@ namespace {
 
 // The regression check of Fig. 14 on the torus: at δ = 0 and 0.1 s, with 100% extra elements (a),
 // 200% (b), and 200% with scales in [0.5, 1] (c), tri and quad, the detection ratio is at least
-// 0.95 in every run (measured: 1 in 11 of the 12 runs, 0.97 in one). Not yet here: test (d)'s 1%
-// normal noise (ratios near 0.2) and the sphere's and plates' lattices (#8).
+// 0.95 in every run (measured: 1 in 11 of the 12 runs, 0.97 in one). Test (d) is the next test;
+// the sphere's and plates' lattices are not yet here (#8).
 TEST(SyntheticStudy, TheTorusIsDetectedAmongDistractorsAtSmallDisplacements) {
   SyntheticStudyOptions o;
   o.genera = {1};
@@ -110,6 +110,34 @@ TEST(SyntheticStudy, TheTorusIsDetectedAmongDistractorsAtSmallDisplacements) {
                                    << " delta " << r.delta << ": " << r.score.correct << " correct, "
                                    << r.score.incorrect << " incorrect of " << r.score.truth;
   }
+}
+
+// Test (d) adds normal noise of 1% of the bounding-box diagonal (about 1.1 mesh edges at the
+// study's refinement 12): exact geodesics zig-zag and the HKS is noisy. The input's roughness is
+// about 0.5, over the auto threshold, so the detection smooths the geometry first. This runs at
+// the study's own refinement and seed; measured with other seeds, 2 of 12 such runs gave 0.906
+// (3 extra elements for 3 true ones).
+TEST(SyntheticStudy, TheNoisyTorusIsDetectedAfterAutomaticSmoothing) {
+  SyntheticStudyOptions o;
+  o.genera = {1};
+  o.tests = "d";
+  o.deltas = {0.0, 0.1};
+  o.patterns = 1;
+  const SyntheticStudy study = runSyntheticStudy(o);
+  ASSERT_EQ(study.runs.size(), 4U);
+  for (const SyntheticRunRecord& r : study.runs) {
+    EXPECT_TRUE(r.error.empty()) << r.error;
+    EXPECT_GE(r.score.ratio, 0.95) << (r.lattice == SyntheticLattice::Tri ? "tri" : "quad") << " delta " << r.delta
+                                   << ": " << r.score.correct << " correct, " << r.score.incorrect << " incorrect of "
+                                   << r.score.truth;
+  }
+  // Without the smoothing the same first run loses the lattice (measured: 0.23).
+  o.detect.smoothing = 0;
+  o.deltas = {0.0};
+  o.lattices = {SyntheticLattice::Tri};
+  const SyntheticStudy raw = runSyntheticStudy(o);
+  ASSERT_EQ(raw.runs.size(), 1U);
+  EXPECT_LT(raw.runs[0].score.ratio, 0.5);
 }
 
 TEST(SyntheticStudy, RunsCsvRoundTripsAndTheManifestCoversEverySetting) {

@@ -9,6 +9,7 @@
 #include "nrg/mesh/geometry.h"
 #include "nrg/mesh/mesh_io.h"
 #include "nrg/mesh/procedural_shapes.h"
+#include "nrg/mesh/taubin_smoothing.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
@@ -216,6 +217,60 @@ TEST(DetectStructure, InitialFractionTakesTheFirstSamples) {
   }
 }
 
+// When the geometry is smoothed, and what the result then measures. (The synthetic study's noisy
+// lattices, SyntheticStudy.TheNoisyTorusIsDetectedAfterAutomaticSmoothing, show what it is for.)
+TEST(DetectStructure, SmoothingAppliesWhenAskedOrWhenTheInputIsRough) {
+  const int n = 16;
+  const Mesh flat = makeGrid(n, n, 1.0, 1.0);
+  std::vector<int> samples;  // a 5 × 5 lattice of vertices, spacing 0.25
+  for (int i = 0; i <= n; i += 4)
+    for (int j = 0; j <= n; j += 4) samples.push_back(j * (n + 1) + i);
+  for (const int v : samples) ASSERT_NEAR(flat.position(v).x() * n, std::round(flat.position(v).x() * n), 1e-12);
+  const double h = meanEdgeLength(flat);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.5 * h);
+  Positions V = flat.V();
+  for (int v = 0; v < flat.numVertices(); ++v) V(v, 2) = noise(rng);
+  const Mesh rough(V, flat.F());
+  DetectOptions o;
+  o.samples = samples;
+  o.maxIterations = 1;
+
+  const StructureResult clean = detectStructure(flat, o);  // auto, the default
+  EXPECT_EQ(clean.roughness, 0.0);
+  EXPECT_EQ(clean.smoothingIterations, 0);
+
+  const StructureResult automatic = detectStructure(rough, o);
+  EXPECT_GT(automatic.roughness, o.autoSmoothingRoughness);
+  EXPECT_EQ(automatic.smoothingIterations, o.autoSmoothingIterations);
+  EXPECT_TRUE(std::any_of(automatic.timings.begin(), automatic.timings.end(),
+                          [](const auto& t) { return t.first == "smoothing"; }));
+  // Its lengths are the smoothed surface's: d_s, and every curve's polyline there.
+  TaubinSmoothingOptions so;
+  so.iterations = o.autoSmoothingIterations;
+  const Mesh geometry(computeTaubinSmoothing(rough, so).V, rough.F());
+  EXPECT_EQ(automatic.spacing, estimateSampleSpacing(geometry, samples));
+  ASSERT_FALSE(automatic.curves.empty());
+  for (const auto& c : automatic.curves) {
+    double length = 0;
+    for (std::size_t k = 1; k < c.points.size(); ++k)
+      length += (c.points[k].position(geometry) - c.points[k - 1].position(geometry)).norm();
+    EXPECT_NEAR(length, c.length, 1e-9 * c.length);
+  }
+
+  o.smoothing = 0;
+  const StructureResult off = detectStructure(rough, o);
+  EXPECT_EQ(off.smoothingIterations, 0);
+  EXPECT_EQ(off.spacing, estimateSampleSpacing(rough, samples));
+  EXPECT_GT(off.spacing, automatic.spacing);  // noise lengthens the geodesics
+
+  o.smoothing = 3;
+  EXPECT_EQ(detectStructure(flat, o).smoothingIterations, 3);  // asked for, so applied even when clean
+  o.smoothing = -1;
+  o.autoSmoothingRoughness = 10;
+  EXPECT_EQ(detectStructure(rough, o).smoothingIterations, 0);
+}
+
 TEST(DetectStructure, BadInput) {
   const Mesh grid = makeGrid(4, 4);
   DetectOptions o;
@@ -230,6 +285,12 @@ TEST(DetectStructure, BadInput) {
   EXPECT_THROW((void)detectStructure(grid, o), InvalidInputError);
   o.maxIterations = 3;
   o.solve.roundingHops = 0;  // refused at the entry, before any samples or candidates
+  EXPECT_THROW((void)detectStructure(grid, o), InvalidInputError);
+  o.solve = {};
+  o.smoothing = -2;
+  EXPECT_THROW((void)detectStructure(grid, o), InvalidInputError);
+  o.smoothing = -1;
+  o.autoSmoothingRoughness = 0;
   EXPECT_THROW((void)detectStructure(grid, o), InvalidInputError);
 }
 

@@ -235,6 +235,9 @@ std::string syntheticStudyManifest(const SyntheticStudyOptions& o) {
                                   {"patterns", o.patterns}}}};
           if (o.detect.maxDistanceFactor != defaults.detect.maxDistanceFactor)
             job["options"]["dmax-factor"] = o.detect.maxDistanceFactor;
+          if (o.detect.smoothing != defaults.detect.smoothing)
+            job["options"]["smooth"] =
+                o.detect.smoothing < 0 ? std::string("auto") : std::to_string(o.detect.smoothing);
           if (o.patternGiven) job["options"]["pattern-given"] = true;
           out += job.dump() + "\n";
         }

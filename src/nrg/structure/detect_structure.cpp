@@ -7,6 +7,7 @@
 #include "nrg/core/parallel_for.h"
 #include "nrg/geodesic/exact_geodesic.h"
 #include "nrg/geodesic/geodesic_batch.h"
+#include "nrg/mesh/taubin_smoothing.h"
 #include "nrg/patch/candidate_stage.h"
 #include "nrg/spectral/heat_kernel_signature.h"
 #include "nrg/spectral/laplace_eigenpairs.h"
@@ -17,6 +18,7 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <set>
 
 namespace nrg {
@@ -91,7 +93,7 @@ std::vector<Pick> choosePerComponent(const CandidateResult& cand, const std::vec
 
 }  // namespace
 
-StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
+StructureResult detectStructure(const Mesh& input, const DetectOptions& o) {
   const auto start = Clock::now();
   if (o.maxIterations < 1) throw InvalidInputError("detection needs at least 1 iteration");
   if (!(o.initialFraction > 0 && o.initialFraction <= 1))
@@ -100,6 +102,9 @@ StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
     throw InvalidInputError("d_s, d_max and the neighbour factor must be positive (or 0 to estimate d_s and d_max)");
   }
   if (o.threads < 0) throw InvalidInputError("the thread count must be 0 (all cores) or positive");
+  if (o.smoothing < -1) throw InvalidInputError("the smoothing iterations must be -1 (auto), 0 (off) or more");
+  if (!(o.autoSmoothingRoughness > 0) || o.autoSmoothingIterations < 1)
+    throw InvalidInputError("the automatic smoothing needs a positive roughness threshold and iteration count");
   validateSelectionSolveOptions(o.solve);
   auto progress = [&](const std::string& s) {
     if (o.progress) o.progress(s);
@@ -112,8 +117,25 @@ StructureResult detectStructure(const Mesh& mesh, const DetectOptions& o) {
     timing[stage] += s;
   };
 
-  // Samples.
+  // The geometry every stage measures: the input, or its Taubin-smoothed copy (same ids).
   auto t = Clock::now();
+  std::optional<Mesh> smoothed;
+  out.roughness = meshRoughness(input);
+  const int pairs = o.smoothing >= 0                           ? o.smoothing
+                    : out.roughness > o.autoSmoothingRoughness ? o.autoSmoothingIterations
+                                                               : 0;
+  if (pairs > 0) {
+    progress("smoothing the geometry");
+    TaubinSmoothingOptions so;
+    so.iterations = pairs;
+    smoothed.emplace(computeTaubinSmoothing(input, so).V, input.F());
+    out.smoothingIterations = pairs;
+  }
+  addTime("smoothing", since(t));
+  const Mesh& mesh = smoothed ? *smoothed : input;
+
+  // Samples.
+  t = Clock::now();
   std::vector<int> pool;
   double spacing = o.spacing;
   if (o.samples.empty()) {

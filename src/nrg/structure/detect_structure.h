@@ -34,6 +34,21 @@ struct DetectOptions {
   double maxDistanceFactor = 3;                 ///< d_max = this × d_s (the paper's 3)
   double maxDistance = 0;                       ///< d_max; overrides the factor when > 0
   int maxIterations = 3;                        ///< progressive refinement rounds (Sec. 4.1), at least 1
+  /// Taubin λ|μ pairs (computeTaubinSmoothing) applied to a copy of the geometry before any
+  /// stage, for noisy scans: per-vertex noise bends the exact geodesics and their corner angles,
+  /// and makes the HKS noisy. 0 measures the input as it is; -1 (auto) smooths by
+  /// `autoSmoothingIterations` pairs when meshRoughness() of the input exceeds
+  /// `autoSmoothingRoughness`. The result keeps the input's vertex and face ids, but its
+  /// lengths, areas and angles are those of the smoothed surface, and its curves are the smoothed
+  /// surface's geodesics, drawn on the input through their surface points.
+  int smoothing = -1;
+  /// The roughness above which auto smoothing applies. Measured: 0.05–0.14 on the shared scans
+  /// and clean synthetic patterns, 0.40–0.62 with the synthetic study's 1% noise.
+  double autoSmoothingRoughness = 0.25;
+  /// The pairs auto smoothing runs (about √N mean edge lengths of reach). Each pair averages
+  /// white noise over more vertices whatever the resolution; 10 to 30 detect the synthetic
+  /// study's noisy lattices, 30 starts to bend coarse ones.
+  int autoSmoothingIterations = 16;
   /// Fraction of the samples, most salient first, that the first round uses (1 = all). With HKS
   /// samples the order is by saliency; given samples keep the file's order.
   double initialFraction = 1.0;
@@ -111,6 +126,8 @@ struct StructureResult {
   std::vector<int> activeSamples;  ///< the samples of the last round, sorted
   double spacing = 0, maxDistance = 0;
   double regularity = 0;            ///< Σ w_P · area_P of the selected patches
+  double roughness = 0;             ///< meshRoughness() of the input
+  int smoothingIterations = 0;      ///< Taubin pairs applied to the geometry (0: none)
   int iterations = 0;               ///< rounds run
   bool converged = false;           ///< the last round changed neither structure nor samples
   std::size_t candidates = 0;       ///< candidate patches of the last round (both patterns)

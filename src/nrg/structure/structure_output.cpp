@@ -34,6 +34,7 @@ nlohmann::json detectParameters(const DetectOptions& o, const std::string& meshN
           {"mode", o.mode == SelectionMode::Partial ? "partial" : "complete"},
           {"max_distance_factor", o.maxDistanceFactor},
           {"max_iterations", o.maxIterations},
+          {"smoothing", o.smoothing < 0 ? nlohmann::json("auto") : nlohmann::json(o.smoothing)},
           {"initial_fraction", o.initialFraction},
           {"exact", o.solve.exact},
           {"lp_blocks_above", o.solve.decomposeAbove},
@@ -119,6 +120,7 @@ nlohmann::json structureToJson(const StructureResult& r, const LoadedMesh& m, co
   j["iterations"] = r.iterations;
   j["converged"] = r.converged;
   j["regularity"] = r.regularity;
+  j["smoothing"] = {{"roughness", r.roughness}, {"iterations", r.smoothingIterations}};
   j["candidates"] = {{"patches", r.candidates}, {"curves", r.candidateCurves}};
   nlohmann::json timings = nlohmann::json::object();
   for (const auto& [stage, s] : r.timings) timings[stage] = s;

@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <functional>
@@ -81,12 +82,21 @@ void addCornerScaleOption(CLI::App* sub, double& cornerScale) {
 }
 
 void addSmoothOption(CLI::App* sub, int& smoothing) {
+  // Digits only, read in base 10 (CLI11's Range would read 0x10 or 010 in another base).
+  const CLI::Validator autoOrCount(
+      [](std::string& v) -> std::string {
+        const bool digits =
+            !v.empty() && v.size() <= 6 && std::all_of(v.begin(), v.end(), [](char c) { return c >= '0' && c <= '9'; });
+        if (v == "auto" || (digits && std::stoi(v) <= 100000)) return {};
+        return "must be auto or a whole number of pairs from 0 to 100000, not " + v;
+      },
+      "auto|N");
   sub->add_option_function<std::string>(
          "--smooth", [&smoothing](const std::string& v) { smoothing = v == "auto" ? -1 : std::stoi(v); },
          "Taubin smoothing pairs applied to a copy of the geometry first, for noisy scans: auto (the default) "
-         "smooths 16 pairs when the input's roughness exceeds 0.25 (clean meshes measure 0.05-0.14), 0 never, N "
-         "always N. Ids are kept; lengths and angles are the smoothed surface's")
-      ->check(CLI::IsMember({"auto"}) | CLI::Range(0, 100000))
+         "smooths 16 pairs when the input's roughness exceeds 0.25 (clean meshes measure below 0.1, 1% noise "
+         "0.5), 0 never, N always N. Ids are kept; lengths and angles are the smoothed surface's")
+      ->check(autoOrCount)
       ->type_name("auto|N");
 }
 

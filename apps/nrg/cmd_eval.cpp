@@ -55,7 +55,7 @@ struct JobSettings {
 
 /// The runs of a batch of `eval synthetic` jobs (BATCH/ID/runs.csv), the ids of the jobs the
 /// batch's summary lists as not ok, and the settings the jobs' own summaries give (d_max factor,
-/// pattern given), which must agree.
+/// smoothing, pattern given), which must agree.
 SyntheticStudy mergeSyntheticBatch(const std::string& dir, std::vector<std::string>& missing,
                                    std::optional<JobSettings>& settings) {
   namespace fs = std::filesystem;
@@ -78,12 +78,20 @@ SyntheticStudy mergeSyntheticBatch(const std::string& dir, std::vector<std::stri
     const nlohmann::json j = nlohmann::json::parse(readFileBytes(jobSummary.string()), nullptr, false);
     if (!j.is_object() || !j.contains("dmax_factor") || !j["dmax_factor"].is_number()) continue;
     const auto given = j.find("pattern_given");
+    // Jobs of an nrg without smoothing record none, and ran without it.
     const auto smooth = j.find("smoothing");
-    const JobSettings js{j["dmax_factor"].get<double>(),
-                         // Jobs of an nrg without smoothing record none, and ran without it.
-                         smooth == j.end()             ? 0
-                         : smooth->is_number_integer() ? smooth->get<int>()
-                                                       : -1,
+    int smoothing = 0;
+    if (smooth != j.end()) {
+      if (smooth->is_number_unsigned()) {
+        smoothing = smooth->get<int>();
+      } else if (smooth->is_string() && smooth->get<std::string>() == "auto") {
+        smoothing = -1;
+      } else {
+        throw InvalidInputError(jobSummary.string() + ": smoothing must be \"auto\" or a whole number, not " +
+                                smooth->dump());
+      }
+    }
+    const JobSettings js{j["dmax_factor"].get<double>(), smoothing,
                          given != j.end() && given->is_boolean() && given->get<bool>()};
     if (settings && *settings != js) {
       throw InvalidInputError(dir + ": its jobs ran with different settings (" + f.filename().string() + " with " +

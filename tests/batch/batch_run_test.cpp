@@ -386,7 +386,7 @@ TEST(Batch, TheSyntheticStudyAsABatchMergesIntoTheSameRuns) {
   for (const auto& e : std::filesystem::directory_iterator(dir.file("b")))
     if (std::filesystem::exists(e.path() / "runs.csv")) jobSummaries.push_back((e.path() / "summary.json").string());
   ASSERT_EQ(jobSummaries.size(), 2u);
-  auto setJob = [](const std::string& path, double factor, bool given, int smoothing) {
+  auto setJob = [](const std::string& path, double factor, bool given, const nlohmann::json& smoothing) {
     auto j = nlohmann::json::parse(readFileBytes(path));
     j["dmax_factor"] = factor;
     j["pattern_given"] = given;
@@ -402,6 +402,11 @@ TEST(Batch, TheSyntheticStudyAsABatchMergesIntoTheSameRuns) {
   setJob(jobSummaries[1], 3.0, true, 4);
   EXPECT_EQ(
       shell(nrgCommand("eval synthetic --merge " + dir.file("b") + " --out " + dir.file("mixed"), dir.file("mx"))), 2);
+  setJob(jobSummaries[1], 3.0, true, "16");  // neither "auto" nor a number: refused
+  EXPECT_EQ(
+      shell(nrgCommand("eval synthetic --merge " + dir.file("b") + " --out " + dir.file("mixed"), dir.file("mx"))), 2);
+  EXPECT_NE(readFileBytes(dir.file("mx.err")).find("smoothing must be"), std::string::npos)
+      << readFileBytes(dir.file("mx.err"));
   setJob(jobSummaries[1], 3.0, true, 5);
   ASSERT_EQ(shell(nrgCommand("eval synthetic --merge " + dir.file("b") + " --out " + dir.file("m3"), dir.file("m3"))),
             0);

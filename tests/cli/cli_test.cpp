@@ -243,12 +243,12 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   EXPECT_EQ(run("detect --dmax-factor 0").code, 2);
   EXPECT_EQ(run("detect --dmax-factor -1").code, 2);
   EXPECT_EQ(run("detect --corner-scale 1.5").code, 2);
-  for (const char* value : {"-1", "1.5", "x", "nan"}) {
+  for (const char* value : {"-1", "1.5", "x", "nan", "0x3", "100001", "5abc"}) {
     const CliRun sm = run(std::string("detect --smooth ") + value);
     EXPECT_EQ(sm.code, 2) << value;
     EXPECT_NE(sm.err.find("--smooth"), std::string::npos) << sm.err;
   }
-  // The demo is clean (roughness 0.06), so auto smoothing leaves it alone.
+  // The demo is clean (roughness 0.014), so auto smoothing leaves it alone.
   EXPECT_EQ(j["parameters"]["smoothing"].get<std::string>(), "auto");
   EXPECT_EQ(j["smoothing"]["iterations"].get<int>(), 0);
   EXPECT_LT(j["smoothing"]["roughness"].get<double>(), 0.25);

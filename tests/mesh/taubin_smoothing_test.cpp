@@ -56,42 +56,69 @@ TEST(TaubinSmoothing, RemovesNormalNoiseFromASphereWithoutShrinkingIt) {
   EXPECT_EQ(smoothed.numHalfedges(), noisy.numHalfedges());
 }
 
-TEST(TaubinSmoothing, KeepsAFlatGridFlatAndItsSidesStraightAwayFromTheCorners) {
-  const int nx = 60, ny = 40;
-  const Mesh grid = makeGrid(nx, ny, 1.5, 1.0);
+TEST(TaubinSmoothing, KeepsAFlatGridFlatAndItsBoundaryFixed) {
+  const Mesh grid = makeGrid(30, 20, 1.5, 1.0);
+  Positions V = grid.V();
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> jitter(-0.01, 0.01);
+  for (int v = 0; v < grid.numVertices(); ++v) {
+    if (!grid.isBoundaryVertex(v)) V(v, 0) += jitter(rng), V(v, 1) += jitter(rng);
+  }
+  const Mesh jittered(V, grid.F());
   TaubinSmoothingOptions o;
-  o.iterations = 5;  // 10 steps: a corner's rounding reaches 10 vertices along a side
-  const TaubinSmoothingResult r = computeTaubinSmoothing(grid, o);
-  const double hx = 1.5 / nx, hy = 1.0 / ny;
-  int checked = 0;
+  o.iterations = 20;
+  const TaubinSmoothingResult r = computeTaubinSmoothing(jittered, o);
+  int boundary = 0;
   for (int v = 0; v < grid.numVertices(); ++v) {
     EXPECT_NEAR(r.V(v, 2), 0.0, 1e-15);
-    const Eigen::Vector3d p = grid.position(v);
-    const double i = std::round(p.x() / hx), j = std::round(p.y() / hy);
-    const bool onX = i == 0 || i == nx, onY = j == 0 || j == ny;
-    if (!(onX || onY) || (onX ? std::min(j, ny - j) : std::min(i, nx - i)) < 12) continue;
-    // A boundary vertex averages its two boundary neighbours, so a side stays on its line.
-    EXPECT_NEAR(onX ? r.V(v, 0) : r.V(v, 1), onX ? p.x() : p.y(), 1e-12) << "vertex " << v;
-    ++checked;
+    if (!grid.isBoundaryVertex(v)) continue;
+    EXPECT_EQ(r.V.row(v), V.row(v)) << "vertex " << v;
+    ++boundary;
   }
-  EXPECT_EQ(checked, 2 * (nx - 23) + 2 * (ny - 23));
-  EXPECT_GT(r.maxDisplacement, 0.0);  // the corners are rounded
+  EXPECT_EQ(boundary, 2 * (30 + 20));
+  EXPECT_GT(r.maxDisplacement, 1e-3);  // the interior jitter is smoothed
+}
+
+TEST(TaubinSmoothing, ASmallHoleKeepsItsShape) {
+  // A torus with one face removed: a three-vertex boundary loop, whose every mode lies far above
+  // the pass band. Smoothed as a curve it would collapse to a point; it stays as it is.
+  const Mesh torus = makeTorus(48, 24);
+  Faces F(torus.numFaces() - 1, 3);
+  F = torus.F().bottomRows(torus.numFaces() - 1);
+  const Mesh holed(torus.V(), F);
+  std::mt19937 rng(4);
+  std::normal_distribution<double> noise(0.0, 0.3 * meanEdgeLength(holed));
+  const Positions N = vertexNormals(holed);
+  Positions V = holed.V();
+  for (int v = 0; v < holed.numVertices(); ++v) V.row(v) += noise(rng) * N.row(v);
+  const Mesh noisy(V, F);
+  const TaubinSmoothingResult r = computeTaubinSmoothing(noisy);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(r.V.row(torus.F()(0, k)), V.row(torus.F()(0, k)));
+  EXPECT_GT(faceAreas(Mesh(r.V, F)).minCoeff(), 0.1 * faceAreas(torus).minCoeff());
 }
 
 TEST(TaubinSmoothing, KeepsACylindersRimsWhereTheyAre) {
   const Mesh cylinder = makeCylinder(48, 20, 1.0, 2.0);
-  const TaubinSmoothingResult r = computeTaubinSmoothing(cylinder);
+  Positions V = cylinder.V();
+  std::mt19937 rng(6);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  for (int v = 0; v < cylinder.numVertices(); ++v) V.row(v) *= 1 + noise(rng);
+  const Mesh noisy(V, cylinder.F());
+  const TaubinSmoothingResult r = computeTaubinSmoothing(noisy);
   int rim = 0;
+  double interior = 0;
   for (int v = 0; v < cylinder.numVertices(); ++v) {
-    if (!cylinder.isBoundaryVertex(v)) continue;
-    ++rim;
-    // The rims are smoothed as curves: they keep their heights (a one-ring average would pull
-    // them into the surface and shorten the cylinder) and, to 0.5%, their radius (the filter's
-    // gain at a 48-gon's frequency, 1 − cos(2π/48), is 1.00034 per pair).
-    EXPECT_NEAR(r.V(v, 2), cylinder.V()(v, 2), 1e-12) << "vertex " << v;
-    EXPECT_NEAR(std::hypot(r.V(v, 0), r.V(v, 1)), 1.0, 5e-3) << "vertex " << v;
+    if (cylinder.isBoundaryVertex(v)) {
+      EXPECT_EQ(r.V.row(v), V.row(v)) << "vertex " << v;
+      ++rim;
+    } else {
+      interior = std::max(interior, std::abs(std::hypot(r.V(v, 0), r.V(v, 1)) - 1.0));
+    }
   }
   EXPECT_EQ(rim, 96);
+  // The interior keeps its radius to well within the noise (a one-ring average alone would
+  // shrink it; Taubin's pass band gains 1.00034 per pair at a 48-gon's frequency).
+  EXPECT_LT(interior, 0.02);
 }
 
 TEST(TaubinSmoothing, CotanWeightsKeepAnUnevenFlatGridInPlace) {
@@ -127,10 +154,11 @@ TEST(TaubinSmoothing, CotanWeightsKeepAnUnevenFlatGridInPlace) {
 TEST(TaubinSmoothing, RoughnessSeparatesNoiseFromShapeAndStopsTheSmoothing) {
   const Mesh sphere = makeIcosphere(4);
   const double h = meanEdgeLength(sphere);
-  // A resolved sphere: about h κ / 4 (κ = 1 here, and the one-ring mean lies h²/2 inside: 0.5 h).
+  // Curvature alone, even where the mesh barely resolves it, varies little between neighbours.
   const double clean = meshRoughness(sphere);
-  EXPECT_GT(clean, 0.25 * h);
-  EXPECT_LT(clean, 0.75 * h);
+  EXPECT_LT(clean, 0.02);
+  EXPECT_LT(meshRoughness(makeIcosphere(1)), 0.05);
+  EXPECT_LT(meshRoughness(makeTorus(12, 6)), 0.05);
   // Scale-free: the same mesh ten times larger is as rough.
   const Positions big = 10 * sphere.V();
   EXPECT_NEAR(meshRoughness(Mesh(big, sphere.F())), clean, 1e-12);
@@ -141,6 +169,7 @@ TEST(TaubinSmoothing, RoughnessSeparatesNoiseFromShapeAndStopsTheSmoothing) {
   const Mesh noisy(V, sphere.F());
   const double rough = meshRoughness(noisy);
   EXPECT_GT(rough, 0.4);  // about σ/h = 0.5
+  EXPECT_LT(rough, 1.0);
   EXPECT_GT(rough, 10 * clean);
 
   TaubinSmoothingOptions o;
@@ -179,6 +208,9 @@ TEST(TaubinSmoothing, BadOptionsAreRefused) {
   o.passBand = 0.0;
   EXPECT_THROW((void)computeTaubinSmoothing(torus, o), InvalidInputError);
   o.passBand = std::nan("");
+  EXPECT_THROW((void)computeTaubinSmoothing(torus, o), InvalidInputError);
+  o = {};
+  o.lambda = 0.8;  // with k_PB = 0.1, a pair's gain at k = 2 is (1 − 1.6)(1 + 2·0.87) = −1.6: divergent
   EXPECT_THROW((void)computeTaubinSmoothing(torus, o), InvalidInputError);
   o = {};
   o.targetRoughness = -1;

@@ -239,12 +239,15 @@ TEST(DetectStructure, SmoothingAppliesWhenAskedOrWhenTheInputIsRough) {
   const StructureResult clean = detectStructure(flat, o);  // auto, the default
   EXPECT_EQ(clean.roughness, 0.0);
   EXPECT_EQ(clean.smoothingIterations, 0);
+  auto timed = [](const StructureResult& r) {
+    return std::any_of(r.timings.begin(), r.timings.end(), [](const auto& t) { return t.first == "smoothing"; });
+  };
+  EXPECT_FALSE(timed(clean));
 
   const StructureResult automatic = detectStructure(rough, o);
   EXPECT_GT(automatic.roughness, o.autoSmoothingRoughness);
   EXPECT_EQ(automatic.smoothingIterations, o.autoSmoothingIterations);
-  EXPECT_TRUE(std::any_of(automatic.timings.begin(), automatic.timings.end(),
-                          [](const auto& t) { return t.first == "smoothing"; }));
+  EXPECT_TRUE(timed(automatic));
   // Its lengths are the smoothed surface's: d_s, and every curve's polyline there.
   TaubinSmoothingOptions so;
   so.iterations = o.autoSmoothingIterations;

@@ -27,9 +27,10 @@ double meshRoughness(const Mesh& mesh, const Positions& V) {
   }
   if (mesh.numEdges() == 0 || !(edges > 0)) return 0.0;
   const double h = edges / mesh.numEdges();
-  double sum = 0;
-  int interior = 0;
-  for (int v = 0; v < mesh.numVertices(); ++v) {
+  // d_v: the umbrella vector's normal component, a curvature estimate at interior vertices.
+  const int n = mesh.numVertices();
+  std::vector<double> d(static_cast<std::size_t>(n), 0.0);
+  for (int v = 0; v < n; ++v) {
     if (mesh.isBoundaryVertex(v)) continue;
     Eigen::RowVector3d c = Eigen::RowVector3d::Zero();
     int k = 0;
@@ -37,20 +38,42 @@ double meshRoughness(const Mesh& mesh, const Positions& V) {
       c += V.row(mesh.head(he));
       ++k;
     });
-    const double d = (c / k - V.row(v)).dot(N.row(v));
-    sum += d * d;
-    ++interior;
+    d[static_cast<std::size_t>(v)] = (c / k - V.row(v)).dot(N.row(v));
   }
-  return interior > 0 ? std::sqrt(sum / interior) / h : 0.0;
+  // Its deviation from the mean over the interior neighbours: smooth curvature, however strong,
+  // varies little from a vertex to the next, white noise does.
+  double sum = 0;
+  int counted = 0;
+  for (int v = 0; v < n; ++v) {
+    if (mesh.isBoundaryVertex(v)) continue;
+    double mean = 0;
+    int k = 0;
+    mesh.forEachOutgoing(v, [&](int he) {
+      const int u = mesh.head(he);
+      if (mesh.isBoundaryVertex(u)) return;
+      mean += d[static_cast<std::size_t>(u)];
+      ++k;
+    });
+    if (k == 0) continue;
+    const double r = d[static_cast<std::size_t>(v)] - mean / k;
+    sum += r * r;
+    ++counted;
+  }
+  return counted > 0 ? std::sqrt(sum / counted) / h : 0.0;
 }
 
 TaubinSmoothingResult computeTaubinSmoothing(const Mesh& mesh, const TaubinSmoothingOptions& o) {
   if (o.iterations < 0) throw InvalidInputError("the smoothing iterations must be 0 or more");
   if (!(o.lambda > 0 && o.lambda < 1)) throw InvalidInputError("the smoothing step lambda must be in (0, 1)");
   if (!(o.targetRoughness >= 0)) throw InvalidInputError("the target roughness must be 0 (none) or positive");
-  if (!(o.passBand > 0 && o.passBand < 1))
-    throw InvalidInputError("the smoothing pass band must be in (0, 1)");
+  if (!(o.passBand > 0 && o.passBand < 1)) throw InvalidInputError("the smoothing pass band must be in (0, 1)");
   const double mu = 1.0 / (o.passBand - 1.0 / o.lambda);
+  // A pair's gain (1 − λk)(1 − μk) is a concave parabola in the umbrella frequency k ∈ [0, 2],
+  // so it stays ≥ −1 there when it does at k = 2; below −1 the highest frequencies would grow.
+  if ((1 - 2 * o.lambda) * (1 - 2 * mu) < -1)
+    throw InvalidInputError(
+        "this smoothing step lambda and pass band make the filter unstable (the gain at the "
+        "highest frequency is below -1); use a smaller lambda or pass band");
   const int n = mesh.numVertices();
 
   // The neighbours each vertex averages, in compressed rows.
@@ -69,27 +92,20 @@ TaubinSmoothingResult computeTaubinSmoothing(const Mesh& mesh, const TaubinSmoot
   };
   for (int v = 0; v < n; ++v) {
     const auto first = weight.size();
-    if (mesh.isBoundaryVertex(v)) {
-      // The boundary halfedge leaving v and the one arriving at it; Cotan weighs them by their
-      // inverse lengths, which is exact on a straight, unevenly spaced boundary.
-      const int out = mesh.vertexHalfedge(v), in = mesh.prev(out);
-      for (const int u : {mesh.head(out), mesh.tail(in)}) {
-        ring.push_back(u);
-        const double len = (X.row(u) - X.row(v)).norm();
-        weight.push_back(o.weights == SmoothingWeights::Cotan && len > 0 ? 1.0 / len : 1.0);
-      }
-    } else {
+    // Boundary vertices stay where they are: a loop of a few vertices, smoothed as a curve, has
+    // only frequencies far above the pass band and would collapse (a one-face hole, to a point).
+    if (!mesh.isBoundaryVertex(v)) {
       mesh.forEachOutgoing(v, [&](int h) {
         ring.push_back(mesh.head(h));
-        weight.push_back(o.weights == SmoothingWeights::Cotan
-                             ? std::max(0.0, cotOpposite(h) + cotOpposite(mesh.twin(h)))
-                             : 1.0);
+        weight.push_back(
+            o.weights == SmoothingWeights::Cotan ? std::max(0.0, cotOpposite(h) + cotOpposite(mesh.twin(h))) : 1.0);
       });
     }
     double sum = 0;
     for (auto k = first; k < weight.size(); ++k) sum += weight[k];
     // A vertex whose weights all vanish (degenerate triangles) falls back to the plain average.
-    for (auto k = first; k < weight.size(); ++k) weight[k] = sum > 0 ? weight[k] / sum : 1.0 / static_cast<double>(weight.size() - first);
+    for (auto k = first; k < weight.size(); ++k)
+      weight[k] = sum > 0 ? weight[k] / sum : 1.0 / static_cast<double>(weight.size() - first);
     start[static_cast<std::size_t>(v) + 1] = static_cast<int>(ring.size());
   }
 
@@ -99,6 +115,10 @@ TaubinSmoothingResult computeTaubinSmoothing(const Mesh& mesh, const TaubinSmoot
   auto step = [&](double w) {
     for (int v = 0; v < n; ++v) {
       const int b = start[static_cast<std::size_t>(v)], e = start[static_cast<std::size_t>(v) + 1];
+      if (b == e) {  // a boundary vertex
+        delta.row(v).setZero();
+        continue;
+      }
       Eigen::RowVector3d c = Eigen::RowVector3d::Zero();
       for (int k = b; k < e; ++k)
         c += weight[static_cast<std::size_t>(k)] * out.V.row(ring[static_cast<std::size_t>(k)]);

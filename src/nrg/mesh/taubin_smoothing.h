@@ -8,8 +8,10 @@ namespace nrg {
 
 /// The weights of the umbrella operator's average.
 enum class SmoothingWeights {
-  Uniform,  ///< every neighbour alike: robust to any triangle shape, but it evens out the edge lengths, moving vertices along the surface
-  Cotan,    ///< cot α + cot β of each edge (clamped at 0), normalized: exact on flat parts, so vertices move little along the surface; needs triangles that are not degenerate
+  Uniform,  ///< every neighbour alike: robust to any triangle shape, but it evens out the edge lengths, moving vertices
+            ///< along the surface
+  Cotan,  ///< cot α + cot β of each edge (clamped at 0), normalized: exact on flat parts, so vertices move little along
+          ///< the surface; needs triangles that are not degenerate (noise can make them so)
 };
 
 /// Options of computeTaubinSmoothing().
@@ -29,12 +31,15 @@ struct TaubinSmoothingOptions {
   double passBand = 0.1;
 };
 
-/// The roughness of a surface: the root mean square, over the interior vertices, of the normal
-/// component of the umbrella vector (the one-ring's mean minus the vertex), divided by the mean
-/// edge length. On a surface that its mesh resolves (curvature κ, edges h) it is about hκ/4;
-/// per-vertex normal noise of standard deviation σ adds about σ/h. Measured: 0.05–0.14 on the
-/// shared scans and the clean synthetic patterns, 0.40–0.62 on the synthetic patterns with 1%
-/// noise. 0 for a mesh without interior vertices.
+/// The roughness of a surface, a measure of per-vertex noise that smooth curvature does not
+/// reach: at each interior vertex, d_v is the normal component of the umbrella vector (the
+/// one-ring's mean minus the vertex, a curvature estimate); the roughness is the root mean square
+/// of d_v minus its mean over the interior neighbours, divided by the mean edge length. Smooth
+/// curvature, however strong, changes little from a vertex to the next; per-vertex normal noise
+/// of standard deviation σ gives about σ/h. Measured: 0.002–0.075 on every mesh in
+/// ../shared/data, at most 0.056 on the clean synthetic patterns and 0.18 on a coarse genus-2
+/// surface with sharp creases, and 0.46–0.65 on the synthetic patterns with 1% noise. 0 for a
+/// mesh without interior vertices.
 [[nodiscard]] double meshRoughness(const Mesh& mesh);
 [[nodiscard]] double meshRoughness(const Mesh& mesh, const Positions& V);
 
@@ -48,12 +53,12 @@ struct TaubinSmoothingResult {
   double roughness = 0;         ///< meshRoughness() of the result (computed when targetRoughness > 0)
 };
 
-/// Smooths the positions by λ|μ steps of the umbrella operator (the mean of the one-ring minus
-/// the vertex). Interior vertices average their one-ring; boundary vertices average their two
-/// boundary neighbours, so each boundary loop is smoothed as a curve and stays a boundary. The
-/// connectivity is untouched: a Mesh(result.V, mesh.F()) has the same vertex, edge, halfedge and
-/// face ids. Throws InvalidInputError for a negative iteration count, λ outside (0, 1) or k_PB
-/// outside (0, 1).
+/// Smooths the positions by λ|μ steps of the umbrella operator (the weighted mean of the one-ring
+/// minus the vertex). Boundary vertices stay fixed: a small loop (a one-face hole) smoothed as a
+/// curve would collapse. The connectivity is untouched: a Mesh(result.V, mesh.F()) has the same
+/// vertex, edge, halfedge and face ids. Throws InvalidInputError for a negative iteration count
+/// or target roughness, λ outside (0, 1), k_PB outside (0, 1), or a λ and k_PB whose pair gain
+/// (1 − 2λ)(1 − 2μ) at the highest frequency is below −1 (the filter would diverge).
 [[nodiscard]] TaubinSmoothingResult computeTaubinSmoothing(const Mesh& mesh,
                                                            const TaubinSmoothingOptions& options = {});
 

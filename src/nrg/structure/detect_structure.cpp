@@ -130,8 +130,8 @@ StructureResult detectStructure(const Mesh& input, const DetectOptions& o) {
     so.iterations = pairs;
     smoothed.emplace(computeTaubinSmoothing(input, so).V, input.F());
     out.smoothingIterations = pairs;
+    addTime("smoothing", since(t));
   }
-  addTime("smoothing", since(t));
   const Mesh& mesh = smoothed ? *smoothed : input;
 
   // Samples.

@@ -42,8 +42,9 @@ struct DetectOptions {
   /// lengths, areas and angles are those of the smoothed surface, and its curves are the smoothed
   /// surface's geodesics, drawn on the input through their surface points.
   int smoothing = -1;
-  /// The roughness above which auto smoothing applies. Measured: 0.05–0.14 on the shared scans
-  /// and clean synthetic patterns, 0.40–0.62 with the synthetic study's 1% noise.
+  /// The meshRoughness() above which auto smoothing applies. Measured: at most 0.075 on the
+  /// shared meshes and 0.056 on the clean synthetic patterns (0.18 on a coarse creased surface),
+  /// 0.46–0.65 with the synthetic study's 1% noise.
   double autoSmoothingRoughness = 0.25;
   /// The pairs auto smoothing runs (about √N mean edge lengths of reach). Each pair averages
   /// white noise over more vertices whatever the resolution; 10 to 30 detect the synthetic

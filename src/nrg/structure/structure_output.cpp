@@ -35,6 +35,8 @@ nlohmann::json detectParameters(const DetectOptions& o, const std::string& meshN
           {"max_distance_factor", o.maxDistanceFactor},
           {"max_iterations", o.maxIterations},
           {"smoothing", o.smoothing < 0 ? nlohmann::json("auto") : nlohmann::json(o.smoothing)},
+          {"auto_smoothing_roughness", o.autoSmoothingRoughness},
+          {"auto_smoothing_iterations", o.autoSmoothingIterations},
           {"initial_fraction", o.initialFraction},
           {"exact", o.solve.exact},
           {"lp_blocks_above", o.solve.decomposeAbove},

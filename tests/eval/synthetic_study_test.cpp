@@ -115,8 +115,8 @@ TEST(SyntheticStudy, TheTorusIsDetectedAmongDistractorsAtSmallDisplacements) {
 // Test (d) adds normal noise of 1% of the bounding-box diagonal (about 1.1 mesh edges at the
 // study's refinement 12): exact geodesics zig-zag and the HKS is noisy. The input's roughness is
 // about 0.65, over the auto threshold of 0.25, so the detection smooths the geometry first. This runs at
-// the study's own refinement and seed; measured with other seeds, 2 of 12 such runs gave 0.906
-// (3 extra elements for 3 true ones).
+// the study's own refinement and seed; measured with other seeds, 2 of 12 such runs (both quad)
+// gave 0.906, with 3 and 5 incorrect points.
 TEST(SyntheticStudy, TheNoisyTorusIsDetectedAfterAutomaticSmoothing) {
   SyntheticStudyOptions o;
   o.genera = {1};

@@ -90,7 +90,7 @@ void addSmoothOption(CLI::App* sub, int& smoothing) {
         if (v == "auto" || (digits && std::stoi(v) <= 100000)) return {};
         return "must be auto or a whole number of pairs from 0 to 100000, not " + v;
       },
-      "auto|N");
+      "");
   sub->add_option_function<std::string>(
          "--smooth", [&smoothing](const std::string& v) { smoothing = v == "auto" ? -1 : std::stoi(v); },
          "Taubin smoothing pairs applied to a copy of the geometry first, for noisy scans: auto (the default) "

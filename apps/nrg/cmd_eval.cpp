@@ -6,6 +6,7 @@
 #include "nrg/core/errors.h"
 #include "nrg/eval/correspondence_benchmark.h"
 #include "nrg/eval/synthetic_study.h"
+#include "nrg/structure/structure_output.h"
 
 #include <nlohmann/json.hpp>
 
@@ -181,17 +182,16 @@ int runEvalSynthetic(const EvalSyntheticSettings& s, const GlobalOptions& global
     console.note("warning: job " + id + " of the batch did not succeed: its runs are missing");
   int failed = 0;
   for (const SyntheticRunRecord& r : study.runs) failed += r.error.empty() ? 0 : 1;
-  nlohmann::json summary = {
-      {"runs", study.runs.size()},
-      {"failed", failed},
-      {"seconds", study.seconds},
-      {"genera", o.genera},
-      {"tests", o.tests},
-      {"deltas", o.deltas},
-      {"patterns", o.patterns},
-      {"dmax_factor", o.detect.maxDistanceFactor},
-      {"smoothing", o.detect.smoothing < 0 ? nlohmann::json("auto") : nlohmann::json(o.detect.smoothing)},
-      {"pattern_given", o.patternGiven}};
+  nlohmann::json summary = {{"runs", study.runs.size()},
+                            {"failed", failed},
+                            {"seconds", study.seconds},
+                            {"genera", o.genera},
+                            {"tests", o.tests},
+                            {"deltas", o.deltas},
+                            {"patterns", o.patterns},
+                            {"dmax_factor", o.detect.maxDistanceFactor},
+                            {"smoothing", smoothingSetting(o.detect.smoothing)},
+                            {"pattern_given", o.patternGiven}};
   if (!s.merge.empty()) summary["missing_jobs"] = missing;
   for (const SyntheticLattice l : o.lattices) {
     for (const char t : o.tests) {

@@ -91,6 +91,16 @@ TEST(SyntheticStudy, RunsScoresAndPlots) {
 namespace nrg {
 namespace {
 
+// Every run of the study succeeded with at least this detection ratio.
+void expectEveryRatioAtLeast(const SyntheticStudy& study, double least) {
+  for (const SyntheticRunRecord& r : study.runs) {
+    EXPECT_TRUE(r.error.empty()) << r.error;
+    EXPECT_GE(r.score.ratio, least) << (r.lattice == SyntheticLattice::Tri ? "tri" : "quad") << " test " << r.test
+                                    << " delta " << r.delta << ": " << r.score.correct << " correct, "
+                                    << r.score.incorrect << " incorrect of " << r.score.truth;
+  }
+}
+
 // The regression check of Fig. 14 on the torus: at δ = 0 and 0.1 s, with 100% extra elements (a),
 // 200% (b), and 200% with scales in [0.5, 1] (c), tri and quad, the detection ratio is at least
 // 0.95 in every run (measured: 1 in 11 of the 12 runs, 0.97 in one). Test (d) is the next test;
@@ -104,19 +114,14 @@ TEST(SyntheticStudy, TheTorusIsDetectedAmongDistractorsAtSmallDisplacements) {
   o.refinement = 8;
   const SyntheticStudy study = runSyntheticStudy(o);
   ASSERT_EQ(study.runs.size(), 12U);
-  for (const SyntheticRunRecord& r : study.runs) {
-    EXPECT_TRUE(r.error.empty()) << r.error;
-    EXPECT_GE(r.score.ratio, 0.95) << (r.lattice == SyntheticLattice::Tri ? "tri" : "quad") << " test " << r.test
-                                   << " delta " << r.delta << ": " << r.score.correct << " correct, "
-                                   << r.score.incorrect << " incorrect of " << r.score.truth;
-  }
+  expectEveryRatioAtLeast(study, 0.95);
 }
 
 // Test (d) adds normal noise of 1% of the bounding-box diagonal (about 1.1 mesh edges at the
 // study's refinement 12): exact geodesics zig-zag and the HKS is noisy. The input's roughness is
-// about 0.65, over the auto threshold of 0.25, so the detection smooths the geometry first. This runs at
-// the study's own refinement and seed; measured with other seeds, 2 of 12 such runs (both quad)
-// gave 0.906, with 3 and 5 incorrect points.
+// about 0.65, over the auto threshold of 0.25, so the detection smooths the geometry first. This
+// runs at the study's own refinement and seed; measured with other seeds, 2 of 12 such runs (both
+// quad) gave 0.906, with 3 and 5 incorrect points.
 TEST(SyntheticStudy, TheNoisyTorusIsDetectedAfterAutomaticSmoothing) {
   SyntheticStudyOptions o;
   o.genera = {1};
@@ -125,12 +130,7 @@ TEST(SyntheticStudy, TheNoisyTorusIsDetectedAfterAutomaticSmoothing) {
   o.patterns = 1;
   const SyntheticStudy study = runSyntheticStudy(o);
   ASSERT_EQ(study.runs.size(), 4U);
-  for (const SyntheticRunRecord& r : study.runs) {
-    EXPECT_TRUE(r.error.empty()) << r.error;
-    EXPECT_GE(r.score.ratio, 0.95) << (r.lattice == SyntheticLattice::Tri ? "tri" : "quad") << " delta " << r.delta
-                                   << ": " << r.score.correct << " correct, " << r.score.incorrect << " incorrect of "
-                                   << r.score.truth;
-  }
+  expectEveryRatioAtLeast(study, 0.95);
   // Without the smoothing the same first run loses the lattice (measured: 0.23).
   o.detect.smoothing = 0;
   o.deltas = {0.0};

@@ -83,8 +83,7 @@ TEST(TaubinSmoothing, ASmallHoleKeepsItsShape) {
   // A torus with one face removed: a three-vertex boundary loop, whose every mode lies far above
   // the pass band. Smoothed as a curve it would collapse to a point; it stays as it is.
   const Mesh torus = makeTorus(48, 24);
-  Faces F(torus.numFaces() - 1, 3);
-  F = torus.F().bottomRows(torus.numFaces() - 1);
+  const Faces F = torus.F().bottomRows(torus.numFaces() - 1);
   const Mesh holed(torus.V(), F);
   std::mt19937 rng(4);
   std::normal_distribution<double> noise(0.0, 0.3 * meanEdgeLength(holed));

@@ -24,6 +24,10 @@ const char* patternName(PatchPattern p) {
 
 }  // namespace
 
+nlohmann::json smoothingSetting(int smoothing) {
+  return smoothing < 0 ? nlohmann::json("auto") : nlohmann::json(smoothing);
+}
+
 nlohmann::json detectParameters(const DetectOptions& o, const std::string& meshName, const std::string& samplesFile) {
   const char* pattern = o.pattern == PatternChoice::Auto       ? "auto"
                         : o.pattern == PatternChoice::Triangle ? "tri"
@@ -34,7 +38,7 @@ nlohmann::json detectParameters(const DetectOptions& o, const std::string& meshN
           {"mode", o.mode == SelectionMode::Partial ? "partial" : "complete"},
           {"max_distance_factor", o.maxDistanceFactor},
           {"max_iterations", o.maxIterations},
-          {"smoothing", o.smoothing < 0 ? nlohmann::json("auto") : nlohmann::json(o.smoothing)},
+          {"smoothing", smoothingSetting(o.smoothing)},
           {"auto_smoothing_roughness", o.autoSmoothingRoughness},
           {"auto_smoothing_iterations", o.autoSmoothingIterations},
           {"initial_fraction", o.initialFraction},

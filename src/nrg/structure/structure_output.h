@@ -11,6 +11,9 @@
 
 namespace nrg {
 
+/// DetectOptions::smoothing as written in JSON: "auto" for −1, else the pair count.
+[[nodiscard]] nlohmann::json smoothingSetting(int smoothing);
+
 /// The `parameters` object of structure.json for a run of detectStructure() with these options:
 /// the input's name, the samples file ("" for HKS samples or samples given otherwise), and the
 /// options that shape the result. `nrg detect` and the Python module both write it.

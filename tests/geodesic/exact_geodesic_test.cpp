@@ -159,6 +159,21 @@ TEST(ExactGeodesic, IsSymmetric) {
   EXPECT_LT((D - D.transpose()).cwiseAbs().maxCoeff(), 1e-12 * D.maxCoeff());
 }
 
+TEST(ExactGeodesic, PropagatorsOfOneMeshShareItsPrecomputation) {
+  const Mesh m = bumpyJitteredGrid(14, 0.4, 3);
+  GeodesicPropagator first(m);
+  const GeodesicPropagator second(m);
+  EXPECT_EQ(&first.angleSums(), &second.angleSums());  // one copy of the per-mesh data
+  // A mesh built from the same arrays has its own, equal data, and gives the same distances.
+  const Mesh rebuilt(m.V(), m.F());
+  GeodesicPropagator third(rebuilt);
+  EXPECT_NE(&third.angleSums(), &first.angleSums());
+  EXPECT_EQ(third.angleSums(), first.angleSums());
+  first.propagate(17);
+  third.propagate(17);
+  for (int v = 0; v < m.numVertices(); ++v) ASSERT_EQ(first.distance(v), third.distance(v)) << v;
+}
+
 TEST(ExactGeodesic, BoundedRunsEqualUnboundedWithinTheBound) {
   const Mesh m = makeTorus(40, 16, 1.0, 0.35);
   GeodesicPropagator g(m);

@@ -5,7 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
+#include <memory>
 #include <set>
+#include <stdexcept>
+#include <thread>
 
 namespace nrg {
 namespace {
@@ -64,6 +69,66 @@ TEST(Mesh, ConnectivityInvariantsOnClosedAndOpenShapes) {
   expectConsistent(makeCylinder(10, 3));
   expectConsistent(makeGenusSurface(2, 2));
   expectConsistent(makeUvSphere(6, 8));
+}
+
+TEST(Mesh, DerivedDataIsBuiltOnceAndSharedByCopies) {
+  struct Lengths {
+    double total = 0;
+  };
+  struct Count {
+    int n = 0;
+  };
+  const Mesh m = makeIcosphere(1);
+  int builds = 0;
+  auto make = [&] {
+    ++builds;
+    return std::make_shared<const Lengths>(Lengths{static_cast<double>(m.numEdges())});
+  };
+  const auto a = m.derived<Lengths>(make);
+  const auto b = m.derived<Lengths>(make);
+  EXPECT_EQ(builds, 1);
+  EXPECT_EQ(a.get(), b.get());
+  EXPECT_EQ(a->total, m.numEdges());
+  const Mesh copy = m;  // NOLINT(performance-unnecessary-copy-initialization): copies share it
+  EXPECT_EQ(copy.derived<Lengths>(make).get(), a.get());
+  EXPECT_EQ(builds, 1);
+  // Another type has its own slot; another mesh its own data.
+  EXPECT_EQ(m.derived<Count>([] { return std::make_shared<const Count>(Count{7}); })->n, 7);
+  const Mesh other = makeIcosphere(1);
+  EXPECT_NE(other.derived<Lengths>(make).get(), a.get());
+  EXPECT_EQ(builds, 2);
+  // A failed build leaves nothing behind; the next call builds.
+  const Mesh third = makeIcosphere(0);
+  EXPECT_THROW((void)third.derived<Lengths>([]() -> std::shared_ptr<const Lengths> { throw std::runtime_error("no"); }),
+               std::runtime_error);
+  EXPECT_EQ(third.derived<Lengths>(make)->total, m.numEdges());
+  EXPECT_EQ(builds, 3);
+}
+
+TEST(Mesh, DerivedDataIsBuiltOnceUnderConcurrentFirstUse) {
+  struct Data {
+    int value = 0;
+  };
+  const Mesh m = makeTorus(12, 8);
+  std::atomic<int> builds{0};
+  std::vector<const Data*> seen(8, nullptr);
+  std::vector<std::thread> threads;
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    threads.emplace_back([&, i] {
+      const auto d = m.derived<Data>([&] {
+        ++builds;
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        return std::make_shared<const Data>(Data{42});
+      });
+      seen[i] = d.get();
+    });
+  }
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(builds.load(), 1);
+  for (const Data* d : seen) {
+    ASSERT_EQ(d, seen.front());
+    EXPECT_EQ(d->value, 42);
+  }
 }
 
 TEST(Mesh, BoundaryVertexHalfedgeIsTheBoundaryOne) {

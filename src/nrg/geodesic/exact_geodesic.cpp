@@ -77,45 +77,64 @@ Eigen::Vector2d perp(const Eigen::Vector2d& u) {
 
 }  // namespace
 
-GeodesicPropagator::GeodesicPropagator(const Mesh& mesh) : mesh_(mesh) {
-  const auto& V = mesh.V();
-  length_.resize(mesh.numEdges());
-  for (int e = 0; e < mesh.numEdges(); ++e) {
-    const auto [a, b] = mesh.edgeVertices(e);
-    length_[e] = (V.row(a) - V.row(b)).norm();
+struct GeodesicPropagator::Geometry {
+  std::vector<double> length, cx, cy, frameAngle, angleSum, polarAt;
+  std::vector<char> pseudo;
+  double meanEdge = 1;
+
+  explicit Geometry(const Mesh& mesh) {
+    const auto& V = mesh.V();
+    length.resize(mesh.numEdges());
+    for (int e = 0; e < mesh.numEdges(); ++e) {
+      const auto [a, b] = mesh.edgeVertices(e);
+      length[e] = (V.row(a) - V.row(b)).norm();
+    }
+    if (!length.empty()) meanEdge = std::accumulate(length.begin(), length.end(), 0.0) / length.size();
+    const int ni = mesh.numInteriorHalfedges();
+    cx.resize(ni);
+    cy.resize(ni);
+    frameAngle.resize(3 * static_cast<std::size_t>(ni));
+    angleSum.assign(mesh.numVertices(), 0.0);
+    for (int h = 0; h < ni; ++h) {
+      const Eigen::Vector3d A = V.row(mesh.tail(h)), B = V.row(mesh.head(h)), C = V.row(mesh.tail(mesh.prev(h)));
+      const Eigen::Vector3d ab = B - A, ac = C - A;
+      const double L = length[mesh.edge(h)];
+      cx[h] = ab.dot(ac) / L;
+      cy[h] = ab.cross(ac).norm() / L;
+      frameAngle[3 * h] = std::atan2(cy[h], cx[h]);
+      frameAngle[3 * h + 1] = std::atan2(cy[h], cx[h] - L);
+      frameAngle[3 * h + 2] = std::atan2(-cy[h], -cx[h]);
+      angleSum[mesh.tail(h)] += std::atan2(ab.cross(ac).norm(), ab.dot(ac));
+    }
+    // Polar angles: around each vertex in forEachOutgoing order, the sector face(h) spans from
+    // the previous outgoing halfedge to h, so the angle of h is the sum of the corners swept so far.
+    polarAt.assign(ni, 0.0);
+    for (int v = 0; v < mesh.numVertices(); ++v) {
+      double acc = 0;
+      mesh.forEachOutgoing(v, [&](int h) {
+        if (mesh.isBoundaryHalfedge(h)) return;
+        acc += frameAngle[3 * h];
+        polarAt[h] = acc;
+      });
+    }
+    pseudo.resize(mesh.numVertices());
+    for (int v = 0; v < mesh.numVertices(); ++v) {
+      pseudo[v] = mesh.isBoundaryVertex(v) || angleSum[v] >= 2 * std::numbers::pi - 1e-9;
+    }
   }
-  meanEdge_ = length_.empty() ? 1.0 : std::accumulate(length_.begin(), length_.end(), 0.0) / length_.size();
-  const int ni = mesh.numInteriorHalfedges();
-  cx_.resize(ni);
-  cy_.resize(ni);
-  frameAngle_.resize(3 * static_cast<std::size_t>(ni));
-  angleSum_.assign(mesh.numVertices(), 0.0);
-  for (int h = 0; h < ni; ++h) {
-    const Eigen::Vector3d A = V.row(mesh.tail(h)), B = V.row(mesh.head(h)), C = V.row(mesh.tail(mesh.prev(h)));
-    const Eigen::Vector3d ab = B - A, ac = C - A;
-    const double L = halfedgeLength(h);
-    cx_[h] = ab.dot(ac) / L;
-    cy_[h] = ab.cross(ac).norm() / L;
-    frameAngle_[3 * h] = std::atan2(cy_[h], cx_[h]);
-    frameAngle_[3 * h + 1] = std::atan2(cy_[h], cx_[h] - L);
-    frameAngle_[3 * h + 2] = std::atan2(-cy_[h], -cx_[h]);
-    angleSum_[mesh.tail(h)] += std::atan2(ab.cross(ac).norm(), ab.dot(ac));
-  }
-  // Polar angles: around each vertex in forEachOutgoing order, the sector face(h) spans from the
-  // previous outgoing halfedge to h, so the angle of h is the sum of the corners swept so far.
-  polarAt_.assign(ni, 0.0);
-  for (int v = 0; v < mesh.numVertices(); ++v) {
-    double acc = 0;
-    mesh.forEachOutgoing(v, [&](int h) {
-      if (mesh.isBoundaryHalfedge(h)) return;
-      acc += frameAngle_[3 * h];
-      polarAt_[h] = acc;
-    });
-  }
-  pseudo_.resize(mesh.numVertices());
-  for (int v = 0; v < mesh.numVertices(); ++v) {
-    pseudo_[v] = mesh.isBoundaryVertex(v) || angleSum_[v] >= 2 * std::numbers::pi - 1e-9;
-  }
+};
+
+GeodesicPropagator::GeodesicPropagator(const Mesh& mesh)
+    : mesh_(mesh),
+      geometry_(mesh.derived<Geometry>([&] { return std::make_shared<const Geometry>(mesh); })),
+      length_(geometry_->length),
+      cx_(geometry_->cx),
+      cy_(geometry_->cy),
+      frameAngle_(geometry_->frameAngle),
+      angleSum_(geometry_->angleSum),
+      polarAt_(geometry_->polarAt),
+      pseudo_(geometry_->pseudo),
+      meanEdge_(geometry_->meanEdge) {
   const int nv = mesh.numVertices();
   dist_.assign(nv, kInf);
   parent_.assign(nv, Parent{});

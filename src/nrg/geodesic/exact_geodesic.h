@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -74,12 +75,15 @@ struct GeodesicPath {
   bool tie = false;                  ///< another, distinct path has nearly the same length
 };
 
-/// Exact geodesic distances from one or several sources, with a bound. Keeps its buffers and the
-/// per-mesh precomputation (edge lengths, unfolded corners, vertex angle sums) across runs, so a
-/// propagator per thread serves many sources. Not thread-safe; the mesh must outlive it.
+/// Exact geodesic distances from one or several sources, with a bound. Keeps its buffers across
+/// runs, so a propagator per thread serves many sources. The per-mesh precomputation (edge
+/// lengths, unfolded corners, vertex angle sums) is built by the mesh's first propagator and
+/// kept with the mesh (Mesh::derived), so later propagators of that mesh, in any thread, start at
+/// once (stanford-dragon-50k: 0.1 s for the first, 0.2 ms after). Not thread-safe; the mesh
+/// must outlive it.
 class GeodesicPropagator {
  public:
-  /// Precomputes the per-mesh data.
+  /// Takes the per-mesh data from the mesh (building it on the mesh's first use) and sizes the buffers.
   explicit GeodesicPropagator(const Mesh& mesh);
 
   /// Propagates from the given sources (vertices, or points in faces; an edge point is taken as a
@@ -206,14 +210,18 @@ class GeodesicPropagator {
   [[nodiscard]] Candidate bestInFace(int f, const Eigen::Vector3d& q) const;
 
   const Mesh& mesh_;
-  std::vector<double> length_;   // per edge
-  std::vector<double> cx_, cy_;  // per interior halfedge: the opposite corner in its frame
+  // The per-mesh data, built once per mesh and shared by its propagators (Mesh::derived).
+  struct Geometry;
+  std::shared_ptr<const Geometry> geometry_;
+  const std::vector<double>& length_;  // per edge
+  const std::vector<double>& cx_;      // per interior halfedge: the opposite corner in its frame,
+  const std::vector<double>& cy_;      // (cx, cy) with the halfedge along +x from the origin
   // Per interior halfedge h, at 3h + k: the direction angle in h's frame of the side leaving its
   // tail (k = 0, the tail's corner angle), its head (k = 1) and its third corner (k = 2).
-  std::vector<double> frameAngle_;
-  std::vector<double> angleSum_;  // per vertex
-  std::vector<double> polarAt_;   // per interior halfedge: polar angle of its direction at its tail
-  std::vector<char> pseudo_;      // per vertex: saddle or boundary (geodesics may bend there)
+  const std::vector<double>& frameAngle_;
+  const std::vector<double>& angleSum_;  // per vertex
+  const std::vector<double>& polarAt_;   // per interior halfedge: polar angle of its direction at its tail
+  const std::vector<char>& pseudo_;      // per vertex: saddle or boundary (geodesics may bend there)
   double meanEdge_ = 0;
 
   // Per-run state (reset through touched_ so bounded runs cost what they reach).

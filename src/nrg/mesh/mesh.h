@@ -4,6 +4,10 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <typeindex>
 #include <vector>
 
 namespace nrg {
@@ -103,11 +107,29 @@ class Mesh {
   /// The edge between u and w, or -1 when they are not adjacent.
   [[nodiscard]] int findEdge(int u, int w) const;
 
+  /// Data of type T that another module derives from this mesh alone (such as the geodesic
+  /// propagator's edge lengths and unfolded corners): built by `make()` (returning a
+  /// std::shared_ptr<const T>) on the first call and kept for the mesh's lifetime, so later
+  /// callers share it. Copies of the mesh share these data too. Thread-safe: concurrent first
+  /// calls build it once.
+  template <class T, class Make>
+  [[nodiscard]] std::shared_ptr<const T> derived(Make&& make) const {
+    const std::lock_guard lock(derived_->mutex);
+    std::shared_ptr<const void>& slot = derived_->data[std::type_index(typeid(T))];
+    if (!slot) slot = std::shared_ptr<const T>(make());
+    return std::static_pointer_cast<const T>(slot);
+  }
+
  private:
   Positions V_;
   Faces F_;
   std::vector<int> twin_, next_, prev_, tail_, edge_;
   std::vector<int> edgeHalfedge_, vertexHalfedge_;
+  struct Derived {
+    std::mutex mutex;
+    std::map<std::type_index, std::shared_ptr<const void>> data;
+  };
+  std::shared_ptr<Derived> derived_ = std::make_shared<Derived>();
 };
 
 }  // namespace nrg

@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <latch>
 #include <memory>
 #include <set>
 #include <stdexcept>
@@ -72,37 +73,45 @@ TEST(Mesh, ConnectivityInvariantsOnClosedAndOpenShapes) {
 }
 
 TEST(Mesh, DerivedDataIsBuiltOnceAndSharedByCopies) {
-  struct Lengths {
-    double total = 0;
+  struct Edges {
+    int count = 0;
   };
-  struct Count {
+  struct Tag {
     int n = 0;
   };
-  const Mesh m = makeIcosphere(1);
   int builds = 0;
-  auto make = [&] {
-    ++builds;
-    return std::make_shared<const Lengths>(Lengths{static_cast<double>(m.numEdges())});
+  auto edgesOf = [&builds](const Mesh& mesh) {
+    return [&builds, &mesh] {
+      ++builds;
+      return std::make_shared<const Edges>(Edges{mesh.numEdges()});
+    };
   };
-  const auto a = m.derived<Lengths>(make);
-  const auto b = m.derived<Lengths>(make);
+  const Mesh m = makeIcosphere(1);
+  const auto a = m.derived<Edges>(edgesOf(m));
+  const auto b = m.derived<Edges>(edgesOf(m));
   EXPECT_EQ(builds, 1);
   EXPECT_EQ(a.get(), b.get());
-  EXPECT_EQ(a->total, m.numEdges());
+  EXPECT_EQ(a->count, 120);
   const Mesh copy = m;  // NOLINT(performance-unnecessary-copy-initialization): copies share it
-  EXPECT_EQ(copy.derived<Lengths>(make).get(), a.get());
+  EXPECT_EQ(copy.derived<Edges>(edgesOf(copy)).get(), a.get());
   EXPECT_EQ(builds, 1);
   // Another type has its own slot; another mesh its own data.
-  EXPECT_EQ(m.derived<Count>([] { return std::make_shared<const Count>(Count{7}); })->n, 7);
-  const Mesh other = makeIcosphere(1);
-  EXPECT_NE(other.derived<Lengths>(make).get(), a.get());
+  EXPECT_EQ(m.derived<Tag>([] { return std::make_shared<const Tag>(Tag{7}); })->n, 7);
+  const Mesh other = makeIcosphere(0);
+  EXPECT_EQ(other.derived<Edges>(edgesOf(other))->count, 30);
   EXPECT_EQ(builds, 2);
   // A failed build leaves nothing behind; the next call builds.
-  const Mesh third = makeIcosphere(0);
-  EXPECT_THROW((void)third.derived<Lengths>([]() -> std::shared_ptr<const Lengths> { throw std::runtime_error("no"); }),
+  const Mesh third = makeTorus(6, 4);
+  EXPECT_THROW((void)third.derived<Edges>([]() -> std::shared_ptr<const Edges> { throw std::runtime_error("no"); }),
                std::runtime_error);
-  EXPECT_EQ(third.derived<Lengths>(make)->total, m.numEdges());
+  EXPECT_EQ(third.derived<Edges>(edgesOf(third))->count, 72);
   EXPECT_EQ(builds, 3);
+  // A moved-from mesh builds without keeping (it holds no cache).
+  Mesh moved = makeIcosphere(0);
+  const Mesh taken = std::move(moved);
+  EXPECT_EQ(taken.derived<Edges>(edgesOf(taken))->count, 30);
+  EXPECT_EQ(moved.derived<Edges>(edgesOf(moved))->count, 0);  // NOLINT(bugprone-use-after-move)
+  EXPECT_EQ(builds, 5);
 }
 
 TEST(Mesh, DerivedDataIsBuiltOnceUnderConcurrentFirstUse) {
@@ -112,9 +121,11 @@ TEST(Mesh, DerivedDataIsBuiltOnceUnderConcurrentFirstUse) {
   const Mesh m = makeTorus(12, 8);
   std::atomic<int> builds{0};
   std::vector<const Data*> seen(8, nullptr);
+  std::latch start(static_cast<std::ptrdiff_t>(seen.size()));
   std::vector<std::thread> threads;
   for (std::size_t i = 0; i < seen.size(); ++i) {
     threads.emplace_back([&, i] {
+      start.arrive_and_wait();  // every thread asks at once
       const auto d = m.derived<Data>([&] {
         ++builds;
         std::this_thread::sleep_for(std::chrono::milliseconds(20));

@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 #include <typeindex>
+#include <typeinfo>
 #include <vector>
 
 namespace nrg {
@@ -111,9 +112,11 @@ class Mesh {
   /// propagator's edge lengths and unfolded corners): built by `make()` (returning a
   /// std::shared_ptr<const T>) on the first call and kept for the mesh's lifetime, so later
   /// callers share it. Copies of the mesh share these data too. Thread-safe: concurrent first
-  /// calls build it once.
+  /// calls build it once. `make()` runs under the mesh's lock, so it must be serial work that
+  /// does not call derived() on this mesh (nor wait for parallel tasks that might).
   template <class T, class Make>
   [[nodiscard]] std::shared_ptr<const T> derived(Make&& make) const {
+    if (!derived_) return std::shared_ptr<const T>(make());  // a moved-from mesh keeps nothing
     const std::lock_guard lock(derived_->mutex);
     std::shared_ptr<const void>& slot = derived_->data[std::type_index(typeid(T))];
     if (!slot) slot = std::shared_ptr<const T>(make());

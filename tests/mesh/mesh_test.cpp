@@ -110,7 +110,8 @@ TEST(Mesh, DerivedDataIsBuiltOnceAndSharedByCopies) {
   Mesh moved = makeIcosphere(0);
   const Mesh taken = std::move(moved);
   EXPECT_EQ(taken.derived<Edges>(edgesOf(taken))->count, 30);
-  EXPECT_EQ(moved.derived<Edges>(edgesOf(moved))->count, 0);  // NOLINT(bugprone-use-after-move)
+  // NOLINTNEXTLINE(bugprone-use-after-move,clang-analyzer-cplusplus.Move): intended
+  EXPECT_EQ(moved.derived<Edges>(edgesOf(moved))->count, 0);
   EXPECT_EQ(builds, 5);
 }
 

@@ -19,6 +19,8 @@ def comparable(j):
     j.pop("timings")
     j["lp"].pop("seconds")
     j["lp"].pop("relaxation_seconds", None)
+    for q in j["lp"].get("programs", []):
+        q.pop("seconds")
     j["parameters"].pop("mesh")
     j["parameters"].pop("samples_file")
     return j

@@ -26,6 +26,8 @@ def test_200_small_detections():
         j.pop("timings")
         j["lp"].pop("seconds")
         j["lp"].pop("relaxation_seconds", None)
+        for q in j["lp"].get("programs", []):
+            q.pop("seconds")
         if first is None:
             first = j
         else:

@@ -221,6 +221,19 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   for (const char* key : {"variables", "constraints", "objective", "status", "integral", "fractional", "seconds"}) {
     EXPECT_TRUE(j["lp"].contains(key)) << key;
   }
+  // One record per program solved; the last round's quad program holds the 72 patches.
+  const auto& programs = j["lp"]["programs"];
+  ASSERT_EQ(programs.size(), j["lp"]["solves"].get<std::size_t>());
+  int keptLast = 0;
+  for (const auto& q : programs) {
+    for (const char* key : {"round", "pattern", "candidates", "variables", "constraints", "objective", "integral",
+                            "fractional", "rounding_steps", "selected", "kept", "seconds"}) {
+      EXPECT_TRUE(q.contains(key)) << key;
+    }
+    EXPECT_LE(q["kept"].get<int>(), q["selected"].get<int>());
+    if (q["round"] == j["iterations"]) keptLast += q["kept"].get<int>();
+  }
+  EXPECT_EQ(keptLast, 72);
   EXPECT_EQ(j["patches"].size(), 72u);
   EXPECT_EQ(j["location_points"].size(), 72u);
   for (const auto& p : j["patches"]) {

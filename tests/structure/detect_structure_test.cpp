@@ -87,23 +87,40 @@ int truePatchesFound(const SampledLattice& L, const StructureResult& r, int* ext
   return found;
 }
 
-// The structure comes out exactly. Whether the first LP relaxation was integral is recorded as a
-// test property (the rounding of Sec. 3.4 finishes it when not; see the issue notes).
-void expectExact(const SampledLattice& L, PatternChoice pattern, bool distractors = true) {
+// Every program of the detected pattern had an integral first relaxation (no rounding), and
+// the per-program records add up: one per solve, and the last round's kept patches are the
+// structure's.
+void expectIntegralPrograms(const StructureResult& r) {
+  ASSERT_EQ(r.lp.programs.size(), static_cast<std::size_t>(r.lp.solves));
+  int kept = 0;
+  for (const auto& q : r.lp.programs) {
+    EXPECT_LE(q.kept, q.selected);
+    if (q.round == r.iterations) kept += q.kept;
+    if ((q.pattern == PatchPattern::Triangle ? "tri" : "quad") != r.pattern) continue;
+    EXPECT_TRUE(q.integral) << "round " << q.round << ": " << q.fractional << " fractional";
+    EXPECT_EQ(q.roundingSteps, 0) << "round " << q.round;
+  }
+  EXPECT_EQ(kept, static_cast<int>(r.patches.size()));
+}
+
+// The structure comes out exactly, and (with `integral`) its pattern's LPs were integral.
+StructureResult expectExact(const SampledLattice& L, PatternChoice pattern, bool distractors = true,
+                            bool integral = true, const SelectionProgramOptions& program = {}) {
   SCOPED_TRACE(L.name);
   DetectOptions o;
   o.samples = distractors ? withDistractors(L, 0.25, 7) : L.samples;
   o.spacing = L.spacing;  // d_s of the lattice: with 100% distractors the nearest-neighbour estimate halves
   o.pattern = pattern;
+  o.program = program;
   const StructureResult r = detectStructure(L.mesh, o);
   int extra = 0;
   EXPECT_EQ(truePatchesFound(L, r, &extra), static_cast<int>(L.patches.size()));
   EXPECT_EQ(extra, 0);
-  ::testing::Test::RecordProperty("lp_integral", r.lp.integral ? "yes" : "no");
-  ::testing::Test::RecordProperty("lp_fractional", r.lp.fractional);
   EXPECT_EQ(r.lp.status, "optimal");
   EXPECT_EQ(r.pattern, L.sides == 3 ? "tri" : "quad");
   EXPECT_EQ(r.locationPoints.size(), L.samples.size());
+  if (integral) expectIntegralPrograms(r);
+  return r;
 }
 
 void expectMostFromHks(const SampledLattice& L, PatternChoice pattern = PatternChoice::Auto) {
@@ -129,15 +146,15 @@ SampledLattice bumpyTriTorus() {
   return L;
 }
 
-// A triangular lattice is also a centred rectangular one (every other row, the middle row inside
-// the rectangles), whose right angles score as well as the triangles' near-60° ones on a torus:
-// `auto` then prefers the rectangles (see the issue notes), so this asks for triangles.
-TEST(DetectStructure, TriTorusFromItsLattice) {
-  expectExact(bumpyTriTorus(), PatternChoice::Triangle, false);
+// A triangular lattice is also a centred rectangular one: every other row, with the middle row
+// inside the rectangles. Their right angles score slightly better than the triangles' near-60°
+// ones (0.961 against 0.947 here) over the same area, and the finer lattice must still win.
+TEST(DetectStructure, TriTorusWithDistractors) {
+  expectExact(bumpyTriTorus(), PatternChoice::Auto);
 }
 
 TEST(DetectStructure, TriTorusFromHksSamples) {
-  expectMostFromHks(bumpyTriTorus(), PatternChoice::Triangle);
+  expectMostFromHks(bumpyTriTorus());
 }
 
 SampledLattice bumpyIcosahedron() {
@@ -146,10 +163,16 @@ SampledLattice bumpyIcosahedron() {
   return L;
 }
 
-// With only 12 lattice points, random distractors on the sphere win patches (see the issue notes):
-// the lattice alone is recovered exactly.
-TEST(DetectStructure, IcosahedralSphereFromItsVertices) {
-  expectExact(bumpyIcosahedron(), PatternChoice::Auto, false);
+// Every triangulation of a sphere has vertices of valence other than 6 (here the twelve of
+// valence 5), which the vertex term (eq. 8, η = 6) penalizes. The relaxation lowers that
+// penalty with overlapping triangles at fractions, so the rounding of Sec. 3.4 finishes the
+// default program; without the vertex term (λ_v = 0) the relaxations are integral.
+TEST(DetectStructure, IcosahedralSphereWithDistractors) {
+  const SampledLattice L = bumpyIcosahedron();
+  expectExact(L, PatternChoice::Auto, true, false);
+  SelectionProgramOptions noVertexTerm;
+  noVertexTerm.lambdaV = 0;
+  expectExact(L, PatternChoice::Auto, true, true, noVertexTerm);
 }
 
 TEST(DetectStructure, IcosahedralSphereFromHksSamples) {

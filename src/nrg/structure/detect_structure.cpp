@@ -45,9 +45,11 @@ struct UnionFind {
 // A selected patch: (pattern slot, index into that pattern's candidate set).
 using Pick = std::pair<int, int>;
 
-// Fig. 9: per connected component of the selections, the pattern with the larger Σ w_P · area_P.
+// Fig. 9: per connected component of the selections, the pattern with the larger Σ w_P · area_P,
+// plus γ (SelectionProgramOptions::countWeight) times its corner shares for near ties.
 // Components of different patterns that overlap (a common face or corner) compete.
-std::vector<Pick> choosePerComponent(const CandidateResult& cand, const std::vector<std::vector<int>>& selected) {
+std::vector<Pick> choosePerComponent(const CandidateResult& cand, const std::vector<std::vector<int>>& selected,
+                                     double gamma) {
   std::vector<Pick> picks;
   for (std::size_t k = 0; k < selected.size(); ++k) {
     for (const int p : selected[k]) picks.emplace_back(static_cast<int>(k), p);
@@ -81,6 +83,28 @@ std::vector<Pick> choosePerComponent(const CandidateResult& cand, const std::vec
   for (std::size_t i = 0; i < picks.size(); ++i) {
     const CandidatePatch& p = patch(picks[i]);
     regularity[uf.find(static_cast<int>(i))][static_cast<std::size_t>(picks[i].first)] += p.score * p.area;
+  }
+  // The finer lattice wins a near tie (as γ breaks it within a pattern's program): each pattern
+  // gains γ × its corner shares Σ w_P · k_P / η_P (the location points its patches use, weighted
+  // by score), in units of the group's area per location point. A triangular lattice is also a
+  // centred rectangular one whose right angles can score a little better over the same area;
+  // the triangles use all the points, the rectangles half.
+  if (gamma > 0) {
+    std::map<int, std::array<std::set<int>, 2>> corners;
+    std::map<int, std::array<double, 2>> area, shares;
+    for (std::size_t i = 0; i < picks.size(); ++i) {
+      const CandidatePatch& p = patch(picks[i]);
+      const int g = uf.find(static_cast<int>(i));
+      const auto k = static_cast<std::size_t>(picks[i].first);
+      corners[g][k].insert(p.corners.begin(), p.corners.end());
+      area[g][k] += p.area;
+      shares[g][k] += p.score * static_cast<double>(p.corners.size()) / (p.corners.size() == 3 ? 6.0 : 4.0);
+    }
+    for (auto& [g, r] : regularity) {
+      const auto points = static_cast<double>(std::max(corners[g][0].size(), corners[g][1].size()));
+      const double unit = std::max(area[g][0], area[g][1]) / points;
+      for (std::size_t k = 0; k < 2; ++k) r[k] += gamma * shares[g][k] * unit;
+    }
   }
   std::vector<Pick> kept;
   for (std::size_t i = 0; i < picks.size(); ++i) {
@@ -221,6 +245,7 @@ StructureResult detectStructure(const Mesh& input, const DetectOptions& o) {
     lp.roundingSteps = out.lp.roundingSteps;
     lp.blocks = out.lp.blocks;
     lp.blockSplits = out.lp.blockSplits;
+    lp.programs = out.lp.programs;
     lp.status = "optimal";
     out.programs.clear();
     out.candidates = 0;
@@ -262,11 +287,24 @@ StructureResult detectStructure(const Mesh& input, const DetectOptions& o) {
             {round, patterns[k], static_cast<int>(cand.patches[k].patches.size()), sr.blockOverlap, sr.blocks});
       }
       ++lp.solves;
+      LpSummary::Program run;
+      run.round = round;
+      run.pattern = patterns[k];
+      run.candidates = static_cast<int>(cand.patches[k].patches.size());
+      run.variables = sr.variables;
+      run.constraints = sr.constraints;
+      run.objective = sr.objective;
+      run.integral = sr.integral;
+      run.fractional = sr.fractional;
+      run.roundingSteps = static_cast<int>(sr.rounding.size());
+      run.seconds = sr.seconds;
+      lp.programs.push_back(run);
       if (sr.exactRun) {
         lp.exactRun = true;
         lp.integralityGap = std::max(lp.integralityGap, sr.integralityGap);
       }
       selected[k] = sr.exactRun && !sr.exactSelected.empty() ? sr.exactSelected : sr.selected;
+      lp.programs.back().selected = static_cast<int>(selected[k].size());
       if (o.keepPrograms) out.programs.emplace_back(patterns[k], std::move(solved[k].program));
     }
     out.lp = lp;
@@ -278,7 +316,13 @@ StructureResult detectStructure(const Mesh& input, const DetectOptions& o) {
 
     // The structure of this round.
     t = Clock::now();
-    const std::vector<Pick> picks = choosePerComponent(cand, selected);
+    const std::vector<Pick> picks = choosePerComponent(cand, selected, o.program.countWeight);
+    for (auto& run : out.lp.programs) {
+      if (run.round != round) continue;
+      const auto k = static_cast<int>(std::find(patterns.begin(), patterns.end(), run.pattern) - patterns.begin());
+      run.kept =
+          static_cast<int>(std::count_if(picks.begin(), picks.end(), [&](const Pick& q) { return q.first == k; }));
+    }
     out.patches.clear();
     out.curves.clear();
     std::map<int, int> curveId;

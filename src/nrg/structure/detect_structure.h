@@ -19,7 +19,9 @@ namespace nrg {
 
 /// Which patch patterns to detect.
 enum class PatternChoice {
-  Auto,      ///< both, keeping per connected component the one with the higher regularity
+  /// both, keeping per connected component the one with the higher regularity Σ w_P · area_P;
+  /// near ties go to the pattern whose patches use more location points (see the README)
+  Auto,
   Triangle,  ///< 3-cycles only
   Quad,      ///< 4-cycles only
 };
@@ -92,7 +94,7 @@ struct LpSummary {
   int variables = 0, constraints = 0;
   double objective = 0;         ///< sum of the relaxations' values (optima, unless `blocks` > 0)
   std::string status = "none";  ///< "optimal" when every run was
-  bool integral = true;         ///< every first relaxation was integral
+  bool integral = true;         ///< every first relaxation of the last round was integral
   int fractional = 0;           ///< fractional patch variables over the runs
   double seconds = 0;           ///< LP wall time over all rounds (the patterns' programs run concurrently)
   /// The first solves of the programs, each program's own time summed over the patterns and
@@ -112,9 +114,24 @@ struct LpSummary {
     int blocks = 0;      ///< 0 when the overlap was over the limit and the program was solved whole
   };
   std::vector<BlockSplit> blockSplits;  ///< every such program, over all rounds
-  int solves = 0;                       ///< programs solved over all rounds
-  bool exactRun = false;                ///< Cbc ran (then the gaps below are meaningful)
-  double integralityGap = 0;            ///< the largest gap of the Cbc runs
+  /// One solved program (one pattern of one round).
+  struct Program {
+    int round = 0;
+    PatchPattern pattern = PatchPattern::Triangle;
+    int candidates = 0;  ///< candidate patches (the program's patch columns)
+    int variables = 0, constraints = 0;
+    double objective = 0;   ///< its relaxation's value (SelectionResult::objective)
+    bool integral = false;  ///< its first relaxation was integral (no rounding was needed)
+    int fractional = 0;     ///< fractional patch variables of that relaxation
+    int roundingSteps = 0;  ///< its rounding re-solves
+    int selected = 0;       ///< patches its rounded solution selects
+    int kept = 0;           ///< of those, the patches the per-component choice (Fig. 9) kept
+    double seconds = 0;     ///< its own wall time, relaxation and rounding
+  };
+  std::vector<Program> programs;  ///< every program solved, over all rounds, in order
+  int solves = 0;                 ///< programs solved over all rounds
+  bool exactRun = false;          ///< Cbc ran (then the gaps below are meaningful)
+  double integralityGap = 0;      ///< the largest gap of the Cbc runs
 };
 
 /// The detected structure with its diagnostics.

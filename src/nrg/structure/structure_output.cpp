@@ -123,6 +123,21 @@ nlohmann::json structureToJson(const StructureResult& r, const LoadedMesh& m, co
                                        {"overlap", b.overlap},
                                        {"blocks", b.blocks}});
   }
+  j["lp"]["programs"] = nlohmann::json::array();
+  for (const auto& q : r.lp.programs) {
+    j["lp"]["programs"].push_back({{"round", q.round},
+                                   {"pattern", patternName(q.pattern)},
+                                   {"candidates", q.candidates},
+                                   {"variables", q.variables},
+                                   {"constraints", q.constraints},
+                                   {"objective", q.objective},
+                                   {"integral", q.integral},
+                                   {"fractional", q.fractional},
+                                   {"rounding_steps", q.roundingSteps},
+                                   {"selected", q.selected},
+                                   {"kept", q.kept},
+                                   {"seconds", q.seconds}});
+  }
   j["iterations"] = r.iterations;
   j["converged"] = r.converged;
   j["regularity"] = r.regularity;

@@ -224,16 +224,18 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   // One record per program solved; the last round's quad program holds the 72 patches.
   const auto& programs = j["lp"]["programs"];
   ASSERT_EQ(programs.size(), j["lp"]["solves"].get<std::size_t>());
-  int keptLast = 0;
+  int lastRound = 0;
   for (const auto& q : programs) {
     for (const char* key : {"round", "pattern", "candidates", "variables", "constraints", "objective", "integral",
                             "fractional", "rounding_steps", "selected", "kept", "seconds"}) {
       EXPECT_TRUE(q.contains(key)) << key;
     }
     EXPECT_LE(q["kept"].get<int>(), q["selected"].get<int>());
-    if (q["round"] == j["iterations"]) keptLast += q["kept"].get<int>();
+    if (q["round"] != j["iterations"]) continue;
+    ++lastRound;
+    EXPECT_EQ(q["kept"].get<int>(), q["pattern"] == "quad" ? 72 : 0) << q["pattern"];
   }
-  EXPECT_EQ(keptLast, 72);
+  EXPECT_EQ(lastRound, 2);  // both patterns
   EXPECT_EQ(j["patches"].size(), 72u);
   EXPECT_EQ(j["location_points"].size(), 72u);
   for (const auto& p : j["patches"]) {

@@ -1,7 +1,7 @@
 // nrg detect end to end on surfaces with a known lattice of bumps: with the lattice given as
-// samples plus 100% distractors the true structure comes out exactly, with an integral LP; from
-// HKS extrema at least 95% of the true patches are found; a surface without a pattern gives
-// next to nothing.
+// samples plus 100% distractors the true structure comes out exactly, with integral LPs (the
+// sphere's only without the vertex term, see there); from HKS extrema at least 95% of the true
+// patches are found; a surface without a pattern gives next to nothing.
 #include "nrg/structure/detect_structure.h"
 
 #include "../patch/sampled_lattices.h"
@@ -87,28 +87,34 @@ int truePatchesFound(const SampledLattice& L, const StructureResult& r, int* ext
   return found;
 }
 
-// Every program of the detected pattern had an integral first relaxation (no rounding), and
-// the per-program records add up: one per solve, and the last round's kept patches are the
-// structure's.
-void expectIntegralPrograms(const StructureResult& r) {
+// The per-program records add up: one per solve, and in the last round the detected pattern's
+// program kept every patch of the structure and the other pattern's none.
+void expectProgramRecords(const StructureResult& r) {
   ASSERT_EQ(r.lp.programs.size(), static_cast<std::size_t>(r.lp.solves));
-  int kept = 0;
   for (const auto& q : r.lp.programs) {
     EXPECT_LE(q.kept, q.selected);
-    if (q.round == r.iterations) kept += q.kept;
+    if (q.round != r.iterations) continue;
+    const bool detected = (q.pattern == PatchPattern::Triangle ? "tri" : "quad") == r.pattern;
+    EXPECT_EQ(q.kept, detected ? static_cast<int>(r.patches.size()) : 0) << "round " << q.round;
+  }
+}
+
+// Every program of the detected pattern had an integral first relaxation (no rounding).
+void expectIntegralPrograms(const StructureResult& r) {
+  for (const auto& q : r.lp.programs) {
     if ((q.pattern == PatchPattern::Triangle ? "tri" : "quad") != r.pattern) continue;
     EXPECT_TRUE(q.integral) << "round " << q.round << ": " << q.fractional << " fractional";
     EXPECT_EQ(q.roundingSteps, 0) << "round " << q.round;
   }
-  EXPECT_EQ(kept, static_cast<int>(r.patches.size()));
 }
 
-// The structure comes out exactly, and (with `integral`) its pattern's LPs were integral.
-StructureResult expectExact(const SampledLattice& L, PatternChoice pattern, bool distractors = true,
-                            bool integral = true, const SelectionProgramOptions& program = {}) {
+// With the lattice plus 100% distractors as samples, the structure comes out exactly, and (with
+// `integral`) its pattern's LPs were integral.
+void expectExact(const SampledLattice& L, PatternChoice pattern, bool integral = true,
+                 const SelectionProgramOptions& program = {}) {
   SCOPED_TRACE(L.name);
   DetectOptions o;
-  o.samples = distractors ? withDistractors(L, 0.25, 7) : L.samples;
+  o.samples = withDistractors(L, 0.25, 7);
   o.spacing = L.spacing;  // d_s of the lattice: with 100% distractors the nearest-neighbour estimate halves
   o.pattern = pattern;
   o.program = program;
@@ -119,8 +125,8 @@ StructureResult expectExact(const SampledLattice& L, PatternChoice pattern, bool
   EXPECT_EQ(r.lp.status, "optimal");
   EXPECT_EQ(r.pattern, L.sides == 3 ? "tri" : "quad");
   EXPECT_EQ(r.locationPoints.size(), L.samples.size());
+  expectProgramRecords(r);
   if (integral) expectIntegralPrograms(r);
-  return r;
 }
 
 void expectMostFromHks(const SampledLattice& L, PatternChoice pattern = PatternChoice::Auto) {
@@ -169,10 +175,10 @@ SampledLattice bumpyIcosahedron() {
 // default program; without the vertex term (λ_v = 0) the relaxations are integral.
 TEST(DetectStructure, IcosahedralSphereWithDistractors) {
   const SampledLattice L = bumpyIcosahedron();
-  expectExact(L, PatternChoice::Auto, true, false);
+  expectExact(L, PatternChoice::Auto, false);
   SelectionProgramOptions noVertexTerm;
   noVertexTerm.lambdaV = 0;
-  expectExact(L, PatternChoice::Auto, true, true, noVertexTerm);
+  expectExact(L, PatternChoice::Auto, true, noVertexTerm);
 }
 
 TEST(DetectStructure, IcosahedralSphereFromHksSamples) {
@@ -216,6 +222,17 @@ TEST(DetectStructure, ConcurrentProgramsGiveTheSequentialResult) {
   EXPECT_EQ(one.lp.roundingSteps, two.lp.roundingSteps);
   EXPECT_EQ(one.lp.variables, two.lp.variables);
   EXPECT_EQ(one.pattern, two.pattern);
+  ASSERT_EQ(one.lp.programs.size(), two.lp.programs.size());
+  for (std::size_t i = 0; i < one.lp.programs.size(); ++i) {
+    const auto &a = one.lp.programs[i], &b = two.lp.programs[i];
+    EXPECT_EQ(a.round, b.round);
+    EXPECT_EQ(a.pattern, b.pattern);
+    EXPECT_EQ(a.objective, b.objective);
+    EXPECT_EQ(a.fractional, b.fractional);
+    EXPECT_EQ(a.roundingSteps, b.roundingSteps);
+    EXPECT_EQ(a.selected, b.selected);
+    EXPECT_EQ(a.kept, b.kept);
+  }
   ASSERT_EQ(one.patches.size(), two.patches.size());
   for (std::size_t i = 0; i < one.patches.size(); ++i) {
     EXPECT_EQ(one.patches[i].corners, two.patches[i].corners);

@@ -54,7 +54,7 @@ struct SelectionProgramOptions {
   PatchReward reward = PatchReward::ScoreTimesArea;  ///< the patch term of eq. 11 / eq. 14
   /// γ of PatchReward::ScoreTimesArea (≥ 0). Splitting a patch into k parts of score w' pays
   /// only when w' (1 + kγ) > w (1 + γ). detectStructure's choice between patterns breaks near
-  /// ties with the same γ.
+  /// ties with the same γ, whatever the reward.
   double countWeight = 0.05;
 };
 

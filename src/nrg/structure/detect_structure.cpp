@@ -80,9 +80,12 @@ std::vector<Pick> choosePerComponent(const CandidateResult& cand, const std::vec
   // Per group and pattern: the regularity Σ w_P · area_P (regular area, so that two triangles do
   // not out-count the quad they split).
   std::map<int, std::array<double, 2>> regularity;
+  std::map<int, std::array<int, 2>> present;  // patches per group and pattern
   for (std::size_t i = 0; i < picks.size(); ++i) {
     const CandidatePatch& p = patch(picks[i]);
-    regularity[uf.find(static_cast<int>(i))][static_cast<std::size_t>(picks[i].first)] += p.score * p.area;
+    const int g = uf.find(static_cast<int>(i));
+    regularity[g][static_cast<std::size_t>(picks[i].first)] += p.score * p.area;
+    ++present[g][static_cast<std::size_t>(picks[i].first)];
   }
   // The finer lattice wins a near tie (as γ breaks it within a pattern's program): each pattern
   // gains γ × its corner shares Σ w_P · k_P / η_P (the location points its patches use, weighted
@@ -108,8 +111,10 @@ std::vector<Pick> choosePerComponent(const CandidateResult& cand, const std::vec
   }
   std::vector<Pick> kept;
   for (std::size_t i = 0; i < picks.size(); ++i) {
-    const auto& r = regularity[uf.find(static_cast<int>(i))];
-    const int winner = r[1] > r[0] ? 1 : 0;
+    const int g = uf.find(static_cast<int>(i));
+    const auto& r = regularity[g];
+    const auto& n = present[g];
+    const int winner = n[0] == 0 ? 1 : n[1] == 0 ? 0 : r[1] > r[0] ? 1 : 0;  // a lone pattern keeps its group
     if (picks[i].first == winner) kept.push_back(picks[i]);
   }
   return kept;
@@ -297,7 +302,7 @@ StructureResult detectStructure(const Mesh& input, const DetectOptions& o) {
       run.integral = sr.integral;
       run.fractional = sr.fractional;
       run.roundingSteps = static_cast<int>(sr.rounding.size());
-      run.seconds = sr.seconds;
+      run.seconds = sr.seconds + sr.exactSeconds;
       lp.programs.push_back(run);
       if (sr.exactRun) {
         lp.exactRun = true;

@@ -124,14 +124,14 @@ struct LpSummary {
     bool integral = false;  ///< its first relaxation was integral (no rounding was needed)
     int fractional = 0;     ///< fractional patch variables of that relaxation
     int roundingSteps = 0;  ///< its rounding re-solves
-    int selected = 0;       ///< patches its rounded solution selects
+    int selected = 0;       ///< patches its solution selects (rounded, or Cbc's when exact)
     int kept = 0;           ///< of those, the patches the per-component choice (Fig. 9) kept
-    double seconds = 0;     ///< its own wall time, relaxation and rounding
+    double seconds = 0;     ///< its own wall time: relaxation, rounding and any Cbc run
   };
   std::vector<Program> programs;  ///< every program solved, over all rounds, in order
   int solves = 0;                 ///< programs solved over all rounds
-  bool exactRun = false;          ///< Cbc ran (then the gaps below are meaningful)
-  double integralityGap = 0;      ///< the largest gap of the Cbc runs
+  bool exactRun = false;          ///< Cbc ran in the last round (then the gap below is meaningful)
+  double integralityGap = 0;      ///< the largest gap of the last round's Cbc runs
 };
 
 /// The detected structure with its diagnostics.

@@ -78,44 +78,43 @@ std::vector<Pick> choosePerComponent(const CandidateResult& cand, const std::vec
     }
   }
   // Per group and pattern: the regularity Σ w_P · area_P (regular area, so that two triangles do
-  // not out-count the quad they split).
-  std::map<int, std::array<double, 2>> regularity;
-  std::map<int, std::array<int, 2>> present;  // patches per group and pattern
+  // not out-count the quad they split), and what the near-tie term below needs.
+  struct Side {
+    int patches = 0;
+    double regularity = 0, area = 0;
+    double shares = 0;      // Σ w_P · k_P / η_P
+    std::set<int> corners;  // distinct location points
+  };
+  std::map<int, std::array<Side, 2>> groups;
   for (std::size_t i = 0; i < picks.size(); ++i) {
     const CandidatePatch& p = patch(picks[i]);
-    const int g = uf.find(static_cast<int>(i));
-    regularity[g][static_cast<std::size_t>(picks[i].first)] += p.score * p.area;
-    ++present[g][static_cast<std::size_t>(picks[i].first)];
+    Side& side = groups[uf.find(static_cast<int>(i))][static_cast<std::size_t>(picks[i].first)];
+    ++side.patches;
+    side.regularity += p.score * p.area;
+    side.area += p.area;
+    side.shares += p.score * static_cast<double>(p.corners.size()) / (p.corners.size() == 3 ? 6.0 : 4.0);
+    side.corners.insert(p.corners.begin(), p.corners.end());
   }
   // The finer lattice wins a near tie (as γ breaks it within a pattern's program): each pattern
-  // gains γ × its corner shares Σ w_P · k_P / η_P (the location points its patches use, weighted
-  // by score), in units of the group's area per location point. A triangular lattice is also a
-  // centred rectangular one whose right angles can score a little better over the same area;
-  // the triangles use all the points, the rectangles half.
-  if (gamma > 0) {
-    std::map<int, std::array<std::set<int>, 2>> corners;
-    std::map<int, std::array<double, 2>> area, shares;
-    for (std::size_t i = 0; i < picks.size(); ++i) {
-      const CandidatePatch& p = patch(picks[i]);
-      const int g = uf.find(static_cast<int>(i));
-      const auto k = static_cast<std::size_t>(picks[i].first);
-      corners[g][k].insert(p.corners.begin(), p.corners.end());
-      area[g][k] += p.area;
-      shares[g][k] += p.score * static_cast<double>(p.corners.size()) / (p.corners.size() == 3 ? 6.0 : 4.0);
+  // gains γ × its corner shares, in units of the group's area per location point. A triangular
+  // lattice is also a centred rectangular one whose right angles can score a little better over
+  // the same area; the triangles use all the points, the rectangles half. A lone pattern keeps
+  // its group.
+  std::map<int, int> winner;
+  for (const auto& [g, sides] : groups) {
+    if (sides[0].patches == 0 || sides[1].patches == 0) {
+      winner[g] = sides[0].patches == 0 ? 1 : 0;
+      continue;
     }
-    for (auto& [g, r] : regularity) {
-      const auto points = static_cast<double>(std::max(corners[g][0].size(), corners[g][1].size()));
-      const double unit = std::max(area[g][0], area[g][1]) / points;
-      for (std::size_t k = 0; k < 2; ++k) r[k] += gamma * shares[g][k] * unit;
-    }
+    const auto points = static_cast<double>(std::max(sides[0].corners.size(), sides[1].corners.size()));
+    const double unit = std::max(sides[0].area, sides[1].area) / points;
+    std::array<double, 2> r{};
+    for (std::size_t k = 0; k < 2; ++k) r[k] = sides[k].regularity + gamma * sides[k].shares * unit;
+    winner[g] = r[1] > r[0] ? 1 : 0;
   }
   std::vector<Pick> kept;
   for (std::size_t i = 0; i < picks.size(); ++i) {
-    const int g = uf.find(static_cast<int>(i));
-    const auto& r = regularity[g];
-    const auto& n = present[g];
-    const int winner = n[0] == 0 ? 1 : n[1] == 0 ? 0 : r[1] > r[0] ? 1 : 0;  // a lone pattern keeps its group
-    if (picks[i].first == winner) kept.push_back(picks[i]);
+    if (picks[i].first == winner[uf.find(static_cast<int>(i))]) kept.push_back(picks[i]);
   }
   return kept;
 }

@@ -124,7 +124,8 @@ void registerDetect(CLI::App& app, const GlobalOptions& global, Command* selecte
   CLI::App* sub = app.add_subcommand("detect", "Detect the near-regular structure: location points, curves, patches");
   sub->add_option("MESH", s->mesh, "Mesh file (.obj, .ply, .off, .stl); omit for the built-in demo surface");
   sub->add_option("--samples", s->samples, "Samples file (one 0-based vertex id per line); default: HKS extrema");
-  sub->add_option("--pattern", s->options.pattern, "Patch pattern: auto (both, per component), tri or quad")
+  sub->add_option("--pattern", s->options.pattern,
+                  "Patch pattern: auto (both, each refined on its own, then chosen per component), tri or quad")
       ->transform(CLI::CheckedTransformer(
           std::map<std::string, PatternChoice>{
               {"auto", PatternChoice::Auto}, {"tri", PatternChoice::Triangle}, {"quad", PatternChoice::Quad}},
@@ -154,8 +155,9 @@ void registerDetect(CLI::App& app, const GlobalOptions& global, Command* selecte
       "Re-solve the whole program at each rounding step (the reference; slow on large programs) "
       "instead of the fixed patch's neighbourhood (a program relaxed in blocks still rounds locally)");
   sub->add_option("--export-lp", s->exportLp,
-                  "Write the last round's LP as MPS (name.tri.mps / name.quad.mps for auto)");
-  sub->add_option("--max-iterations", s->options.maxIterations, "Progressive refinement rounds (default 3)")
+                  "Write each pattern's last LP as MPS (name.tri.mps / name.quad.mps for auto)");
+  sub->add_option("--max-iterations", s->options.maxIterations,
+                  "Progressive refinement rounds, per pattern (default 3)")
       ->check(positiveNumber());
   sub->add_option("--initial-fraction", s->options.initialFraction,
                   "Share of the samples that the first round uses, the most salient HKS samples or the first of "

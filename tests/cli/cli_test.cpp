@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <vector>
 
@@ -221,21 +222,26 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   for (const char* key : {"variables", "constraints", "objective", "status", "integral", "fractional", "seconds"}) {
     EXPECT_TRUE(j["lp"].contains(key)) << key;
   }
-  // One record per program solved; the last round's quad program holds the 72 patches.
+  // One record per program solved; each pattern is refined on its own, and the quad pattern's
+  // last program holds the 72 patches. The quad structure is the whole sample set after round 1,
+  // so its refinement stops there; the triangles run every round.
   const auto& programs = j["lp"]["programs"];
   ASSERT_EQ(programs.size(), j["lp"]["solves"].get<std::size_t>());
-  int lastRound = 0;
+  std::map<std::string, int> lastRound;
   for (const auto& q : programs) {
     for (const char* key : {"round", "pattern", "candidates", "variables", "constraints", "objective", "integral",
                             "fractional", "rounding_steps", "selected", "kept", "seconds"}) {
       EXPECT_TRUE(q.contains(key)) << key;
     }
     EXPECT_LE(q["kept"].get<int>(), q["selected"].get<int>());
-    if (q["round"] != j["iterations"]) continue;
-    ++lastRound;
-    EXPECT_EQ(q["kept"].get<int>(), q["pattern"] == "quad" ? 72 : 0) << q["pattern"];
+    lastRound[q["pattern"].get<std::string>()] = q["round"].get<int>();
   }
-  EXPECT_EQ(lastRound, 2);  // both patterns
+  EXPECT_EQ(lastRound["quad"], 1);
+  EXPECT_EQ(lastRound["tri"], j["iterations"].get<int>());
+  for (const auto& q : programs) {
+    const bool last = q["round"].get<int>() == lastRound[q["pattern"].get<std::string>()];
+    EXPECT_EQ(q["kept"].get<int>(), last && q["pattern"] == "quad" ? 72 : 0) << q["pattern"] << " " << q["round"];
+  }
   EXPECT_EQ(j["patches"].size(), 72u);
   EXPECT_EQ(j["location_points"].size(), 72u);
   for (const auto& p : j["patches"]) {

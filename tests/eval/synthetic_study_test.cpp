@@ -117,6 +117,23 @@ TEST(SyntheticStudy, TheTorusIsDetectedAmongDistractorsAtSmallDisplacements) {
   expectEveryRatioAtLeast(study, 0.95);
 }
 
+// A quad lattice at δ = 0.2 s among 100% extra elements. Its first quad program misses a few
+// cells, where displaced elements bend the quads, and triangles through distractors cover them.
+// Refined on its own, the quad structure recovers them and is kept (measured: 63 of 64 correct, 1
+// incorrect); when refinement followed each round's winner, the triangles kept the torus (0.52).
+TEST(SyntheticStudy, EachPatternIsRefinedOnItsOwnBeforeThePatternsCompete) {
+  SyntheticStudyOptions o;
+  o.genera = {1};
+  o.lattices = {SyntheticLattice::Quad};
+  o.tests = "a";
+  o.deltas = {0.2};
+  o.patterns = 1;
+  const SyntheticStudy study = runSyntheticStudy(o);
+  ASSERT_EQ(study.runs.size(), 1U);
+  EXPECT_EQ(study.runs[0].detectedPattern, "quad");
+  expectEveryRatioAtLeast(study, 0.95);
+}
+
 // Test (d) adds normal noise of 1% of the bounding-box diagonal (about 1.1 mesh edges at the
 // study's refinement 12): exact geodesics zig-zag and the HKS is noisy. The input's roughness is
 // about 0.65, over the auto threshold of 0.25, so the detection smooths the geometry first. This

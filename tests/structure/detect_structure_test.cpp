@@ -14,7 +14,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <map>
 #include <random>
 
 namespace nrg {
@@ -87,15 +89,24 @@ int truePatchesFound(const SampledLattice& L, const StructureResult& r, int* ext
   return found;
 }
 
-// The per-program records add up: one per solve, and in the last round the detected pattern's
-// program kept every patch of the structure and the other pattern's none.
+// The per-program records add up: one per solve, rounds in order per pattern; each pattern's last
+// program holds the patches of the final structure of its pattern (all of them for the detected
+// pattern, none for the other), and no earlier program holds any.
 void expectProgramRecords(const StructureResult& r) {
   ASSERT_EQ(r.lp.programs.size(), static_cast<std::size_t>(r.lp.solves));
+  std::map<PatchPattern, int> lastRound;
   for (const auto& q : r.lp.programs) {
     EXPECT_LE(q.kept, q.selected);
-    if (q.round != r.iterations) continue;
+    EXPECT_EQ(q.round, lastRound[q.pattern] + 1);
+    lastRound[q.pattern] = q.round;
+  }
+  int rounds = 0;
+  for (const auto& [pattern, last] : lastRound) rounds = std::max(rounds, last);
+  EXPECT_EQ(rounds, r.iterations);
+  for (const auto& q : r.lp.programs) {
     const bool detected = (q.pattern == PatchPattern::Triangle ? "tri" : "quad") == r.pattern;
-    EXPECT_EQ(q.kept, detected ? static_cast<int>(r.patches.size()) : 0) << "round " << q.round;
+    const bool last = q.round == lastRound[q.pattern];
+    EXPECT_EQ(q.kept, last && detected ? static_cast<int>(r.patches.size()) : 0) << "round " << q.round;
   }
 }
 

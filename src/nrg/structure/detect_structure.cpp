@@ -20,6 +20,7 @@
 #include <numeric>
 #include <optional>
 #include <set>
+#include <tuple>
 
 namespace nrg {
 
@@ -48,15 +49,15 @@ using Pick = std::pair<int, int>;
 // Fig. 9: per connected component of the selections, the pattern with the larger Σ w_P · area_P,
 // plus γ (SelectionProgramOptions::countWeight) times its corner shares for near ties.
 // Components of different patterns that overlap (a common face or corner) compete.
-std::vector<Pick> choosePerComponent(const CandidateResult& cand, const std::vector<std::vector<int>>& selected,
-                                     double gamma) {
+std::vector<Pick> choosePerComponent(const std::vector<const CandidatePatchSet*>& sets,
+                                     const std::vector<std::vector<int>>& selected, double gamma) {
   std::vector<Pick> picks;
   for (std::size_t k = 0; k < selected.size(); ++k) {
     for (const int p : selected[k]) picks.emplace_back(static_cast<int>(k), p);
   }
   if (selected.size() < 2) return picks;
   auto patch = [&](const Pick& q) -> const CandidatePatch& {
-    return cand.patches[static_cast<std::size_t>(q.first)].patches[static_cast<std::size_t>(q.second)];
+    return sets[static_cast<std::size_t>(q.first)]->patches[static_cast<std::size_t>(q.second)];
   };
   UnionFind uf(picks.size());
   // Same pattern: patches sharing a corner form a component. Different patterns: overlapping
@@ -211,226 +212,298 @@ StructureResult detectStructure(const Mesh& input, const DetectOptions& o) {
   if (o.pattern != PatternChoice::Quad) patterns.push_back(PatchPattern::Triangle);
   if (o.pattern != PatternChoice::Triangle) patterns.push_back(PatchPattern::Quad);
 
-  // Rounds of progressive refinement.
+  // Progressive refinement runs separately for each pattern (Sec. 4.1: "we run the detection
+  // procedure separately on both candidate sets"): each chain prunes and adds samples for its own
+  // structure, so that a lattice is not judged by the samples another pattern's structure left
+  // it. The per-component choice (Fig. 9) compares the chains' final structures.
   const auto initial = static_cast<std::size_t>(std::ceil(o.initialFraction * static_cast<double>(pool.size())));
-  std::vector<int> active(pool.begin(), pool.begin() + static_cast<std::ptrdiff_t>(std::max<std::size_t>(3, initial)));
+  const std::vector<int> firstActive(pool.begin(),
+                                     pool.begin() + static_cast<std::ptrdiff_t>(std::max<std::size_t>(3, initial)));
   std::vector<int> poolOrder(static_cast<std::size_t>(mesh.numVertices()), -1);
   for (std::size_t i = 0; i < pool.size(); ++i) poolOrder[static_cast<std::size_t>(pool[i])] = static_cast<int>(i);
-  std::set<std::vector<int>> previous;
-  bool havePrevious = false;
+  struct Chain {
+    PatchPattern pattern = PatchPattern::Triangle;
+    std::vector<int> active;              // the samples of its next (or last) round
+    std::vector<int> used;                // the samples of its last round's candidates
+    std::set<std::vector<int>> previous;  // its last structure, as sorted corner lists
+    bool havePrevious = false, running = true, converged = false;
+    int rounds = 0;
+    CandidateResult cand;         // of its last round
+    std::vector<int> selected;    // its last round's selection (into cand.patches[0])
+    SelectionResult result;       // its last program's result
+    bool solved = false;          // it has a program (some candidates)
+    std::size_t lastProgram = 0;  // its last record in lp.programs
+    IntegerProgram program;       // its last program (keepPrograms)
+  };
+  std::vector<Chain> chains(patterns.size());
+  for (std::size_t k = 0; k < patterns.size(); ++k) {
+    chains[k].pattern = patterns[k];
+    chains[k].active = firstActive;
+  }
   // Every round draws its samples from the pool with the same d_max: a curve found in one round
-  // is reused in the next, and only samples not propagated before are propagated.
+  // or chain is reused in the others, and only samples not propagated before are propagated.
   CandidateCurveCache curveCache(mesh.numVertices(), pool);
+  LpSummary lp;
+  lp.status = "optimal";
+  auto patternName = [](PatchPattern p) { return std::string(p == PatchPattern::Triangle ? "tri" : "quad"); };
   for (int round = 1; round <= o.maxIterations; ++round) {
+    std::vector<std::size_t> running;
+    for (std::size_t k = 0; k < chains.size(); ++k) {
+      if (chains[k].running) running.push_back(k);
+    }
+    if (running.empty()) break;
     out.iterations = round;
     t = Clock::now();
-    progress("round " + std::to_string(round) + ": candidate patches from " + std::to_string(active.size()) +
-             " samples");
-    CandidateOptions co;
-    co.spacing = spacing;
-    co.maxDistance = out.maxDistance;
-    co.patterns = patterns;
-    co.sampleDescriptors.resize(static_cast<Eigen::Index>(active.size()), hks.cols());
-    for (std::size_t i = 0; i < active.size(); ++i)
-      co.sampleDescriptors.row(static_cast<Eigen::Index>(i)) = hks.row(active[i]);
-    co.patch = o.patch;
-    co.threads = o.threads;
-    co.curveCache = &curveCache;
-    const CandidateResult cand = computeCandidates(mesh, active, co);
+    for (const std::size_t k : running) {
+      Chain& ch = chains[k];
+      ch.rounds = round;
+      progress("round " + std::to_string(round) + ": " + patternName(ch.pattern) + " candidates from " +
+               std::to_string(ch.active.size()) + " samples");
+      CandidateOptions co;
+      co.spacing = spacing;
+      co.maxDistance = out.maxDistance;
+      co.patterns = {ch.pattern};
+      co.sampleDescriptors.resize(static_cast<Eigen::Index>(ch.active.size()), hks.cols());
+      for (std::size_t i = 0; i < ch.active.size(); ++i)
+        co.sampleDescriptors.row(static_cast<Eigen::Index>(i)) = hks.row(ch.active[i]);
+      co.patch = o.patch;
+      co.threads = o.threads;
+      co.curveCache = &curveCache;
+      ch.cand = computeCandidates(mesh, ch.active, co);
+      ch.used = ch.active;
+    }
     addTime("candidates", since(t));
 
     t = Clock::now();
     progress("round " + std::to_string(round) + ": solving the LP");
-    std::vector<std::vector<int>> selected(patterns.size());
-    LpSummary lp;
-    lp.seconds = out.lp.seconds;
-    lp.solves = out.lp.solves;
-    lp.relaxationSeconds = out.lp.relaxationSeconds;
-    lp.roundingSteps = out.lp.roundingSteps;
-    lp.blocks = out.lp.blocks;
-    lp.blockSplits = out.lp.blockSplits;
-    lp.programs = out.lp.programs;
-    lp.status = "optimal";
-    out.programs.clear();
-    out.candidates = 0;
-    out.candidateCurves = cand.curves.curves.size();
-    // The patterns' programs are independent: solve them concurrently (Clp is single-threaded).
+    // The chains' programs are independent: solve them concurrently (Clp is single-threaded).
     struct Solved {
       SelectionResult result;
       IntegerProgram program;
     };
-    std::vector<Solved> solved(patterns.size());
+    std::vector<Solved> solved(running.size());
     const auto lpStart = Clock::now();
-    detail::parallelFor(patterns.size(), o.threads, [&](std::size_t k) {
-      const CandidatePatchSet& set = cand.patches[k];
+    detail::parallelFor(running.size(), o.threads, [&](std::size_t i) {
+      const Chain& ch = chains[running[i]];
+      const CandidatePatchSet& set = ch.cand.patches[0];
       if (set.patches.empty()) return;
-      const PatchCollection pc = makePatchCollection(mesh, cand.curves, set);
+      const PatchCollection pc = makePatchCollection(mesh, ch.cand.curves, set);
       SelectionProgramOptions po = o.program;
       po.mode = o.mode;
-      po.eta = patterns[k] == PatchPattern::Triangle ? 6.0 : 4.0;
+      po.eta = ch.pattern == PatchPattern::Triangle ? 6.0 : 4.0;
       SelectionProgram sp = buildSelectionProgram(pc, po);
-      solved[k].result = solveSelection(sp, pc, o.solve);
-      if (o.keepPrograms) solved[k].program = std::move(sp.program);
+      solved[i].result = solveSelection(sp, pc, o.solve);
+      if (o.keepPrograms) solved[i].program = std::move(sp.program);
     });
     lp.seconds += since(lpStart);
-    for (std::size_t k = 0; k < patterns.size(); ++k) {
-      out.candidates += cand.patches[k].patches.size();
-      if (cand.patches[k].patches.empty()) continue;  // no program
-      const SelectionResult& sr = solved[k].result;
-      lp.variables += sr.variables;
-      lp.constraints += sr.constraints;
-      lp.objective += sr.objective;
+    bool anyCandidates = false;
+    for (std::size_t i = 0; i < running.size(); ++i) {
+      Chain& ch = chains[running[i]];
+      const auto candidates = ch.cand.patches[0].patches.size();
+      ch.selected.clear();
+      ch.solved = candidates > 0;
+      if (!ch.solved) continue;  // no program
+      anyCandidates = true;
+      SelectionResult& sr = solved[i].result;
       if (sr.status != "optimal") lp.status = sr.status;
-      lp.integral = lp.integral && sr.integral;
-      lp.fractional += sr.fractional;
       lp.relaxationSeconds += sr.relaxationSeconds;
       lp.roundingSteps += static_cast<int>(sr.rounding.size());
       lp.blocks += sr.blocks;
-      if (sr.blockOverlap > 0) {
-        lp.blockSplits.push_back(
-            {round, patterns[k], static_cast<int>(cand.patches[k].patches.size()), sr.blockOverlap, sr.blocks});
-      }
+      if (sr.blockOverlap > 0)
+        lp.blockSplits.push_back({round, ch.pattern, static_cast<int>(candidates), sr.blockOverlap, sr.blocks});
       ++lp.solves;
+      ch.selected = sr.exactRun && !sr.exactSelected.empty() ? sr.exactSelected : sr.selected;
       LpSummary::Program run;
       run.round = round;
-      run.pattern = patterns[k];
-      run.candidates = static_cast<int>(cand.patches[k].patches.size());
+      run.pattern = ch.pattern;
+      run.candidates = static_cast<int>(candidates);
       run.variables = sr.variables;
       run.constraints = sr.constraints;
       run.objective = sr.objective;
       run.integral = sr.integral;
       run.fractional = sr.fractional;
       run.roundingSteps = static_cast<int>(sr.rounding.size());
+      run.selected = static_cast<int>(ch.selected.size());
       run.seconds = sr.seconds + sr.exactSeconds;
+      ch.lastProgram = lp.programs.size();
       lp.programs.push_back(run);
-      if (sr.exactRun) {
-        lp.exactRun = true;
-        lp.integralityGap = std::max(lp.integralityGap, sr.integralityGap);
-      }
-      selected[k] = sr.exactRun && !sr.exactSelected.empty() ? sr.exactSelected : sr.selected;
-      lp.programs.back().selected = static_cast<int>(selected[k].size());
-      if (o.keepPrograms) out.programs.emplace_back(patterns[k], std::move(solved[k].program));
+      ch.result = std::move(sr);
+      if (o.keepPrograms) ch.program = std::move(solved[i].program);
     }
-    out.lp = lp;
     addTime("lp", since(t));
-    if (o.mode == SelectionMode::Complete && out.candidates == 0)
-      throw SolverError("complete mode (eq. 11) must cover the whole surface, but " + std::to_string(active.size()) +
+    if (o.mode == SelectionMode::Complete && !anyCandidates)
+      throw SolverError("complete mode (eq. 11) must cover the whole surface, but " +
+                        std::to_string(chains[running[0]].active.size()) +
                         " samples give no candidate patches (d_s = " + std::to_string(spacing) +
                         "); try --mode partial");
 
-    // The structure of this round.
+    // Refinement, per chain: prune the samples its structure covers, add those near its vertices.
     t = Clock::now();
-    const std::vector<Pick> picks = choosePerComponent(cand, selected, o.program.countWeight);
-    for (auto& run : out.lp.programs) {
-      if (run.round != round) continue;
-      const auto k = static_cast<int>(std::find(patterns.begin(), patterns.end(), run.pattern) - patterns.begin());
-      run.kept =
-          static_cast<int>(std::count_if(picks.begin(), picks.end(), [&](const Pick& q) { return q.first == k; }));
-    }
-    out.patches.clear();
-    out.curves.clear();
-    std::map<int, int> curveId;
-    std::set<std::vector<int>> current;
-    std::set<int> points;
-    bool hasTri = false, hasQuad = false;
-    for (const auto& [k, p] : picks) {
-      const CandidatePatch& cp = cand.patches[static_cast<std::size_t>(k)].patches[static_cast<std::size_t>(p)];
-      StructurePatch sp;
-      sp.pattern = patterns[static_cast<std::size_t>(k)];
-      (sp.pattern == PatchPattern::Triangle ? hasTri : hasQuad) = true;
-      for (const int c : cp.corners) {
-        sp.corners.push_back(active[static_cast<std::size_t>(c)]);
-        points.insert(sp.corners.back());
+    for (const std::size_t k : running) {
+      Chain& ch = chains[k];
+      const CandidatePatchSet& set = ch.cand.patches[0];
+      std::set<std::vector<int>> current;
+      std::set<int> points;
+      std::vector<char> insideFace(static_cast<std::size_t>(mesh.numFaces()), 0);
+      std::set<int> curves;
+      for (const int p : ch.selected) {
+        const CandidatePatch& cp = set.patches[static_cast<std::size_t>(p)];
+        std::vector<int> key;
+        for (const int c : cp.corners) key.push_back(ch.used[static_cast<std::size_t>(c)]);
+        points.insert(key.begin(), key.end());
+        std::sort(key.begin(), key.end());
+        current.insert(std::move(key));
+        for (const int f : cp.faces) insideFace[static_cast<std::size_t>(f)] = 1;
+        for (const auto& [c, sign] : cp.curves) curves.insert(c);
       }
-      for (const auto& [c, sign] : cp.curves) {
-        auto [it, inserted] = curveId.emplace(c, static_cast<int>(out.curves.size()));
-        if (inserted) {
-          const CandidateCurve& cc = cand.curves.curves[static_cast<std::size_t>(c)];
-          out.curves.push_back({active[static_cast<std::size_t>(cc.a)], active[static_cast<std::size_t>(cc.b)],
-                                cc.boundary, cc.length, cc.points});
+      auto covered = [&](int v) {
+        if (points.count(v)) return false;
+        bool in = false;
+        mesh.forEachOutgoing(v, [&](int h) {
+          in = in || (!mesh.isBoundaryHalfedge(h) && insideFace[static_cast<std::size_t>(mesh.face(h))]);
+        });
+        return in;
+      };
+      std::vector<int> next;
+      for (const int v : ch.used) {
+        if (!covered(v)) next.push_back(v);
+      }
+      if (!curves.empty()) {
+        double mean = 0;
+        for (const int c : curves) mean += ch.cand.curves.curves[static_cast<std::size_t>(c)].length;
+        mean /= static_cast<double>(curves.size());
+        std::vector<char> wasActive(static_cast<std::size_t>(mesh.numVertices()), 0);
+        for (const int v : ch.used) wasActive[static_cast<std::size_t>(v)] = 1;
+        std::vector<int> askers;  // pruned samples stay out: they were active
+        for (const int v : pool) {
+          if (!wasActive[static_cast<std::size_t>(v)] && !covered(v)) askers.push_back(v);
         }
-        sp.curves.push_back(it->second);
-      }
-      sp.faces = cp.faces;
-      sp.score = cp.score;
-      sp.area = cp.area;
-      sp.cornerAngles = cp.cornerAngles;
-      std::vector<int> key = sp.corners;
-      std::sort(key.begin(), key.end());
-      current.insert(std::move(key));
-      out.patches.push_back(std::move(sp));
-    }
-    out.locationPoints.assign(points.begin(), points.end());
-    out.pattern = out.patches.empty() ? "none" : hasTri && hasQuad ? "mixed" : hasTri ? "tri" : "quad";
-    out.regularity = 0;
-    for (const auto& sp : out.patches) out.regularity += sp.score * sp.area;
-    out.activeSamples = active;
-    std::sort(out.activeSamples.begin(), out.activeSamples.end());
-
-    // Refinement: prune the samples the structure covers, add those near its vertices.
-    std::vector<char> insideFace(static_cast<std::size_t>(mesh.numFaces()), 0);
-    for (const auto& sp : out.patches) {
-      for (const int f : sp.faces) insideFace[static_cast<std::size_t>(f)] = 1;
-    }
-    auto covered = [&](int v) {
-      if (points.count(v)) return false;
-      bool in = false;
-      mesh.forEachOutgoing(v, [&](int h) {
-        in = in || (!mesh.isBoundaryHalfedge(h) && insideFace[static_cast<std::size_t>(mesh.face(h))]);
-      });
-      return in;
-    };
-    std::vector<int> next;
-    for (const int v : active) {
-      if (!covered(v)) next.push_back(v);
-    }
-    if (!out.curves.empty()) {
-      double mean = 0;
-      for (const auto& c : out.curves) mean += c.length;
-      mean /= static_cast<double>(out.curves.size());
-      std::vector<char> wasActive(static_cast<std::size_t>(mesh.numVertices()), 0);
-      for (const int v : active) wasActive[static_cast<std::size_t>(v)] = 1;
-      std::vector<int> askers;  // pruned samples stay out: they were active
-      for (const int v : pool) {
-        if (!wasActive[static_cast<std::size_t>(v)] && !covered(v)) askers.push_back(v);
-      }
-      // Is a location point within the radius? One run per asking sample, in parallel, each
-      // stopping at its nearest location point (geodesic distance is symmetric).
-      std::vector<char> isPoint(static_cast<std::size_t>(mesh.numVertices()), 0);
-      for (const int v : out.locationPoints) isPoint[static_cast<std::size_t>(v)] = 1;
-      std::vector<char> near(askers.size(), 0);
-      GeodesicBatchOptions bo;
-      bo.geodesic.maxDistance = o.neighbourFactor * mean;
-      bo.geodesic.stopAtNearest = &isPoint;
-      bo.threads = o.threads;
-      runGeodesicBatch(mesh, askers, bo, [&](std::size_t i, const GeodesicPropagator& g) {
-        for (const int w : g.reachedVertices()) {
-          if (isPoint[static_cast<std::size_t>(w)]) {
-            near[i] = 1;
-            return;
+        // Is a location point within the radius? One run per asking sample, in parallel, each
+        // stopping at its nearest location point (geodesic distance is symmetric).
+        std::vector<char> isPoint(static_cast<std::size_t>(mesh.numVertices()), 0);
+        for (const int v : points) isPoint[static_cast<std::size_t>(v)] = 1;
+        std::vector<char> near(askers.size(), 0);
+        GeodesicBatchOptions bo;
+        bo.geodesic.maxDistance = o.neighbourFactor * mean;
+        bo.geodesic.stopAtNearest = &isPoint;
+        bo.threads = o.threads;
+        runGeodesicBatch(mesh, askers, bo, [&](std::size_t i, const GeodesicPropagator& g) {
+          for (const int w : g.reachedVertices()) {
+            if (isPoint[static_cast<std::size_t>(w)]) {
+              near[i] = 1;
+              return;
+            }
           }
+        });
+        for (std::size_t i = 0; i < askers.size(); ++i) {
+          if (near[i]) next.push_back(askers[i]);
         }
-      });
-      for (std::size_t i = 0; i < askers.size(); ++i) {
-        if (near[i]) next.push_back(askers[i]);
       }
+      std::sort(next.begin(), next.end(), [&](int a, int b) {
+        return poolOrder[static_cast<std::size_t>(a)] < poolOrder[static_cast<std::size_t>(b)];
+      });
+      const bool sameStructure = ch.havePrevious && current == ch.previous;
+      std::vector<int> a = ch.used, b = next;
+      std::sort(a.begin(), a.end());
+      std::sort(b.begin(), b.end());
+      if (sameStructure || a == b || next.size() < 3) {
+        ch.converged = sameStructure || a == b;
+        ch.running = false;
+      }
+      ch.previous = std::move(current);
+      ch.havePrevious = true;
+      if (ch.running) ch.active = std::move(next);
     }
-    std::sort(next.begin(), next.end(), [&](int a, int b) {
-      return poolOrder[static_cast<std::size_t>(a)] < poolOrder[static_cast<std::size_t>(b)];
-    });
     addTime("refinement", since(t));
-    const bool sameStructure = havePrevious && current == previous;
-    std::vector<int> a = active, b = next;
-    std::sort(a.begin(), a.end());
-    std::sort(b.begin(), b.end());
-    if (sameStructure || a == b || next.size() < 3) {
-      out.converged = sameStructure || a == b;
-      break;
-    }
-    previous = std::move(current);
-    havePrevious = true;
-    active = std::move(next);
   }
+
+  // The structure: the chains' final selections, per component the better pattern (Fig. 9).
+  t = Clock::now();
+  std::vector<const CandidatePatchSet*> sets;
+  std::vector<std::vector<int>> selected;
+  for (const Chain& ch : chains) {
+    sets.push_back(&ch.cand.patches[0]);
+    selected.push_back(ch.selected);
+  }
+  const std::vector<Pick> picks = choosePerComponent(sets, selected, o.program.countWeight);
+  // Per chain, its curves in the output (by candidate curve id).
+  std::vector<std::map<int, int>> curveId(chains.size());
+  // Chains share curves (the same cached geodesic between the same two samples): one entry each.
+  using CurveKey = std::tuple<int, int, bool, double>;
+  auto curveKey = [](int a, int b, const CandidateCurve& cc) {
+    return CurveKey{std::min(a, b), std::max(a, b), cc.boundary, cc.length};
+  };
+  std::map<CurveKey, int> curveByEnds;
+  std::set<int> points;
+  bool hasTri = false, hasQuad = false;
+  std::vector<int> keptPer(chains.size(), 0);
+  for (const auto& [k, p] : picks) {
+    const Chain& ch = chains[static_cast<std::size_t>(k)];
+    ++keptPer[static_cast<std::size_t>(k)];
+    const CandidatePatch& cp = ch.cand.patches[0].patches[static_cast<std::size_t>(p)];
+    StructurePatch sp;
+    sp.pattern = ch.pattern;
+    (sp.pattern == PatchPattern::Triangle ? hasTri : hasQuad) = true;
+    for (const int c : cp.corners) {
+      sp.corners.push_back(ch.used[static_cast<std::size_t>(c)]);
+      points.insert(sp.corners.back());
+    }
+    for (const auto& [c, sign] : cp.curves) {
+      auto& ids = curveId[static_cast<std::size_t>(k)];
+      auto it = ids.find(c);
+      if (it == ids.end()) {
+        const CandidateCurve& cc = ch.cand.curves.curves[static_cast<std::size_t>(c)];
+        const int a = ch.used[static_cast<std::size_t>(cc.a)], b = ch.used[static_cast<std::size_t>(cc.b)];
+        auto [e, inserted] = curveByEnds.emplace(curveKey(a, b, cc), static_cast<int>(out.curves.size()));
+        if (inserted) out.curves.push_back({a, b, cc.boundary, cc.length, cc.points});
+        it = ids.emplace(c, e->second).first;
+      }
+      sp.curves.push_back(it->second);
+    }
+    sp.faces = cp.faces;
+    sp.score = cp.score;
+    sp.area = cp.area;
+    sp.cornerAngles = cp.cornerAngles;
+    out.patches.push_back(std::move(sp));
+  }
+  out.locationPoints.assign(points.begin(), points.end());
+  out.pattern = out.patches.empty() ? "none" : hasTri && hasQuad ? "mixed" : hasTri ? "tri" : "quad";
+  out.regularity = 0;
+  for (const auto& sp : out.patches) out.regularity += sp.score * sp.area;
+  // The samples of the last rounds of the chains that kept patches (of every chain when none did),
+  // and the figures of their last programs.
+  const bool anyKept = std::any_of(keptPer.begin(), keptPer.end(), [](int n) { return n > 0; });
+  std::set<int> activeSet;
+  std::set<CurveKey> candidateCurves;
+  out.converged = true;
+  lp.integral = true;
+  for (std::size_t k = 0; k < chains.size(); ++k) {
+    Chain& ch = chains[k];
+    out.converged = out.converged && ch.converged;
+    if (!anyKept || keptPer[k] > 0) activeSet.insert(ch.used.begin(), ch.used.end());
+    out.candidates += ch.cand.patches[0].patches.size();
+    for (const CandidateCurve& cc : ch.cand.curves.curves) {
+      candidateCurves.insert(
+          curveKey(ch.used[static_cast<std::size_t>(cc.a)], ch.used[static_cast<std::size_t>(cc.b)], cc));
+    }
+    if (!ch.solved) continue;
+    const SelectionResult& sr = ch.result;
+    lp.programs[ch.lastProgram].kept = keptPer[k];
+    lp.variables += sr.variables;
+    lp.constraints += sr.constraints;
+    lp.objective += sr.objective;
+    lp.integral = lp.integral && sr.integral;
+    lp.fractional += sr.fractional;
+    if (sr.exactRun) {
+      lp.exactRun = true;
+      lp.integralityGap = std::max(lp.integralityGap, sr.integralityGap);
+    }
+    if (o.keepPrograms) out.programs.emplace_back(ch.pattern, std::move(ch.program));
+  }
+  out.candidateCurves = candidateCurves.size();
+  out.activeSamples.assign(activeSet.begin(), activeSet.end());
+  out.lp = std::move(lp);
+  addTime("refinement", since(t));
   for (const auto& s : timingOrder) out.timings.emplace_back(s, timing[s]);
   out.timings.emplace_back("total", since(start));
   return out;

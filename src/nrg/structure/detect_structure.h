@@ -1,6 +1,6 @@
 // Near-regular structure detection (Sec. 3 and 4.1): samples, candidate patches of both patterns,
-// the LP of eq. 14 (or eq. 11), the per-component choice between triangles and quads (Fig. 9),
-// and progressive refinement of the samples.
+// the LP of eq. 14 (or eq. 11) and progressive refinement of the samples, run separately per
+// pattern, then the per-component choice between triangles and quads (Fig. 9).
 #pragma once
 
 #include "nrg/geodesic/surface_point.h"
@@ -19,8 +19,9 @@ namespace nrg {
 
 /// Which patch patterns to detect.
 enum class PatternChoice {
-  /// both, keeping per connected component the one with the higher regularity Σ w_P · area_P;
-  /// near ties go to the pattern whose patches use more location points (see the README)
+  /// both, each refined on its own, keeping per connected component of the final structures the
+  /// one with the higher regularity Σ w_P · area_P; near ties go to the pattern whose patches
+  /// use more location points (see the README)
   Auto,
   Triangle,  ///< 3-cycles only
   Quad,      ///< 4-cycles only
@@ -35,7 +36,7 @@ struct DetectOptions {
   double spacing = 0;                           ///< d_s; 0 estimates it from all samples
   double maxDistanceFactor = 3;                 ///< d_max = this × d_s (the paper's 3)
   double maxDistance = 0;                       ///< d_max; overrides the factor when > 0
-  int maxIterations = 3;                        ///< progressive refinement rounds (Sec. 4.1), at least 1
+  int maxIterations = 3;                        ///< progressive refinement rounds per pattern (Sec. 4.1), at least 1
   /// Taubin λ|μ pairs (computeTaubinSmoothing) applied to a copy of the geometry before any
   /// stage, for noisy scans: per-vertex noise bends the exact geodesics and their corner angles,
   /// and makes the HKS noisy. 0 measures the input as it is; -1 (auto) smooths by
@@ -64,8 +65,8 @@ struct DetectOptions {
   CandidatePatchOptions patch;                       ///< corner pruning and score (pattern and descriptors set per run)
   SelectionProgramOptions program;                   ///< λ_v, λ_c, uniqueness (mode and η are set per pattern)
   SelectionSolveOptions solve;                       ///< rounding, the exact Cbc run
-  bool keepPrograms = false;                         ///< keep the last round's programs in the result (for MPS export)
-  int threads = 0;                                   ///< worker threads; 0 uses every core
+  bool keepPrograms = false;  ///< keep each pattern's last program in the result (for MPS export)
+  int threads = 0;            ///< worker threads; 0 uses every core
   /// Called at the start of each stage with a short description (the CLI shows it on a TTY).
   std::function<void(const std::string&)> progress;
 };
@@ -89,13 +90,14 @@ struct StructurePatch {
   std::vector<double> cornerAngles;  ///< radians
 };
 
-/// The LP runs of the last round, summed over the patterns solved.
+/// The LP runs. The sizes, value, integrality and Cbc figures are those of each pattern's last
+/// program (the one whose selection the per-component choice judged), summed over the patterns.
 struct LpSummary {
   int variables = 0, constraints = 0;
   double objective = 0;         ///< sum of the relaxations' values (optima, unless `blocks` > 0)
-  std::string status = "none";  ///< "optimal" when every run was
-  bool integral = true;         ///< every first relaxation of the last round was integral
-  int fractional = 0;           ///< fractional patch variables over the runs
+  std::string status = "none";  ///< "optimal" when every run (of any round) was
+  bool integral = true;         ///< the first relaxation of every pattern's last program was integral
+  int fractional = 0;           ///< fractional patch variables of those relaxations
   double seconds = 0;           ///< LP wall time over all rounds (the patterns' programs run concurrently)
   /// The first solves of the programs, each program's own time summed over the patterns and
   /// rounds; the rest of a program's time is rounding. With concurrent programs this sum can
@@ -125,13 +127,13 @@ struct LpSummary {
     int fractional = 0;     ///< fractional patch variables of that relaxation
     int roundingSteps = 0;  ///< its rounding re-solves
     int selected = 0;       ///< patches its solution selects (rounded, or Cbc's when exact)
-    int kept = 0;           ///< of those, the patches the per-component choice (Fig. 9) kept
+    int kept = 0;           ///< of those, the patches in the final structure (0 unless it is its pattern's last)
     double seconds = 0;     ///< its own wall time: relaxation, rounding and any Cbc run
   };
   std::vector<Program> programs;  ///< every program solved, over all rounds, in order
   int solves = 0;                 ///< programs solved over all rounds
-  bool exactRun = false;          ///< Cbc ran in the last round (then the gap below is meaningful)
-  double integralityGap = 0;      ///< the largest gap of the last round's Cbc runs
+  bool exactRun = false;          ///< Cbc ran for a pattern's last program (then the gap below is meaningful)
+  double integralityGap = 0;      ///< the largest gap of those Cbc runs
 };
 
 /// The detected structure with its diagnostics.
@@ -140,16 +142,18 @@ struct StructureResult {
   std::vector<int> locationPoints;     ///< mesh vertices of the structure (patch corners), sorted
   std::vector<StructureCurve> curves;  ///< the curves of the selected patches
   std::vector<StructurePatch> patches;
-  std::vector<int> inputSamples;   ///< every sample (mesh vertices)
-  std::vector<int> activeSamples;  ///< the samples of the last round, sorted
+  std::vector<int> inputSamples;  ///< every sample (mesh vertices)
+  /// the samples of the last round of each pattern whose structure was kept (of every pattern
+  /// when none was), sorted
+  std::vector<int> activeSamples;
   double spacing = 0, maxDistance = 0;
   double regularity = 0;            ///< Σ w_P · area_P of the selected patches
   double roughness = 0;             ///< meshRoughness() of the input
   int smoothingIterations = 0;      ///< Taubin pairs applied to the geometry (0: none)
-  int iterations = 0;               ///< rounds run
-  bool converged = false;           ///< the last round changed neither structure nor samples
-  std::size_t candidates = 0;       ///< candidate patches of the last round (both patterns)
-  std::size_t candidateCurves = 0;  ///< candidate curves of the last round
+  int iterations = 0;               ///< rounds run (by the pattern that ran most)
+  bool converged = false;           ///< every pattern's last round changed neither its structure nor its samples
+  std::size_t candidates = 0;       ///< candidate patches of each pattern's last round, summed
+  std::size_t candidateCurves = 0;  ///< distinct candidate curves of the patterns' last rounds
   LpSummary lp;
   std::vector<std::pair<std::string, double>> timings;            ///< stage → seconds, in order
   std::vector<std::pair<PatchPattern, IntegerProgram>> programs;  ///< with keepPrograms

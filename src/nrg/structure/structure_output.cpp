@@ -198,7 +198,8 @@ void writeStructureFiles(const std::string& dir, const StructureResult& r, const
   std::vector<char> isActive(static_cast<std::size_t>(m.mesh.numVertices()), 0);
   for (const int v : r.activeSamples) isActive[static_cast<std::size_t>(v)] = 1;
   std::ostringstream samples;
-  samples << "ply\nformat ascii 1.0\ncomment nrg samples: red = active in the last round, grey = inactive\n"
+  samples << "ply\nformat ascii 1.0\ncomment nrg samples: red = active in the last round of a kept pattern, grey = "
+             "inactive\n"
           << "element vertex " << r.inputSamples.size()
           << "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\nproperty uchar green\n"
              "property uchar blue\nproperty int input_vertex\nend_header\n";

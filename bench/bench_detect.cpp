@@ -1,7 +1,8 @@
 // nrg detect on the meshes of the paper's Table II (what ../shared/data has of them), printed in
-// its columns: candidate samples |M_V|, curves |M_C| and patches |M_P| of the last round,
-// selected patches n_P*, preprocessing t_pre (samples, descriptors, candidates), LP time per
-// round t_LP, rounds n and total t. Targets on 2 cores: chinese-dragon 5 s, stanford-dragon 20 s.
+// its columns: candidate samples |M_V| (of the kept patterns' last rounds), curves |M_C| and
+// patches |M_P| (of each pattern's last round), selected patches n_P*, preprocessing t_pre
+// (samples, descriptors, candidates), LP time per round t_LP (the patterns' programs of a round
+// run concurrently), rounds n and total t. Targets on 2 cores: chinese-dragon 5 s, stanford-dragon 20 s.
 #include "nrg/mesh/mesh_io.h"
 #include "nrg/structure/detect_structure.h"
 

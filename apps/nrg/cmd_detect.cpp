@@ -58,13 +58,14 @@ int runDetect(DetectSettings s, const GlobalOptions& g) {
   if (!s.exportLp.empty()) {
     for (const auto& [pattern, program] : r.programs) {
       std::string path = s.exportLp;
-      if (r.programs.size() > 1) {  // both patterns: name.mps → name.tri.mps and name.quad.mps
+      if (s.options.pattern == PatternChoice::Auto) {  // both patterns: name.mps → name.tri.mps and name.quad.mps
         const std::string tag = pattern == PatchPattern::Triangle ? ".tri" : ".quad";
         const auto dot = path.rfind('.');
         path = dot == std::string::npos || dot < path.find_last_of('/') + 1 ? path + tag : path.insert(dot, tag);
       }
       writeMps(program, path);
-      console.note("wrote the last LP to " + path);
+      console.note("wrote the last " + std::string(pattern == PatchPattern::Triangle ? "tri" : "quad") + " LP to " +
+                   path);
     }
   }
   if (s.json) {

@@ -195,15 +195,16 @@ void bindDetection(py::module_& m) {
   detect
       .choice("pattern", &DetectOptions::pattern,
               {{"auto", PatternChoice::Auto}, {"tri", PatternChoice::Triangle}, {"quad", PatternChoice::Quad}},
-              "Patch pattern: both, keeping per connected component the one with the higher regularity; or "
-              "triangles only; or quads only.")
+              "Patch pattern: both, each refined on its own, keeping per connected component of the final "
+              "structures the one with the higher regularity; or triangles only; or quads only.")
       .choice("mode", &DetectOptions::mode,
               {{"partial", SelectionMode::Partial}, {"complete", SelectionMode::Complete}},
               "The program: partial (eq. 14) or complete (eq. 11: the structure must cover the surface).")
       .field("spacing", &DetectOptions::spacing, "d_s; 0 estimates it from all samples.")
       .field("max_distance_factor", &DetectOptions::maxDistanceFactor, "d_max = this x d_s (the paper's 3).")
       .field("max_distance", &DetectOptions::maxDistance, "d_max; overrides the factor when > 0.")
-      .field("max_iterations", &DetectOptions::maxIterations, "Progressive refinement rounds (Sec. 4.1), at least 1.")
+      .field("max_iterations", &DetectOptions::maxIterations,
+             "Progressive refinement rounds per pattern (Sec. 4.1), at least 1.")
       .field("smoothing", &DetectOptions::smoothing,
              "Taubin smoothing pairs applied to a copy of the geometry first, for noisy scans: -1 (auto) smooths "
              "auto_smoothing_iterations pairs when the input's roughness exceeds auto_smoothing_roughness, 0 never, "

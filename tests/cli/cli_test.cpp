@@ -18,6 +18,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 #include <vector>
 
@@ -208,7 +209,7 @@ TEST(Cli, CandidatesOnTheBumpLattice) {
 TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   test::TempDir dir;
   const std::string out = dir.file("demo");
-  const CliRun r = run("detect --out " + out + " --json");
+  const CliRun r = run("detect --out " + out + " --json --export-lp " + dir.file("last.mps"));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("built-in demo"), std::string::npos);
   const auto summary = nlohmann::json::parse(r.out);
@@ -238,6 +239,24 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   }
   EXPECT_EQ(lastRound["quad"], 1);
   EXPECT_EQ(lastRound["tri"], j["iterations"].get<int>());
+  // --export-lp writes each pattern's last program (of different rounds here), tagged by pattern.
+  for (const auto& q : programs) {
+    const std::string pattern = q["pattern"].get<std::string>();
+    if (q["round"].get<int>() != lastRound[pattern]) continue;
+    std::istringstream mps(readFileBytes(dir.file("last." + pattern + ".mps")));
+    std::set<std::string> columns;
+    bool inColumns = false;
+    for (std::string line; std::getline(mps, line);) {
+      if (line == "COLUMNS" || line == "RHS") {
+        inColumns = line == "COLUMNS";
+        continue;
+      }
+      std::istringstream fields(line);
+      std::string name;
+      if (inColumns && fields >> name && line.find("MARKER") == std::string::npos) columns.insert(name);
+    }
+    EXPECT_EQ(columns.size(), q["variables"].get<std::size_t>()) << pattern;
+  }
   for (const auto& q : programs) {
     const bool last = q["round"].get<int>() == lastRound[q["pattern"].get<std::string>()];
     EXPECT_EQ(q["kept"].get<int>(), last && q["pattern"] == "quad" ? 72 : 0) << q["pattern"] << " " << q["round"];

@@ -10,6 +10,7 @@
 #include "nrg/mesh/mesh_io.h"
 #include "nrg/mesh/procedural_shapes.h"
 #include "nrg/mesh/taubin_smoothing.h"
+#include "nrg/synth/synthetic_pattern.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
@@ -90,8 +91,7 @@ int truePatchesFound(const SampledLattice& L, const StructureResult& r, int* ext
 }
 
 // The per-program records add up: one per solve, rounds in order per pattern; each pattern's last
-// program holds the patches of the final structure of its pattern (all of them for the detected
-// pattern, none for the other), and no earlier program holds any.
+// program holds the final structure's patches of its pattern, and no earlier program holds any.
 void expectProgramRecords(const StructureResult& r) {
   ASSERT_EQ(r.lp.programs.size(), static_cast<std::size_t>(r.lp.solves));
   std::map<PatchPattern, int> lastRound;
@@ -104,9 +104,10 @@ void expectProgramRecords(const StructureResult& r) {
   for (const auto& [pattern, last] : lastRound) rounds = std::max(rounds, last);
   EXPECT_EQ(rounds, r.iterations);
   for (const auto& q : r.lp.programs) {
-    const bool detected = (q.pattern == PatchPattern::Triangle ? "tri" : "quad") == r.pattern;
+    const auto ofPattern = std::count_if(r.patches.begin(), r.patches.end(),
+                                         [&](const StructurePatch& p) { return p.pattern == q.pattern; });
     const bool last = q.round == lastRound[q.pattern];
-    EXPECT_EQ(q.kept, last && detected ? static_cast<int>(r.patches.size()) : 0) << "round " << q.round;
+    EXPECT_EQ(q.kept, last ? static_cast<int>(ofPattern) : 0) << "round " << q.round;
   }
 }
 
@@ -220,6 +221,56 @@ DetectOptions withLatticeFirst(const SampledLattice& L) {
 
 // The tri and quad programs are solved concurrently with more than one thread: the structure,
 // the LP figures and the rounding are those of the sequential run.
+// Two disjoint tori in one mesh (Fig. 9), one carrying a triangular lattice and one a quad
+// lattice, each with 100% extra elements. Each component keeps its own pattern exactly. The two
+// patterns refine their samples separately, so their patches index different sample lists, and
+// the choice compares corners as mesh vertices (comparing the indices joined the tori into one
+// group that the triangles won, with 90 triangles on the quad torus).
+TEST(DetectStructure, TwoComponentsKeepTheirOwnPatterns) {
+  SyntheticPatternOptions so;
+  so.genus = 1;
+  so.extra = 1;
+  so.refinement = 8;
+  so.lattice = SyntheticLattice::Tri;
+  const SyntheticPattern tri = makeSyntheticPattern(so);
+  so.lattice = SyntheticLattice::Quad;
+  const SyntheticPattern quad = makeSyntheticPattern(so);
+  // The quad torus beside the tri one, its ids after the tri torus's.
+  const int offset = tri.mesh.numVertices();
+  Positions V(offset + quad.mesh.numVertices(), 3);
+  V.topRows(offset) = tri.mesh.V();
+  V.bottomRows(quad.mesh.numVertices()) = quad.mesh.V();
+  const double shift = 1.5 * (tri.mesh.V().colwise().maxCoeff() - tri.mesh.V().colwise().minCoeff()).maxCoeff();
+  V.bottomRows(quad.mesh.numVertices()).col(0).array() += shift;
+  Faces F(tri.mesh.numFaces() + quad.mesh.numFaces(), 3);
+  F.topRows(tri.mesh.numFaces()) = tri.mesh.F();
+  F.bottomRows(quad.mesh.numFaces()) = quad.mesh.F().array() + offset;
+  const Mesh mesh(V, F);
+  DetectOptions o;
+  for (std::size_t i = 0; i < std::max(tri.samples.size(), quad.samples.size()); ++i) {  // interleaved
+    if (i < tri.samples.size()) o.samples.push_back(tri.samples[i]);
+    if (i < quad.samples.size()) o.samples.push_back(quad.samples[i] + offset);
+  }
+  o.maxDistanceFactor = 4;  // the synthetic study's d_max: d_s is halved by the extra elements
+  const StructureResult r = detectStructure(mesh, o);
+  EXPECT_EQ(r.pattern, "mixed");
+  std::vector<std::vector<int>> truth = tri.patches;
+  for (auto patch : quad.patches) {
+    for (int& v : patch) v += offset;
+    truth.push_back(patch);
+  }
+  int found = 0, other = 0;
+  for (const StructurePatch& p : r.patches) {
+    const bool isTrue = std::any_of(truth.begin(), truth.end(), [&](const auto& t) {
+      return t.size() == p.corners.size() && test::sameCycle(p.corners, t);
+    });
+    (isTrue ? found : other) += 1;
+  }
+  EXPECT_EQ(found, static_cast<int>(truth.size()));
+  EXPECT_EQ(other, 0);
+  expectProgramRecords(r);
+}
+
 TEST(DetectStructure, ConcurrentProgramsGiveTheSequentialResult) {
   const SampledLattice L = bumpyGrid();
   DetectOptions o = withLatticeFirst(L);

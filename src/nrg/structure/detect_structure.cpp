@@ -49,7 +49,10 @@ using Pick = std::pair<int, int>;
 // Fig. 9: per connected component of the selections, the pattern with the larger Σ w_P · area_P,
 // plus γ (SelectionProgramOptions::countWeight) times its corner shares for near ties.
 // Components of different patterns that overlap (a common face or corner) compete.
+// Each pattern's patches index its own sample list (`samples`, mesh vertices): corners are
+// compared as vertices.
 std::vector<Pick> choosePerComponent(const std::vector<const CandidatePatchSet*>& sets,
+                                     const std::vector<const std::vector<int>*>& samples,
                                      const std::vector<std::vector<int>>& selected, double gamma) {
   std::vector<Pick> picks;
   for (std::size_t k = 0; k < selected.size(); ++k) {
@@ -65,7 +68,8 @@ std::vector<Pick> choosePerComponent(const std::vector<const CandidatePatchSet*>
   std::map<int, int> firstAtCorner[2], firstAtFace[2];
   for (std::size_t i = 0; i < picks.size(); ++i) {
     const int k = picks[i].first;
-    for (const int c : patch(picks[i]).corners) {
+    for (const int index : patch(picks[i]).corners) {
+      const int c = (*samples[static_cast<std::size_t>(k)])[static_cast<std::size_t>(index)];
       for (int kk = 0; kk < 2; ++kk) {
         const auto it = firstAtCorner[kk].find(c);
         if (it != firstAtCorner[kk].end()) uf.unite(static_cast<int>(i), it->second);
@@ -94,7 +98,8 @@ std::vector<Pick> choosePerComponent(const std::vector<const CandidatePatchSet*>
     side.regularity += p.score * p.area;
     side.area += p.area;
     side.shares += p.score * static_cast<double>(p.corners.size()) / (p.corners.size() == 3 ? 6.0 : 4.0);
-    side.corners.insert(p.corners.begin(), p.corners.end());
+    for (const int index : p.corners)
+      side.corners.insert((*samples[static_cast<std::size_t>(picks[i].first)])[static_cast<std::size_t>(index)]);
   }
   // The finer lattice wins a near tie (as γ breaks it within a pattern's program): each pattern
   // gains γ × its corner shares, in units of the group's area per location point. A triangular
@@ -252,11 +257,9 @@ StructureResult detectStructure(const Mesh& input, const DetectOptions& o) {
       if (chains[k].running) running.push_back(k);
     }
     if (running.empty()) break;
-    out.iterations = round;
     t = Clock::now();
     for (const std::size_t k : running) {
       Chain& ch = chains[k];
-      ch.rounds = round;
       progress("round " + std::to_string(round) + ": " + patternName(ch.pattern) + " candidates from " +
                std::to_string(ch.active.size()) + " samples");
       CandidateOptions co;
@@ -269,10 +272,20 @@ StructureResult detectStructure(const Mesh& input, const DetectOptions& o) {
       co.patch = o.patch;
       co.threads = o.threads;
       co.curveCache = &curveCache;
-      ch.cand = computeCandidates(mesh, ch.active, co);
+      CandidateResult cand = computeCandidates(mesh, ch.active, co);
+      if (cand.patches[0].patches.empty() && ch.solved) {
+        ch.running = false;  // its new samples give nothing: it keeps its last structure
+        continue;
+      }
+      ch.rounds = round;
+      ch.cand = std::move(cand);
       ch.used = ch.active;
     }
     addTime("candidates", since(t));
+    running.erase(std::remove_if(running.begin(), running.end(), [&](std::size_t k) { return !chains[k].running; }),
+                  running.end());
+    if (running.empty()) break;
+    out.iterations = round;
 
     t = Clock::now();
     progress("round " + std::to_string(round) + ": solving the LP");
@@ -296,14 +309,12 @@ StructureResult detectStructure(const Mesh& input, const DetectOptions& o) {
       if (o.keepPrograms) solved[i].program = std::move(sp.program);
     });
     lp.seconds += since(lpStart);
-    bool anyCandidates = false;
     for (std::size_t i = 0; i < running.size(); ++i) {
       Chain& ch = chains[running[i]];
       const auto candidates = ch.cand.patches[0].patches.size();
       ch.selected.clear();
       ch.solved = candidates > 0;
       if (!ch.solved) continue;  // no program
-      anyCandidates = true;
       SelectionResult& sr = solved[i].result;
       if (sr.status != "optimal") lp.status = sr.status;
       lp.relaxationSeconds += sr.relaxationSeconds;
@@ -331,11 +342,12 @@ StructureResult detectStructure(const Mesh& input, const DetectOptions& o) {
       if (o.keepPrograms) ch.program = std::move(solved[i].program);
     }
     addTime("lp", since(t));
-    if (o.mode == SelectionMode::Complete && !anyCandidates)
-      throw SolverError("complete mode (eq. 11) must cover the whole surface, but " +
-                        std::to_string(chains[running[0]].active.size()) +
-                        " samples give no candidate patches (d_s = " + std::to_string(spacing) +
-                        "); try --mode partial");
+    // Only the first round can leave every pattern without a program: a later one keeps the last.
+    if (o.mode == SelectionMode::Complete &&
+        std::none_of(chains.begin(), chains.end(), [](const Chain& ch) { return ch.solved; }))
+      throw SolverError(
+          "complete mode (eq. 11) must cover the whole surface, but " + std::to_string(firstActive.size()) +
+          " samples give no candidate patches (d_s = " + std::to_string(spacing) + "); try --mode partial");
 
     // Refinement, per chain: prune the samples its structure covers, add those near its vertices.
     t = Clock::now();
@@ -420,12 +432,14 @@ StructureResult detectStructure(const Mesh& input, const DetectOptions& o) {
   // The structure: the chains' final selections, per component the better pattern (Fig. 9).
   t = Clock::now();
   std::vector<const CandidatePatchSet*> sets;
+  std::vector<const std::vector<int>*> samplesOf;
   std::vector<std::vector<int>> selected;
   for (const Chain& ch : chains) {
     sets.push_back(&ch.cand.patches[0]);
+    samplesOf.push_back(&ch.used);
     selected.push_back(ch.selected);
   }
-  const std::vector<Pick> picks = choosePerComponent(sets, selected, o.program.countWeight);
+  const std::vector<Pick> picks = choosePerComponent(sets, samplesOf, selected, o.program.countWeight);
   // Per chain, its curves in the output (by candidate curve id).
   std::vector<std::map<int, int>> curveId(chains.size());
   // Chains share curves (the same cached geodesic between the same two samples): one entry each.

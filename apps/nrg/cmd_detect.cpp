@@ -1,6 +1,7 @@
 // `nrg detect`: the near-regular structure of a mesh (Sec. 3 and 4.1), with its output files.
 #include "commands.h"
 
+#include "nrg/core/atomic_file.h"
 #include "nrg/core/errors.h"
 #include "nrg/lp/integer_program.h"
 #include "nrg/mesh/mesh_io.h"
@@ -39,6 +40,7 @@ int runDetect(DetectSettings s, const GlobalOptions& g) {
     m = loadMesh(s.mesh);
   }
   if (!s.samples.empty()) s.options.samples = readVertexList(s.samples, m);
+  if (!s.exportLp.empty()) requireOutputFolderOf(s.exportLp);  // before the work, not after the outputs
   s.options.keepPrograms = !s.exportLp.empty();
   s.options.progress = [&console](const std::string& stage) { console.progress(stage + " ..."); };
   const StructureResult r = detectStructure(m.mesh, s.options);

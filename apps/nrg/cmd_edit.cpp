@@ -2,6 +2,7 @@
 // swap the base texels of two.
 #include "commands.h"
 
+#include "nrg/core/atomic_file.h"
 #include "nrg/core/errors.h"
 #include "nrg/edit/edit_check.h"
 #include "nrg/edit/row_removal.h"
@@ -42,10 +43,7 @@ struct SwapSettings {
 // Refuses an output path that cannot be written (unknown format, missing folder) before any work.
 void checkOutputPath(const std::string& path) {
   (void)formatFromPath(path);
-  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-  if (!parent.empty() && !std::filesystem::is_directory(parent)) {
-    throw IoError("cannot write " + path + ": the folder " + parent.string() + " does not exist");
-  }
+  requireOutputFolderOf(path);
 }
 
 // Checks an edited surface and writes it, or throws with the reason (nothing is written).

@@ -280,6 +280,11 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   writeMesh(mesh, makeTorus(24, 12));
   writeTextFileAtomically(bad, "1\n2\n100000\n");
   EXPECT_EQ(run("detect " + mesh + " --samples " + bad).code, 2);
+  // An --export-lp folder that does not exist is refused before the work: no output folder.
+  const CliRun noLpFolder = run("detect --out " + dir.file("never") + " --export-lp " + dir.file("missing/x.mps"));
+  EXPECT_EQ(noLpFolder.code, 2);
+  EXPECT_NE(noLpFolder.err.find("does not exist"), std::string::npos) << noLpFolder.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("never")));
   EXPECT_EQ(run("detect --dmax-factor 0").code, 2);
   EXPECT_EQ(run("detect --dmax-factor -1").code, 2);
   EXPECT_EQ(run("detect --corner-scale 1.5").code, 2);

@@ -26,11 +26,15 @@ std::string temporaryName(const std::string& path) {
 
 }  // namespace
 
-void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& writer, bool binary) {
+void requireOutputFolderOf(const std::string& path) {
   const std::filesystem::path target(path);
   if (target.has_parent_path() && !std::filesystem::is_directory(target.parent_path())) {
     throw IoError("cannot write " + path + ": the folder " + target.parent_path().string() + " does not exist");
   }
+}
+
+void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& writer, bool binary) {
+  requireOutputFolderOf(path);
   const std::string tmp = temporaryName(path);
   try {
     {

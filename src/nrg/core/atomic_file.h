@@ -14,6 +14,10 @@ namespace nrg {
 void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& writer,
                          bool binary = false);
 
+/// Throws IoError when the folder `path` would be written into does not exist. Commands call it
+/// before their work for output files they write at the end.
+void requireOutputFolderOf(const std::string& path);
+
 /// Creates the output folder `dir` (and its parents) if missing. Throws IoError when it cannot be
 /// created or is not a folder. Commands call it before their work, so a bad folder costs nothing.
 void createOutputFolder(const std::string& dir);

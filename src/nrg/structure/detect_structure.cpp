@@ -125,6 +125,59 @@ std::vector<Pick> choosePerComponent(const std::vector<const CandidatePatchSet*>
   return kept;
 }
 
+// Progressive refinement (Sec. 4.1) of one pattern's samples: `used` without those its structure
+// covers (a vertex of a face in `insideFace` that is not a location point in `points`), plus the
+// pool samples outside `used`, not covered, within geodesic distance `radius` of a location point;
+// in pool order (`poolOrder`: per vertex, its index in the pool).
+std::vector<int> refinedSamples(const Mesh& mesh, const std::vector<int>& pool, const std::vector<int>& poolOrder,
+                                const std::vector<int>& used, const std::set<int>& points,
+                                const std::vector<char>& insideFace, double radius, int threads) {
+  auto covered = [&](int v) {
+    if (points.count(v)) return false;
+    bool in = false;
+    mesh.forEachOutgoing(v, [&](int h) {
+      in = in || (!mesh.isBoundaryHalfedge(h) && insideFace[static_cast<std::size_t>(mesh.face(h))]);
+    });
+    return in;
+  };
+  std::vector<int> next;
+  for (const int v : used) {
+    if (!covered(v)) next.push_back(v);
+  }
+  if (!points.empty()) {
+    std::vector<char> wasActive(static_cast<std::size_t>(mesh.numVertices()), 0);
+    for (const int v : used) wasActive[static_cast<std::size_t>(v)] = 1;
+    std::vector<int> askers;  // pruned samples stay out: they were active
+    for (const int v : pool) {
+      if (!wasActive[static_cast<std::size_t>(v)] && !covered(v)) askers.push_back(v);
+    }
+    // Is a location point within the radius? One run per asking sample, in parallel, each
+    // stopping at its nearest location point (geodesic distance is symmetric).
+    std::vector<char> isPoint(static_cast<std::size_t>(mesh.numVertices()), 0);
+    for (const int v : points) isPoint[static_cast<std::size_t>(v)] = 1;
+    std::vector<char> near(askers.size(), 0);
+    GeodesicBatchOptions bo;
+    bo.geodesic.maxDistance = radius;
+    bo.geodesic.stopAtNearest = &isPoint;
+    bo.threads = threads;
+    runGeodesicBatch(mesh, askers, bo, [&](std::size_t i, const GeodesicPropagator& g) {
+      for (const int w : g.reachedVertices()) {
+        if (isPoint[static_cast<std::size_t>(w)]) {
+          near[i] = 1;
+          return;
+        }
+      }
+    });
+    for (std::size_t i = 0; i < askers.size(); ++i) {
+      if (near[i]) next.push_back(askers[i]);
+    }
+  }
+  std::sort(next.begin(), next.end(), [&](int a, int b) {
+    return poolOrder[static_cast<std::size_t>(a)] < poolOrder[static_cast<std::size_t>(b)];
+  });
+  return next;
+}
+
 }  // namespace
 
 StructureResult detectStructure(const Mesh& input, const DetectOptions& o) {
@@ -231,11 +284,10 @@ StructureResult detectStructure(const Mesh& input, const DetectOptions& o) {
     std::vector<int> active;              // the samples of its next (or last) round
     std::vector<int> used;                // the samples of its last round's candidates
     std::set<std::vector<int>> previous;  // its last structure, as sorted corner lists
-    bool havePrevious = false, running = true, converged = false;
-    int rounds = 0;
+    bool running = true, converged = false;
     CandidateResult cand;         // of its last round
     std::vector<int> selected;    // its last round's selection (into cand.patches[0])
-    SelectionResult result;       // its last program's result
+    SelectionResult result;       // its last program's result (of the last round with candidates)
     bool solved = false;          // it has a program (some candidates)
     std::size_t lastProgram = 0;  // its last record in lp.programs
     IntegerProgram program;       // its last program (keepPrograms)
@@ -277,7 +329,6 @@ StructureResult detectStructure(const Mesh& input, const DetectOptions& o) {
         ch.running = false;  // its new samples give nothing: it keeps its last structure
         continue;
       }
-      ch.rounds = round;
       ch.cand = std::move(cand);
       ch.used = ch.active;
     }
@@ -290,14 +341,9 @@ StructureResult detectStructure(const Mesh& input, const DetectOptions& o) {
     t = Clock::now();
     progress("round " + std::to_string(round) + ": solving the LP");
     // The chains' programs are independent: solve them concurrently (Clp is single-threaded).
-    struct Solved {
-      SelectionResult result;
-      IntegerProgram program;
-    };
-    std::vector<Solved> solved(running.size());
     const auto lpStart = Clock::now();
     detail::parallelFor(running.size(), o.threads, [&](std::size_t i) {
-      const Chain& ch = chains[running[i]];
+      Chain& ch = chains[running[i]];
       const CandidatePatchSet& set = ch.cand.patches[0];
       if (set.patches.empty()) return;
       const PatchCollection pc = makePatchCollection(mesh, ch.cand.curves, set);
@@ -305,17 +351,17 @@ StructureResult detectStructure(const Mesh& input, const DetectOptions& o) {
       po.mode = o.mode;
       po.eta = ch.pattern == PatchPattern::Triangle ? 6.0 : 4.0;
       SelectionProgram sp = buildSelectionProgram(pc, po);
-      solved[i].result = solveSelection(sp, pc, o.solve);
-      if (o.keepPrograms) solved[i].program = std::move(sp.program);
+      ch.result = solveSelection(sp, pc, o.solve);
+      if (o.keepPrograms) ch.program = std::move(sp.program);
     });
     lp.seconds += since(lpStart);
-    for (std::size_t i = 0; i < running.size(); ++i) {
-      Chain& ch = chains[running[i]];
+    for (const std::size_t k : running) {
+      Chain& ch = chains[k];
       const auto candidates = ch.cand.patches[0].patches.size();
       ch.selected.clear();
       ch.solved = candidates > 0;
       if (!ch.solved) continue;  // no program
-      SelectionResult& sr = solved[i].result;
+      const SelectionResult& sr = ch.result;
       if (sr.status != "optimal") lp.status = sr.status;
       lp.relaxationSeconds += sr.relaxationSeconds;
       lp.roundingSteps += static_cast<int>(sr.rounding.size());
@@ -338,8 +384,6 @@ StructureResult detectStructure(const Mesh& input, const DetectOptions& o) {
       run.seconds = sr.seconds + sr.exactSeconds;
       ch.lastProgram = lp.programs.size();
       lp.programs.push_back(run);
-      ch.result = std::move(sr);
-      if (o.keepPrograms) ch.program = std::move(solved[i].program);
     }
     addTime("lp", since(t));
     // Only the first round can leave every pattern without a program: a later one keeps the last.
@@ -368,53 +412,12 @@ StructureResult detectStructure(const Mesh& input, const DetectOptions& o) {
         for (const int f : cp.faces) insideFace[static_cast<std::size_t>(f)] = 1;
         for (const auto& [c, sign] : cp.curves) curves.insert(c);
       }
-      auto covered = [&](int v) {
-        if (points.count(v)) return false;
-        bool in = false;
-        mesh.forEachOutgoing(v, [&](int h) {
-          in = in || (!mesh.isBoundaryHalfedge(h) && insideFace[static_cast<std::size_t>(mesh.face(h))]);
-        });
-        return in;
-      };
-      std::vector<int> next;
-      for (const int v : ch.used) {
-        if (!covered(v)) next.push_back(v);
-      }
-      if (!curves.empty()) {
-        double mean = 0;
-        for (const int c : curves) mean += ch.cand.curves.curves[static_cast<std::size_t>(c)].length;
-        mean /= static_cast<double>(curves.size());
-        std::vector<char> wasActive(static_cast<std::size_t>(mesh.numVertices()), 0);
-        for (const int v : ch.used) wasActive[static_cast<std::size_t>(v)] = 1;
-        std::vector<int> askers;  // pruned samples stay out: they were active
-        for (const int v : pool) {
-          if (!wasActive[static_cast<std::size_t>(v)] && !covered(v)) askers.push_back(v);
-        }
-        // Is a location point within the radius? One run per asking sample, in parallel, each
-        // stopping at its nearest location point (geodesic distance is symmetric).
-        std::vector<char> isPoint(static_cast<std::size_t>(mesh.numVertices()), 0);
-        for (const int v : points) isPoint[static_cast<std::size_t>(v)] = 1;
-        std::vector<char> near(askers.size(), 0);
-        GeodesicBatchOptions bo;
-        bo.geodesic.maxDistance = o.neighbourFactor * mean;
-        bo.geodesic.stopAtNearest = &isPoint;
-        bo.threads = o.threads;
-        runGeodesicBatch(mesh, askers, bo, [&](std::size_t i, const GeodesicPropagator& g) {
-          for (const int w : g.reachedVertices()) {
-            if (isPoint[static_cast<std::size_t>(w)]) {
-              near[i] = 1;
-              return;
-            }
-          }
-        });
-        for (std::size_t i = 0; i < askers.size(); ++i) {
-          if (near[i]) next.push_back(askers[i]);
-        }
-      }
-      std::sort(next.begin(), next.end(), [&](int a, int b) {
-        return poolOrder[static_cast<std::size_t>(a)] < poolOrder[static_cast<std::size_t>(b)];
-      });
-      const bool sameStructure = ch.havePrevious && current == ch.previous;
+      double mean = 0;  // the structure's mean curve length
+      for (const int c : curves) mean += ch.cand.curves.curves[static_cast<std::size_t>(c)].length;
+      if (!curves.empty()) mean /= static_cast<double>(curves.size());
+      std::vector<int> next =
+          refinedSamples(mesh, pool, poolOrder, ch.used, points, insideFace, o.neighbourFactor * mean, o.threads);
+      const bool sameStructure = round > 1 && current == ch.previous;  // a chain runs rounds 1, 2, ...
       std::vector<int> a = ch.used, b = next;
       std::sort(a.begin(), a.end());
       std::sort(b.begin(), b.end());
@@ -423,7 +426,6 @@ StructureResult detectStructure(const Mesh& input, const DetectOptions& o) {
         ch.running = false;
       }
       ch.previous = std::move(current);
-      ch.havePrevious = true;
       if (ch.running) ch.active = std::move(next);
     }
     addTime("refinement", since(t));
@@ -440,8 +442,6 @@ StructureResult detectStructure(const Mesh& input, const DetectOptions& o) {
     selected.push_back(ch.selected);
   }
   const std::vector<Pick> picks = choosePerComponent(sets, samplesOf, selected, o.program.countWeight);
-  // Per chain, its curves in the output (by candidate curve id).
-  std::vector<std::map<int, int>> curveId(chains.size());
   // Chains share curves (the same cached geodesic between the same two samples): one entry each.
   using CurveKey = std::tuple<int, int, bool, double>;
   auto curveKey = [](int a, int b, const CandidateCurve& cc) {
@@ -463,16 +463,11 @@ StructureResult detectStructure(const Mesh& input, const DetectOptions& o) {
       points.insert(sp.corners.back());
     }
     for (const auto& [c, sign] : cp.curves) {
-      auto& ids = curveId[static_cast<std::size_t>(k)];
-      auto it = ids.find(c);
-      if (it == ids.end()) {
-        const CandidateCurve& cc = ch.cand.curves.curves[static_cast<std::size_t>(c)];
-        const int a = ch.used[static_cast<std::size_t>(cc.a)], b = ch.used[static_cast<std::size_t>(cc.b)];
-        auto [e, inserted] = curveByEnds.emplace(curveKey(a, b, cc), static_cast<int>(out.curves.size()));
-        if (inserted) out.curves.push_back({a, b, cc.boundary, cc.length, cc.points});
-        it = ids.emplace(c, e->second).first;
-      }
-      sp.curves.push_back(it->second);
+      const CandidateCurve& cc = ch.cand.curves.curves[static_cast<std::size_t>(c)];
+      const int a = ch.used[static_cast<std::size_t>(cc.a)], b = ch.used[static_cast<std::size_t>(cc.b)];
+      const auto [e, inserted] = curveByEnds.emplace(curveKey(a, b, cc), static_cast<int>(out.curves.size()));
+      if (inserted) out.curves.push_back({a, b, cc.boundary, cc.length, cc.points});
+      sp.curves.push_back(e->second);
     }
     sp.faces = cp.faces;
     sp.score = cp.score;

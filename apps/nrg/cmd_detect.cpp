@@ -157,6 +157,11 @@ void registerDetect(CLI::App& app, const GlobalOptions& global, Command* selecte
       "--whole-rounding", [s](std::int64_t) { s->options.solve.localRounding = false; },
       "Re-solve the whole program at each rounding step (the reference; slow on large programs) "
       "instead of the fixed patch's neighbourhood (a program relaxed in blocks still rounds locally)");
+  sub->add_flag(
+      "--charge-forced-defects", [s](std::int64_t) { s->options.program.forcedDefectsFree = false; },
+      "Charge the vertex term (eq. 8) for every valence defect, as the paper does, including the 6 chi (tri) "
+      "or 4 chi (quad) units of deficit that Euler's formula forces on a lattice covering a closed surface of "
+      "Euler characteristic chi > 0 (a sphere's 12 five-valent vertices); by default those are free");
   sub->add_option("--export-lp", s->exportLp,
                   "Write each pattern's last LP as MPS (name.tri.mps / name.quad.mps for auto)");
   sub->add_option("--max-iterations", s->options.maxIterations,

@@ -148,6 +148,10 @@ void bindDetection(py::module_& m) {
       .field("lambda_v", &SelectionProgramOptions::lambdaV,
              "lambda_v, weight of the vertex regularity term (0 turns the term and the x_v variables off).")
       .field("lambda_c", &SelectionProgramOptions::lambdaC, "lambda_c, weight of the curve term (partial mode).")
+      .field("forced_defects_free", &SelectionProgramOptions::forcedDefectsFree,
+             "The vertex term pays nothing for the eta chi units of valence deficit that Euler's formula forces on "
+             "a lattice covering a closed surface of Euler characteristic chi > 0 (a sphere's 12 five-valent "
+             "vertices; at most one per vertex); False charges them, as the paper's eq. 8 does.")
       .field("uniqueness_fraction", &SelectionProgramOptions::uniquenessFraction,
              "Fraction of the covered cells in the uniform sample F* of eq. 13 (partial mode).")
       .field("sample_offset", &SelectionProgramOptions::sampleOffset,

@@ -308,7 +308,11 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   EXPECT_EQ(j["parameters"]["initial_fraction"].get<double>(), 1.0);
   EXPECT_DOUBLE_EQ(j["parameters"]["max_distance"].get<double>(), 3 * j["parameters"]["spacing"].get<double>());
   const std::string wider = dir.file("wider");
-  ASSERT_EQ(run("detect --dmax-factor 3.5 --max-per-curve-side 2 --whole-rounding --smooth 2 --out " + wider).code, 0);
+  ASSERT_EQ(
+      run("detect --dmax-factor 3.5 --max-per-curve-side 2 --whole-rounding --charge-forced-defects --smooth 2 --out " +
+          wider)
+          .code,
+      0);
   const auto w = nlohmann::json::parse(readFileBytes(wider + "/structure.json"));
   EXPECT_DOUBLE_EQ(w["parameters"]["max_distance"].get<double>(), 3.5 * w["parameters"]["spacing"].get<double>());
   EXPECT_EQ(w["parameters"]["max_distance_factor"].get<double>(), 3.5);
@@ -322,6 +326,8 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   EXPECT_EQ(j["parameters"]["max_block_overlap"].get<double>(), 2.5);
   EXPECT_TRUE(j["parameters"]["local_rounding"].get<bool>());
   EXPECT_FALSE(w["parameters"]["local_rounding"].get<bool>());
+  EXPECT_TRUE(j["parameters"]["forced_defects_free"].get<bool>());
+  EXPECT_FALSE(w["parameters"]["forced_defects_free"].get<bool>());
   EXPECT_EQ(j["lp"]["blocks"].get<int>(), 0);
   EXPECT_TRUE(j["lp"]["block_splits"].empty());  // no program above 5,000 candidates
   // The demo's programs above 1,000 candidates (its first round's): with no overlap limit they are

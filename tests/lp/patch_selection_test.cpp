@@ -5,6 +5,7 @@
 #include "nrg/core/errors.h"
 #include "nrg/lp/patch_selection_program.h"
 #include "nrg/lp/patch_selection_solver.h"
+#include "nrg/mesh/procedural_shapes.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
@@ -380,6 +381,67 @@ TEST(PatchSelection, CountWeightPrefersTheFinerOfTwoEqualLattices) {
   EXPECT_EQ(solveSelection(buildSelectionProgram(pc, o), pc).selected, (std::vector<int>{0, 1}));
   o.countWeight = -0.1;
   EXPECT_THROW((void)buildSelectionProgram(pc, o), InvalidInputError);
+}
+
+// The icosahedron as a collection: 12 vertices of valence 5, 30 curves, 20 triangles of one cell
+// each, all of score 1, on one closed surface of Euler characteristic `euler` (-1: not known).
+PatchCollection icosahedronCollection(int euler) {
+  const Mesh ico = makeIcosphere(0);
+  PatchCollection pc;
+  if (euler != -1) pc.closedEuler.push_back(euler);
+  for (int v = 0; v < 12; ++v) pc.vertices.push_back({v, false, euler != -1 ? 0 : -1});
+  std::map<std::pair<int, int>, int> curve;
+  for (int f = 0; f < 20; ++f) {
+    PatchCollection::Patch p;
+    for (int k = 0; k < 3; ++k) {
+      const int a = ico.F()(f, k), b = ico.F()(f, (k + 1) % 3);
+      const auto key = std::minmax(a, b);
+      auto [it, added] = curve.try_emplace(key, static_cast<int>(pc.curves.size()));
+      if (added) pc.curves.push_back({key.first, key.second, false});
+      p.corners.push_back(a);
+      p.curves.emplace_back(it->second, a < b ? 1 : -1);
+    }
+    p.cells = {f};
+    p.area = 1;
+    p.score = 1;
+    pc.patches.push_back(p);
+  }
+  pc.numCells = 20;
+  pc.buildIncidences();
+  return pc;
+}
+
+// Euler's formula forces 6χ = 12 units of valence deficit on any triangulation of a sphere. With
+// forcedDefectsFree they cost nothing; the paper's eq. 8 charges λ_v w_v for each (complete
+// mode: w_v = 1), and a budget of η|χ| units allows no more than that.
+TEST(PatchSelection, TheValenceDefectsAClosedSurfaceForcesAreFree) {
+  SelectionProgramOptions o;
+  o.mode = SelectionMode::Complete;
+  auto objective = [&](int euler, bool free) {
+    o.forcedDefectsFree = free;
+    const PatchCollection pc = icosahedronCollection(euler);
+    const SelectionProgram sp = buildSelectionProgram(pc, o);
+    EXPECT_EQ(sp.forcedDefectBudgets, free && euler > 0 ? 1 : 0);
+    const SelectionResult r = solveSelection(sp, pc);
+    EXPECT_TRUE(r.integral);
+    EXPECT_EQ(r.selected.size(), 20U);
+    return r.objective;
+  };
+  EXPECT_NEAR(objective(2, true), -20, 1e-9);
+  EXPECT_NEAR(objective(2, false), -20 + 12, 1e-9);  // the paper's eq. 8
+  EXPECT_NEAR(objective(-1, true), -20 + 12, 1e-9);  // no closed surface known
+  EXPECT_NEAR(objective(0, true), -20 + 12, 1e-9);   // a torus's lattice needs no defect
+  EXPECT_NEAR(objective(1, true), -20 + 6, 1e-9);    // a budget of 6 units: 6 of the 12 are free
+  EXPECT_NEAR(objective(-2, true), -20 + 12, 1e-9);  // χ < 0 frees nothing
+  o.lambdaV = 2;
+  EXPECT_NEAR(objective(2, true), -20, 1e-9);
+  EXPECT_NEAR(objective(2, false), -20 + 24, 1e-9);
+}
+
+TEST(PatchSelection, AVertexOnNoListedClosedSurfaceIsRejected) {
+  PatchCollection pc = icosahedronCollection(2);
+  pc.vertices[3].closedSurface = 1;
+  EXPECT_THROW(pc.buildIncidences(), InvalidInputError);
 }
 
 }  // namespace

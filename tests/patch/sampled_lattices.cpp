@@ -117,12 +117,18 @@ SampledLattice cubeOnSphere(int n) {
   return L;
 }
 
-SampledLattice icosahedronOnSphere(int subdivisions) {
+SampledLattice icosahedronOnSphere(int subdivisions, int level) {
   SampledLattice L{"icosahedron on a sphere", makeIcosphere(subdivisions), {}, {}, 3, 0};
-  const Mesh ico = makeIcosphere(0);
-  for (int v = 0; v < 12; ++v) L.samples.push_back(nearestVertex(L.mesh, ico.position(v)));
-  for (int f = 0; f < ico.numFaces(); ++f) L.patches.push_back({ico.F()(f, 0), ico.F()(f, 1), ico.F()(f, 2)});
-  L.spacing = std::acos(std::clamp(ico.position(0).dot(ico.position(ico.F()(0, 1))), -1.0, 1.0));
+  const Mesh ico = makeIcosphere(level);
+  for (int v = 0; v < ico.numVertices(); ++v) L.samples.push_back(nearestVertex(L.mesh, ico.position(v)));
+  L.spacing = std::numbers::pi;
+  for (int f = 0; f < ico.numFaces(); ++f) {
+    L.patches.push_back({ico.F()(f, 0), ico.F()(f, 1), ico.F()(f, 2)});
+    for (int k = 0; k < 3; ++k) {
+      const double cosine = ico.position(ico.F()(f, k)).dot(ico.position(ico.F()(f, (k + 1) % 3)));
+      L.spacing = std::min(L.spacing, std::acos(std::clamp(cosine, -1.0, 1.0)));
+    }
+  }
   return L;
 }
 

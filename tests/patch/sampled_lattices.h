@@ -30,8 +30,10 @@ SampledLattice quadLatticeOnTorus(int n, int m, int k = 4, double R = 4, double 
 SampledLattice triLatticeOnTorus(int n, int m, int k = 4, double R = 4, double r = 1);
 /// The cube's 8 corners on a cube sphere (6 quads).
 SampledLattice cubeOnSphere(int n = 8);
-/// The icosahedron's 12 vertices on an icosphere (20 triangles).
-SampledLattice icosahedronOnSphere(int subdivisions = 3);
+/// The vertices of the icosahedron subdivided `level` times (12, 42, 162, …) on an icosphere of
+/// `subdivisions` > level: 20 × 4^level triangles, of which the 12 icosahedron vertices have
+/// valence 5 and the rest 6. The spacing is the shortest lattice edge (its arc on the unit sphere).
+SampledLattice icosahedronOnSphere(int subdivisions = 3, int level = 0);
 
 /// True when `cycle` lists the same cycle as `reference` (up to rotation and reversal).
 bool sameCycle(const std::vector<int>& cycle, const std::vector<int>& reference);

@@ -181,16 +181,53 @@ SampledLattice bumpyIcosahedron() {
   return L;
 }
 
-// Every triangulation of a sphere has vertices of valence other than 6 (here the twelve of
-// valence 5), which the vertex term (eq. 8, η = 6) penalizes. The relaxation lowers that
-// penalty with overlapping triangles at fractions, so the rounding of Sec. 3.4 finishes the
-// default program; without the vertex term (λ_v = 0) the relaxations are integral.
+// True when some program of the detected pattern had a fractional relaxation.
+bool anyFractionalProgram(const StructureResult& r) {
+  return std::any_of(r.lp.programs.begin(), r.lp.programs.end(), [&](const LpSummary::Program& q) {
+    return (q.pattern == PatchPattern::Triangle ? "tri" : "quad") == r.pattern && !q.integral;
+  });
+}
+
+// Every triangulation of a sphere has vertices of valence other than 6: Euler's formula forces
+// Σ (6 − valence) = 12, here twelve vertices of valence 5. The paper's vertex term (eq. 8, η = 6)
+// charges them, so the truth has R_v > 0 and the relaxation lowers that penalty with
+// overlapping triangles at fractions (Corollary 2 needs λ_v R_v = 0); the rounding of Sec. 3.4
+// then finishes the program. With the forced defects free (the default) every relaxation is
+// integral, as it is without the vertex term.
 TEST(DetectStructure, IcosahedralSphereWithDistractors) {
   const SampledLattice L = bumpyIcosahedron();
-  expectExact(L, PatternChoice::Auto, false);
+  expectExact(L, PatternChoice::Auto);
   SelectionProgramOptions noVertexTerm;
   noVertexTerm.lambdaV = 0;
   expectExact(L, PatternChoice::Auto, true, noVertexTerm);
+  SelectionProgramOptions paper;
+  paper.forcedDefectsFree = false;
+  expectExact(L, PatternChoice::Auto, false, paper);
+}
+
+// The icosahedron subdivided once (a geodesic dome): 42 points, 80 triangles, the 12 of valence 5
+// among 30 of valence 6.
+SampledLattice bumpyGeodesicSphere() {
+  SampledLattice L = withBumps(test::icosahedronOnSphere(4, 1), 0.04, 0.075);
+  L.name = "geodesic-dome bumps on a sphere";
+  return L;
+}
+
+TEST(DetectStructure, GeodesicSphereWithDistractors) {
+  const SampledLattice L = bumpyGeodesicSphere();
+  expectExact(L, PatternChoice::Auto);
+  // With the paper's eq. 8 the structure is the same, but a relaxation was fractional.
+  DetectOptions o;
+  o.samples = withDistractors(L, 0.25, 7);
+  o.spacing = L.spacing;
+  o.program.forcedDefectsFree = false;
+  const StructureResult paper = detectStructure(L.mesh, o);
+  EXPECT_EQ(truePatchesFound(L, paper), static_cast<int>(L.patches.size()));
+  EXPECT_TRUE(anyFractionalProgram(paper));
+}
+
+TEST(DetectStructure, GeodesicSphereFromHksSamples) {
+  expectMostFromHks(bumpyGeodesicSphere());
 }
 
 TEST(DetectStructure, IcosahedralSphereFromHksSamples) {

@@ -99,6 +99,8 @@ SelectionProgram buildSelectionProgram(const PatchCollection& pc, const Selectio
 
   // The vertex term, only where its weight is positive: with w_v = 0, x_v has no cost and
   // x_v = 1 satisfies its rows for any z, so x_v and its rows would not change the program.
+  // Per closed surface with χ > 0, the free defect columns u_v of its vertices (forcedDefectsFree).
+  std::vector<std::vector<std::pair<int, double>>> budget(pc.closedEuler.size());
   if (o.lambdaV > 0) {
     for (int v = 0; v < nv; ++v) {
       const double w = sp.vertexWeight[static_cast<std::size_t>(v)];
@@ -118,8 +120,22 @@ SelectionProgram buildSelectionProgram(const PatchCollection& pc, const Selectio
       std::vector<std::pair<int, double>> row{{x, -o.eta}, {tp, -1.0}, {tm, 1.0}};
       for (int p : pc.vertexPatches[static_cast<std::size_t>(v)])
         row.emplace_back(sp.patchColumn[static_cast<std::size_t>(p)], 1.0);
+      // A forced defect: a free u_v ≤ x_v that takes up a deficit.
+      const int surface = pc.vertices[static_cast<std::size_t>(v)].closedSurface;
+      if (o.forcedDefectsFree && surface >= 0 && pc.closedEuler[static_cast<std::size_t>(surface)] > 0) {
+        const int u = ip.addColumn(0, 1, 0, false, tag("defect", v));
+        row.emplace_back(u, 1.0);
+        ip.addRow(-IntegerProgram::kInf, 0, {{u, 1.0}, {x, -1.0}}, tag("defect_v", v));
+        budget[static_cast<std::size_t>(surface)].emplace_back(u, 1.0);
+      }
       ip.addRow(0, 0, row, tag("valence", v));
     }
+  }
+  // Σ_{v on the surface} u_v ≤ η χ.
+  for (std::size_t k = 0; k < budget.size(); ++k) {
+    if (budget[k].empty()) continue;
+    ip.addRow(-IntegerProgram::kInf, o.eta * pc.closedEuler[k], budget[k], tag("defects_s", static_cast<int>(k)));
+    ++sp.forcedDefectBudgets;
   }
 
   // Curves: Σ_L z − Σ_R z = 0 (eq. 10), or the penalty λ_c w_c |Σ_L z − Σ_R z| (eq. 12).

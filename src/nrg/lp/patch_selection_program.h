@@ -45,6 +45,15 @@ struct SelectionProgramOptions {
   double lambdaV = 1.0;  ///< λ_v, weight of the vertex regularity term (0 turns the term and x_v off)
   double lambdaC = 0.5;  ///< λ_c, weight of the curve term (partial mode)
   double eta = 6.0;      ///< canonical valence η: 6 for triangular, 4 for quadrilateral patches
+  /// Euler's formula forces Σ_v (η − valence(v)) = η χ on any tri or quad lattice that covers a
+  /// closed surface of Euler characteristic χ: a sphere's triangles need 12 vertices of valence 5
+  /// (χ = 2), a cube's quads 8 of valence 3. When true, the vertex term (eq. 8) pays nothing for
+  /// up to η χ units of deficit on each closed surface with χ > 0 (PatchCollection::closedEuler),
+  /// at most one per vertex. Then the truth has λ_v R_v = 0, as Corollary 2 asks, and the
+  /// relaxation can be integral. Surfaces of χ ≤ 0 (a torus needs no defect; genus g ≥ 2 needs
+  /// η(2g − 2) units of excess, whose freedom would let patches through distractors in) and
+  /// surfaces with boundary keep eq. 8. False gives eq. 8 everywhere.
+  bool forcedDefectsFree = true;
   /// Fraction of the cells in F* (eq. 13, partial mode): a uniform stride sample of the cells
   /// some patch covers, per cell group.
   double uniquenessFraction = 0.05;
@@ -68,6 +77,7 @@ struct SelectionProgram {
   /// incident patch: x_v would have no cost and no row it could violate)
   std::vector<int> vertexColumn;
   std::vector<double> vertexWeight;  ///< resolved w_v
+  int forcedDefectBudgets = 0;       ///< closed surfaces with a free defect budget (forcedDefectsFree)
   std::vector<double> curveWeight;   ///< resolved w_c (partial) or 1 (complete, interior curves)
   /// f_0 per group (complete) or F* (partial; a cell whose set of covering patches repeats an
   /// earlier row's is left out, as its row would add nothing)

@@ -3,6 +3,7 @@
 #include "nrg/patch/candidate_patches.h"
 
 #include "nrg/core/errors.h"
+#include "nrg/mesh/topology.h"
 #include "nrg/patch/curve_intersection.h"
 #include "nrg/patch/loop_regions.h"
 
@@ -313,7 +314,19 @@ CandidatePatchSet computeCandidatePatches(const Mesh& mesh, const CandidateCurve
 PatchCollection makePatchCollection(const Mesh& mesh, const CandidateCurveSet& curves,
                                     const CandidatePatchSet& patches) {
   PatchCollection pc;
-  for (const int v : curves.samples) pc.vertices.push_back({v, mesh.isBoundaryVertex(v)});
+  // Closed components, numbered in the order of their first sample.
+  const Topology topology = computeTopology(mesh);
+  std::vector<int> closedSurface(topology.perComponent.size(), -1);
+  for (const int v : curves.samples) {
+    const int k = topology.components.vertexComponent[static_cast<std::size_t>(v)];
+    int& surface = closedSurface[static_cast<std::size_t>(k)];
+    const ComponentTopology& c = topology.perComponent[static_cast<std::size_t>(k)];
+    if (surface < 0 && c.boundaryLoops == 0) {
+      surface = static_cast<int>(pc.closedEuler.size());
+      pc.closedEuler.push_back(c.eulerCharacteristic);
+    }
+    pc.vertices.push_back({v, mesh.isBoundaryVertex(v), surface});
+  }
   for (const auto& c : curves.curves) pc.curves.push_back({c.a, c.b, c.boundary});
   for (const auto& p : patches.patches) {
     pc.patches.push_back({p.corners, p.curves, p.faces, p.area, p.score});

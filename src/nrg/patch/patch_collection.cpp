@@ -14,6 +14,10 @@ void PatchCollection::buildIncidences() {
   vertexPatches.assign(vertices.size(), {});
   vertexCurves.assign(vertices.size(), {});
   cellPatches.assign(static_cast<std::size_t>(std::max(numCells, 0)), {});
+  for (std::size_t v = 0; v < vertices.size(); ++v) {
+    if (vertices[v].closedSurface < -1 || vertices[v].closedSurface >= static_cast<int>(closedEuler.size()))
+      throw InvalidInputError("patch collection: vertex " + std::to_string(v) + " names no closed surface");
+  }
   for (int c = 0; c < nc; ++c) {
     const Curve& cu = curves[static_cast<std::size_t>(c)];
     if (cu.a < 0 || cu.a >= nv || cu.b < 0 || cu.b >= nv || cu.a == cu.b) {

@@ -16,6 +16,9 @@ struct PatchCollection {
   struct Vertex {
     int label = -1;         ///< the caller's id (a mesh vertex, or a hyper-vertex id)
     bool boundary = false;  ///< on the surface boundary: w_v = 0 in both programs
+    /// The closed surface the vertex lies on, as an index into `closedEuler`, or -1 (a surface
+    /// with boundary, or not known).
+    int closedSurface = -1;
   };
   struct Curve {
     int a = -1, b = -1;     ///< end vertices; the curve is oriented from a to b
@@ -33,6 +36,9 @@ struct PatchCollection {
   std::vector<Curve> curves;
   std::vector<Patch> patches;
   int numCells = 0;  ///< cell ids are in [0, numCells)
+  /// Euler characteristic χ of each closed surface that `Vertex::closedSurface` names (the
+  /// forced valence defects of SelectionProgramOptions::forcedDefectsFree).
+  std::vector<int> closedEuler;
   /// Start of each group of cells on which uniqueness holds separately (one surface each: the
   /// hyper-patch collection of Sec. 4.2 has two). Empty means one group, all cells.
   std::vector<int> cellGroupStart;
@@ -45,8 +51,8 @@ struct PatchCollection {
   std::vector<std::vector<int>> cellPatches;    ///< M̄_P(f): patches that cover cell f
 
   /// Checks the ids and fills the incidences (each list sorted). Throws InvalidInputError on an
-  /// id out of range, a patch with fewer than 3 corners, or a loop whose curves do not join its
-  /// corners in order.
+  /// id out of range (a corner, a curve end, a cell, a closed surface), a patch with fewer than 3 corners, or a loop
+  /// whose curves do not join its corners in order.
   void buildIncidences();
 };
 

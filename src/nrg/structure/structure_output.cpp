@@ -54,7 +54,8 @@ nlohmann::json detectParameters(const DetectOptions& o, const std::string& meshN
           {"max_per_curve_side", o.patch.maxPerCurveSide},
           {"corner_scale", o.patch.cornerScale},
           {"lambda_v", o.program.lambdaV},
-          {"lambda_c", o.program.lambdaC}};
+          {"lambda_c", o.program.lambdaC},
+          {"forced_defects_free", o.program.forcedDefectsFree}};
 }
 
 nlohmann::json structureToJson(const StructureResult& r, const LoadedMesh& m, const nlohmann::json& parameters) {

@@ -380,7 +380,19 @@ void GeodesicPropagator::pushWindow(const Window& input) {
       flip ? EdgeDistance{w.sigma, L - w.sx, w.sy * w.sy} : EdgeDistance{w.sigma, w.sx, w.sy * w.sy};
   double lo = flip ? L - w.b1 : w.b0, hi = flip ? L - w.b0 : w.b1;
   auto& list = edgeWindows_[static_cast<std::size_t>(e)];
-  for (const EdgeEntry& o : list) {
+  // A few of the edge's windows overlap the new one (3% on a regular torus grid): one
+  // branch-free pass collects them, and both loops below visit only those (the new interval
+  // only shrinks in between).
+  std::vector<int>& near = overlapScratch_;
+  near.resize(list.size());
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const EdgeEntry& o = list[i];
+    near[count] = static_cast<int>(i);
+    count += static_cast<std::size_t>((o.hi > o.lo) & (o.hi > lo) & (o.lo < hi));
+  }
+  for (std::size_t k = 0; k < count; ++k) {
+    const EdgeEntry& o = list[static_cast<std::size_t>(near[k])];
     if (!(o.hi > o.lo) || o.hi <= lo || o.lo >= hi) continue;
     if (!trimDominated(fw, lo, hi, EdgeDistance{o.sigma, o.a, o.p}, o.lo, o.hi, 0.0)) {
       ++stats_.windowsFiltered;
@@ -393,7 +405,8 @@ void GeodesicPropagator::pushWindow(const Window& input) {
   const double key = windowKey(w);
   if (key > options_.maxDistance) return;
   const int id = static_cast<int>(windows_.size());
-  for (EdgeEntry& o : list) {
+  for (std::size_t k = 0; k < count; ++k) {
+    EdgeEntry& o = list[static_cast<std::size_t>(near[k])];
     if (o.propagated || !(o.hi > o.lo) || o.hi <= lo || o.lo >= hi) continue;
     double c0 = o.lo, c1 = o.hi;
     const bool alive = trimDominated(EdgeDistance{o.sigma, o.a, o.p}, c0, c1, fw, lo, hi, tolerance_);

@@ -244,7 +244,8 @@ class GeodesicPropagator {
   std::vector<int> entryIndex_;                      // per window: its place in its edge's list
   std::vector<std::vector<EdgeEntry>> edgeWindows_;  // per edge: its windows (both directions)
   std::vector<int> touchedEdges_;
-  RadixHeap<int> queue_;  // by distance key: window id >= 0, vertex event -(v + 1)
+  std::vector<int> overlapScratch_;  // pushWindow: the edge's entries that overlap the new window
+  RadixHeap<int> queue_;             // by distance key: window id >= 0, vertex event -(v + 1)
   GeodesicStats stats_;
   double tolerance_ = 0;       // absolute slack of the filters (safe direction: keeps more windows)
   double stopBest_ = 0;        // with options_.stopAtNearest: the best distance of a masked vertex so far

@@ -161,7 +161,8 @@ void registerDetect(CLI::App& app, const GlobalOptions& global, Command* selecte
       "--charge-forced-defects", [s](std::int64_t) { s->options.program.forcedDefectsFree = false; },
       "Charge the vertex term (eq. 8) for every valence defect, as the paper does, including the 6 chi (tri) "
       "or 4 chi (quad) units of deficit that Euler's formula forces on a lattice covering a closed surface of "
-      "Euler characteristic chi > 0 (a sphere's 12 five-valent vertices); by default those are free");
+      "Euler characteristic chi > 0 (a sphere's 12 five-valent vertices); by default up to that many, at most "
+      "one per vertex, are free (on a structure that covers only part of the surface they go to its border)");
   sub->add_option("--export-lp", s->exportLp,
                   "Write each pattern's last LP as MPS (name.tri.mps / name.quad.mps for auto)");
   sub->add_option("--max-iterations", s->options.maxIterations,

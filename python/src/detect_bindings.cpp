@@ -151,7 +151,8 @@ void bindDetection(py::module_& m) {
       .field("forced_defects_free", &SelectionProgramOptions::forcedDefectsFree,
              "The vertex term pays nothing for the eta chi units of valence deficit that Euler's formula forces on "
              "a lattice covering a closed surface of Euler characteristic chi > 0 (a sphere's 12 five-valent "
-             "vertices; at most one per vertex); False charges them, as the paper's eq. 8 does.")
+             "vertices; at most one per vertex; on a structure that covers only part of the surface they go to its "
+             "border vertices); False charges them, as the paper's eq. 8 does.")
       .field("uniqueness_fraction", &SelectionProgramOptions::uniquenessFraction,
              "Fraction of the covered cells in the uniform sample F* of eq. 13 (partial mode).")
       .field("sample_offset", &SelectionProgramOptions::sampleOffset,

@@ -413,7 +413,7 @@ PatchCollection icosahedronCollection(int euler) {
 
 // Euler's formula forces 6χ = 12 units of valence deficit on any triangulation of a sphere. With
 // forcedDefectsFree they cost nothing; the paper's eq. 8 charges λ_v w_v for each (complete
-// mode: w_v = 1), and a budget of η|χ| units allows no more than that.
+// mode: w_v = 1), and a budget of ηχ units allows no more than that.
 TEST(PatchSelection, TheValenceDefectsAClosedSurfaceForcesAreFree) {
   SelectionProgramOptions o;
   o.mode = SelectionMode::Complete;
@@ -421,7 +421,7 @@ TEST(PatchSelection, TheValenceDefectsAClosedSurfaceForcesAreFree) {
     o.forcedDefectsFree = free;
     const PatchCollection pc = icosahedronCollection(euler);
     const SelectionProgram sp = buildSelectionProgram(pc, o);
-    EXPECT_EQ(sp.forcedDefectBudgets, free && euler > 0 ? 1 : 0);
+    EXPECT_EQ(sp.budgetRows.size(), free && euler > 0 ? 1U : 0U);
     const SelectionResult r = solveSelection(sp, pc);
     EXPECT_TRUE(r.integral);
     EXPECT_EQ(r.selected.size(), 20U);

@@ -128,6 +128,21 @@ TEST(CandidatePatches, IcosahedronOnSphere) {
   expectLatticeRecovered(test::icosahedronOnSphere());
 }
 
+// The collection names the closed surface of each vertex, with its Euler characteristic: a
+// sphere's (2) and a torus's (0); a grid's vertices lie on no closed surface.
+TEST(CandidatePatches, TheCollectionKnowsItsClosedSurfaces) {
+  auto expectSurfaces = [](const SampledLattice& L, const std::vector<int>& euler) {
+    SCOPED_TRACE(L.name);
+    const Built b = build(L);
+    const PatchCollection pc = makePatchCollection(L.mesh, b.curves, b.patches);
+    EXPECT_EQ(pc.closedEuler, euler);
+    for (const auto& v : pc.vertices) EXPECT_EQ(v.closedSurface, euler.empty() ? -1 : 0);
+  };
+  expectSurfaces(test::icosahedronOnSphere(), {2});
+  expectSurfaces(test::quadLatticeOnTorus(16, 6), {0});
+  expectSurfaces(test::quadLatticeOnGrid(3, 3), {});
+}
+
 TEST(CandidatePatches, CornerAnglesOfASquareAreRight) {
   const SampledLattice L = test::quadLatticeOnGrid(3, 3);
   const Built b = build(L);

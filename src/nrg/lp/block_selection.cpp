@@ -72,7 +72,9 @@ class LocalSolver {
         upper_(ip_.colUpper),
         local_(static_cast<std::size_t>(nc_), -1),
         rowIn_(static_cast<std::size_t>(nr_), 0),
+        coupling_(static_cast<std::size_t>(nr_), 0),
         fixed_(static_cast<std::size_t>(np_), 0) {
+    for (const int row : sp.budgetRows) coupling_[static_cast<std::size_t>(row)] = 1;
     for (int p = 0; p < np_; ++p) {
       patchOfCol_[static_cast<std::size_t>(col(p))] = p;
       z_[static_cast<std::size_t>(p)] = x_[static_cast<std::size_t>(col(p))];
@@ -271,7 +273,8 @@ class LocalSolver {
   }
 
   /// Frees the patches `own` and those up to `hops` rows away, with the auxiliary columns of
-  /// every row these touch (closed: all rows of a free column are in): fills cols_ and rows_.
+  /// every row these touch (closed: all rows of a free column are in), except the columns of a
+  /// budget row (SelectionProgram::budgetRows), which keep their values: fills cols_ and rows_.
   void gather(const std::vector<int>& own, int hops) {
     if (!cols_.empty() || !rows_.empty()) throw std::logic_error("patch selection: a local program was not released");
     std::vector<int> frontier;
@@ -302,6 +305,7 @@ class LocalSolver {
         if (rowIn_[static_cast<std::size_t>(row)]) continue;
         rowIn_[static_cast<std::size_t>(row)] = 1;
         rows_.push_back(row);
+        if (coupling_[static_cast<std::size_t>(row)]) continue;  // a surface's budget: its other units stay
         for (int j = byRow_.begin(row); j < byRow_.end(row); ++j) {
           const int c2 = byRow_.index[static_cast<std::size_t>(j)];
           if (patchOfCol_[static_cast<std::size_t>(c2)] < 0) addFree(c2);
@@ -452,8 +456,9 @@ class LocalSolver {
   std::vector<double> x_, z_, lower_, upper_;
   std::vector<int> local_;
   std::vector<char> rowIn_;
-  std::vector<int> cols_, rows_;              // the current block's program
-  std::vector<char> fixed_;                   // fixed at 1 by rounding
+  std::vector<char> coupling_;    // rows whose other columns a local program keeps (SelectionProgram::budgetRows)
+  std::vector<int> cols_, rows_;  // the current block's program
+  std::vector<char> fixed_;       // fixed at 1 by rounding
   std::vector<std::vector<int>> neighbours_;  // patches sharing a curve or a corner
   std::vector<int> onesAround_;               // of them, how many are at 1
   std::vector<char> atOne_;

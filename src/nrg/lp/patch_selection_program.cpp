@@ -134,8 +134,8 @@ SelectionProgram buildSelectionProgram(const PatchCollection& pc, const Selectio
   // Σ_{v on the surface} u_v ≤ η χ.
   for (std::size_t k = 0; k < budget.size(); ++k) {
     if (budget[k].empty()) continue;
-    ip.addRow(-IntegerProgram::kInf, o.eta * pc.closedEuler[k], budget[k], tag("defects_s", static_cast<int>(k)));
-    ++sp.forcedDefectBudgets;
+    sp.budgetRows.push_back(
+        ip.addRow(-IntegerProgram::kInf, o.eta * pc.closedEuler[k], budget[k], tag("defects_s", static_cast<int>(k))));
   }
 
   // Curves: Σ_L z − Σ_R z = 0 (eq. 10), or the penalty λ_c w_c |Σ_L z − Σ_R z| (eq. 12).

@@ -49,10 +49,15 @@ struct SelectionProgramOptions {
   /// closed surface of Euler characteristic χ: a sphere's triangles need 12 vertices of valence 5
   /// (χ = 2), a cube's quads 8 of valence 3. When true, the vertex term (eq. 8) pays nothing for
   /// up to η χ units of deficit on each closed surface with χ > 0 (PatchCollection::closedEuler),
-  /// at most one per vertex. Then the truth has λ_v R_v = 0, as Corollary 2 asks, and the
-  /// relaxation can be integral. Surfaces of χ ≤ 0 (a torus needs no defect; genus g ≥ 2 needs
-  /// η(2g − 2) units of excess, whose freedom would let patches through distractors in) and
-  /// surfaces with boundary keep eq. 8. False gives eq. 8 everywhere.
+  /// at most one per vertex: a lattice that covers the sphere with such defects then has
+  /// λ_v R_v = 0, the condition of Corollary 2 (which is proved for eq. 11 without these units,
+  /// so it motivates the change rather than guaranteeing integrality). A structure that covers
+  /// only part of the surface has no forced defect; there the free units go to the deficits of
+  /// its own border vertices, a bonus of at most η χ λ_v w_v for the whole structure. Defects
+  /// of two units (an octahedron's valence-4 vertices) stay half charged. Surfaces of χ ≤ 0 (a
+  /// torus needs no defect; genus g ≥ 2 needs η(2g − 2) units of excess, whose freedom would let
+  /// patches through distractors in) and surfaces with boundary keep eq. 8. False gives eq. 8
+  /// everywhere.
   bool forcedDefectsFree = true;
   /// Fraction of the cells in F* (eq. 13, partial mode): a uniform stride sample of the cells
   /// some patch covers, per cell group.
@@ -77,8 +82,11 @@ struct SelectionProgram {
   /// incident patch: x_v would have no cost and no row it could violate)
   std::vector<int> vertexColumn;
   std::vector<double> vertexWeight;  ///< resolved w_v
-  int forcedDefectBudgets = 0;       ///< closed surfaces with a free defect budget (forcedDefectsFree)
-  std::vector<double> curveWeight;   ///< resolved w_c (partial) or 1 (complete, interior curves)
+  /// The forced-defect budget rows Σ u_v ≤ ηχ, one per closed surface with χ > 0
+  /// (forcedDefectsFree). Each couples every vertex of its surface, so local programs (block
+  /// relaxation, local rounding) take such a row with the units outside them kept at their values.
+  std::vector<int> budgetRows;
+  std::vector<double> curveWeight;  ///< resolved w_c (partial) or 1 (complete, interior curves)
   /// f_0 per group (complete) or F* (partial; a cell whose set of covering patches repeats an
   /// earlier row's is left out, as its row would add nothing)
   std::vector<int> uniquenessCells;

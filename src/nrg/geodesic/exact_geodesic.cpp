@@ -381,8 +381,8 @@ void GeodesicPropagator::pushWindow(const Window& input) {
   double lo = flip ? L - w.b1 : w.b0, hi = flip ? L - w.b0 : w.b1;
   auto& list = edgeWindows_[static_cast<std::size_t>(e)];
   // A few of the edge's windows overlap the new one (3% on a regular torus grid): one
-  // branch-free pass collects them, and both loops below visit only those (the new interval
-  // only shrinks in between).
+  // branch-free pass collects the live ones, and both loops below visit only those (the new
+  // interval only shrinks in between, and each entry is trimmed at most once).
   std::vector<int>& near = overlapScratch_;
   near.resize(list.size());
   std::size_t count = 0;
@@ -393,7 +393,7 @@ void GeodesicPropagator::pushWindow(const Window& input) {
   }
   for (std::size_t k = 0; k < count; ++k) {
     const EdgeEntry& o = list[static_cast<std::size_t>(near[k])];
-    if (!(o.hi > o.lo) || o.hi <= lo || o.lo >= hi) continue;
+    if (o.hi <= lo || o.lo >= hi) continue;  // out of the trimmed interval
     if (!trimDominated(fw, lo, hi, EdgeDistance{o.sigma, o.a, o.p}, o.lo, o.hi, 0.0)) {
       ++stats_.windowsFiltered;
       return;
@@ -407,7 +407,7 @@ void GeodesicPropagator::pushWindow(const Window& input) {
   const int id = static_cast<int>(windows_.size());
   for (std::size_t k = 0; k < count; ++k) {
     EdgeEntry& o = list[static_cast<std::size_t>(near[k])];
-    if (o.propagated || !(o.hi > o.lo) || o.hi <= lo || o.lo >= hi) continue;
+    if (o.propagated || o.hi <= lo || o.lo >= hi) continue;
     double c0 = o.lo, c1 = o.hi;
     const bool alive = trimDominated(EdgeDistance{o.sigma, o.a, o.p}, c0, c1, fw, lo, hi, tolerance_);
     Window& ow = windows_[static_cast<std::size_t>(o.id)];

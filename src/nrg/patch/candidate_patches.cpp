@@ -17,6 +17,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <memory>
 #include <optional>
 
 namespace nrg {
@@ -314,8 +315,10 @@ CandidatePatchSet computeCandidatePatches(const Mesh& mesh, const CandidateCurve
 PatchCollection makePatchCollection(const Mesh& mesh, const CandidateCurveSet& curves,
                                     const CandidatePatchSet& patches) {
   PatchCollection pc;
-  // Closed components, numbered in the order of their first sample.
-  const Topology topology = computeTopology(mesh);
+  // Closed components, numbered in the order of their first sample. The topology is the mesh's,
+  // computed once for all the rounds and patterns that build collections on it.
+  const auto cached = mesh.derived<Topology>([&] { return std::make_shared<const Topology>(computeTopology(mesh)); });
+  const Topology& topology = *cached;
   std::vector<int> closedSurface(topology.perComponent.size(), -1);
   for (const int v : curves.samples) {
     const int k = topology.components.vertexComponent[static_cast<std::size_t>(v)];

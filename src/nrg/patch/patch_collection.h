@@ -51,8 +51,8 @@ struct PatchCollection {
   std::vector<std::vector<int>> cellPatches;    ///< M̄_P(f): patches that cover cell f
 
   /// Checks the ids and fills the incidences (each list sorted). Throws InvalidInputError on an
-  /// id out of range (a corner, a curve end, a cell, a closed surface), a patch with fewer than 3 corners, or a loop
-  /// whose curves do not join its corners in order.
+  /// id out of range (a corner, a curve end, a cell, a closed surface), a patch with fewer than
+  /// 3 corners, or a loop whose curves do not join its corners in order.
   void buildIncidences();
 };
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <queue>
 #include <random>
 #include <vector>
@@ -42,6 +43,47 @@ TEST(RadixHeap, MonotoneSweepMatchesABinaryHeap) {
   }
   EXPECT_TRUE(radix.empty());
   EXPECT_GT(popped, 1000);
+}
+
+// Large buckets are split further, short ones are sorted into a run that later pushes join:
+// a burst of thousands of keys, then a sweep whose steps are often smaller than the run's spread
+// (they land inside it) and sometimes far larger (they land in high buckets).
+TEST(RadixHeap, BurstsAndRunsComeOutInOrder) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> wide(0.0, 100.0), tiny(0.0, 1e-3), step(0.0, 5.0);
+  std::uniform_int_distribution<int> kind(0, 9);
+  nrg::RadixHeap<int> radix;
+  std::priority_queue<double, std::vector<double>, std::greater<>> binary;
+  for (int i = 0; i < 5000; ++i) {
+    const double k = wide(rng);
+    radix.push(k, i);
+    binary.push(k);
+  }
+  int popped = 0, peeked = 0;
+  while (!binary.empty()) {
+    ASSERT_EQ(radix.size(), binary.size());
+    const int* next = radix.peek();
+    const std::optional<int> promised = next ? std::optional<int>(*next) : std::nullopt;
+    const auto [key, value] = radix.pop();
+    ASSERT_EQ(key, binary.top()) << "at pop " << popped;
+    if (promised) {
+      ASSERT_EQ(value, *promised) << "peek at pop " << popped;
+      ++peeked;
+    }
+    binary.pop();
+    if (++popped < 30000) {
+      const int k = kind(rng);
+      const int n = k == 0 ? 100 : k < 6 ? 1 : 2;  // now and then a burst of one key range
+      for (int c = 0; c < n; ++c) {
+        const double later = key + (k < 3 ? tiny(rng) : step(rng));
+        radix.push(later, value + 1);
+        binary.push(later);
+      }
+    }
+  }
+  EXPECT_TRUE(radix.empty());
+  EXPECT_GT(popped, 30000);
+  EXPECT_GT(peeked, popped / 2);  // mostly known without a refill
 }
 
 TEST(RadixHeap, KeysBelowTheLastPoppedAreRaisedToIt) {

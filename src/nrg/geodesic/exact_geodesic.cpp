@@ -659,6 +659,12 @@ void GeodesicPropagator::propagate(const std::vector<SurfacePoint>& sources, con
   }
   while (!queue_.empty()) {
     const auto [key, id] = queue_.pop();
+    // The next window is seldom near this one in memory: fetching it now hides the miss (4% of
+    // a whole-mesh run on a 20k torus grid).
+    if (const int* next = queue_.peek(); next && *next >= 0) {
+      __builtin_prefetch(&windows_[static_cast<std::size_t>(*next)]);
+      __builtin_prefetch(&entryIndex_[static_cast<std::size_t>(*next)]);
+    }
     if (key > options_.maxDistance || stoppedEarly_) break;
     if (key > stopBest_) {  // nothing can come nearer than the nearest masked vertex found
       options_.maxDistance = stopBest_;

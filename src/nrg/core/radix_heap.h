@@ -75,9 +75,6 @@ class RadixHeap {
     int i = 1;
     while (buckets_[static_cast<std::size_t>(i)].empty()) ++i;
     auto& from = buckets_[static_cast<std::size_t>(i)];
-    std::uint64_t m = from.front().key;
-    for (const Entry& e : from) m = e.key < m ? e.key : m;
-    last_ = m;
     if (from.size() <= kRunLength) {
       // A short bucket is sorted once (decreasing, popped from the back) instead of being
       // redistributed bucket by bucket as its items come up.
@@ -88,7 +85,11 @@ class RadixHeap {
         for (; at > 0 && run_[at - 1].key < x.key; --at) run_[at] = run_[at - 1];
         run_[at] = x;
       }
+      last_ = run_.back().key;
     } else {
+      std::uint64_t m = from.front().key;
+      for (const Entry& e : from) m = e.key < m ? e.key : m;
+      last_ = m;
       for (const Entry& e : from) buckets_[static_cast<std::size_t>(bucketOf(e.key))].push_back(e);
     }
     from.clear();

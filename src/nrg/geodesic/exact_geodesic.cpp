@@ -365,6 +365,9 @@ void GeodesicPropagator::pushWindow(const Window& input) {
   Window w = input;
   const double L = halfedgeLength(w.h);
   if (!(w.b1 - w.b0 > 1e-13 * L)) return;  // a sliver carries no area; its end vertices are offered by its parent
+  // Xin and Wang's filter, once, as the window is made. Repeating it when the window leaves the
+  // queue (the edge's ends may have come nearer by then) removed 20 of 1.83 M windows on a 20k
+  // torus grid, for 4% of the run's time.
   if (useless(w)) {
     ++stats_.windowsFiltered;
     return;
@@ -517,10 +520,6 @@ void GeodesicPropagator::propagateWindow(int id) {
               [static_cast<std::size_t>(entryIndex_[static_cast<std::size_t>(id)])]
                   .propagated = 1;
   if (!(w.b1 > w.b0)) return;  // trimmed away by a better window on its edge
-  if (useless(w)) {
-    ++stats_.windowsFiltered;
-    return;
-  }
   ++stats_.windowsPropagated;
   const int h = w.h;
   const double L = halfedgeLength(h);

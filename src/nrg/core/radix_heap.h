@@ -16,7 +16,8 @@ namespace nrg {
 /// that key. Equal keys come out in no particular but deterministic order. Amortized O(log
 /// range) per item, with the items of one bucket in one contiguous vector; a bucket of at most
 /// 64 items, when it comes up, is sorted into a run instead of being split further (on the
-/// exact geodesics' window queue this halves the queue's time).
+/// exact geodesics' window queue of a 20k torus grid, each item had moved 7.5 times, and the run
+/// became 5% faster).
 template <class Value>
 class RadixHeap {
  public:

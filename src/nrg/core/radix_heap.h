@@ -15,9 +15,10 @@ namespace nrg {
 /// popped. Keys are non-negative doubles; a key below the last popped one (rounding) is queued at
 /// that key. Equal keys come out in no particular but deterministic order. Amortized O(log
 /// range) per item, with the items of one bucket in one contiguous vector; a bucket of at most
-/// 64 items, when it comes up, is sorted into a run instead of being split further (on the
-/// exact geodesics' window queue of a 20k torus grid, each item had moved 7.5 times, and the run
-/// became 5% faster).
+/// 64 items, when it comes up, is sorted into a run instead of being split further, and later
+/// keys below the run's largest are inserted into it (moving at most 256 items: a run that long
+/// goes back into the buckets). On the exact geodesics' window queue of a 20k torus grid each
+/// item had moved 7.5 times, and the propagation became 5% faster.
 template <class Value>
 class RadixHeap {
  public:
@@ -27,6 +28,14 @@ class RadixHeap {
     if (k < popped_) k = popped_;
     ++size_;
     if (!run_.empty() && k < run_.front().key) {
+      if (run_.size() >= kRunLimit) {
+        // A run that keeps growing (a wide first bucket, then a front of many close keys) goes
+        // back into the buckets: each of its keys is >= popped_ >= last_, so it has its bucket.
+        for (const Entry& e : run_) buckets_[bucketOf(e.key)].push_back(e);
+        run_.clear();
+        buckets_[bucketOf(k)].push_back({k, value});
+        return;
+      }
       // Inside the sorted run's range: insert in place (the run is short).
       run_.push_back({k, value});
       std::size_t i = run_.size() - 1;
@@ -96,7 +105,8 @@ class RadixHeap {
     from.clear();
   }
 
-  static constexpr std::size_t kRunLength = 64;
+  static constexpr std::size_t kRunLength = 64;             // buckets up to this size become a run
+  static constexpr std::size_t kRunLimit = 4 * kRunLength;  // a run this long goes back into the buckets
   std::array<std::vector<Entry>, 65> buckets_;
   // The smallest items, sorted by decreasing key, every one no greater than any item in a bucket.
   std::vector<Entry> run_;

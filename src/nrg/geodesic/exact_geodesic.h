@@ -47,10 +47,11 @@ struct ExactGeodesicOptions {
 struct GeodesicStats {
   std::int64_t windowsCreated = 0;     ///< windows that passed the filters and were queued
   std::int64_t windowsPropagated = 0;  ///< windows taken from the queue and propagated
-  std::int64_t windowsFiltered = 0;    ///< windows discarded by the Xin–Wang filters
-  std::int64_t pseudoSources = 0;      ///< saddle or boundary vertices that emitted windows
-  int verticesReached = 0;             ///< vertices with a finite distance within the bound
-  double seconds = 0;                  ///< wall time of the propagation
+  /// windows discarded as they were made: by Xin and Wang's filter, or wholly dominated on their edge
+  std::int64_t windowsFiltered = 0;
+  std::int64_t pseudoSources = 0;  ///< saddle or boundary vertices that emitted windows
+  int verticesReached = 0;         ///< vertices with a finite distance within the bound
+  double seconds = 0;              ///< wall time of the propagation
 };
 
 /// One end of a geodesic path.

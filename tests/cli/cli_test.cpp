@@ -308,11 +308,11 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   EXPECT_EQ(j["parameters"]["initial_fraction"].get<double>(), 1.0);
   EXPECT_DOUBLE_EQ(j["parameters"]["max_distance"].get<double>(), 3 * j["parameters"]["spacing"].get<double>());
   const std::string wider = dir.file("wider");
-  ASSERT_EQ(
-      run("detect --dmax-factor 3.5 --max-per-curve-side 2 --whole-rounding --charge-forced-defects --smooth 2 --out " +
-          wider)
-          .code,
-      0);
+  ASSERT_EQ(run("detect --dmax-factor 3.5 --max-per-curve-side 2 --whole-rounding --charge-forced-defects --smooth 2 "
+                "--lambda-v 2 --lambda-c 0.75 --out " +
+                wider)
+                .code,
+            0);
   const auto w = nlohmann::json::parse(readFileBytes(wider + "/structure.json"));
   EXPECT_DOUBLE_EQ(w["parameters"]["max_distance"].get<double>(), 3.5 * w["parameters"]["spacing"].get<double>());
   EXPECT_EQ(w["parameters"]["max_distance_factor"].get<double>(), 3.5);
@@ -328,6 +328,17 @@ TEST(Cli, DetectOnTheDemoWritesEveryOutput) {
   EXPECT_FALSE(w["parameters"]["local_rounding"].get<bool>());
   EXPECT_TRUE(j["parameters"]["forced_defects_free"].get<bool>());
   EXPECT_FALSE(w["parameters"]["forced_defects_free"].get<bool>());
+  EXPECT_EQ(j["parameters"]["lambda_v"].get<double>(), 1.0);  // the paper's
+  EXPECT_EQ(j["parameters"]["lambda_c"].get<double>(), 0.5);
+  EXPECT_EQ(w["parameters"]["lambda_v"].get<double>(), 2.0);
+  EXPECT_EQ(w["parameters"]["lambda_c"].get<double>(), 0.75);
+  for (const char* option : {"--lambda-v", "--lambda-c"}) {
+    for (const char* value : {"-1", "nan", "inf", "x"}) {
+      const CliRun refused = run(std::string("detect ") + option + " " + value);
+      EXPECT_EQ(refused.code, 2) << option << " " << value;
+      EXPECT_NE(refused.err.find(option), std::string::npos) << refused.err;
+    }
+  }
   EXPECT_EQ(j["lp"]["blocks"].get<int>(), 0);
   EXPECT_TRUE(j["lp"]["block_splits"].empty());  // no program above 5,000 candidates
   // The demo's programs above 1,000 candidates (its first round's): with no overlap limit they are

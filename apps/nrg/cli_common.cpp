@@ -107,6 +107,18 @@ void addMaxPerCurveSideOption(CLI::App* sub, int& maxPerCurveSide) {
       ->check(nonNegativeNumber());
 }
 
+void addLambdaOptions(CLI::App* sub, double& lambdaV, double& lambdaC) {
+  sub->add_option("--lambda-v", lambdaV,
+                  "Weight lambda_v of the vertex regularity term (eq. 11, 14; default 1, the paper's): higher "
+                  "prefers a smaller but more regular partial structure, lower a larger, more approximate one, "
+                  "0 drops the term")
+      ->check(nonNegativeNumber());
+  sub->add_option("--lambda-c", lambdaC,
+                  "Weight lambda_c of partial mode's curve term (eq. 13, 14; default 0.5, the paper's): how much "
+                  "a curve with patches on one side only costs")
+      ->check(nonNegativeNumber());
+}
+
 int runCommand(const Command& body) {
   try {
     return body();

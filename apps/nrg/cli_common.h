@@ -66,6 +66,8 @@ void addSmoothOption(CLI::App* sub, int& smoothing);
 /// `--max-per-curve-side K` of the commands that build candidate patches
 /// (CandidatePatchOptions::maxPerCurveSide).
 void addMaxPerCurveSideOption(CLI::App* sub, int& maxPerCurveSide);
+/// --lambda-v and --lambda-c: the weights of the vertex and curve terms (eq. 14), finite and >= 0.
+void addLambdaOptions(CLI::App* sub, double& lambdaV, double& lambdaC);
 
 /// A subcommand body: returns the exit code. It may throw nrg errors; run() maps them.
 using Command = std::function<int()>;

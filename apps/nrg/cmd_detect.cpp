@@ -157,15 +157,7 @@ void registerDetect(CLI::App& app, const GlobalOptions& global, Command* selecte
       "--whole-rounding", [s](std::int64_t) { s->options.solve.localRounding = false; },
       "Re-solve the whole program at each rounding step (the reference; slow on large programs) "
       "instead of the fixed patch's neighbourhood (a program relaxed in blocks still rounds locally)");
-  sub->add_option("--lambda-v", s->options.program.lambdaV,
-                  "Weight lambda_v of the vertex regularity term (eq. 11, 14; default 1, the paper's): higher "
-                  "prefers a smaller but more regular partial structure, lower a larger, more approximate one, "
-                  "0 drops the term")
-      ->check(nonNegativeNumber());
-  sub->add_option("--lambda-c", s->options.program.lambdaC,
-                  "Weight lambda_c of partial mode's curve term (eq. 13, 14; default 0.5, the paper's): how much "
-                  "a curve with patches on one side only costs")
-      ->check(nonNegativeNumber());
+  addLambdaOptions(sub, s->options.program.lambdaV, s->options.program.lambdaC);
   sub->add_flag(
       "--charge-forced-defects", [s](std::int64_t) { s->options.program.forcedDefectsFree = false; },
       "Charge the vertex term (eq. 8) for every valence defect, as the paper does, including the 6 chi (tri) "

@@ -20,6 +20,7 @@
 #include <optional>
 #include <set>
 #include <tuple>
+#include <type_traits>
 
 namespace nrg::cli {
 
@@ -37,8 +38,11 @@ struct EvalSyntheticSettings {
   double dmaxFactor = 0;  // 0: not given, the study's default
   int smoothing = -1;     // DetectOptions::smoothing: -1 auto, the study's default
   bool patternGiven = false;
-  std::string manifest;  // write the study as a batch manifest instead of running it
-  std::string merge;     // a batch folder of the study's jobs: merge their runs instead of running
+  int maxPerCurveSide = -1;  // -1: not given, the study's default
+  double lambdaV = -1;       // -1: not given
+  double lambdaC = -1;       // -1: not given
+  std::string manifest;      // write the study as a batch manifest instead of running it
+  std::string merge;         // a batch folder of the study's jobs: merge their runs instead of running
   bool json = false;
 };
 
@@ -47,10 +51,16 @@ struct JobSettings {
   double dmaxFactor = 0;
   int smoothing = -1;  // DetectOptions::smoothing: -1 auto
   bool patternGiven = false;
+  // Jobs of an nrg that did not record these ran with the defaults.
+  int maxPerCurveSide = CandidatePatchOptions{}.maxPerCurveSide;
+  double lambdaV = SelectionProgramOptions{}.lambdaV;
+  double lambdaC = SelectionProgramOptions{}.lambdaC;
   bool operator==(const JobSettings&) const = default;
   [[nodiscard]] std::string describe() const {
     return "d_max factor " + nlohmann::json(dmaxFactor).dump() + ", smoothing " +
-           (smoothing < 0 ? std::string("auto") : std::to_string(smoothing)) + (patternGiven ? ", pattern given" : "");
+           (smoothing < 0 ? std::string("auto") : std::to_string(smoothing)) + (patternGiven ? ", pattern given" : "") +
+           ", max per curve side " + std::to_string(maxPerCurveSide) + ", lambda_v " + nlohmann::json(lambdaV).dump() +
+           ", lambda_c " + nlohmann::json(lambdaC).dump();
   }
 };
 
@@ -92,8 +102,21 @@ SyntheticStudy mergeSyntheticBatch(const std::string& dir, std::vector<std::stri
                                 smooth->dump());
       }
     }
-    const JobSettings js{j["dmax_factor"].get<double>(), smoothing,
-                         given != j.end() && given->is_boolean() && given->get<bool>()};
+    JobSettings js{j["dmax_factor"].get<double>(), smoothing,
+                   given != j.end() && given->is_boolean() && given->get<bool>()};
+    auto number = [&](const char* key, auto& value, bool whole) {
+      const auto it = j.find(key);
+      if (it == j.end()) return;
+      if (!(whole ? it->is_number_unsigned()
+                  : (it->is_number() && std::isfinite(it->get<double>()) && it->get<double>() >= 0))) {
+        throw InvalidInputError(jobSummary.string() + ": " + key + " must be a " +
+                                (whole ? "whole number" : "finite number >= 0") + ", not " + it->dump());
+      }
+      value = it->get<std::remove_reference_t<decltype(value)>>();
+    };
+    number("max_per_curve_side", js.maxPerCurveSide, true);
+    number("lambda_v", js.lambdaV, false);
+    number("lambda_c", js.lambdaC, false);
     if (settings && *settings != js) {
       throw InvalidInputError(dir + ": its jobs ran with different settings (" + f.filename().string() + " with " +
                               js.describe() + ", others with " + settings->describe() +
@@ -127,6 +150,9 @@ int runEvalSynthetic(const EvalSyntheticSettings& s, const GlobalOptions& global
   if (s.dmaxFactor > 0) o.detect.maxDistanceFactor = s.dmaxFactor;
   o.detect.smoothing = s.smoothing;
   o.patternGiven = s.patternGiven;
+  if (s.maxPerCurveSide >= 0) o.detect.patch.maxPerCurveSide = s.maxPerCurveSide;
+  if (s.lambdaV >= 0) o.detect.program.lambdaV = s.lambdaV;
+  if (s.lambdaC >= 0) o.detect.program.lambdaC = s.lambdaC;
   o.jobs = s.jobs;
   o.progress = [&console](int done, int total) {
     console.progress("run " + std::to_string(done) + " of " + std::to_string(total));
@@ -154,9 +180,12 @@ int runEvalSynthetic(const EvalSyntheticSettings& s, const GlobalOptions& global
       o.detect.maxDistanceFactor = jobs->dmaxFactor;
       o.detect.smoothing = jobs->smoothing;
       o.patternGiven = jobs->patternGiven;
+      o.detect.patch.maxPerCurveSide = jobs->maxPerCurveSide;
+      o.detect.program.lambdaV = jobs->lambdaV;
+      o.detect.program.lambdaC = jobs->lambdaC;
     } else {
-      console.note("warning: no job of " + s.merge + " has a summary.json, so dmax_factor, smoothing and " +
-                   "pattern_given are this command's");
+      console.note("warning: no job of " + s.merge + " has a summary.json, so dmax_factor, smoothing, " +
+                   "pattern_given, max_per_curve_side, lambda_v and lambda_c are this command's");
     }
     std::set<int> genera;
     std::set<double> deltas;
@@ -191,7 +220,10 @@ int runEvalSynthetic(const EvalSyntheticSettings& s, const GlobalOptions& global
                             {"patterns", o.patterns},
                             {"dmax_factor", o.detect.maxDistanceFactor},
                             {"smoothing", smoothingSetting(o.detect.smoothing)},
-                            {"pattern_given", o.patternGiven}};
+                            {"pattern_given", o.patternGiven},
+                            {"max_per_curve_side", o.detect.patch.maxPerCurveSide},
+                            {"lambda_v", o.detect.program.lambdaV},
+                            {"lambda_c", o.detect.program.lambdaC}};
   if (!s.merge.empty()) summary["missing_jobs"] = missing;
   for (const SyntheticLattice l : o.lattices) {
     for (const char t : o.tests) {
@@ -340,6 +372,8 @@ void registerEval(CLI::App& app, const GlobalOptions& global, Command* selected)
   addSmoothOption(sub, s->smoothing);
   sub->add_flag("--pattern-given", s->patternGiven,
                 "Detect each lattice with its own pattern (tri or quad) instead of choosing (auto)");
+  addMaxPerCurveSideOption(sub, s->maxPerCurveSide);
+  addLambdaOptions(sub, s->lambdaV, s->lambdaC);
   sub->add_flag("--json", s->json, "Print the summary as JSON instead of a table");
   auto* manifest = sub->add_option(
       "--manifest", s->manifest,

@@ -407,13 +407,38 @@ TEST(Batch, TheSyntheticStudyAsABatchMergesIntoTheSameRuns) {
       shell(nrgCommand("eval synthetic --merge " + dir.file("b") + " --out " + dir.file("mixed"), dir.file("mx"))), 2);
   EXPECT_NE(readFileBytes(dir.file("mx.err")).find("smoothing must be"), std::string::npos)
       << readFileBytes(dir.file("mx.err"));
+  // So do the candidate limit and the LP weights; a summary without them ran with the defaults.
+  auto setKey = [](const std::string& path, const char* key, const nlohmann::json& value) {
+    auto j = nlohmann::json::parse(readFileBytes(path));
+    if (value.is_null()) {
+      j.erase(key);
+    } else {
+      j[key] = value;
+    }
+    writeTextFileAtomically(path, j.dump());
+  };
   setJob(jobSummaries[1], 3.0, true, 5);
+  setKey(jobSummaries[1], "lambda_v", 2.0);
+  EXPECT_EQ(
+      shell(nrgCommand("eval synthetic --merge " + dir.file("b") + " --out " + dir.file("mixed"), dir.file("mx"))), 2);
+  EXPECT_NE(readFileBytes(dir.file("mx.err")).find("lambda_v 2"), std::string::npos)
+      << readFileBytes(dir.file("mx.err"));
+  setKey(jobSummaries[1], "lambda_v", nullptr);
+  setKey(jobSummaries[1], "max_per_curve_side", "x");
+  EXPECT_EQ(
+      shell(nrgCommand("eval synthetic --merge " + dir.file("b") + " --out " + dir.file("mixed"), dir.file("mx"))), 2);
+  EXPECT_NE(readFileBytes(dir.file("mx.err")).find("max_per_curve_side must be a whole number"), std::string::npos)
+      << readFileBytes(dir.file("mx.err"));
+  setKey(jobSummaries[1], "max_per_curve_side", nullptr);
   ASSERT_EQ(shell(nrgCommand("eval synthetic --merge " + dir.file("b") + " --out " + dir.file("m3"), dir.file("m3"))),
             0);
   const auto m3 = nlohmann::json::parse(readFileBytes(dir.file("m3/summary.json")));
   EXPECT_EQ(m3["dmax_factor"], 3.0);
   EXPECT_EQ(m3["pattern_given"], true);
   EXPECT_EQ(m3["smoothing"], 5);
+  EXPECT_EQ(m3["max_per_curve_side"], 4);
+  EXPECT_EQ(m3["lambda_v"], 1.0);
+  EXPECT_EQ(m3["lambda_c"], 0.5);
 }
 
 TEST(Batch, TheCorrespondenceBenchmarkAsABatchMergesIntoTheSameScores) {

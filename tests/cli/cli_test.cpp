@@ -702,12 +702,20 @@ TEST(Cli, EvalSyntheticWritesTheTableAndThePlots) {
   EXPECT_EQ(run("eval synthetic --dmax-factor 0 --deltas 0 --genus 1").code, 2);
   EXPECT_EQ(run("eval synthetic --smooth -3 --deltas 0 --genus 1").code, 2);
   EXPECT_EQ(summary["smoothing"].get<std::string>(), "auto");
-  // A manifest carries a d_max factor and smoothing other than the study's defaults to its jobs.
+  EXPECT_EQ(summary["max_per_curve_side"].get<int>(), 4);  // nrg detect's defaults
+  EXPECT_EQ(summary["lambda_v"].get<double>(), 1.0);
+  EXPECT_EQ(summary["lambda_c"].get<double>(), 0.5);
+  for (const char* bad : {"--max-per-curve-side -1", "--lambda-v -1", "--lambda-c nan", "--lambda-v x"})
+    EXPECT_EQ(run(std::string("eval synthetic --deltas 0 --genus 1 ") + bad).code, 2) << bad;
+  // A manifest carries the settings other than the study's defaults to its jobs.
   const CliRun m =
       run("eval synthetic --genus 1 --tests a --deltas 0 --pattern quad --dmax-factor 3 --smooth 5 --pattern-given "
-          "--manifest " +
+          "--max-per-curve-side 8 --lambda-v 2 --lambda-c 0.25 --manifest " +
           dir.file("m.jsonl"));
   ASSERT_EQ(m.code, 0) << m.err;
+  EXPECT_NE(readFileBytes(dir.file("m.jsonl")).find(R"("max-per-curve-side":8)"), std::string::npos);
+  EXPECT_NE(readFileBytes(dir.file("m.jsonl")).find(R"("lambda-v":2.0)"), std::string::npos);
+  EXPECT_NE(readFileBytes(dir.file("m.jsonl")).find(R"("lambda-c":0.25)"), std::string::npos);
   EXPECT_NE(readFileBytes(dir.file("m.jsonl")).find(R"("dmax-factor":3.0)"), std::string::npos);
   EXPECT_NE(readFileBytes(dir.file("m.jsonl")).find(R"("pattern-given":true)"), std::string::npos);
   EXPECT_NE(readFileBytes(dir.file("m.jsonl")).find(R"("smooth":"5")"), std::string::npos);

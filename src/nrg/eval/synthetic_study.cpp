@@ -239,6 +239,12 @@ std::string syntheticStudyManifest(const SyntheticStudyOptions& o) {
             job["options"]["smooth"] =
                 o.detect.smoothing < 0 ? std::string("auto") : std::to_string(o.detect.smoothing);
           if (o.patternGiven) job["options"]["pattern-given"] = true;
+          if (o.detect.patch.maxPerCurveSide != defaults.detect.patch.maxPerCurveSide)
+            job["options"]["max-per-curve-side"] = o.detect.patch.maxPerCurveSide;
+          if (o.detect.program.lambdaV != defaults.detect.program.lambdaV)
+            job["options"]["lambda-v"] = o.detect.program.lambdaV;
+          if (o.detect.program.lambdaC != defaults.detect.program.lambdaC)
+            job["options"]["lambda-c"] = o.detect.program.lambdaC;
           out += job.dump() + "\n";
         }
       }

@@ -101,10 +101,21 @@ void addSmoothOption(CLI::App* sub, int& smoothing) {
 }
 
 void addMaxPerCurveSideOption(CLI::App* sub, int& maxPerCurveSide) {
-  sub->add_option("--max-per-curve-side", maxPerCurveSide,
-                  "Keep a candidate only if it is among the K best on each side of each of its curves (default 4; "
-                  "0 keeps all; 2 is several times faster on dense samples at a small loss)")
-      ->check(nonNegativeNumber());
+  // Digits only, read in base 10 (CLI11 would read 010 as 8 and 0x10 as 16).
+  const CLI::Validator count(
+      [](std::string& v) -> std::string {
+        const bool digits =
+            !v.empty() && v.size() <= 6 && std::all_of(v.begin(), v.end(), [](char c) { return c >= '0' && c <= '9'; });
+        if (digits && std::stoi(v) <= 100000) return {};
+        return "must be a whole number from 0 to 100000, not " + v;
+      },
+      "");
+  sub->add_option_function<std::string>(
+         "--max-per-curve-side", [&maxPerCurveSide](const std::string& v) { maxPerCurveSide = std::stoi(v); },
+         "Keep a candidate only if it is among the K best on each side of each of its curves (default 4; "
+         "0 keeps all; 2 is several times faster on dense samples at a small loss)")
+      ->check(count)
+      ->type_name("INT:NONNEGATIVE");
 }
 
 void addLambdaOptions(CLI::App* sub, double& lambdaV, double& lambdaC) {

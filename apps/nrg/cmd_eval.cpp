@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -66,7 +67,7 @@ struct JobSettings {
 
 /// The runs of a batch of `eval synthetic` jobs (BATCH/ID/runs.csv), the ids of the jobs the
 /// batch's summary lists as not ok, and the settings the jobs' own summaries give (d_max factor,
-/// smoothing, pattern given), which must agree.
+/// smoothing, pattern given, candidate limit, λ_v and λ_c), which must agree.
 SyntheticStudy mergeSyntheticBatch(const std::string& dir, std::vector<std::string>& missing,
                                    std::optional<JobSettings>& settings) {
   namespace fs = std::filesystem;
@@ -107,10 +108,11 @@ SyntheticStudy mergeSyntheticBatch(const std::string& dir, std::vector<std::stri
     auto number = [&](const char* key, auto& value, bool whole) {
       const auto it = j.find(key);
       if (it == j.end()) return;
-      if (!(whole ? it->is_number_unsigned()
+      if (!(whole ? it->is_number_unsigned() && it->get<std::uint64_t>() <= 100000
                   : (it->is_number() && std::isfinite(it->get<double>()) && it->get<double>() >= 0))) {
         throw InvalidInputError(jobSummary.string() + ": " + key + " must be a " +
-                                (whole ? "whole number" : "finite number >= 0") + ", not " + it->dump());
+                                (whole ? "whole number from 0 to 100000" : "finite number >= 0") + ", not " +
+                                it->dump());
       }
       value = it->get<std::remove_reference_t<decltype(value)>>();
     };

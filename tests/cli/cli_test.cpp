@@ -716,6 +716,19 @@ TEST(Cli, EvalSyntheticWritesTheTableAndThePlots) {
   EXPECT_NE(readFileBytes(dir.file("m.jsonl")).find(R"("max-per-curve-side":8)"), std::string::npos);
   EXPECT_NE(readFileBytes(dir.file("m.jsonl")).find(R"("lambda-v":2.0)"), std::string::npos);
   EXPECT_NE(readFileBytes(dir.file("m.jsonl")).find(R"("lambda-c":0.25)"), std::string::npos);
+  // 0 is a value (keep every candidate, drop the vertex term), and counts are read in base 10.
+  ASSERT_EQ(run("eval synthetic --genus 1 --tests a --deltas 0 --max-per-curve-side 0 --lambda-v 0 --manifest " +
+                dir.file("zero.jsonl"))
+                .code,
+            0);
+  EXPECT_NE(readFileBytes(dir.file("zero.jsonl")).find(R"("max-per-curve-side":0,)"), std::string::npos);
+  EXPECT_NE(readFileBytes(dir.file("zero.jsonl")).find(R"("lambda-v":0.0)"), std::string::npos);
+  ASSERT_EQ(
+      run("eval synthetic --genus 1 --tests a --deltas 0 --max-per-curve-side 010 --manifest " + dir.file("ten.jsonl"))
+          .code,
+      0);
+  EXPECT_NE(readFileBytes(dir.file("ten.jsonl")).find(R"("max-per-curve-side":10,)"), std::string::npos);
+  EXPECT_EQ(run("eval synthetic --genus 1 --tests a --deltas 0 --max-per-curve-side 0x10").code, 2);
   EXPECT_NE(readFileBytes(dir.file("m.jsonl")).find(R"("dmax-factor":3.0)"), std::string::npos);
   EXPECT_NE(readFileBytes(dir.file("m.jsonl")).find(R"("pattern-given":true)"), std::string::npos);
   EXPECT_NE(readFileBytes(dir.file("m.jsonl")).find(R"("smooth":"5")"), std::string::npos);

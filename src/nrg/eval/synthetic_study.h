@@ -90,8 +90,10 @@ struct SyntheticStudy {
 
 /// The study as an `nrg batch` manifest (JSON Lines): one `eval synthetic` job per genus,
 /// lattice, test and δ, each running that setting's patterns with the seeds the whole study uses,
-/// so that merging the jobs' runs.csv gives the study's runs. Throws InvalidInputError for
-/// options a job cannot carry (a seed, refinement or detection other than the defaults).
+/// so that merging the jobs' runs.csv gives the study's runs. A job carries the d_max factor,
+/// smoothing, pattern-given, the candidate limit and λ_v, λ_c when they differ from the
+/// defaults, and no other detection option. Throws InvalidInputError for a seed or refinement
+/// other than the defaults.
 [[nodiscard]] std::string syntheticStudyManifest(const SyntheticStudyOptions& options);
 
 /// Puts runs into the study's order (genus, tri before quad, test, δ, pattern), as

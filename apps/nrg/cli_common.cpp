@@ -55,6 +55,14 @@ CLI::Validator finiteNumberCheck(std::function<bool(double)> ok, const std::stri
           name};
 }
 
+// Whether `text` is a whole number from 0 to 100000 in base 10: digits only (CLI11's own integer
+// reading would take 010 as 8 and 0x10 as 16).
+bool isCount(const std::string& text) {
+  return !text.empty() && text.size() <= 6 &&
+         std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; }) &&
+         std::stoi(text) <= 100000;
+}
+
 }  // namespace
 
 const CLI::Validator& positiveNumber() {
@@ -82,12 +90,9 @@ void addCornerScaleOption(CLI::App* sub, double& cornerScale) {
 }
 
 void addSmoothOption(CLI::App* sub, int& smoothing) {
-  // Digits only, read in base 10 (CLI11's Range would read 0x10 or 010 in another base).
   const CLI::Validator autoOrCount(
       [](std::string& v) -> std::string {
-        const bool digits =
-            !v.empty() && v.size() <= 6 && std::all_of(v.begin(), v.end(), [](char c) { return c >= '0' && c <= '9'; });
-        if (v == "auto" || (digits && std::stoi(v) <= 100000)) return {};
+        if (v == "auto" || isCount(v)) return {};
         return "must be auto or a whole number of pairs from 0 to 100000, not " + v;
       },
       "");
@@ -101,13 +106,9 @@ void addSmoothOption(CLI::App* sub, int& smoothing) {
 }
 
 void addMaxPerCurveSideOption(CLI::App* sub, int& maxPerCurveSide) {
-  // Digits only, read in base 10 (CLI11 would read 010 as 8 and 0x10 as 16).
   const CLI::Validator count(
       [](std::string& v) -> std::string {
-        const bool digits =
-            !v.empty() && v.size() <= 6 && std::all_of(v.begin(), v.end(), [](char c) { return c >= '0' && c <= '9'; });
-        if (digits && std::stoi(v) <= 100000) return {};
-        return "must be a whole number from 0 to 100000, not " + v;
+        return isCount(v) ? std::string() : "must be a whole number from 0 to 100000, not " + v;
       },
       "");
   sub->add_option_function<std::string>(

@@ -52,10 +52,10 @@ struct JobSettings {
   double dmaxFactor = 0;
   int smoothing = -1;  // DetectOptions::smoothing: -1 auto
   bool patternGiven = false;
-  // Jobs of an nrg that did not record these ran with the defaults.
-  int maxPerCurveSide = CandidatePatchOptions{}.maxPerCurveSide;
-  double lambdaV = SelectionProgramOptions{}.lambdaV;
-  double lambdaC = SelectionProgramOptions{}.lambdaC;
+  // Jobs of an nrg that did not record these ran with the study's defaults.
+  int maxPerCurveSide = syntheticStudyDetectOptions().patch.maxPerCurveSide;
+  double lambdaV = syntheticStudyDetectOptions().program.lambdaV;
+  double lambdaC = syntheticStudyDetectOptions().program.lambdaC;
   bool operator==(const JobSettings&) const = default;
   [[nodiscard]] std::string describe() const {
     return "d_max factor " + nlohmann::json(dmaxFactor).dump() + ", smoothing " +

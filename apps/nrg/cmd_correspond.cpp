@@ -112,6 +112,10 @@ void registerCorrespond(CLI::App& app, const GlobalOptions& global, Command* sel
                                                  {"overlaps", UniquenessCells::SampleAndOverlaps}},
           CLI::ignore_case))
       ->option_text("sample|overlaps");
+  sub->add_option("--consensus", s->options.consensusRadius,
+                  "Between rounds, free a landmark unless its geodesic distances to at least half of the "
+                  "landmarks within this radius (x d_s) agree on both shapes; 0 keeps every landmark (default 4)")
+      ->check(numberIn(0.0, 1000.0));
   sub->add_flag("--same-scale", s->sameScale,
                 "The shapes are in the same units (a part against the whole); default: compare relative to "
                 "sqrt(area)");

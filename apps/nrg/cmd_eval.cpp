@@ -401,6 +401,10 @@ void registerEval(CLI::App& app, const GlobalOptions& global, Command* selected)
       ->check(CLI::Range(4, 1 << 20));
   corr->add_option("--iterations", c->options.correspondence.iterations, "Correspondence rounds (default 3)")
       ->check(positiveNumber());
+  corr->add_option("--consensus", c->options.correspondence.consensusRadius,
+                   "Correspondence consensus radius between rounds, x d_s (default 4; 0 keeps every landmark; see "
+                   "nrg correspond)")
+      ->check(numberIn(0.0, 1000.0));
   corr->add_flag("--json", c->json, "Print the per-pair scores as JSON instead of the table");
   corr->add_option("--pair", c->options.onlyPair, "Run only this pair of pairs.txt (SOURCE TARGET)")->expected(2);
   auto* cm = corr->add_option("--manifest", c->manifest,

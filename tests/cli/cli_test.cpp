@@ -796,7 +796,21 @@ TEST(Cli, CorrespondWritesTheMapAndItsFiles) {
   EXPECT_EQ(j["source"]["vertices"].get<int>(), a.numVertices());
   EXPECT_FALSE(j["rounds"].empty());
   EXPECT_TRUE(j["rounds"][0]["lp"].contains("integral"));
+  EXPECT_TRUE(j["rounds"][0]["landmarks"].contains("freed"));
+  EXPECT_EQ(j["parameters"]["consensus_radius"].get<double>(), 4.0);
   EXPECT_EQ(loadMesh(out + "/target.ply").mesh.numFaces(), b.numFaces());
+  // The consensus radius: 0 turns the test off; a negative or non-numeric one is bad input.
+  const CliRun off = run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") +
+                         " --samples 40 --consensus 0 --out " + dir.file("off"));
+  ASSERT_EQ(off.code, 0) << off.err;
+  const nlohmann::json jo = nlohmann::json::parse(readFileBytes(dir.file("off") + "/correspondence.json"));
+  EXPECT_EQ(jo["parameters"]["consensus_radius"].get<double>(), 0.0);
+  for (const auto& round : jo["rounds"]) EXPECT_EQ(round["landmarks"]["freed"].get<int>(), 0);
+  for (const char* bad : {"-1", "nan", "x"}) {
+    const CliRun b2 = run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") + " --consensus " + bad);
+    EXPECT_EQ(b2.code, 2) << bad << ": " << b2.err;
+    EXPECT_NE(b2.err.find("--consensus"), std::string::npos) << b2.err;
+  }
 
   const CliRun json =
       run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") + " --samples 40 --iterations 1 --json");
@@ -838,6 +852,20 @@ TEST(Cli, EvalCorrespondenceScoresEveryPairBesideThePeers) {
   int lines = 0;
   for (std::string line; std::getline(pair, line);) ++lines;
   EXPECT_EQ(lines, 201);
+  // A manifest passes the correspondence options to its jobs; a bad consensus radius exits 2.
+  const std::string manifest = dir.file("corr.jsonl");
+  const CliRun m = run("eval correspondence " + data + " --samples 40 --consensus 2.5 --manifest " + manifest);
+  ASSERT_EQ(m.code, 0) << m.err;
+  std::istringstream jobs(readFileBytes(manifest));
+  int jobCount = 0;
+  for (std::string line; std::getline(jobs, line);) {
+    const nlohmann::json job = nlohmann::json::parse(line);
+    EXPECT_EQ(job["options"]["samples"].get<int>(), 40);
+    EXPECT_EQ(job["options"]["consensus"].get<double>(), 2.5);
+    ++jobCount;
+  }
+  EXPECT_EQ(jobCount, 2);
+  EXPECT_EQ(run("eval correspondence " + data + " --consensus -1").code, 2);
   // A mesh that pairs.txt names but the folder lacks is found before any pair runs.
   writeTextFileAtomically(data + "/pairs.txt", "a b\na missing\n");
   const CliRun missing = run("eval correspondence " + data);

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <random>
 #include <vector>
@@ -219,6 +220,32 @@ TEST(ShapeCorrespondence, FindsARemeshedCopy) {
   EXPECT_LE(e.mean, 0.03);
 }
 
+TEST(ShapeCorrespondence, FindsRemeshedCopiesAtOtherResolutions) {
+  // The blob on cube-spheres of 12 and 18 cells per face. The first round's structure holds
+  // triangles that agree with their neighbours but sit a sample or more off (a shift or a turn of
+  // part of the structure). Kept as landmarks they stayed, and the mean error was 0.133 and 0.061;
+  // the consensus test frees them for the next round to match again.
+  const Mesh source = asymmetricBlob();
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.6, Eigen::Vector3d(1, -1, 2).normalized()).toRotationMatrix();
+  const Eigen::Vector3d shift(2, 1, -1);
+  for (const int cells : {12, 18}) {
+    SCOPED_TRACE(cells);
+    const Mesh remeshed = asymmetricBlob(makeCubeSphere(cells));
+    Positions V = remeshed.V();
+    for (int v = 0; v < V.rows(); ++v) V.row(v) = (R * V.row(v).transpose() + shift).transpose();
+    const Mesh target(V, remeshed.F());
+    const CorrespondenceResult r = computeShapeCorrespondence(source, target, smallOptions());
+    ASSERT_GE(r.rounds.size(), 2U);
+    EXPECT_GT(r.rounds.front().landmarksDropped, 0);
+    EXPECT_LT(r.rounds.front().landmarksDropped, r.rounds.front().landmarks / 2);
+    EXPECT_GT(r.sourceCoverage, 0.9);
+    const MapError e =
+        mapError(r, target, [&](int v) -> Eigen::Vector3d { return R * source.V().row(v).transpose() + shift; });
+    ASSERT_GT(e.covered, static_cast<int>(0.9 * source.numVertices()));
+    EXPECT_LE(e.mean, 0.04);
+  }
+}
+
 TEST(ShapeCorrespondence, FindsABentCopy) {
   const Mesh flat = bumpySheet(0).mesh;
   const Mesh bent = bumpySheet(2.0).mesh;  // rolled through 115°
@@ -318,6 +345,17 @@ TEST(ShapeCorrespondence, RejectsBadOptions) {
   o = CorrespondenceOptions{};
   o.hksLengths = {};
   EXPECT_THROW((void)computeShapeCorrespondence(m, m, o), InvalidInputError);
+  for (const double bad : {-1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    o = CorrespondenceOptions{};
+    o.consensusRadius = bad;
+    EXPECT_THROW((void)computeShapeCorrespondence(m, m, o), InvalidInputError) << bad;
+    o = CorrespondenceOptions{};
+    o.consensusTolerance = bad == std::numeric_limits<double>::infinity() ? -2.0 : bad;
+    EXPECT_THROW((void)computeShapeCorrespondence(m, m, o), InvalidInputError) << bad;
+    o = CorrespondenceOptions{};
+    o.consensusRelativeTolerance = bad == std::numeric_limits<double>::infinity() ? -2.0 : bad;
+    EXPECT_THROW((void)computeShapeCorrespondence(m, m, o), InvalidInputError) << bad;
+  }
 }
 
 }  // namespace

@@ -26,7 +26,10 @@ nlohmann::json correspondenceParameters(const CorrespondenceOptions& o, const st
           {"curve_tolerance", o.hyper.curveTolerance},
           {"max_per_triangle", o.hyper.maxPerTriangle},
           {"descriptor_weight", o.hyper.descriptorWeight},
-          {"refine_radius", o.refineRadius}};
+          {"refine_radius", o.refineRadius},
+          {"consensus_radius", o.consensusRadius},
+          {"consensus_tolerance", o.consensusTolerance},
+          {"consensus_relative_tolerance", o.consensusRelativeTolerance}};
 }
 
 std::vector<int> inputVertexMap(const CorrespondenceResult& r, const LoadedMesh& s, const LoadedMesh& t) {
@@ -81,6 +84,7 @@ nlohmann::json correspondenceToJson(const CorrespondenceResult& r, const LoadedM
                         {"seconds", c.lpSeconds},
                         {"relaxation_seconds", c.lpRelaxationSeconds},
                         {"rounding_steps", c.lpRoundingSteps}}},
+                      {"landmarks", {{"passed_on", c.landmarks}, {"freed", c.landmarksDropped}}},
                       {"seconds", c.seconds}});
   }
   j["rounds"] = std::move(rounds);

@@ -5,7 +5,8 @@
 // neighbours best agree with the source's (a least-squares geodesic multilateration, which for
 // near-isometric pairs plays the role of the paper's non-rigid registration), and carries the other
 // covered source samples over by the dense map; both become landmarks of the next round's
-// farthest-point sampling.
+// farthest-point sampling, unless their geodesic distances to the landmarks around them disagree
+// between the shapes (a consensus test in the spirit of RANSAC's, Fischler & Bolles 1981).
 #include "nrg/correspond/shape_correspondence.h"
 
 #include "nrg/core/errors.h"
@@ -72,6 +73,54 @@ double lookup(const SparseField& f, int v) {
   return it != f.end() && it->first == v ? it->second : std::numeric_limits<double>::infinity();
 }
 
+/// Per landmark pair (sourceVertices[k] on S ↦ targetVertices[k] on T): whether it keeps the
+/// geodesic distances to the landmarks around it, |g_T(t_k, t_j) / scale − g_S(s_k, s_j)| ≤ τ +
+/// ρ g_S(s_k, s_j) for at least half of the landmarks j with g_S(s_k, s_j) ≤ r (r =
+/// consensusRadius × d_s, τ = consensusTolerance × d_s, ρ = consensusRelativeTolerance). A
+/// landmark with fewer than 3 such neighbours is kept. The test runs twice, the second time
+/// counting only the landmarks the first kept, so that wrong ones around a right one do not
+/// outvote it. Near-isometric shapes keep their geodesic distances; the locally
+/// consistent but misplaced triangles of a round do not (a shift or a turn of part of the
+/// structure).
+std::vector<char> consistentLandmarks(const Mesh& S, const std::vector<int>& sourceVertices, const Mesh& T,
+                                      const std::vector<int>& targetVertices, const CorrespondenceOptions& o,
+                                      double spacing, double scale) {
+  const double radius = o.consensusRadius * spacing, tolerance = o.consensusTolerance * spacing;
+  const std::size_t n = sourceVertices.size();
+  std::vector<SparseField> fieldS(n), fieldT(n);
+  auto collect = [](std::vector<SparseField>& fields) {
+    return [&fields](std::size_t i, const GeodesicPropagator& g) {
+      for (const int w : g.reachedVertices()) fields[i].emplace_back(w, g.distance(w));
+      std::sort(fields[i].begin(), fields[i].end());
+    };
+  };
+  GeodesicBatchOptions go;
+  go.threads = o.threads;
+  go.geodesic.maxDistance = radius;
+  runGeodesicBatch(S, sourceVertices, go, collect(fieldS));
+  // Far enough on T to tell a distance that grew past the tolerance from one within it.
+  go.geodesic.maxDistance = scale * ((1 + o.consensusRelativeTolerance) * radius + tolerance) * 1.01;
+  runGeodesicBatch(T, targetVertices, go, collect(fieldT));
+  std::vector<char> keep(n, 1);
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<char> next(n, 1);
+    for (std::size_t a = 0; a < n; ++a) {
+      int near = 0, agree = 0;
+      for (std::size_t b = 0; b < n; ++b) {
+        if (a == b || !keep[b]) continue;
+        const double gS = lookup(fieldS[a], sourceVertices[b]);
+        if (!(gS <= radius)) continue;
+        ++near;
+        const double gT = lookup(fieldT[a], targetVertices[b]) / scale;
+        agree += std::abs(gT - gS) <= tolerance + o.consensusRelativeTolerance * gS ? 1 : 0;
+      }
+      next[a] = near < 3 || 2 * agree >= near ? 1 : 0;
+    }
+    keep = std::move(next);
+  }
+  return keep;
+}
+
 }  // namespace
 
 Eigen::MatrixXd computeShapeDescriptors(const Mesh& mesh, const std::vector<double>& lengths, int eigenpairs,
@@ -94,10 +143,13 @@ Eigen::MatrixXd computeShapeDescriptors(const Mesh& mesh, const std::vector<doub
 CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, const CorrespondenceOptions& o) {
   const auto start = Clock::now();
   if (o.samples < 4 || o.iterations < 1 || !(o.resample >= 0) || !(o.maxDistance > 1) || !(o.refineRadius >= 0) ||
-      !(o.uniquenessFraction > 0 && o.uniquenessFraction <= 1) || !(o.targetDensity >= 1)) {
+      !(o.uniquenessFraction > 0 && o.uniquenessFraction <= 1) || !(o.targetDensity >= 1) ||
+      !(o.consensusRadius >= 0 && std::isfinite(o.consensusRadius)) || !(o.consensusTolerance >= 0) ||
+      !(o.consensusRelativeTolerance >= 0)) {
     throw InvalidInputError(
         "correspondence: need samples ≥ 4, iterations ≥ 1, resample ≥ 0, maxDistance > 1, refineRadius ≥ 0, "
-        "uniquenessFraction in (0, 1] and targetDensity ≥ 1");
+        "uniquenessFraction in (0, 1], targetDensity ≥ 1, a finite consensus radius ≥ 0 and consensus "
+        "tolerances ≥ 0");
   }
   const Eigen::VectorXd areaS = faceAreas(S), areaT = faceAreas(T);
   const bool same = o.scale == CorrespondenceScale::Same;
@@ -294,6 +346,24 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
     for (int i = 0; i < static_cast<int>(sS.size()); ++i) {
       const auto& m = map[static_cast<std::size_t>(sS[static_cast<std::size_t>(i)])];
       if (m.covered && !landmarkOf.count(i)) landmarkOf[i] = m.vertex;
+    }
+    // Consensus: landmarks that disagree with the distances around them are freed.
+    if (o.consensusRadius > 0 && landmarkOf.size() >= 4) {
+      std::vector<int> ids, sourceVertices, targetVertices;
+      for (const auto& entry : landmarkOf) ids.push_back(entry.first);
+      std::sort(ids.begin(), ids.end());
+      for (const int i : ids) {
+        sourceVertices.push_back(sS[static_cast<std::size_t>(i)]);
+        targetVertices.push_back(landmarkOf.at(i));
+      }
+      const std::vector<char> keep = consistentLandmarks(S, sourceVertices, T, targetVertices, o, h.spacing, h.scale);
+      int& dropped = r.rounds.back().landmarksDropped;
+      for (std::size_t k = 0; k < ids.size(); ++k) {
+        if (keep[k]) continue;
+        landmarkOf.erase(ids[k]);
+        ++dropped;
+      }
+      r.rounds.back().landmarks = static_cast<int>(ids.size());
     }
     // The next round's samples: the landmarks first, then farthest points on both shapes.
     std::vector<int> nextT;

@@ -77,7 +77,19 @@ struct CorrespondenceOptions {
   /// Geometric optimization: how far (relative to d_s) a matched target sample may move to agree
   /// with the geodesic distances to its matched neighbours.
   double refineRadius = 0.5;
-  int threads = 0;  ///< worker threads; 0 uses every core
+  /// Consensus between rounds: a landmark (a matched source sample's target vertex) stays fixed
+  /// in the next round only when its geodesic distances to at least half of the landmarks within
+  /// this radius (relative to d_s) agree on both shapes; the others are freed and matched again.
+  /// A round's locally consistent but misplaced triangles would otherwise be fixed for good. 0
+  /// keeps every landmark. On remeshed copies of a blob (cube-spheres of 12–20 cells per face)
+  /// it took the mean error from 0.031–0.133 to 0.024–0.034.
+  double consensusRadius = 4.0;
+  /// Consensus: two distances agree within this (relative to d_s) plus consensusRelativeTolerance
+  /// times the distance. About the distance a landmark can sit from the true image on a vertex,
+  /// twice.
+  double consensusTolerance = 0.4;
+  double consensusRelativeTolerance = 0.1;  ///< consensus: the allowance for non-isometric stretch (fraction)
+  int threads = 0;                          ///< worker threads; 0 uses every core
 };
 
 /// One extraction round.
@@ -95,6 +107,10 @@ struct CorrespondenceRound {
   double lpSeconds = 0;            ///< all LP solves
   double lpRelaxationSeconds = 0;  ///< the first solve (the rest is rounding)
   int lpRoundingSteps = 0;
+  /// Landmarks the round passed on (matched source samples with a target vertex), before the
+  /// consensus test, and those the test freed (both 0 after the last round, with the test off, or
+  /// with fewer than 4 landmarks)
+  int landmarks = 0, landmarksDropped = 0;
   double seconds = 0;
 };
 

@@ -125,7 +125,8 @@ std::string correspondenceBenchmarkManifest(const std::string& dir, const Corres
                                  {{"pair", {a, b}},
                                   {"eval-samples", o.samples},
                                   {"samples", o.correspondence.samples},
-                                  {"iterations", o.correspondence.iterations}}}};
+                                  {"iterations", o.correspondence.iterations},
+                                  {"consensus", o.correspondence.consensusRadius}}}};
     out += job.dump() + "\n";
   }
   return out;

@@ -797,6 +797,7 @@ TEST(Cli, CorrespondWritesTheMapAndItsFiles) {
   EXPECT_FALSE(j["rounds"].empty());
   EXPECT_TRUE(j["rounds"][0]["lp"].contains("integral"));
   EXPECT_TRUE(j["rounds"][0]["landmarks"].contains("freed"));
+  EXPECT_GT(j["rounds"][0]["landmarks"]["made"].get<int>(), 0);
   EXPECT_EQ(j["parameters"]["consensus_radius"].get<double>(), 4.0);
   EXPECT_EQ(loadMesh(out + "/target.ply").mesh.numFaces(), b.numFaces());
   // The consensus radius: 0 turns the test off; a negative or non-numeric one is bad input.
@@ -806,6 +807,7 @@ TEST(Cli, CorrespondWritesTheMapAndItsFiles) {
   const nlohmann::json jo = nlohmann::json::parse(readFileBytes(dir.file("off") + "/correspondence.json"));
   EXPECT_EQ(jo["parameters"]["consensus_radius"].get<double>(), 0.0);
   for (const auto& round : jo["rounds"]) EXPECT_EQ(round["landmarks"]["freed"].get<int>(), 0);
+  EXPECT_GT(jo["rounds"][0]["landmarks"]["made"].get<int>(), 0);
   for (const char* bad : {"-1", "nan", "x"}) {
     const CliRun b2 = run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") + " --consensus " + bad);
     EXPECT_EQ(b2.code, 2) << bad << ": " << b2.err;
@@ -865,7 +867,9 @@ TEST(Cli, EvalCorrespondenceScoresEveryPairBesideThePeers) {
     ++jobCount;
   }
   EXPECT_EQ(jobCount, 2);
-  EXPECT_EQ(run("eval correspondence " + data + " --consensus -1").code, 2);
+  const CliRun badConsensus = run("eval correspondence " + data + " --consensus -1");
+  EXPECT_EQ(badConsensus.code, 2);
+  EXPECT_NE(badConsensus.err.find("--consensus"), std::string::npos) << badConsensus.err;
   // A mesh that pairs.txt names but the folder lacks is found before any pair runs.
   writeTextFileAtomically(data + "/pairs.txt", "a b\na missing\n");
   const CliRun missing = run("eval correspondence " + data);

@@ -5,6 +5,7 @@
 #include "nrg/mesh/geometry.h"
 #include "nrg/mesh/procedural_shapes.h"
 #include "nrg/mesh/topology.h"
+#include "nrg/spectral/hks_samples.h"
 
 #include <gtest/gtest.h>
 
@@ -223,7 +224,7 @@ TEST(ShapeCorrespondence, FindsARemeshedCopy) {
 TEST(ShapeCorrespondence, FindsRemeshedCopiesAtOtherResolutions) {
   // The blob on cube-spheres of 12 and 18 cells per face. The first round's structure holds
   // triangles that agree with their neighbours but sit a sample or more off (a shift or a turn of
-  // part of the structure). Kept as landmarks they stayed, and the mean error was 0.133 and 0.061;
+  // part of the structure). Kept as landmarks they stayed, and the mean error was 0.099 and 0.048;
   // the consensus test frees them for the next round to match again.
   const Mesh source = asymmetricBlob();
   const Eigen::Matrix3d R = Eigen::AngleAxisd(0.6, Eigen::Vector3d(1, -1, 2).normalized()).toRotationMatrix();
@@ -244,6 +245,45 @@ TEST(ShapeCorrespondence, FindsRemeshedCopiesAtOtherResolutions) {
     ASSERT_GT(e.covered, static_cast<int>(0.9 * source.numVertices()));
     EXPECT_LE(e.mean, 0.04);
   }
+}
+
+TEST(ShapeCorrespondence, ConsensusFreesTheLandmarksThatDisagreeWithTheirNeighbours) {
+  // The blob onto itself: 30 farthest-point landmarks on their own vertices, three of them sent
+  // to the landmark farthest from them.
+  const Mesh blob = asymmetricBlob();
+  const std::vector<int> samples = farthestPointSamples(blob, 30);
+  const double spacing = std::sqrt(totalArea(blob) / 30);
+  std::vector<int> targets = samples;
+  const std::vector<std::size_t> wrong = {0, 10, 20};
+  for (const std::size_t k : wrong) {
+    double far = 0;
+    for (const int v : samples) {
+      const double d = (blob.V().row(v) - blob.V().row(samples[k])).norm();
+      if (d > far) far = d, targets[k] = v;
+    }
+  }
+  const CorrespondenceOptions o;
+  const std::vector<char> keep = consistentLandmarks(blob, samples, blob, targets, o, spacing);
+  ASSERT_EQ(keep.size(), samples.size());
+  for (std::size_t k = 0; k < keep.size(); ++k) {
+    const bool planted = std::find(wrong.begin(), wrong.end(), k) != wrong.end();
+    EXPECT_EQ(keep[k] != 0, !planted) << k;
+  }
+  // Lengths compared through the scale: the same landmarks on a copy twice the size.
+  Positions doubled = 2 * blob.V();
+  const Mesh big(doubled, blob.F());
+  EXPECT_EQ(consistentLandmarks(blob, samples, big, targets, o, spacing, 2.0), keep);
+  // Within a radius that holds fewer than 3 other landmarks, there is nothing to judge by.
+  CorrespondenceOptions small = o;
+  small.consensusRadius = 0.3;
+  for (const char k : consistentLandmarks(blob, samples, blob, targets, small, spacing)) EXPECT_EQ(k, 1);
+  // Bad input.
+  EXPECT_THROW((void)consistentLandmarks(blob, samples, blob, {1, 2}, o, spacing), InvalidInputError);
+  std::vector<int> outside = targets;
+  outside[3] = blob.numVertices();
+  EXPECT_THROW((void)consistentLandmarks(blob, samples, blob, outside, o, spacing), InvalidInputError);
+  EXPECT_THROW((void)consistentLandmarks(blob, samples, blob, targets, o, 0.0), InvalidInputError);
+  EXPECT_THROW((void)consistentLandmarks(blob, samples, blob, targets, o, spacing, -1.0), InvalidInputError);
 }
 
 TEST(ShapeCorrespondence, FindsABentCopy) {
@@ -350,10 +390,10 @@ TEST(ShapeCorrespondence, RejectsBadOptions) {
     o.consensusRadius = bad;
     EXPECT_THROW((void)computeShapeCorrespondence(m, m, o), InvalidInputError) << bad;
     o = CorrespondenceOptions{};
-    o.consensusTolerance = bad == std::numeric_limits<double>::infinity() ? -2.0 : bad;
+    o.consensusTolerance = bad;
     EXPECT_THROW((void)computeShapeCorrespondence(m, m, o), InvalidInputError) << bad;
     o = CorrespondenceOptions{};
-    o.consensusRelativeTolerance = bad == std::numeric_limits<double>::infinity() ? -2.0 : bad;
+    o.consensusRelativeTolerance = bad;
     EXPECT_THROW((void)computeShapeCorrespondence(m, m, o), InvalidInputError) << bad;
   }
 }

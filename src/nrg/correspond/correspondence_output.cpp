@@ -84,7 +84,7 @@ nlohmann::json correspondenceToJson(const CorrespondenceResult& r, const LoadedM
                         {"seconds", c.lpSeconds},
                         {"relaxation_seconds", c.lpRelaxationSeconds},
                         {"rounding_steps", c.lpRoundingSteps}}},
-                      {"landmarks", {{"passed_on", c.landmarks}, {"freed", c.landmarksDropped}}},
+                      {"landmarks", {{"made", c.landmarks}, {"freed", c.landmarksDropped}}},
                       {"seconds", c.seconds}});
   }
   j["rounds"] = std::move(rounds);

@@ -21,6 +21,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <unordered_map>
 
 namespace nrg {
@@ -73,54 +74,6 @@ double lookup(const SparseField& f, int v) {
   return it != f.end() && it->first == v ? it->second : std::numeric_limits<double>::infinity();
 }
 
-/// Per landmark pair (sourceVertices[k] on S ↦ targetVertices[k] on T): whether it keeps the
-/// geodesic distances to the landmarks around it, |g_T(t_k, t_j) / scale − g_S(s_k, s_j)| ≤ τ +
-/// ρ g_S(s_k, s_j) for at least half of the landmarks j with g_S(s_k, s_j) ≤ r (r =
-/// consensusRadius × d_s, τ = consensusTolerance × d_s, ρ = consensusRelativeTolerance). A
-/// landmark with fewer than 3 such neighbours is kept. The test runs twice, the second time
-/// counting only the landmarks the first kept, so that wrong ones around a right one do not
-/// outvote it. Near-isometric shapes keep their geodesic distances; the locally
-/// consistent but misplaced triangles of a round do not (a shift or a turn of part of the
-/// structure).
-std::vector<char> consistentLandmarks(const Mesh& S, const std::vector<int>& sourceVertices, const Mesh& T,
-                                      const std::vector<int>& targetVertices, const CorrespondenceOptions& o,
-                                      double spacing, double scale) {
-  const double radius = o.consensusRadius * spacing, tolerance = o.consensusTolerance * spacing;
-  const std::size_t n = sourceVertices.size();
-  std::vector<SparseField> fieldS(n), fieldT(n);
-  auto collect = [](std::vector<SparseField>& fields) {
-    return [&fields](std::size_t i, const GeodesicPropagator& g) {
-      for (const int w : g.reachedVertices()) fields[i].emplace_back(w, g.distance(w));
-      std::sort(fields[i].begin(), fields[i].end());
-    };
-  };
-  GeodesicBatchOptions go;
-  go.threads = o.threads;
-  go.geodesic.maxDistance = radius;
-  runGeodesicBatch(S, sourceVertices, go, collect(fieldS));
-  // Far enough on T to tell a distance that grew past the tolerance from one within it.
-  go.geodesic.maxDistance = scale * ((1 + o.consensusRelativeTolerance) * radius + tolerance) * 1.01;
-  runGeodesicBatch(T, targetVertices, go, collect(fieldT));
-  std::vector<char> keep(n, 1);
-  for (int pass = 0; pass < 2; ++pass) {
-    std::vector<char> next(n, 1);
-    for (std::size_t a = 0; a < n; ++a) {
-      int near = 0, agree = 0;
-      for (std::size_t b = 0; b < n; ++b) {
-        if (a == b || !keep[b]) continue;
-        const double gS = lookup(fieldS[a], sourceVertices[b]);
-        if (!(gS <= radius)) continue;
-        ++near;
-        const double gT = lookup(fieldT[a], targetVertices[b]) / scale;
-        agree += std::abs(gT - gS) <= tolerance + o.consensusRelativeTolerance * gS ? 1 : 0;
-      }
-      next[a] = near < 3 || 2 * agree >= near ? 1 : 0;
-    }
-    keep = std::move(next);
-  }
-  return keep;
-}
-
 }  // namespace
 
 Eigen::MatrixXd computeShapeDescriptors(const Mesh& mesh, const std::vector<double>& lengths, int eigenpairs,
@@ -140,16 +93,70 @@ Eigen::MatrixXd computeShapeDescriptors(const Mesh& mesh, const std::vector<doub
   return hks.array().max(1e-300).log().matrix();
 }
 
+std::vector<char> consistentLandmarks(const Mesh& S, const std::vector<int>& sourceVertices, const Mesh& T,
+                                      const std::vector<int>& targetVertices, const CorrespondenceOptions& o,
+                                      double spacing, double scale) {
+  const std::size_t n = sourceVertices.size();
+  if (targetVertices.size() != n) throw InvalidInputError("consensus: the landmark lists differ in length");
+  for (std::size_t k = 0; k < n; ++k) {
+    if (sourceVertices[k] < 0 || sourceVertices[k] >= S.numVertices() || targetVertices[k] < 0 ||
+        targetVertices[k] >= T.numVertices())
+      throw InvalidInputError("consensus: landmark " + std::to_string(k) + " names a vertex outside its mesh");
+  }
+  if (!(o.consensusRadius >= 0 && std::isfinite(o.consensusRadius)) ||
+      !(o.consensusTolerance >= 0 && std::isfinite(o.consensusTolerance)) ||
+      !(o.consensusRelativeTolerance >= 0 && std::isfinite(o.consensusRelativeTolerance)) || !(spacing > 0) ||
+      !std::isfinite(spacing) || !(scale > 0) || !std::isfinite(scale))
+    throw InvalidInputError("consensus: need a finite radius and tolerances ≥ 0, spacing > 0 and scale > 0");
+  const double radius = o.consensusRadius * spacing, tolerance = o.consensusTolerance * spacing;
+  // The distances between the landmarks only (n × n, +inf beyond each shape's bound).
+  std::vector<double> gS(n * n), gT(n * n);
+  auto between = [n](const std::vector<int>& vertices, std::vector<double>& out) {
+    return [n, &vertices, &out](std::size_t i, const GeodesicPropagator& g) {
+      for (std::size_t j = 0; j < n; ++j) out[i * n + j] = g.distance(vertices[j]);
+    };
+  };
+  GeodesicBatchOptions go;
+  go.threads = o.threads;
+  go.geodesic.maxDistance = radius;
+  runGeodesicBatch(S, sourceVertices, go, between(sourceVertices, gS));
+  // Far enough on T to tell a distance that grew past the tolerance from one within it.
+  go.geodesic.maxDistance = scale * ((1 + o.consensusRelativeTolerance) * radius + tolerance) * 1.01;
+  runGeodesicBatch(T, targetVertices, go, between(targetVertices, gT));
+  std::vector<int> nearAll(n, 0);
+  for (std::size_t a = 0; a < n; ++a) {
+    for (std::size_t b = 0; b < n; ++b) nearAll[a] += a != b && gS[a * n + b] <= radius ? 1 : 0;
+  }
+  std::vector<char> keep(n, 1);
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<char> next(n, 1);
+    for (std::size_t a = 0; a < n; ++a) {
+      if (nearAll[a] < 3) continue;
+      int near = 0, agree = 0;
+      for (std::size_t b = 0; b < n; ++b) {
+        const double d = gS[a * n + b];
+        if (a == b || !keep[b] || !(d <= radius)) continue;
+        ++near;
+        agree += std::abs(gT[a * n + b] / scale - d) <= tolerance + o.consensusRelativeTolerance * d ? 1 : 0;
+      }
+      next[a] = near > 0 && 2 * agree >= near ? 1 : 0;
+    }
+    keep = std::move(next);
+  }
+  return keep;
+}
+
 CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, const CorrespondenceOptions& o) {
   const auto start = Clock::now();
   if (o.samples < 4 || o.iterations < 1 || !(o.resample >= 0) || !(o.maxDistance > 1) || !(o.refineRadius >= 0) ||
       !(o.uniquenessFraction > 0 && o.uniquenessFraction <= 1) || !(o.targetDensity >= 1) ||
-      !(o.consensusRadius >= 0 && std::isfinite(o.consensusRadius)) || !(o.consensusTolerance >= 0) ||
-      !(o.consensusRelativeTolerance >= 0)) {
+      !(o.consensusRadius >= 0 && std::isfinite(o.consensusRadius)) ||
+      !(o.consensusTolerance >= 0 && std::isfinite(o.consensusTolerance)) ||
+      !(o.consensusRelativeTolerance >= 0 && std::isfinite(o.consensusRelativeTolerance))) {
     throw InvalidInputError(
         "correspondence: need samples ≥ 4, iterations ≥ 1, resample ≥ 0, maxDistance > 1, refineRadius ≥ 0, "
-        "uniquenessFraction in (0, 1], targetDensity ≥ 1, a finite consensus radius ≥ 0 and consensus "
-        "tolerances ≥ 0");
+        "uniquenessFraction in (0, 1], targetDensity ≥ 1, finite consensus radius and tolerances "
+        "≥ 0");
   }
   const Eigen::VectorXd areaS = faceAreas(S), areaT = faceAreas(T);
   const bool same = o.scale == CorrespondenceScale::Same;
@@ -348,7 +355,10 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
       if (m.covered && !landmarkOf.count(i)) landmarkOf[i] = m.vertex;
     }
     // Consensus: landmarks that disagree with the distances around them are freed.
+    r.rounds.back().landmarks = static_cast<int>(landmarkOf.size());
+    double consensusSeconds = 0;
     if (o.consensusRadius > 0 && landmarkOf.size() >= 4) {
+      const auto consensusStart = Clock::now();
       std::vector<int> ids, sourceVertices, targetVertices;
       for (const auto& entry : landmarkOf) ids.push_back(entry.first);
       std::sort(ids.begin(), ids.end());
@@ -363,7 +373,8 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
         landmarkOf.erase(ids[k]);
         ++dropped;
       }
-      r.rounds.back().landmarks = static_cast<int>(ids.size());
+      consensusSeconds = secondsSince(consensusStart);
+      r.timings["consensus"] += consensusSeconds;
     }
     // The next round's samples: the landmarks first, then farthest points on both shapes.
     std::vector<int> nextT;
@@ -391,7 +402,7 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
                        : farthestPointSamples(T, countT, nextT);
     nextFixed.resize(sS.size(), -1);
     fixed = std::move(nextFixed);
-    r.timings["geometric_optimization"] += secondsSince(t);
+    r.timings["geometric_optimization"] += secondsSince(t) - consensusSeconds;
   }
   r.timings["total"] = secondsSince(start);
   return r;

@@ -80,9 +80,12 @@ struct CorrespondenceOptions {
   /// Consensus between rounds: a landmark (a matched source sample's target vertex) stays fixed
   /// in the next round only when its geodesic distances to at least half of the landmarks within
   /// this radius (relative to d_s) agree on both shapes; the others are freed and matched again.
-  /// A round's locally consistent but misplaced triangles would otherwise be fixed for good. 0
-  /// keeps every landmark. On remeshed copies of a blob (cube-spheres of 12–20 cells per face)
-  /// it took the mean error from 0.031–0.133 to 0.024–0.034.
+  /// The test runs twice, the second time counting only the landmarks the first kept; a landmark
+  /// with fewer than 3 landmarks within the radius is kept, and with fewer than 4 landmarks in
+  /// all the test is skipped. A round's locally consistent but misplaced triangles would otherwise
+  /// be fixed for good. 0 keeps every landmark. On the blob's remeshed copies at 12 and 18 cells
+  /// per cube face (ShapeCorrespondence.FindsRemeshedCopiesAtOtherResolutions) the mean error was
+  /// 0.099 and 0.048 without it; on three TOSCA wolf pairs 0.062 against 0.035 with it.
   double consensusRadius = 4.0;
   /// Consensus: two distances agree within this (relative to d_s) plus consensusRelativeTolerance
   /// times the distance. About the distance a landmark can sit from the true image on a vertex,
@@ -107,9 +110,9 @@ struct CorrespondenceRound {
   double lpSeconds = 0;            ///< all LP solves
   double lpRelaxationSeconds = 0;  ///< the first solve (the rest is rounding)
   int lpRoundingSteps = 0;
-  /// Landmarks the round passed on (matched source samples with a target vertex), before the
-  /// consensus test, and those the test freed (both 0 after the last round, with the test off, or
-  /// with fewer than 4 landmarks)
+  /// Landmarks the round made for the next (matched source samples with a target vertex), before
+  /// the consensus test, and those the test freed (the next round fixes the rest). Both 0 after
+  /// the last round; none freed with the test off or with fewer than 4 landmarks.
   int landmarks = 0, landmarksDropped = 0;
   double seconds = 0;
 };
@@ -132,8 +135,24 @@ struct CorrespondenceResult {
   double sourceCoverage = 0, targetCoverage = 0;  ///< area fractions of the final structure
   double spacing = 0;                             ///< mean sample spacing d_s of the last round
   std::vector<CorrespondenceRound> rounds;
-  std::map<std::string, double> timings;  ///< seconds per stage
+  std::map<std::string, double> timings;  ///< seconds per stage (the consensus test under "consensus")
 };
+
+/// The consensus test between rounds of computeShapeCorrespondence(): per landmark pair
+/// (sourceVertices[k] on `source` ↦ targetVertices[k] on `target`), 1 when it keeps the geodesic
+/// distances to the landmarks around it: |g_T(t_k, t_j) / scale − g_S(s_k, s_j)| ≤ τ + ρ g_S(s_k,
+/// s_j) for at least half of the landmarks j with g_S(s_k, s_j) ≤ r, where r =
+/// options.consensusRadius × spacing, τ = options.consensusTolerance × spacing and ρ =
+/// options.consensusRelativeTolerance (spacing d_s in source units; scale: target lengths per
+/// source length). A landmark with fewer than 3 landmarks within r is kept: there is too little to
+/// judge it by. The test runs twice, the second time counting only the landmarks the first kept,
+/// so that wrong ones around a right one do not outvote it; a landmark whose neighbours the first
+/// pass all dropped goes too. Throws InvalidInputError for lists of different lengths, vertex ids
+/// outside their mesh, or bad options.
+[[nodiscard]] std::vector<char> consistentLandmarks(const Mesh& source, const std::vector<int>& sourceVertices,
+                                                    const Mesh& target, const std::vector<int>& targetVertices,
+                                                    const CorrespondenceOptions& options, double spacing,
+                                                    double scale = 1);
 
 /// Computes the correspondence from source to target. Both must be oriented manifolds (each
 /// component is matched as part of one shape). Throws InvalidInputError for bad options or shapes

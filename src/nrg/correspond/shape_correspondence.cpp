@@ -109,23 +109,37 @@ std::vector<char> consistentLandmarks(const Mesh& S, const std::vector<int>& sou
       !std::isfinite(spacing) || !(scale > 0) || !std::isfinite(scale))
     throw InvalidInputError("consensus: need a finite radius and tolerances ≥ 0, spacing > 0 and scale > 0");
   const double radius = o.consensusRadius * spacing, tolerance = o.consensusTolerance * spacing;
-  // The distances between the landmarks only (n × n, +inf beyond each shape's bound).
-  std::vector<double> gS(n * n), gT(n * n);
-  auto between = [n](const std::vector<int>& vertices, std::vector<double>& out) {
-    return [n, &vertices, &out](std::size_t i, const GeodesicPropagator& g) {
-      for (std::size_t j = 0; j < n; ++j) out[i * n + j] = g.distance(vertices[j]);
+  // Per landmark, the landmarks within each shape's bound and their distances, sorted by index
+  // (memory grows with the landmarks in reach, not with n²).
+  using Reach = std::vector<std::pair<std::size_t, double>>;
+  std::vector<Reach> reachS(n), reachT(n);
+  auto between = [](const std::vector<int>& vertices, std::vector<Reach>& out) {
+    std::unordered_map<int, std::vector<std::size_t>> at;  // vertex → the landmarks on it
+    for (std::size_t j = 0; j < vertices.size(); ++j) at[vertices[j]].push_back(j);
+    return [at = std::move(at), &out](std::size_t i, const GeodesicPropagator& g) {
+      for (const int w : g.reachedVertices()) {
+        const auto it = at.find(w);
+        if (it == at.end()) continue;
+        for (const std::size_t j : it->second) out[i].emplace_back(j, g.distance(w));
+      }
+      std::sort(out[i].begin(), out[i].end());
     };
   };
   GeodesicBatchOptions go;
   go.threads = o.threads;
   go.geodesic.maxDistance = radius;
-  runGeodesicBatch(S, sourceVertices, go, between(sourceVertices, gS));
+  runGeodesicBatch(S, sourceVertices, go, between(sourceVertices, reachS));
   // Far enough on T to tell a distance that grew past the tolerance from one within it.
   go.geodesic.maxDistance = scale * ((1 + o.consensusRelativeTolerance) * radius + tolerance) * 1.01;
-  runGeodesicBatch(T, targetVertices, go, between(targetVertices, gT));
+  runGeodesicBatch(T, targetVertices, go, between(targetVertices, reachT));
+  auto distanceT = [&](std::size_t a, std::size_t b) {
+    const Reach& r = reachT[a];
+    const auto it = std::lower_bound(r.begin(), r.end(), std::make_pair(b, -std::numeric_limits<double>::infinity()));
+    return it != r.end() && it->first == b ? it->second : std::numeric_limits<double>::infinity();
+  };
   std::vector<int> nearAll(n, 0);
   for (std::size_t a = 0; a < n; ++a) {
-    for (std::size_t b = 0; b < n; ++b) nearAll[a] += a != b && gS[a * n + b] <= radius ? 1 : 0;
+    for (const auto& [b, d] : reachS[a]) nearAll[a] += a != b && d <= radius ? 1 : 0;
   }
   std::vector<char> keep(n, 1);
   for (int pass = 0; pass < 2; ++pass) {
@@ -133,11 +147,10 @@ std::vector<char> consistentLandmarks(const Mesh& S, const std::vector<int>& sou
     for (std::size_t a = 0; a < n; ++a) {
       if (nearAll[a] < 3) continue;
       int near = 0, agree = 0;
-      for (std::size_t b = 0; b < n; ++b) {
-        const double d = gS[a * n + b];
+      for (const auto& [b, d] : reachS[a]) {
         if (a == b || !keep[b] || !(d <= radius)) continue;
         ++near;
-        agree += std::abs(gT[a * n + b] / scale - d) <= tolerance + o.consensusRelativeTolerance * d ? 1 : 0;
+        agree += std::abs(distanceT(a, b) / scale - d) <= tolerance + o.consensusRelativeTolerance * d ? 1 : 0;
       }
       next[a] = near > 0 && 2 * agree >= near ? 1 : 0;
     }

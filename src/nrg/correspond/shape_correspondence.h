@@ -111,8 +111,8 @@ struct CorrespondenceRound {
   double lpRelaxationSeconds = 0;  ///< the first solve (the rest is rounding)
   int lpRoundingSteps = 0;
   /// Landmarks the round made for the next (matched source samples with a target vertex), before
-  /// the consensus test, and those the test freed (the next round fixes the rest). Both 0 after
-  /// the last round; none freed with the test off or with fewer than 4 landmarks.
+  /// the consensus test, and those the test freed (the next round fixes the rest). Both 0 in the
+  /// round that ends the loop; none freed with the test off or with fewer than 4 landmarks.
   int landmarks = 0, landmarksDropped = 0;
   double seconds = 0;
 };

@@ -87,7 +87,7 @@ void registerCorrespond(CLI::App& app, const GlobalOptions& global, Command* sel
   sub->add_option("--samples", s->options.samples, "Farthest-point samples on the source (default 200)")
       ->check(CLI::Range(4, 1 << 20));
   sub->add_option("--iterations", s->options.iterations,
-                  "Rounds of extraction, geometric optimization and re-sampling, at most (default 3)")
+                  "Rounds of extraction, geometric optimization and re-sampling, at most (default 4)")
       ->check(positiveNumber());
   sub->add_option("--resample", s->options.resample,
                   "Each later round has this fraction more samples (default 0.05, the paper's 5 %)")

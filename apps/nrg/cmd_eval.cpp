@@ -399,7 +399,7 @@ void registerEval(CLI::App& app, const GlobalOptions& global, Command* selected)
       ->check(positiveNumber());
   corr->add_option("--samples", c->options.correspondence.samples, "Correspondence samples on the source (default 200)")
       ->check(CLI::Range(4, 1 << 20));
-  corr->add_option("--iterations", c->options.correspondence.iterations, "Correspondence rounds (default 3)")
+  corr->add_option("--iterations", c->options.correspondence.iterations, "Correspondence rounds (default 4)")
       ->check(positiveNumber());
   corr->add_option("--consensus", c->options.correspondence.consensusRadius,
                    "Correspondence consensus radius between rounds, x d_s (default 4; 0 keeps every landmark; see "

@@ -52,7 +52,9 @@ struct CorrespondenceOptions {
   /// the source's in size while their corners can sit nearer the true images: on a remeshed
   /// copy 2 cut the mean error about threefold against 1.
   double targetDensity = 2.0;
-  int iterations = 3;        ///< rounds of extraction at most (1: no geometric optimization)
+  /// Rounds of extraction at most (1: no geometric optimization); the paper runs 2–4. With the
+  /// consensus test a fourth round still grew wolf0 → wolf1 (mean error 0.031 → 0.024).
+  int iterations = 4;
   double resample = 0.05;    ///< each later round has this fraction more samples (the paper's 5%)
   double maxDistance = 2.5;  ///< d_max of the candidate curves, relative to each shape's d_s
   /// HKS diffusion lengths of the descriptors, relative to sqrt(area).

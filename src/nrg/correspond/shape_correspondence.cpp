@@ -74,6 +74,12 @@ double lookup(const SparseField& f, int v) {
   return it != f.end() && it->first == v ? it->second : std::numeric_limits<double>::infinity();
 }
 
+/// The consensus test's radius and tolerances are finite and ≥ 0.
+bool consensusOptionsValid(const CorrespondenceOptions& o) {
+  auto ok = [](double x) { return x >= 0 && std::isfinite(x); };
+  return ok(o.consensusRadius) && ok(o.consensusTolerance) && ok(o.consensusRelativeTolerance);
+}
+
 }  // namespace
 
 Eigen::MatrixXd computeShapeDescriptors(const Mesh& mesh, const std::vector<double>& lengths, int eigenpairs,
@@ -103,10 +109,7 @@ std::vector<char> consistentLandmarks(const Mesh& S, const std::vector<int>& sou
         targetVertices[k] >= T.numVertices())
       throw InvalidInputError("consensus: landmark " + std::to_string(k) + " names a vertex outside its mesh");
   }
-  if (!(o.consensusRadius >= 0 && std::isfinite(o.consensusRadius)) ||
-      !(o.consensusTolerance >= 0 && std::isfinite(o.consensusTolerance)) ||
-      !(o.consensusRelativeTolerance >= 0 && std::isfinite(o.consensusRelativeTolerance)) || !(spacing > 0) ||
-      !std::isfinite(spacing) || !(scale > 0) || !std::isfinite(scale))
+  if (!consensusOptionsValid(o) || !(spacing > 0) || !std::isfinite(spacing) || !(scale > 0) || !std::isfinite(scale))
     throw InvalidInputError("consensus: need a finite radius and tolerances ≥ 0, spacing > 0 and scale > 0");
   const double radius = o.consensusRadius * spacing, tolerance = o.consensusTolerance * spacing;
   // Per landmark, the landmarks within each shape's bound and their distances, sorted by index
@@ -163,9 +166,7 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
   const auto start = Clock::now();
   if (o.samples < 4 || o.iterations < 1 || !(o.resample >= 0) || !(o.maxDistance > 1) || !(o.refineRadius >= 0) ||
       !(o.uniquenessFraction > 0 && o.uniquenessFraction <= 1) || !(o.targetDensity >= 1) ||
-      !(o.consensusRadius >= 0 && std::isfinite(o.consensusRadius)) ||
-      !(o.consensusTolerance >= 0 && std::isfinite(o.consensusTolerance)) ||
-      !(o.consensusRelativeTolerance >= 0 && std::isfinite(o.consensusRelativeTolerance))) {
+      !consensusOptionsValid(o)) {
     throw InvalidInputError(
         "correspondence: need samples ≥ 4, iterations ≥ 1, resample ≥ 0, maxDistance > 1, refineRadius ≥ 0, "
         "uniquenessFraction in (0, 1], targetDensity ≥ 1, finite consensus radius and tolerances "

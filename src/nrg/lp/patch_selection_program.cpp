@@ -163,6 +163,8 @@ SelectionProgram buildSelectionProgram(const PatchCollection& pc, const Selectio
   // Uniqueness, per cell group.
   std::vector<int> groups = pc.cellGroupStart.empty() ? std::vector<int>{0} : pc.cellGroupStart;
   groups.push_back(pc.numCells);
+  // Overlapping patches share a row when every covered cell has one (partial, fraction 1).
+  bool everyCoveredCell = !complete;
   for (std::size_t g = 0; g + 1 < groups.size(); ++g) {
     std::vector<int> covered;
     for (int f = groups[g]; f < groups[g + 1]; ++f) {
@@ -205,6 +207,7 @@ SelectionProgram buildSelectionProgram(const PatchCollection& pc, const Selectio
       }
       std::sort(chosen.begin(), chosen.end());
       chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
+      everyCoveredCell = everyCoveredCell && chosen.size() == covered.size();  // chosen ⊆ covered
     }
     std::set<std::vector<int>> seen;  // a row whose patch set repeats an earlier one's adds nothing
     for (int f : chosen) {
@@ -216,6 +219,7 @@ SelectionProgram buildSelectionProgram(const PatchCollection& pc, const Selectio
       sp.uniquenessCells.push_back(f);
     }
   }
+  if (everyCoveredCell) sp.overlapsExcluded = true;
   return sp;
 }
 

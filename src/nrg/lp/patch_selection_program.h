@@ -91,7 +91,8 @@ struct SelectionProgram {
   /// earlier row's is left out, as its row would add nothing)
   std::vector<int> uniquenessCells;
   /// Every pair of overlapping patches shares a uniqueness row (partial mode with
-  /// UniquenessCells::SampleAndOverlaps), so no two of them can both be at 1.
+  /// UniquenessCells::SampleAndOverlaps, or with a row on every covered cell, as a uniqueness
+  /// fraction of 1 gives), so no two of them can both be at 1.
   bool overlapsExcluded = false;
 };
 

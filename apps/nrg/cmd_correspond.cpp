@@ -112,6 +112,10 @@ void registerCorrespond(CLI::App& app, const GlobalOptions& global, Command* sel
                                                  {"overlaps", UniquenessCells::SampleAndOverlaps}},
           CLI::ignore_case))
       ->option_text("sample|overlaps");
+  sub->add_option("--cell-spacing", s->options.hyper.cellSpacing,
+                  "Uniqueness cells: the faces of a Poisson-disk sample of this radius (x d_s) on each shape; 0 "
+                  "makes every face a cell (default 0.25)")
+      ->check(numberIn(0.0, 10.0));
   sub->add_option("--consensus", s->options.consensusRadius,
                   "Between rounds, free a landmark unless its geodesic distances to at least half of the "
                   "landmarks within this radius (x d_s) agree on both shapes; 0 keeps every landmark (default 4)")

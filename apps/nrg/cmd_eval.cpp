@@ -296,8 +296,13 @@ int runEvalCorrespondence(CorrespondenceBenchmarkOptions o, const EvalCorrespond
   }
   if (!s.out.empty()) createOutputFolder(s.out);  // before the pairs: a bad folder should not cost their runs
   std::vector<PairScore> scores;
+  nlohmann::json settings = correspondenceBenchmarkSettings(o);
   if (!s.merge.empty()) {
     // Every pair of pairs.txt, from its job's scores.json; a pair without one is reported missing.
+    // The jobs must have run with the same settings, which become the merged scores' settings.
+    settings = nullptr;
+    std::string settingsFrom;
+    int unrecorded = 0;
     for (const auto& [a, b] : readBenchmarkPairs(s.dataset)) {
       const std::filesystem::path f = std::filesystem::path(s.merge) / (a + "-" + b) / "scores.json";
       if (!std::filesystem::exists(f)) {
@@ -305,9 +310,22 @@ int runEvalCorrespondence(CorrespondenceBenchmarkOptions o, const EvalCorrespond
         continue;
       }
       const nlohmann::json job = nlohmann::json::parse(readFileBytes(f.string()));
+      if (!job.contains("settings")) {
+        ++unrecorded;
+      } else if (settings.is_null()) {
+        settings = job["settings"];
+        settingsFrom = a + " " + b;
+      } else if (const std::string d = settingsDifference(settings, job["settings"]); !d.empty()) {
+        throw InvalidInputError(f.string() + ": the pair " + a + " " + b + " ran with other settings than " +
+                                settingsFrom + ": " + d + "; merge the runs of one setting at a time");
+      }
       for (const auto& j : job.at("pairs")) scores.push_back(pairScoreFromJson(j));
     }
     if (scores.empty()) throw InvalidInputError(s.merge + ": no job folder with the scores of a pair");
+    if (unrecorded > 0) {
+      console.note("warning: " + std::to_string(unrecorded) +
+                   " job(s) recorded no settings (an older nrg); they could not be checked against the others");
+    }
   } else {
     scores = runCorrespondenceBenchmark(s.dataset, o);
   }
@@ -316,8 +334,9 @@ int runEvalCorrespondence(CorrespondenceBenchmarkOptions o, const EvalCorrespond
     writeCorrespondenceBenchmark(s.out, dataset, scores, peers);
     nlohmann::json all = nlohmann::json::array();
     for (const PairScore& p : scores) all.push_back(pairScoreToJson(p));
-    writeTextFileAtomically(s.out + "/scores.json",
-                            nlohmann::json{{"dataset", dataset}, {"pairs", all}}.dump(1) + "\n");
+    writeTextFileAtomically(
+        s.out + "/scores.json",
+        nlohmann::json{{"dataset", dataset}, {"settings", settings}, {"pairs", all}}.dump(1) + "\n");
     console.note("wrote summary.csv, summary.md, scores.json and pairs/*.csv to " + s.out);
   }
   int failed = 0;
@@ -401,6 +420,9 @@ void registerEval(CLI::App& app, const GlobalOptions& global, Command* selected)
       ->check(CLI::Range(4, 1 << 20));
   corr->add_option("--iterations", c->options.correspondence.iterations, "Correspondence rounds (default 4)")
       ->check(positiveNumber());
+  corr->add_option("--cell-spacing", c->options.correspondence.hyper.cellSpacing,
+                   "Correspondence uniqueness cells, x d_s (default 0.25; 0: every face; see nrg correspond)")
+      ->check(numberIn(0.0, 10.0));
   corr->add_option("--consensus", c->options.correspondence.consensusRadius,
                    "Correspondence consensus radius between rounds, x d_s (default 4; 0 keeps every landmark; see "
                    "nrg correspond)")

@@ -470,6 +470,25 @@ TEST(Batch, TheCorrespondenceBenchmarkAsABatchMergesIntoTheSameScores) {
   };
   EXPECT_EQ(withoutSeconds(readFileBytes(dir.file("merged/summary.csv"))),
             withoutSeconds(readFileBytes(dir.file("direct/summary.csv"))));
+  // scores.json records the settings, the merged one those of its jobs; a job run with other
+  // settings stops the merge (exit 2, naming the setting), and one that recorded none is warned of.
+  const auto merged = nlohmann::json::parse(readFileBytes(dir.file("merged/scores.json")));
+  EXPECT_EQ(merged["settings"]["eval_samples"], 100);
+  EXPECT_EQ(merged["settings"]["correspondence"]["samples"], 40);
+  EXPECT_EQ(merged["settings"], nlohmann::json::parse(readFileBytes(dir.file("direct/scores.json")))["settings"]);
+  const std::string job = dir.file("b/b-a/scores.json");
+  auto scores = nlohmann::json::parse(readFileBytes(job));
+  scores["settings"]["correspondence"]["samples"] = 41;
+  test::writeBytes(job, scores.dump());
+  const std::string merge = "eval correspondence " + dir.file("blobs") + " --merge " + dir.file("b") + " --out ";
+  EXPECT_EQ(shell(nrgCommand(merge + dir.file("m2"), dir.file("m2"))), 2);
+  EXPECT_NE(readFileBytes(dir.file("m2.err")).find("correspondence/samples (40 against 41)"), std::string::npos)
+      << readFileBytes(dir.file("m2.err"));
+  scores.erase("settings");
+  test::writeBytes(job, scores.dump());
+  EXPECT_EQ(shell(nrgCommand(merge + dir.file("m3"), dir.file("m3"))), 0) << readFileBytes(dir.file("m3.err"));
+  EXPECT_NE(readFileBytes(dir.file("m3.err")).find("1 job(s) recorded no settings"), std::string::npos)
+      << readFileBytes(dir.file("m3.err"));
 }
 
 TEST(Batch, BadManifestsAndOptionsExitWithTwo) {

@@ -808,6 +808,20 @@ TEST(Cli, CorrespondWritesTheMapAndItsFiles) {
   EXPECT_EQ(jo["parameters"]["consensus_radius"].get<double>(), 0.0);
   for (const auto& round : jo["rounds"]) EXPECT_EQ(round["landmarks"]["freed"].get<int>(), 0);
   EXPECT_GT(jo["rounds"][0]["landmarks"]["made"].get<int>(), 0);
+  // Uniqueness cells: the default Poisson-disk sample (0.25 d_s) gives the first round fewer rows
+  // than every face (--cell-spacing 0) does; the first round is `off`'s, as the consensus test
+  // only acts after it.
+  EXPECT_EQ(jo["parameters"]["cell_spacing"].get<double>(), 0.25);
+  const CliRun cells = run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") +
+                           " --samples 40 --iterations 1 --cell-spacing 0 --out " + dir.file("cells"));
+  ASSERT_EQ(cells.code, 0) << cells.err;
+  const nlohmann::json jc = nlohmann::json::parse(readFileBytes(dir.file("cells") + "/correspondence.json"));
+  EXPECT_EQ(jc["parameters"]["cell_spacing"].get<double>(), 0.0);
+  EXPECT_EQ(jc["rounds"][0]["hyper_patches"].get<int>(), jo["rounds"][0]["hyper_patches"].get<int>());
+  EXPECT_GT(jc["rounds"][0]["lp"]["constraints"].get<int>(), jo["rounds"][0]["lp"]["constraints"].get<int>());
+  const CliRun badCells = run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") + " --cell-spacing -1");
+  EXPECT_EQ(badCells.code, 2) << badCells.err;
+  EXPECT_NE(badCells.err.find("--cell-spacing"), std::string::npos) << badCells.err;
   for (const char* bad : {"-1", "nan", "x"}) {
     const CliRun b2 = run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") + " --consensus " + bad);
     EXPECT_EQ(b2.code, 2) << bad << ": " << b2.err;
@@ -856,7 +870,8 @@ TEST(Cli, EvalCorrespondenceScoresEveryPairBesideThePeers) {
   EXPECT_EQ(lines, 201);
   // A manifest passes the correspondence options to its jobs; a bad consensus radius exits 2.
   const std::string manifest = dir.file("corr.jsonl");
-  const CliRun m = run("eval correspondence " + data + " --samples 40 --consensus 2.5 --manifest " + manifest);
+  const CliRun m =
+      run("eval correspondence " + data + " --samples 40 --consensus 2.5 --cell-spacing 0.3 --manifest " + manifest);
   ASSERT_EQ(m.code, 0) << m.err;
   std::istringstream jobs(readFileBytes(manifest));
   int jobCount = 0;
@@ -864,6 +879,7 @@ TEST(Cli, EvalCorrespondenceScoresEveryPairBesideThePeers) {
     const nlohmann::json job = nlohmann::json::parse(line);
     EXPECT_EQ(job["options"]["samples"].get<int>(), 40);
     EXPECT_EQ(job["options"]["consensus"].get<double>(), 2.5);
+    EXPECT_EQ(job["options"]["cell-spacing"].get<double>(), 0.3);
     ++jobCount;
   }
   EXPECT_EQ(jobCount, 2);

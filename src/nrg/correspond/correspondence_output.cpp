@@ -26,6 +26,7 @@ nlohmann::json correspondenceParameters(const CorrespondenceOptions& o, const st
           {"curve_tolerance", o.hyper.curveTolerance},
           {"max_per_triangle", o.hyper.maxPerTriangle},
           {"descriptor_weight", o.hyper.descriptorWeight},
+          {"cell_spacing", o.hyper.cellSpacing},
           {"refine_radius", o.refineRadius},
           {"consensus_radius", o.consensusRadius},
           {"consensus_tolerance", o.consensusTolerance},

@@ -39,11 +39,16 @@ struct HyperPatchOptions {
   /// triangle and of its target triangle (ties kept); 0 keeps all. Bounds the LP, which otherwise
   /// grows with the square of the neighbours.
   int maxPerTriangle = 6;
-  /// The program's cells (where uniqueness holds, eq. 13's F*): the faces whose centroids form a
-  /// Poisson-disk sample of each shape with this radius, relative to its d_s; a hyper-patch
-  /// covers the sampled faces inside its two triangles. 0 makes every face a cell. A few cells
-  /// per triangle keep overlapping selections out with far fewer nonzeros than all faces.
-  double cellSpacing = 0;
+  /// The program's cells (where uniqueness holds, eq. 13's F*, the paper's "uniform face
+  /// samples"): the faces whose centroids form a Poisson-disk sample of each shape with this
+  /// radius, relative to its d_s; a hyper-patch covers the sampled faces inside its two
+  /// triangles. 0 makes every face a cell. A few cells per triangle keep overlapping selections
+  /// out with far fewer nonzeros than all faces, and make the program's size independent of the
+  /// mesh resolution. On three SCAPE pairs (12,500 vertices) 0.25 took 87 s per pair against
+  /// 302 s with every face, at a mean error of 0.180 against 0.203 (65 % against 64 % under
+  /// 0.25); on three TOSCA wolf pairs (4,344 vertices) 0.038 against 0.034, 43 s against 58 s.
+  /// 0.4 lets too much overlap through (the wolves: 0.064).
+  double cellSpacing = 0.25;
 };
 
 /// A pair of samples (v, v'): indices into the source's and the target's candidate samples.

@@ -5,6 +5,7 @@
 
 #include "nrg/core/atomic_file.h"
 #include "nrg/core/errors.h"
+#include "nrg/correspond/correspondence_output.h"
 #include "nrg/geodesic/geodesic_batch.h"
 #include "nrg/mesh/geometry.h"
 #include "nrg/spectral/hks_samples.h"
@@ -126,10 +127,36 @@ std::string correspondenceBenchmarkManifest(const std::string& dir, const Corres
                                   {"eval-samples", o.samples},
                                   {"samples", o.correspondence.samples},
                                   {"iterations", o.correspondence.iterations},
-                                  {"consensus", o.correspondence.consensusRadius}}}};
+                                  {"consensus", o.correspondence.consensusRadius},
+                                  {"cell-spacing", o.correspondence.hyper.cellSpacing}}}};
     out += job.dump() + "\n";
   }
   return out;
+}
+
+nlohmann::json correspondenceBenchmarkSettings(const CorrespondenceBenchmarkOptions& o) {
+  nlohmann::json c = correspondenceParameters(o.correspondence, "", "");
+  c.erase("source");
+  c.erase("target");
+  return {{"eval_samples", o.samples}, {"threshold", o.threshold}, {"correspondence", c}};
+}
+
+std::string settingsDifference(const nlohmann::json& a, const nlohmann::json& b) {
+  if (a.is_object() && b.is_object()) {
+    std::set<std::string> keys;
+    for (const auto& [k, v] : a.items()) keys.insert(k);
+    for (const auto& [k, v] : b.items()) keys.insert(k);
+    for (const std::string& k : keys) {
+      if (!a.contains(k) || !b.contains(k)) {
+        return k + " (" + (a.contains(k) ? a[k].dump() : "absent") + " against " +
+               (b.contains(k) ? b[k].dump() : "absent") + ")";
+      }
+      const std::string inner = settingsDifference(a[k], b[k]);
+      if (!inner.empty()) return k + (a[k].is_object() && b[k].is_object() ? "/" : "") + inner;
+    }
+    return "";
+  }
+  return a == b ? "" : " (" + a.dump() + " against " + b.dump() + ")";
 }
 
 namespace {

@@ -68,6 +68,15 @@ struct PairScore {
 [[nodiscard]] std::string correspondenceBenchmarkManifest(const std::string& dir,
                                                           const CorrespondenceBenchmarkOptions& options);
 
+/// The settings a benchmark's scores depend on, as scores.json records them: `eval_samples`,
+/// `threshold`, and `correspondence` (correspondenceParameters() without the mesh names).
+[[nodiscard]] nlohmann::json correspondenceBenchmarkSettings(const CorrespondenceBenchmarkOptions& options);
+
+/// The first setting (a path such as "correspondence/samples") whose value differs between two
+/// settings objects of correspondenceBenchmarkSettings(), with both values; empty when they agree.
+/// A setting only one of them has differs too.
+[[nodiscard]] std::string settingsDifference(const nlohmann::json& a, const nlohmann::json& b);
+
 /// A pair's scores as JSON (NaN as null), and back. The back conversion throws InvalidInputError
 /// on a malformed object.
 [[nodiscard]] nlohmann::json pairScoreToJson(const PairScore& score);

@@ -102,7 +102,7 @@ void registerCorrespond(CLI::App& app, const GlobalOptions& global, Command* sel
                   "all (default 6)")
       ->check(nonNegativeNumber());
   sub->add_option("--uniqueness-fraction", s->options.uniquenessFraction,
-                  "Partial mode: fraction of the covered faces with a uniqueness row (default 1)")
+                  "Partial mode: fraction of the covered cells (see --cell-spacing) with a uniqueness row (default 1)")
       ->check(numberIn(1e-6, 1.0));
   sub->add_option("--uniqueness", s->options.uniqueness,
                   "Partial mode: uniqueness rows on the sampled faces only, or also on one face of every "

@@ -300,9 +300,10 @@ int runEvalCorrespondence(CorrespondenceBenchmarkOptions o, const EvalCorrespond
   if (!s.merge.empty()) {
     // Every pair of pairs.txt, from its job's scores.json; a pair without one is reported missing.
     // The jobs must have run with the same settings, which become the merged scores' settings.
+    // Jobs of an older nrg recorded none: all of them may be merged (unchecked), not a mix.
     settings = nullptr;
-    std::string settingsFrom;
-    int unrecorded = 0;
+    std::string settingsFrom, unrecordedPair;
+    int unrecorded = 0, recorded = 0;
     for (const auto& [a, b] : readBenchmarkPairs(s.dataset)) {
       const std::filesystem::path f = std::filesystem::path(s.merge) / (a + "-" + b) / "scores.json";
       if (!std::filesystem::exists(f)) {
@@ -310,9 +311,9 @@ int runEvalCorrespondence(CorrespondenceBenchmarkOptions o, const EvalCorrespond
         continue;
       }
       const nlohmann::json job = nlohmann::json::parse(readFileBytes(f.string()));
-      if (!job.contains("settings")) {
-        ++unrecorded;
-      } else if (settings.is_null()) {
+      if (!job.contains("settings") || job["settings"].is_null()) {
+        if (unrecorded++ == 0) unrecordedPair = a + " " + b;
+      } else if (recorded++ == 0) {
         settings = job["settings"];
         settingsFrom = a + " " + b;
       } else if (const std::string d = settingsDifference(settings, job["settings"]); !d.empty()) {
@@ -322,9 +323,13 @@ int runEvalCorrespondence(CorrespondenceBenchmarkOptions o, const EvalCorrespond
       for (const auto& j : job.at("pairs")) scores.push_back(pairScoreFromJson(j));
     }
     if (scores.empty()) throw InvalidInputError(s.merge + ": no job folder with the scores of a pair");
+    if (unrecorded > 0 && recorded > 0) {
+      throw InvalidInputError(s.merge + ": the pair " + unrecordedPair +
+                              " recorded no settings (an older nrg) while others did, so they cannot be checked " +
+                              "against each other; run it again, or merge the runs of one nrg at a time");
+    }
     if (unrecorded > 0) {
-      console.note("warning: " + std::to_string(unrecorded) +
-                   " job(s) recorded no settings (an older nrg); they could not be checked against the others");
+      console.note("warning: no job recorded its settings (an older nrg); the merged scores are unchecked");
     }
   } else {
     scores = runCorrespondenceBenchmark(s.dataset, o);

@@ -484,11 +484,21 @@ TEST(Batch, TheCorrespondenceBenchmarkAsABatchMergesIntoTheSameScores) {
   EXPECT_EQ(shell(nrgCommand(merge + dir.file("m2"), dir.file("m2"))), 2);
   EXPECT_NE(readFileBytes(dir.file("m2.err")).find("correspondence/samples (40 against 41)"), std::string::npos)
       << readFileBytes(dir.file("m2.err"));
+  // A job without settings among jobs with them cannot be checked: exit 2. With none recorded
+  // (every job of an older nrg) the merge goes on, unchecked, and says so.
   scores.erase("settings");
   test::writeBytes(job, scores.dump());
-  EXPECT_EQ(shell(nrgCommand(merge + dir.file("m3"), dir.file("m3"))), 0) << readFileBytes(dir.file("m3.err"));
-  EXPECT_NE(readFileBytes(dir.file("m3.err")).find("1 job(s) recorded no settings"), std::string::npos)
+  EXPECT_EQ(shell(nrgCommand(merge + dir.file("m3"), dir.file("m3"))), 2);
+  EXPECT_NE(readFileBytes(dir.file("m3.err")).find("the pair b a recorded no settings"), std::string::npos)
       << readFileBytes(dir.file("m3.err"));
+  const std::string first = dir.file("b/a-b/scores.json");
+  auto firstScores = nlohmann::json::parse(readFileBytes(first));
+  firstScores["settings"] = nullptr;
+  test::writeBytes(first, firstScores.dump());
+  EXPECT_EQ(shell(nrgCommand(merge + dir.file("m4"), dir.file("m4"))), 0) << readFileBytes(dir.file("m4.err"));
+  EXPECT_NE(readFileBytes(dir.file("m4.err")).find("no job recorded its settings"), std::string::npos)
+      << readFileBytes(dir.file("m4.err"));
+  EXPECT_TRUE(nlohmann::json::parse(readFileBytes(dir.file("m4/scores.json")))["settings"].is_null());
 }
 
 TEST(Batch, BadManifestsAndOptionsExitWithTwo) {

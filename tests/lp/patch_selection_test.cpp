@@ -152,6 +152,22 @@ TEST(PatchSelection, ZeroingOverlapsInRoundingKeepsTheAnswer) {
   EXPECT_NEAR(with.finalObjective, without.finalObjective, 1e-9);
   o.uniqueness = UniquenessCells::Sample;
   EXPECT_FALSE(buildSelectionProgram(pc, o).overlapsExcluded);
+  // A row on every covered cell (a fraction of 1, at any offset) excludes overlaps too, and its
+  // rounding with the bounds ends where it ends without them.
+  o.uniquenessFraction = 1;
+  for (const int offset : {0, 3}) {
+    o.sampleOffset = offset;
+    SelectionProgram all = buildSelectionProgram(pc, o);
+    ASSERT_TRUE(all.overlapsExcluded) << offset;
+    const SelectionResult a = solveSelection(all, pc);
+    all.overlapsExcluded = false;
+    const SelectionResult b = solveSelection(all, pc);
+    EXPECT_NEAR(a.finalObjective, b.finalObjective, 1e-9) << offset;
+    expectValidSubdivision(pc, a.selected, false);
+  }
+  o.sampleOffset = 0;
+  o.uniquenessFraction = 0.5;
+  EXPECT_FALSE(buildSelectionProgram(pc, o).overlapsExcluded);
   o.uniqueness = UniquenessCells::SampleAndOverlaps;
   o.mode = SelectionMode::Complete;
   EXPECT_FALSE(buildSelectionProgram(pc, o).overlapsExcluded);

@@ -27,6 +27,8 @@ nlohmann::json correspondenceParameters(const CorrespondenceOptions& o, const st
           {"max_per_triangle", o.hyper.maxPerTriangle},
           {"descriptor_weight", o.hyper.descriptorWeight},
           {"cell_spacing", o.hyper.cellSpacing},
+          {"uniqueness_fraction", o.uniquenessFraction},
+          {"uniqueness", o.uniqueness == UniquenessCells::SampleAndOverlaps ? "overlaps" : "sample"},
           {"refine_radius", o.refineRadius},
           {"consensus_radius", o.consensusRadius},
           {"consensus_tolerance", o.consensusTolerance},

@@ -88,8 +88,11 @@ struct HyperPatchStats {
 };
 
 /// The hyper-patch collection and the PatchCollection the LP sees. Its vertices are the
-/// hyper-vertices (label = hyper-vertex id), its curves the hyper-curves, its cells the faces of
-/// S (ids [0, #F_S)) followed by the faces of T (ids #F_S + f), in two uniqueness groups.
+/// hyper-vertices (label = hyper-vertex id), its curves the hyper-curves, its cells the sampled
+/// faces of S (see HyperPatchOptions::cellSpacing; ids [0, #cells_S)) followed by those of T
+/// (ids #cells_S + c), in two uniqueness groups. With cellSpacing 0 the cells are the faces
+/// themselves; with a positive one a triangle too thin to hold a sampled centroid has no cell on
+/// that side, and so no uniqueness there.
 struct HyperPatchCollection {
   std::vector<HyperVertex> vertices;
   std::vector<HyperCurve> curves;

@@ -61,7 +61,8 @@ struct CorrespondenceOptions {
   std::vector<double> hksLengths = {0.2, 0.3, 0.4, 0.6, 0.8};
   int eigenpairs = 100;     ///< Laplace–Beltrami eigenpairs of the descriptors
   HyperPatchOptions hyper;  ///< hyper-vertex, hyper-curve and weight options
-  /// Partial mode: fraction of each shape's covered faces with a uniqueness row (eq. 14's F*).
+  /// Partial mode: fraction of each shape's covered cells with a uniqueness row (eq. 14's F*; the
+  /// cells are sampled faces, see HyperPatchOptions::cellSpacing).
   double uniquenessFraction = 1.0;
   /// Partial mode: which faces get uniqueness rows (see UniquenessCells).
   UniquenessCells uniqueness = UniquenessCells::Sample;

@@ -141,22 +141,30 @@ nlohmann::json correspondenceBenchmarkSettings(const CorrespondenceBenchmarkOpti
   return {{"eval_samples", o.samples}, {"threshold", o.threshold}, {"correspondence", c}};
 }
 
-std::string settingsDifference(const nlohmann::json& a, const nlohmann::json& b) {
+namespace {
+
+std::string differenceAt(const std::string& path, const nlohmann::json& a, const nlohmann::json& b) {
   if (a.is_object() && b.is_object()) {
     std::set<std::string> keys;
     for (const auto& [k, v] : a.items()) keys.insert(k);
     for (const auto& [k, v] : b.items()) keys.insert(k);
     for (const std::string& k : keys) {
+      const std::string at = path.empty() ? k : path + "/" + k;
       if (!a.contains(k) || !b.contains(k)) {
-        return k + " (" + (a.contains(k) ? a[k].dump() : "absent") + " against " +
+        return at + " (" + (a.contains(k) ? a[k].dump() : "absent") + " against " +
                (b.contains(k) ? b[k].dump() : "absent") + ")";
       }
-      const std::string inner = settingsDifference(a[k], b[k]);
-      if (!inner.empty()) return k + (a[k].is_object() && b[k].is_object() ? "/" : "") + inner;
+      if (std::string d = differenceAt(at, a[k], b[k]); !d.empty()) return d;
     }
     return "";
   }
-  return a == b ? "" : " (" + a.dump() + " against " + b.dump() + ")";
+  return a == b ? "" : (path.empty() ? "the settings" : path) + " (" + a.dump() + " against " + b.dump() + ")";
+}
+
+}  // namespace
+
+std::string settingsDifference(const nlohmann::json& a, const nlohmann::json& b) {
+  return differenceAt("", a, b);
 }
 
 namespace {

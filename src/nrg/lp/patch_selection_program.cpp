@@ -162,6 +162,7 @@ SelectionProgram buildSelectionProgram(const PatchCollection& pc, const Selectio
 
   // Uniqueness, per cell group.
   std::vector<int> groups = pc.cellGroupStart.empty() ? std::vector<int>{0} : pc.cellGroupStart;
+  if (groups.front() != 0) groups.insert(groups.begin(), 0);  // cells before the first start: a group too
   groups.push_back(pc.numCells);
   // Overlapping patches share a row when every covered cell has one (partial, fraction 1).
   bool everyCoveredCell = !complete;

@@ -296,12 +296,12 @@ int runEvalCorrespondence(CorrespondenceBenchmarkOptions o, const EvalCorrespond
   }
   if (!s.out.empty()) createOutputFolder(s.out);  // before the pairs: a bad folder should not cost their runs
   std::vector<PairScore> scores;
-  nlohmann::json settings = correspondenceBenchmarkSettings(o);
+  // The scores' settings: this run's, or (merging) those its jobs recorded.
+  nlohmann::json settings = s.merge.empty() ? correspondenceBenchmarkSettings(o) : nlohmann::json();
   if (!s.merge.empty()) {
     // Every pair of pairs.txt, from its job's scores.json; a pair without one is reported missing.
     // The jobs must have run with the same settings, which become the merged scores' settings.
     // Jobs of an older nrg recorded none: all of them may be merged (unchecked), not a mix.
-    settings = nullptr;
     std::string settingsFrom, unrecordedPair;
     int unrecorded = 0, recorded = 0;
     for (const auto& [a, b] : readBenchmarkPairs(s.dataset)) {

@@ -471,7 +471,7 @@ TEST(Batch, TheCorrespondenceBenchmarkAsABatchMergesIntoTheSameScores) {
   EXPECT_EQ(withoutSeconds(readFileBytes(dir.file("merged/summary.csv"))),
             withoutSeconds(readFileBytes(dir.file("direct/summary.csv"))));
   // scores.json records the settings, the merged one those of its jobs; a job run with other
-  // settings stops the merge (exit 2, naming the setting), and one that recorded none is warned of.
+  // settings stops the merge (exit 2, naming the setting).
   const auto merged = nlohmann::json::parse(readFileBytes(dir.file("merged/scores.json")));
   EXPECT_EQ(merged["settings"]["eval_samples"], 100);
   EXPECT_EQ(merged["settings"]["correspondence"]["samples"], 40);

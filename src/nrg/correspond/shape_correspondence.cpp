@@ -112,18 +112,17 @@ std::vector<char> consistentLandmarks(const Mesh& S, const std::vector<int>& sou
   if (!consensusOptionsValid(o) || !(spacing > 0) || !std::isfinite(spacing) || !(scale > 0) || !std::isfinite(scale))
     throw InvalidInputError("consensus: need a finite radius and tolerances ≥ 0, spacing > 0 and scale > 0");
   const double radius = o.consensusRadius * spacing, tolerance = o.consensusTolerance * spacing;
-  // Per landmark, the landmarks within each shape's bound and their distances, sorted by index
-  // (memory grows with the landmarks in reach, not with n²).
-  using Reach = std::vector<std::pair<std::size_t, double>>;
-  std::vector<Reach> reachS(n), reachT(n);
-  auto between = [](const std::vector<int>& vertices, std::vector<Reach>& out) {
-    std::unordered_map<int, std::vector<std::size_t>> at;  // vertex → the landmarks on it
-    for (std::size_t j = 0; j < vertices.size(); ++j) at[vertices[j]].push_back(j);
+  // Per landmark, the landmarks within each shape's bound and their distances: a SparseField
+  // over landmark indices (memory grows with the landmarks in reach, not with n²).
+  std::vector<SparseField> reachS(n), reachT(n);
+  auto between = [](const std::vector<int>& vertices, std::vector<SparseField>& out) {
+    std::unordered_map<int, std::vector<int>> at;  // vertex → the landmarks on it
+    for (std::size_t j = 0; j < vertices.size(); ++j) at[vertices[j]].push_back(static_cast<int>(j));
     return [at = std::move(at), &out](std::size_t i, const GeodesicPropagator& g) {
       for (const int w : g.reachedVertices()) {
         const auto it = at.find(w);
         if (it == at.end()) continue;
-        for (const std::size_t j : it->second) out[i].emplace_back(j, g.distance(w));
+        for (const int j : it->second) out[i].emplace_back(j, g.distance(w));
       }
       std::sort(out[i].begin(), out[i].end());
     };
@@ -135,14 +134,9 @@ std::vector<char> consistentLandmarks(const Mesh& S, const std::vector<int>& sou
   // Far enough on T to tell a distance that grew past the tolerance from one within it.
   go.geodesic.maxDistance = scale * ((1 + o.consensusRelativeTolerance) * radius + tolerance) * 1.01;
   runGeodesicBatch(T, targetVertices, go, between(targetVertices, reachT));
-  auto distanceT = [&](std::size_t a, std::size_t b) {
-    const Reach& r = reachT[a];
-    const auto it = std::lower_bound(r.begin(), r.end(), std::make_pair(b, -std::numeric_limits<double>::infinity()));
-    return it != r.end() && it->first == b ? it->second : std::numeric_limits<double>::infinity();
-  };
   std::vector<int> nearAll(n, 0);
   for (std::size_t a = 0; a < n; ++a) {
-    for (const auto& [b, d] : reachS[a]) nearAll[a] += a != b && d <= radius ? 1 : 0;
+    for (const auto& [b, d] : reachS[a]) nearAll[a] += static_cast<int>(a) != b && d <= radius ? 1 : 0;
   }
   std::vector<char> keep(n, 1);
   for (int pass = 0; pass < 2; ++pass) {
@@ -151,9 +145,9 @@ std::vector<char> consistentLandmarks(const Mesh& S, const std::vector<int>& sou
       if (nearAll[a] < 3) continue;
       int near = 0, agree = 0;
       for (const auto& [b, d] : reachS[a]) {
-        if (a == b || !keep[b] || !(d <= radius)) continue;
+        if (static_cast<int>(a) == b || !keep[static_cast<std::size_t>(b)] || !(d <= radius)) continue;
         ++near;
-        agree += std::abs(distanceT(a, b) / scale - d) <= tolerance + o.consensusRelativeTolerance * d ? 1 : 0;
+        agree += std::abs(lookup(reachT[a], b) / scale - d) <= tolerance + o.consensusRelativeTolerance * d ? 1 : 0;
       }
       next[a] = near > 0 && 2 * agree >= near ? 1 : 0;
     }

@@ -310,7 +310,13 @@ int runEvalCorrespondence(CorrespondenceBenchmarkOptions o, const EvalCorrespond
         console.note("warning: no scores for the pair " + a + " " + b + " in " + s.merge);
         continue;
       }
-      const nlohmann::json job = nlohmann::json::parse(readFileBytes(f.string()));
+      nlohmann::json job;
+      try {
+        job = nlohmann::json::parse(readFileBytes(f.string()));
+        if (!job.at("pairs").is_array()) throw InvalidInputError("");
+      } catch (const std::exception&) {
+        throw InvalidInputError(f.string() + ": not the scores.json of an eval correspondence job (run its job again)");
+      }
       if (!job.contains("settings") || job["settings"].is_null()) {
         if (unrecorded++ == 0) unrecordedPair = a + " " + b;
       } else if (recorded++ == 0) {

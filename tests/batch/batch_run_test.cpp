@@ -499,6 +499,15 @@ TEST(Batch, TheCorrespondenceBenchmarkAsABatchMergesIntoTheSameScores) {
   EXPECT_NE(readFileBytes(dir.file("m4.err")).find("no job recorded its settings"), std::string::npos)
       << readFileBytes(dir.file("m4.err"));
   EXPECT_TRUE(nlohmann::json::parse(readFileBytes(dir.file("m4/scores.json")))["settings"].is_null());
+  // A job's scores.json that is not JSON, or has no pairs, is bad input (exit 2), and no merged
+  // files are written.
+  for (const char* bad : {"{not json", "{\"settings\": null}"}) {
+    test::writeBytes(job, bad);
+    EXPECT_EQ(shell(nrgCommand(merge + dir.file("m5"), dir.file("m5"))), 2) << bad;
+    EXPECT_NE(readFileBytes(dir.file("m5.err")).find("b-a/scores.json: not the scores.json"), std::string::npos)
+        << readFileBytes(dir.file("m5.err"));
+    EXPECT_FALSE(fs::exists(dir.file("m5/scores.json")));
+  }
 }
 
 TEST(Batch, BadManifestsAndOptionsExitWithTwo) {

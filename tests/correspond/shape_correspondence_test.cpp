@@ -395,6 +395,9 @@ TEST(ShapeCorrespondence, RejectsBadOptions) {
     o = CorrespondenceOptions{};
     o.consensusRelativeTolerance = bad;
     EXPECT_THROW((void)computeShapeCorrespondence(m, m, o), InvalidInputError) << bad;
+    o = CorrespondenceOptions{};
+    o.hyper.cellSpacing = bad;
+    EXPECT_THROW((void)computeShapeCorrespondence(m, m, o), InvalidInputError) << bad;
   }
 }
 

@@ -87,8 +87,10 @@ HyperPatchCollection buildHyperPatchCollection(const Mesh& source, const Candida
                                                const Mesh& target, const CandidateResult& tc, const Eigen::MatrixXd& td,
                                                const HyperPatchOptions& o, const std::vector<int>& fixedTarget) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (o.neighbours < 1 || !(o.curveTolerance > 0) || !(o.sigma >= 0) || !(o.cellSpacing >= 0)) {
-    throw InvalidInputError("correspondence: need neighbours ≥ 1, curveTolerance > 0, sigma ≥ 0, cellSpacing ≥ 0");
+  if (o.neighbours < 1 || !(o.curveTolerance > 0) || !(o.sigma >= 0) || !(o.cellSpacing >= 0) ||
+      !std::isfinite(o.cellSpacing)) {
+    throw InvalidInputError(
+        "correspondence: need neighbours ≥ 1, curveTolerance > 0, sigma ≥ 0 and a finite cellSpacing ≥ 0");
   }
   const auto& sTri = triangles(sc, "source");
   const auto& tTri = triangles(tc, "target");

@@ -116,6 +116,10 @@ void registerCorrespond(CLI::App& app, const GlobalOptions& global, Command* sel
                   "Uniqueness cells: the faces of a Poisson-disk sample of this radius (x d_s) on each shape; 0 "
                   "makes every face a cell (default 0.25)")
       ->check(numberIn(0.0, 10.0));
+  sub->add_option("--rounding-batch", s->options.solve.roundingBatch,
+                  "Fractional hyper-patches fixed per rounding re-solve of the whole program: the best one and "
+                  "others sharing no cell with it (default 32)")
+      ->check(CLI::Range(1, 1 << 20));
   sub->add_option("--consensus", s->options.consensusRadius,
                   "Between rounds, free a landmark unless its geodesic distances to at least half of the "
                   "landmarks within this radius (x d_s) agree on both shapes; 0 keeps every landmark (default 4)")

@@ -434,6 +434,9 @@ void registerEval(CLI::App& app, const GlobalOptions& global, Command* selected)
   corr->add_option("--cell-spacing", c->options.correspondence.hyper.cellSpacing,
                    "Correspondence uniqueness cells, x d_s (default 0.25; 0: every face; see nrg correspond)")
       ->check(numberIn(0.0, 10.0));
+  corr->add_option("--rounding-batch", c->options.correspondence.solve.roundingBatch,
+                   "Correspondence hyper-patches fixed per rounding re-solve (default 32; see nrg correspond)")
+      ->check(CLI::Range(1, 1 << 20));
   corr->add_option("--consensus", c->options.correspondence.consensusRadius,
                    "Correspondence consensus radius between rounds, x d_s (default 4; 0 keeps every landmark; see "
                    "nrg correspond)")

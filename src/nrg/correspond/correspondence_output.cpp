@@ -29,6 +29,7 @@ nlohmann::json correspondenceParameters(const CorrespondenceOptions& o, const st
           {"cell_spacing", o.hyper.cellSpacing},
           {"uniqueness_fraction", o.uniquenessFraction},
           {"uniqueness", o.uniqueness == UniquenessCells::SampleAndOverlaps ? "overlaps" : "sample"},
+          {"rounding_batch", o.solve.roundingBatch},
           {"refine_radius", o.refineRadius},
           {"consensus_radius", o.consensusRadius},
           {"consensus_tolerance", o.consensusTolerance},

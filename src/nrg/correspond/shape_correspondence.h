@@ -73,8 +73,9 @@ struct CorrespondenceOptions {
 
   static SelectionSolveOptions wholeRounding() {
     SelectionSolveOptions o;
-    o.localRounding = false;  // and so batches of 32 (roundingBatch 0)
-    o.decomposeAbove = 0;     // blocks would round locally
+    o.localRounding = false;
+    o.roundingBatch = 32;
+    o.decomposeAbove = 0;  // blocks would round locally
     return o;
   }
   /// Geometric optimization: how far (relative to d_s) a matched target sample may move to agree

@@ -128,7 +128,8 @@ std::string correspondenceBenchmarkManifest(const std::string& dir, const Corres
                                   {"samples", o.correspondence.samples},
                                   {"iterations", o.correspondence.iterations},
                                   {"consensus", o.correspondence.consensusRadius},
-                                  {"cell-spacing", o.correspondence.hyper.cellSpacing}}}};
+                                  {"cell-spacing", o.correspondence.hyper.cellSpacing},
+                                  {"rounding-batch", o.correspondence.solve.roundingBatch}}}};
     out += job.dump() + "\n";
   }
   return out;

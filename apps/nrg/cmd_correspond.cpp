@@ -118,12 +118,16 @@ void registerCorrespond(CLI::App& app, const GlobalOptions& global, Command* sel
       ->check(numberIn(0.0, 10.0));
   sub->add_option("--rounding-batch", s->options.solve.roundingBatch,
                   "Fractional hyper-patches fixed per rounding re-solve of the whole program: the best one and "
-                  "others sharing no cell with it (default 32)")
+                  "others sharing no cell with it (default 64)")
       ->check(CLI::Range(1, 1 << 20));
   sub->add_option("--consensus", s->options.consensusRadius,
                   "Between rounds, free a landmark unless its geodesic distances to at least half of the "
                   "landmarks within this radius (x d_s) agree on both shapes; 0 keeps every landmark (default 4)")
       ->check(numberIn(0.0, 1000.0));
+  sub->add_flag("--prune,!--no-prune", s->options.pruneInconsistent,
+                "Take out of each round's structure the triangles with a corner that fails the consensus test "
+                "(its distances to the structure's other corners within --consensus disagree on the shapes), so "
+                "a region matched to the wrong part is left unmatched (default on)");
   sub->add_flag("--same-scale", s->sameScale,
                 "The shapes are in the same units (a part against the whole); default: compare relative to "
                 "sqrt(area)");

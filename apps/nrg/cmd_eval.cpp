@@ -435,12 +435,15 @@ void registerEval(CLI::App& app, const GlobalOptions& global, Command* selected)
                    "Correspondence uniqueness cells, x d_s (default 0.25; 0: every face; see nrg correspond)")
       ->check(numberIn(0.0, 10.0));
   corr->add_option("--rounding-batch", c->options.correspondence.solve.roundingBatch,
-                   "Correspondence hyper-patches fixed per rounding re-solve (default 32; see nrg correspond)")
+                   "Correspondence hyper-patches fixed per rounding re-solve (default 64; see nrg correspond)")
       ->check(CLI::Range(1, 1 << 20));
   corr->add_option("--consensus", c->options.correspondence.consensusRadius,
                    "Correspondence consensus radius between rounds, x d_s (default 4; 0 keeps every landmark; see "
                    "nrg correspond)")
       ->check(numberIn(0.0, 1000.0));
+  corr->add_flag("--prune,!--no-prune", c->options.correspondence.pruneInconsistent,
+                 "Correspondence: leave the structure's inconsistent triangles unmatched (default on; see nrg "
+                 "correspond)");
   corr->add_flag("--json", c->json, "Print the per-pair scores as JSON instead of the table");
   corr->add_option("--pair", c->options.onlyPair, "Run only this pair of pairs.txt (SOURCE TARGET)")->expected(2);
   auto* cm = corr->add_option("--manifest", c->manifest,

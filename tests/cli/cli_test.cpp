@@ -823,13 +823,17 @@ TEST(Cli, CorrespondWritesTheMapAndItsFiles) {
   EXPECT_EQ(badCells.code, 2) << badCells.err;
   EXPECT_NE(badCells.err.find("--cell-spacing"), std::string::npos) << badCells.err;
   // The rounding batch is recorded; one patch per re-solve takes at least as many steps as the
-  // default 32; 0 is bad input.
-  EXPECT_EQ(jo["parameters"]["rounding_batch"].get<int>(), 32);
+  // default 64; 0 is bad input.
+  EXPECT_EQ(jo["parameters"]["rounding_batch"].get<int>(), 64);
+  EXPECT_TRUE(jo["parameters"]["prune_inconsistent"].get<bool>());
+  for (const auto& round : jo["rounds"]) EXPECT_LE(round["pruned"].get<int>(), round["selected"].get<int>());
   const CliRun single = run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") +
-                            " --samples 40 --iterations 1 --rounding-batch 1 --out " + dir.file("single"));
+                            " --samples 40 --iterations 1 --rounding-batch 1 --no-prune --out " + dir.file("single"));
   ASSERT_EQ(single.code, 0) << single.err;
   const nlohmann::json js = nlohmann::json::parse(readFileBytes(dir.file("single") + "/correspondence.json"));
   EXPECT_EQ(js["parameters"]["rounding_batch"].get<int>(), 1);
+  EXPECT_FALSE(js["parameters"]["prune_inconsistent"].get<bool>());
+  EXPECT_EQ(js["rounds"][0]["pruned"].get<int>(), 0);
   EXPECT_GE(js["rounds"][0]["lp"]["rounding_steps"].get<int>(), jo["rounds"][0]["lp"]["rounding_steps"].get<int>());
   const CliRun badBatch = run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") + " --rounding-batch 0");
   EXPECT_EQ(badBatch.code, 2) << badBatch.err;
@@ -882,8 +886,9 @@ TEST(Cli, EvalCorrespondenceScoresEveryPairBesideThePeers) {
   EXPECT_EQ(lines, 201);
   // A manifest passes the correspondence options to its jobs; a bad consensus radius exits 2.
   const std::string manifest = dir.file("corr.jsonl");
-  const CliRun m = run("eval correspondence " + data +
-                       " --samples 40 --consensus 2.5 --cell-spacing 0.3 --rounding-batch 8 --manifest " + manifest);
+  const CliRun m =
+      run("eval correspondence " + data +
+          " --samples 40 --consensus 2.5 --cell-spacing 0.3 --rounding-batch 8 --no-prune --manifest " + manifest);
   ASSERT_EQ(m.code, 0) << m.err;
   std::istringstream jobs(readFileBytes(manifest));
   int jobCount = 0;
@@ -893,6 +898,8 @@ TEST(Cli, EvalCorrespondenceScoresEveryPairBesideThePeers) {
     EXPECT_EQ(job["options"]["consensus"].get<double>(), 2.5);
     EXPECT_EQ(job["options"]["cell-spacing"].get<double>(), 0.3);
     EXPECT_EQ(job["options"]["rounding-batch"].get<int>(), 8);
+    EXPECT_TRUE(job["options"]["no-prune"].get<bool>());
+    EXPECT_FALSE(job["options"].contains("prune"));
     ++jobCount;
   }
   EXPECT_EQ(jobCount, 2);

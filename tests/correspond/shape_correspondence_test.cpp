@@ -16,6 +16,7 @@
 #include <limits>
 #include <numeric>
 #include <random>
+#include <unordered_map>
 #include <vector>
 
 namespace nrg {
@@ -225,7 +226,10 @@ TEST(ShapeCorrespondence, FindsRemeshedCopiesAtOtherResolutions) {
   // The blob on cube-spheres of 12 and 18 cells per face. The first round's structure holds
   // triangles that agree with their neighbours but sit a sample or more off (a shift or a turn of
   // part of the structure). Kept as landmarks they stayed, and the mean error was 0.099 and 0.048;
-  // the consensus test frees them for the next round to match again.
+  // the consensus test frees them for the next round to match again. The pruning (on by default,
+  // see PruningKeepsTheRemeshedCopysMap) would take them out before the test sees them.
+  CorrespondenceOptions o = smallOptions();
+  o.pruneInconsistent = false;
   const Mesh source = asymmetricBlob();
   const Eigen::Matrix3d R = Eigen::AngleAxisd(0.6, Eigen::Vector3d(1, -1, 2).normalized()).toRotationMatrix();
   const Eigen::Vector3d shift(2, 1, -1);
@@ -235,7 +239,7 @@ TEST(ShapeCorrespondence, FindsRemeshedCopiesAtOtherResolutions) {
     Positions V = remeshed.V();
     for (int v = 0; v < V.rows(); ++v) V.row(v) = (R * V.row(v).transpose() + shift).transpose();
     const Mesh target(V, remeshed.F());
-    const CorrespondenceResult r = computeShapeCorrespondence(source, target, smallOptions());
+    const CorrespondenceResult r = computeShapeCorrespondence(source, target, o);
     ASSERT_GE(r.rounds.size(), 2U);
     EXPECT_GT(r.rounds.front().landmarksDropped, 0);
     EXPECT_LT(r.rounds.front().landmarksDropped, r.rounds.front().landmarks / 2);
@@ -284,6 +288,74 @@ TEST(ShapeCorrespondence, ConsensusFreesTheLandmarksThatDisagreeWithTheirNeighbo
   EXPECT_THROW((void)consistentLandmarks(blob, samples, blob, outside, o, spacing), InvalidInputError);
   EXPECT_THROW((void)consistentLandmarks(blob, samples, blob, targets, o, 0.0), InvalidInputError);
   EXPECT_THROW((void)consistentLandmarks(blob, samples, blob, targets, o, spacing, -1.0), InvalidInputError);
+}
+
+TEST(ShapeCorrespondence, ConsistentTrianglesDropThoseWithAMisplacedCorner) {
+  // The blob onto itself: a triangle per farthest-point sample with its two nearest samples,
+  // four neighbouring samples sent to the samples farthest from them.
+  const Mesh blob = asymmetricBlob();
+  const std::vector<int> samples = farthestPointSamples(blob, 30);
+  const double spacing = std::sqrt(totalArea(blob) / 30);
+  const auto position = [&](int v) -> Eigen::Vector3d { return blob.V().row(v).transpose(); };
+  const auto nearest = [&](int v, int count) {
+    std::vector<int> order = samples;
+    std::sort(order.begin(), order.end(),
+              [&](int a, int b) { return (position(a) - position(v)).norm() < (position(b) - position(v)).norm(); });
+    return std::vector<int>(order.begin() + 1, order.begin() + 1 + count);
+  };
+  std::vector<int> wrong = nearest(samples[0], 3);
+  wrong.push_back(samples[0]);
+  std::unordered_map<int, int> image;
+  for (const int v : samples) image[v] = v;
+  for (const int v : wrong) {
+    double far = 0;
+    for (const int w : samples) {
+      const double d = (position(w) - position(v)).norm();
+      if (d > far) far = d, image[v] = w;
+    }
+  }
+  std::vector<MatchedTriangle> triangles;
+  std::vector<char> expected;
+  for (const int v : samples) {
+    const std::vector<int> nb = nearest(v, 2);
+    MatchedTriangle m;
+    m.source = {v, nb[0], nb[1]};
+    bool clean = true;
+    for (std::size_t k = 0; k < 3; ++k) {
+      m.target[k] = image.at(m.source[k]);
+      clean = clean && std::find(wrong.begin(), wrong.end(), m.source[k]) == wrong.end();
+    }
+    triangles.push_back(m);
+    expected.push_back(clean ? 1 : 0);
+  }
+  ASSERT_GT(std::count(expected.begin(), expected.end(), 0), 3);
+  const CorrespondenceOptions o;
+  const std::vector<char> keep = consistentTriangles(blob, blob, triangles, o, spacing);
+  EXPECT_EQ(keep, expected);
+  // Lengths compared through the scale, and bad input.
+  Positions doubled = 2 * blob.V();
+  EXPECT_EQ(consistentTriangles(blob, Mesh(doubled, blob.F()), triangles, o, spacing, 2.0), expected);
+  EXPECT_THROW((void)consistentTriangles(blob, blob, triangles, o, -1.0), InvalidInputError);
+  triangles[5].target[1] = blob.numVertices();
+  EXPECT_THROW((void)consistentTriangles(blob, blob, triangles, o, spacing), InvalidInputError);
+}
+
+TEST(ShapeCorrespondence, PruningKeepsTheRemeshedCopysMap) {
+  // The blob on a cube-sphere of 12 cells per face (see FindsRemeshedCopiesAtOtherResolutions):
+  // the first round's misplaced triangles leave the structure (mean error 0.025).
+  const Mesh source = asymmetricBlob();
+  const Mesh target = asymmetricBlob(makeCubeSphere(12));
+  CorrespondenceOptions o = smallOptions();
+  o.pruneInconsistent = true;
+  const CorrespondenceResult r = computeShapeCorrespondence(source, target, o);
+  ASSERT_FALSE(r.rounds.empty());
+  EXPECT_GT(r.rounds.front().pruned, 0);
+  // 12 of round 1's 46 go, and the later rounds grow over the whole blob from the rest.
+  EXPECT_LT(r.rounds.back().pruned, r.rounds.back().selected / 4);
+  EXPECT_GT(r.sourceCoverage, 0.9);
+  const MapError e = mapError(r, target, [&](int v) -> Eigen::Vector3d { return source.V().row(v).transpose(); });
+  ASSERT_GT(e.covered, static_cast<int>(0.9 * source.numVertices()));
+  EXPECT_LE(e.mean, 0.04);
 }
 
 TEST(ShapeCorrespondence, FindsABentCopy) {

@@ -33,7 +33,8 @@ nlohmann::json correspondenceParameters(const CorrespondenceOptions& o, const st
           {"refine_radius", o.refineRadius},
           {"consensus_radius", o.consensusRadius},
           {"consensus_tolerance", o.consensusTolerance},
-          {"consensus_relative_tolerance", o.consensusRelativeTolerance}};
+          {"consensus_relative_tolerance", o.consensusRelativeTolerance},
+          {"prune_inconsistent", o.pruneInconsistent}};
 }
 
 std::vector<int> inputVertexMap(const CorrespondenceResult& r, const LoadedMesh& s, const LoadedMesh& t) {
@@ -77,6 +78,7 @@ nlohmann::json correspondenceToJson(const CorrespondenceResult& r, const LoadedM
                       {"hyper_curves", c.hyperCurves},
                       {"hyper_patches", c.hyperPatches},
                       {"selected", c.selected},
+                      {"pruned", c.pruned},
                       {"coverage", {{"source", c.sourceCoverage}, {"target", c.targetCoverage}}},
                       {"lp",
                        {{"status", c.lpStatus},

@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <string>
 #include <unordered_map>
@@ -156,6 +157,27 @@ std::vector<char> consistentLandmarks(const Mesh& S, const std::vector<int>& sou
   return keep;
 }
 
+std::vector<char> consistentTriangles(const Mesh& S, const Mesh& T, const std::vector<MatchedTriangle>& triangles,
+                                      const CorrespondenceOptions& o, double spacing, double scale) {
+  std::vector<std::pair<int, int>> pairs;  // the distinct corner pairs (source vertex, target vertex)
+  for (const MatchedTriangle& m : triangles)
+    for (std::size_t k = 0; k < 3; ++k) pairs.emplace_back(m.source[k], m.target[k]);
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  std::vector<int> sv, tv;
+  for (const auto& [a, b] : pairs) sv.push_back(a), tv.push_back(b);
+  std::vector<char> keep(triangles.size(), 1);
+  const std::vector<char> pass = consistentLandmarks(S, sv, T, tv, o, spacing, scale);
+  for (std::size_t i = 0; i < triangles.size(); ++i) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      const auto it =
+          std::lower_bound(pairs.begin(), pairs.end(), std::make_pair(triangles[i].source[k], triangles[i].target[k]));
+      if (!pass[static_cast<std::size_t>(it - pairs.begin())]) keep[i] = 0;
+    }
+  }
+  return keep;
+}
+
 CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, const CorrespondenceOptions& o) {
   const auto start = Clock::now();
   if (o.samples < 4 || o.iterations < 1 || !(o.resample >= 0) || !(o.maxDistance > 1) || !(o.refineRadius >= 0) ||
@@ -251,7 +273,29 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
     std::vector<std::pair<int, int>> matches;
     std::vector<MappedPoint> map(static_cast<std::size_t>(S.numVertices()));
     std::vector<std::vector<int>> structureNeighbours(h.vertices.size());  // hyper-vertex adjacency
-    for (const int pid : sol.selected) {
+    // A corner that disagrees with the distances around it takes its hyper-patches out of the
+    // structure: a locally consistent region matched to the wrong part is not a result.
+    std::vector<int> structure = sol.selected;
+    if (o.pruneInconsistent && o.consensusRadius > 0) {
+      const auto pruneStart = Clock::now();
+      std::vector<MatchedTriangle> corners(structure.size());
+      for (std::size_t i = 0; i < structure.size(); ++i) {
+        const HyperPatch& hp = h.patches[static_cast<std::size_t>(structure[i])];
+        for (std::size_t k = 0; k < 3; ++k) {
+          const HyperVertex& hv = h.vertices[static_cast<std::size_t>(hp.corners[k])];
+          corners[i].source[k] = sS[static_cast<std::size_t>(hv.source)];
+          corners[i].target[k] = sT[static_cast<std::size_t>(hv.target)];
+        }
+      }
+      const std::vector<char> keep = consistentTriangles(S, T, corners, o, h.spacing, h.scale);
+      std::vector<int> kept;
+      for (std::size_t i = 0; i < structure.size(); ++i)
+        if (keep[i]) kept.push_back(structure[i]);
+      info.pruned = static_cast<int>(structure.size() - kept.size());
+      structure = std::move(kept);
+      r.timings["consensus"] += secondsSince(pruneStart);
+    }
+    for (const int pid : structure) {
       const HyperPatch& hp = h.patches[static_cast<std::size_t>(pid)];
       const CandidatePatch& ps = triangleSet(cS).patches[static_cast<std::size_t>(hp.sourcePatch)];
       const CandidatePatch& pt = triangleSet(cT).patches[static_cast<std::size_t>(hp.targetPatch)];

@@ -66,15 +66,18 @@ struct CorrespondenceOptions {
   double uniquenessFraction = 1.0;
   /// Partial mode: which faces get uniqueness rows (see UniquenessCells).
   UniquenessCells uniqueness = UniquenessCells::Sample;
-  /// LP method, rounding, exact certificate. The hyper-patch programs keep the whole re-solves
-  /// of 32 patches per rounding step: local re-solves one at a time moved 2 of 34 matches of a
-  /// renumbered copy off their images (ShapeCorrespondence.RecoversAMovedRenumberedCopy).
+  /// LP method, rounding, exact certificate. The hyper-patch programs keep whole re-solves in the
+  /// rounding: local re-solves one at a time moved 2 of 34 matches of a renumbered copy off their
+  /// images (ShapeCorrespondence.RecoversAMovedRenumberedCopy). They fix 64 patches per re-solve:
+  /// with pruneInconsistent, on the whole of Table I, 64 gave TOSCA 0.052 / 74.7 % under 0.25 and
+  /// SCAPE 0.118 / 67.8 %; without it, 64 gave 0.117 / 75.2 % and 0.159 / 70.8 %, 32 gave 0.113 /
+  /// 76.4 % and 0.194 / 65.3 %.
   SelectionSolveOptions solve = wholeRounding();
 
   static SelectionSolveOptions wholeRounding() {
     SelectionSolveOptions o;
     o.localRounding = false;
-    o.roundingBatch = 32;
+    o.roundingBatch = 64;
     o.decomposeAbove = 0;  // blocks would round locally
     return o;
   }
@@ -96,7 +99,16 @@ struct CorrespondenceOptions {
   /// twice.
   double consensusTolerance = 0.4;
   double consensusRelativeTolerance = 0.1;  ///< consensus: the allowance for non-isometric stretch (fraction)
-  int threads = 0;                          ///< worker threads; 0 uses every core
+  /// Each round's structure loses the hyper-patches with a corner that fails the consensus test
+  /// (consistentTriangles(): its distances to the structure's other corners within
+  /// consensusRadius disagree on the two shapes), before its coverage is measured and its map
+  /// made; their source vertices stay unmatched, and the next round matches them again. Off with
+  /// consensusRadius 0. A locally consistent region matched to the wrong part is otherwise part of
+  /// the result: on Table I the mean error went from 0.117 to 0.052 (TOSCA) and from 0.159 to
+  /// 0.118 (SCAPE), the fraction under 0.25 from 75.2 % to 74.7 % and from 70.8 % to 67.8 %, and
+  /// the mapped fraction from 88.7 % to 77.0 % and from 88.6 % to 77.6 %.
+  bool pruneInconsistent = true;
+  int threads = 0;  ///< worker threads; 0 uses every core
 };
 
 /// One extraction round.
@@ -118,6 +130,7 @@ struct CorrespondenceRound {
   /// the consensus test, and those the test freed (the next round fixes the rest). Both 0 in the
   /// round that ends the loop; none freed with the test off or with fewer than 4 landmarks.
   int landmarks = 0, landmarksDropped = 0;
+  int pruned = 0;  ///< selected hyper-patches the consensus test removed (pruneInconsistent)
   double seconds = 0;
 };
 
@@ -155,6 +168,15 @@ struct CorrespondenceResult {
 /// outside their mesh, or bad options.
 [[nodiscard]] std::vector<char> consistentLandmarks(const Mesh& source, const std::vector<int>& sourceVertices,
                                                     const Mesh& target, const std::vector<int>& targetVertices,
+                                                    const CorrespondenceOptions& options, double spacing,
+                                                    double scale = 1);
+
+/// Per matched triangle (source[k] on `source` ↦ target[k] on `target`, k = 0, 1, 2; the other
+/// fields are not read), 1 when all three of its corner pairs pass consistentLandmarks() among the
+/// triangles' distinct corner pairs (the same spacing and scale). Throws InvalidInputError as consistentLandmarks()
+/// does.
+[[nodiscard]] std::vector<char> consistentTriangles(const Mesh& source, const Mesh& target,
+                                                    const std::vector<MatchedTriangle>& triangles,
                                                     const CorrespondenceOptions& options, double spacing,
                                                     double scale = 1);
 

@@ -119,17 +119,18 @@ std::string correspondenceBenchmarkManifest(const std::string& dir, const Corres
   if (o.maxPairs > 0 && static_cast<int>(pairs.size()) > o.maxPairs) pairs.resize(static_cast<std::size_t>(o.maxPairs));
   std::string out;
   for (const auto& [a, b] : pairs) {
-    const nlohmann::json job = {{"id", a + "-" + b},
-                                {"command", "eval correspondence"},
-                                {"dataset", dir},
-                                {"options",
-                                 {{"pair", {a, b}},
-                                  {"eval-samples", o.samples},
-                                  {"samples", o.correspondence.samples},
-                                  {"iterations", o.correspondence.iterations},
-                                  {"consensus", o.correspondence.consensusRadius},
-                                  {"cell-spacing", o.correspondence.hyper.cellSpacing},
-                                  {"rounding-batch", o.correspondence.solve.roundingBatch}}}};
+    nlohmann::json job = {{"id", a + "-" + b},
+                          {"command", "eval correspondence"},
+                          {"dataset", dir},
+                          {"options",
+                           {{"pair", {a, b}},
+                            {"eval-samples", o.samples},
+                            {"samples", o.correspondence.samples},
+                            {"iterations", o.correspondence.iterations},
+                            {"consensus", o.correspondence.consensusRadius},
+                            {"cell-spacing", o.correspondence.hyper.cellSpacing},
+                            {"rounding-batch", o.correspondence.solve.roundingBatch}}}};
+    job["options"][o.correspondence.pruneInconsistent ? "prune" : "no-prune"] = true;
     out += job.dump() + "\n";
   }
   return out;

@@ -51,7 +51,11 @@ int runCorrespond(CorrespondSettings s, const GlobalOptions& g) {
   for (const MappedPoint& p : r.map) mapped += p.covered ? 1 : 0;
   char buf[512];
   if (r.triangles.empty()) {
-    std::snprintf(buf, sizeof buf, "no correspondence found: no hyper-patch was selected (%zu rounds)\n",
+    bool anySelected = false;
+    for (const CorrespondenceRound& round : r.rounds) anySelected = anySelected || round.selected > 0;
+    std::snprintf(buf, sizeof buf, "no correspondence found: %s (%zu rounds)\n",
+                  anySelected ? "no selected hyper-patch passed the consistency test (--no-prune keeps them)"
+                              : "no hyper-patch was selected",
                   r.rounds.size());
     std::cout << buf;
   } else {
@@ -127,7 +131,7 @@ void registerCorrespond(CLI::App& app, const GlobalOptions& global, Command* sel
   sub->add_flag("--prune,!--no-prune", s->options.pruneInconsistent,
                 "Take out of each round's structure the triangles with a corner that fails the consensus test "
                 "(its distances to the structure's other corners within --consensus disagree on the shapes), so "
-                "a region matched to the wrong part is left unmatched (default on)");
+                "a region matched to the wrong part is left unmatched; --consensus 0 turns it off (default on)");
   sub->add_flag("--same-scale", s->sameScale,
                 "The shapes are in the same units (a part against the whole); default: compare relative to "
                 "sqrt(area)");

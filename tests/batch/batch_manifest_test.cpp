@@ -78,10 +78,11 @@ TEST(BatchManifest, JobArgumentsAreTheSingleCommandLine) {
       "\n"
       R"({"id": "c", "command": "eval synthetic", "options": {"deltas": [0, 0.1], "quick": true}})",
       "/d");
-  // Options come in key order; a false flag is left out.
-  EXPECT_EQ(batchJobArguments(m.jobs[0], "/o/a", 1),
-            (std::vector<std::string>{"--threads", "1", "detect", "/d/x.obj", "--exact", "--max-iterations", "2",
-                                      "--pattern", "quad", "--spacing", "0.5", "--out", "/o/a", "--json"}));
+  // Options come in key order; a false flag is passed as --flag=false (CLI11 reads it as off).
+  EXPECT_EQ(
+      batchJobArguments(m.jobs[0], "/o/a", 1),
+      (std::vector<std::string>{"--threads", "1", "detect", "/d/x.obj", "--exact", "--max-iterations", "2", "--pattern",
+                                "quad", "--skip=false", "--spacing", "0.5", "--out", "/o/a", "--json"}));
   EXPECT_EQ(batchJobArguments(m.jobs[1], "/o/b"),
             (std::vector<std::string>{"samples", "/d/x.obj", "--out", "/o/b/samples.txt", "--json"}));
   EXPECT_EQ(batchJobArguments(m.jobs[2], "/o/c"), (std::vector<std::string>{"eval", "synthetic", "--deltas", "0", "0.1",

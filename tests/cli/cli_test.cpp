@@ -825,8 +825,18 @@ TEST(Cli, CorrespondWritesTheMapAndItsFiles) {
   // The rounding batch is recorded; one patch per re-solve takes at least as many steps as the
   // default 64; 0 is bad input.
   EXPECT_EQ(jo["parameters"]["rounding_batch"].get<int>(), 64);
-  EXPECT_TRUE(jo["parameters"]["prune_inconsistent"].get<bool>());
-  for (const auto& round : jo["rounds"]) EXPECT_LE(round["pruned"].get<int>(), round["selected"].get<int>());
+  // The pruning: on by default, and the structure written is one round's selection less its pruned
+  // hyper-patches; with --consensus 0 it is off, and recorded so.
+  EXPECT_TRUE(j["parameters"]["prune_inconsistent"].get<bool>());
+  bool oneRound = false;
+  for (const auto& round : j["rounds"]) {
+    EXPECT_LE(round["pruned"].get<int>(), round["selected"].get<int>());
+    oneRound = oneRound ||
+               round["selected"].get<int>() - round["pruned"].get<int>() == static_cast<int>(j["hyper_patches"].size());
+  }
+  EXPECT_TRUE(oneRound);
+  EXPECT_FALSE(jo["parameters"]["prune_inconsistent"].get<bool>());
+  for (const auto& round : jo["rounds"]) EXPECT_EQ(round["pruned"].get<int>(), 0);
   const CliRun single = run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") +
                             " --samples 40 --iterations 1 --rounding-batch 1 --no-prune --out " + dir.file("single"));
   ASSERT_EQ(single.code, 0) << single.err;

@@ -186,7 +186,8 @@ std::vector<std::string> batchJobArguments(const BatchJob& job, const std::strin
   args.insert(args.end(), job.inputs.begin(), job.inputs.end());
   for (const auto& [key, value] : job.options.items()) {
     if (value.is_boolean()) {
-      if (value.get<bool>()) args.push_back("--" + key);
+      // false is said, not left out: a flag that is on by default (--prune) must be turned off.
+      args.push_back(value.get<bool>() ? "--" + key : "--" + key + "=false");
       continue;
     }
     args.push_back("--" + key);

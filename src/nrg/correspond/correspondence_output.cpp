@@ -34,7 +34,7 @@ nlohmann::json correspondenceParameters(const CorrespondenceOptions& o, const st
           {"consensus_radius", o.consensusRadius},
           {"consensus_tolerance", o.consensusTolerance},
           {"consensus_relative_tolerance", o.consensusRelativeTolerance},
-          {"prune_inconsistent", o.pruneInconsistent}};
+          {"prune_inconsistent", o.pruneInconsistent && o.consensusRadius > 0}};
 }
 
 std::vector<int> inputVertexMap(const CorrespondenceResult& r, const LoadedMesh& s, const LoadedMesh& t) {

@@ -294,6 +294,7 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
       info.pruned = static_cast<int>(structure.size() - kept.size());
       structure = std::move(kept);
       r.timings["consensus"] += secondsSince(pruneStart);
+      t = Clock::now();  // the dense map's seconds start after the test's
     }
     for (const int pid : structure) {
       const HyperPatch& hp = h.patches[static_cast<std::size_t>(pid)];

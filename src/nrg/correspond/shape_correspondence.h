@@ -102,11 +102,12 @@ struct CorrespondenceOptions {
   /// Each round's structure loses the hyper-patches with a corner that fails the consensus test
   /// (consistentTriangles(): its distances to the structure's other corners within
   /// consensusRadius disagree on the two shapes), before its coverage is measured and its map
-  /// made; their source vertices stay unmatched, and the next round matches them again. Off with
-  /// consensusRadius 0. A locally consistent region matched to the wrong part is otherwise part of
-  /// the result: on Table I the mean error went from 0.117 to 0.052 (TOSCA) and from 0.159 to
-  /// 0.118 (SCAPE), the fraction under 0.25 from 75.2 % to 74.7 % and from 70.8 % to 67.8 %, and
-  /// the mapped fraction from 88.7 % to 77.0 % and from 88.6 % to 77.6 %.
+  /// made, so it is this coverage that must grow for the rounds to go on; a source vertex no
+  /// other triangle covers stays unmatched, and the next round matches it again. Off with
+  /// consensusRadius 0; a structure with fewer than 4 corners is kept whole. A locally consistent region matched to the
+  /// wrong part is otherwise part of the result: on Table I the mean error went from 0.117 to 0.052 (TOSCA) and from
+  /// 0.159 to 0.118 (SCAPE), the fraction under 0.25 from 75.2 % to 74.7 % and from 70.8 % to 67.8 %, and the mapped
+  /// fraction from 88.7 % to 77.0 % and from 88.6 % to 77.6 %.
   bool pruneInconsistent = true;
   int threads = 0;  ///< worker threads; 0 uses every core
 };
@@ -115,7 +116,7 @@ struct CorrespondenceOptions {
 struct CorrespondenceRound {
   int sourceSamples = 0, targetSamples = 0;
   int hyperVertices = 0, hyperCurves = 0, hyperPatches = 0;
-  int selected = 0;           ///< hyper-patches in the extracted structure
+  int selected = 0;           ///< hyper-patches the LP selected (the structure holds selected − pruned)
   double sourceCoverage = 0;  ///< fraction of the source area the structure covers
   double targetCoverage = 0;
   std::string lpStatus;
@@ -130,7 +131,7 @@ struct CorrespondenceRound {
   /// the consensus test, and those the test freed (the next round fixes the rest). Both 0 in the
   /// round that ends the loop; none freed with the test off or with fewer than 4 landmarks.
   int landmarks = 0, landmarksDropped = 0;
-  int pruned = 0;  ///< selected hyper-patches the consensus test removed (pruneInconsistent)
+  int pruned = 0;  ///< selected hyper-patches taken out of the structure (pruneInconsistent)
   double seconds = 0;
 };
 

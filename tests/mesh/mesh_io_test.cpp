@@ -116,6 +116,28 @@ TEST(MeshIo, ObjWithTexturesNormalsGroupsAndRelativeIds) {
   EXPECT_EQ(m.mesh.F()(1, 2), 3);
 }
 
+TEST(MeshIo, OffWithTextureCoordinatesReadsItsCoordinates) {
+  // CGAL 5.5 reads STOFF texture coordinates at an uninitialised offset; nrg reads these files
+  // as OFF, NOFF or COFF and drops the texture coordinates.
+  const char* files[] = {
+      "STOFF\n4 2 0\n0 0 0 0.1 0.2\n1 0 0 0.3 0.4\n1 2 0 0.5 0.6\n0 2 3 0.7 0.8\n3 0 1 2\n3 0 2 3\n",
+      "# leading comment\nSTNOFF\n4 2 0\n0 0 0 0 0 1 0.1 0.2\n1 0 0 0 0 1 0.3 0.4\n1 2 0 0 0 1 0.5 0.6\n"
+      "0 2 3 0 0 1 0.7 0.8\n3 0 1 2\n3 0 2 3\n",
+      "STCOFF 4 2 0\n0 0 0 255 0 0 0.1 0.2\n1 0 0 0 255 0 0.3 0.4\n1 2 0 0 0 255 0.5 0.6\n"
+      "0 2 3 9 9 9 0.7 0.8\n3 0 1 2\n3 0 2 3\n"};
+  const double expected[4][3] = {{0, 0, 0}, {1, 0, 0}, {1, 2, 0}, {0, 2, 3}};
+  for (const char* text : files) {
+    SCOPED_TRACE(text);
+    const PolygonSoup soup = parsePolygonSoup(text, MeshFormat::Off, "t.off");
+    ASSERT_EQ(soup.points.size(), 4U);
+    for (std::size_t i = 0; i < 4; ++i) {
+      for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(soup.points[i][k], expected[i][k]) << "vertex " << i;
+    }
+    ASSERT_EQ(soup.polygons.size(), 2U);
+    EXPECT_EQ(soup.polygons[1], (std::vector<std::int64_t>{0, 2, 3}));
+  }
+}
+
 TEST(MeshIo, AtomicWritesLeaveNoPartialFile) {
   TempDir dir;
   const std::string path = dir.file("out.txt");

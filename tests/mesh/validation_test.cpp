@@ -149,6 +149,13 @@ TEST(Validation, GarbageInEveryFormat) {
   EXPECT_TRUE(has(
       loadError<InvalidInputError>("a.off", "COFF\n3 1 0\n0 0 0 1 0 0\n1 0 0 1 0 0\n0 1 0 1 0 0\n3 0 1 2 9 0.5 0\n"),
       "neither three bytes"));
+  // Stream extraction (CGAL) stops at "+-20", where std::from_chars after the '+' reads -20 (a fuzzer
+  // crash: CGAL then read a colour past the values it had). One '+' is fine.
+  const std::string signs = "COFF\n3 1 0\n0 0 +-20 5 0 0\n1 0 0 5 0 0\n0 1 0 5 0 0\n3 0 1 2\n";
+  EXPECT_TRUE(has(loadError<InvalidInputError>("a.off", signs), "line 3"));
+  EXPECT_TRUE(has(loadError<InvalidInputError>("a.obj", "v 0 0 +-1\nv 1 0 0\nv 1 1 0\nf 1 2 3\n"), "line 1"));
+  EXPECT_EQ(parsePolygonSoup("OFF\n3 1 0\n0 0 +2\n1 0 0\n0 1 0\n+3 0 +1 2\n", MeshFormat::Off, "a.off").points[0][2],
+            2);
 }
 
 TEST(Validation, NonFiniteCoordinates) {

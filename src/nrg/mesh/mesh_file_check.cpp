@@ -107,7 +107,12 @@ class LineReader {
 enum class Num { Ok, NonFinite, Bad };
 
 Num parseDouble(std::string_view t, double& out) {
-  if (!t.empty() && t.front() == '+') t.remove_prefix(1);
+  // One leading '+' is allowed (std::from_chars does not take it), but not "+-": from_chars would
+  // read "+-20" as -20, where stream extraction (CGAL's OFF reader) fails.
+  if (!t.empty() && t.front() == '+') {
+    t.remove_prefix(1);
+    if (!t.empty() && t.front() == '-') return Num::Bad;
+  }
   if (t.empty()) return Num::Bad;
   const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), out);
   if (ec != std::errc() || p != t.data() + t.size()) {
@@ -119,7 +124,10 @@ Num parseDouble(std::string_view t, double& out) {
 }
 
 bool parseInt(std::string_view t, std::int64_t& out) {
-  if (!t.empty() && t.front() == '+') t.remove_prefix(1);
+  if (!t.empty() && t.front() == '+') {
+    t.remove_prefix(1);
+    if (!t.empty() && t.front() == '-') return false;
+  }
   if (t.empty()) return false;
   const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), out);
   return ec == std::errc() && p == t.data() + t.size();

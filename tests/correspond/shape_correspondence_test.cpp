@@ -3,9 +3,11 @@
 #include "nrg/correspond/shape_correspondence.h"
 #include "nrg/core/errors.h"
 #include "nrg/mesh/geometry.h"
+#include "nrg/mesh/mesh_io.h"
 #include "nrg/mesh/procedural_shapes.h"
 #include "nrg/mesh/topology.h"
 #include "nrg/spectral/hks_samples.h"
+#include "test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -13,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <numeric>
 #include <random>
@@ -21,6 +24,18 @@
 
 namespace nrg {
 namespace {
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;  // GCC's -fsanitize=address
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitized = true;  // Clang's
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
 
 /// A sphere with four bumps of different sizes at asymmetric places: no intrinsic symmetry, so
 /// the correspondence to a copy of itself is unique.
@@ -369,6 +384,91 @@ TEST(ShapeCorrespondence, FindsABentCopy) {
   const MapError e = mapError(r, bent, [&](int v) -> Eigen::Vector3d { return bent.V().row(v).transpose(); });
   ASSERT_GT(e.covered, 0);
   EXPECT_LE(e.mean, 0.02);
+}
+
+/// The faces of `mesh` outside the ball about its vertex of largest x that holds `fraction` of
+/// the vertices, as a submesh (its `vertex` gives each kept vertex's id in `mesh`).
+Submesh cropTip(const Mesh& mesh, double fraction) {
+  Eigen::Index tip = 0;
+  mesh.V().col(0).maxCoeff(&tip);
+  std::vector<double> d(static_cast<std::size_t>(mesh.numVertices()));
+  for (int v = 0; v < mesh.numVertices(); ++v)
+    d[static_cast<std::size_t>(v)] = (mesh.V().row(v) - mesh.V().row(tip)).norm();
+  std::vector<double> sorted = d;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(fraction * sorted.size()),
+                   sorted.end());
+  const double radius = sorted[static_cast<std::size_t>(fraction * static_cast<double>(sorted.size()))];
+  std::vector<int> kept;
+  for (int f = 0; f < mesh.numFaces(); ++f) {
+    Eigen::RowVector3d c = Eigen::RowVector3d::Zero();
+    for (int k = 0; k < 3; ++k) c += mesh.V().row(mesh.F()(f, k)) / 3;
+    if ((c - mesh.V().row(tip)).norm() > radius) kept.push_back(f);
+  }
+  return submeshOfFaces(mesh, kept);
+}
+
+TEST(ShapeCorrespondence, PartialModeMapsTheCommonPartOfACroppedCopy) {
+  // TOSCA's wolf0 against wolf1 (another pose, the same vertex ids) less the tip at its largest
+  // x: 10 % of its vertices. The procedural blobs are no test of this: their heat kernel
+  // signatures vary so little over the shape that a 2 % cut moves a vertex's true image to rank
+  // 43 of 635 in descriptor space (wolf0 with 10 % cut: rank 4 of 3,935).
+  if (kSanitized) GTEST_SKIP() << "about 25 s in Release and many times that under the sanitizers: Release only";
+  const std::string dir = test::sharedDataDir();
+  if (dir.empty()) GTEST_SKIP() << "../shared/data is absent: the TOSCA wolves are not here";
+  const std::string tosca = dir + "/correspondence/tosca/";
+  if (!std::filesystem::exists(tosca + "wolf0.off") || !std::filesystem::exists(tosca + "wolf1.off"))
+    GTEST_SKIP() << tosca << " does not hold wolf0.off and wolf1.off";
+  const Mesh source = loadMesh(tosca + "wolf0.off").mesh;
+  const Mesh wolf1 = loadMesh(tosca + "wolf1.off").mesh;
+  const Submesh cut = cropTip(wolf1, 0.1);
+  const Mesh target(cut.V, cut.F);
+  ASSERT_EQ(computeComponents(target).count, 1);
+  ASSERT_LT(target.numVertices(), static_cast<int>(0.91 * wolf1.numVertices()));
+  std::vector<int> inTarget(static_cast<std::size_t>(source.numVertices()), -1);
+  for (std::size_t i = 0; i < cut.vertex.size(); ++i)
+    inTarget[static_cast<std::size_t>(cut.vertex[i])] = static_cast<int>(i);
+
+  CorrespondenceOptions o;
+  o.mode = SelectionMode::Partial;
+  o.scale = CorrespondenceScale::Same;
+  o.threads = 2;
+  const CorrespondenceResult r = computeShapeCorrespondence(source, target, o);
+  ASSERT_EQ(r.map.size(), static_cast<std::size_t>(source.numVertices()));
+  const double unit = std::sqrt(totalArea(target));
+  int common = 0, mapped = 0, under = 0;
+  double sum = 0;
+  std::vector<int> outside;
+  for (int v = 0; v < source.numVertices(); ++v) {
+    const int t = inTarget[static_cast<std::size_t>(v)];
+    if (t < 0) {
+      outside.push_back(v);
+      continue;
+    }
+    ++common;
+    const MappedPoint& p = r.map[static_cast<std::size_t>(v)];
+    if (!p.covered) continue;
+    ++mapped;
+    const double e = (positionOf(target, p.point) - target.V().row(t).transpose()).norm() / unit;
+    sum += e;
+    under += e < 0.25 ? 1 : 0;
+  }
+  // wolf0 → cropped wolf1: 3,058 of 3,935 mapped, mean 0.033, all but 4 under 0.25.
+  EXPECT_GT(mapped, static_cast<int>(0.65 * common));
+  ASSERT_GT(mapped, 0);
+  EXPECT_LE(sum / mapped, 0.05);
+  EXPECT_GE(under, static_cast<int>(0.95 * mapped));
+  // The cut-off tip stays unmatched, but for a band of the sampling's resolution along the cut
+  // (103 of 409 vertices, all within 0.95 d_s of the common part; the tip reaches 3.7 d_s).
+  int outsideMapped = 0, farMapped = 0;
+  for (const int v : outside) {
+    if (!r.map[static_cast<std::size_t>(v)].covered) continue;
+    ++outsideMapped;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const int w : cut.vertex) nearest = std::min(nearest, (source.V().row(v) - source.V().row(w)).norm());
+    farMapped += nearest > 1.5 * r.spacing ? 1 : 0;
+  }
+  EXPECT_LT(outsideMapped, static_cast<int>(outside.size()) / 2);
+  EXPECT_EQ(farMapped, 0);
 }
 
 /// Whether a source triangle and its matched target triangle face the same way (both outward, as

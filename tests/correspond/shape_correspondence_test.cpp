@@ -25,16 +25,17 @@
 namespace nrg {
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;  // GCC's -fsanitize=address
+/// Whether this is a sanitizer or debug build, where a real-mesh correspondence takes minutes.
+#if defined(__SANITIZE_ADDRESS__) || !defined(NDEBUG)
+constexpr bool kSlowBuild = true;  // GCC's -fsanitize=address, or no optimization
 #elif defined(__has_feature)
 #if __has_feature(address_sanitizer)
-constexpr bool kSanitized = true;  // Clang's
+constexpr bool kSlowBuild = true;  // Clang's
 #else
-constexpr bool kSanitized = false;
+constexpr bool kSlowBuild = false;
 #endif
 #else
-constexpr bool kSanitized = false;
+constexpr bool kSlowBuild = false;
 #endif
 
 /// A sphere with four bumps of different sizes at asymmetric places: no intrinsic symmetry, so
@@ -412,7 +413,7 @@ TEST(ShapeCorrespondence, PartialModeMapsTheCommonPartOfACroppedCopy) {
   // x: 10 % of its vertices. The procedural blobs are no test of this: their heat kernel
   // signatures vary so little over the shape that a 2 % cut moves a vertex's true image to rank
   // 43 of 635 in descriptor space (wolf0 with 10 % cut: rank 4 of 3,935).
-  if (kSanitized) GTEST_SKIP() << "about 25 s in Release and many times that under the sanitizers: Release only";
+  if (kSlowBuild) GTEST_SKIP() << "about 25 s in Release and many times that under the sanitizers: Release only";
   const std::string dir = test::sharedDataDir();
   if (dir.empty()) GTEST_SKIP() << "../shared/data is absent: the TOSCA wolves are not here";
   const std::string tosca = dir + "/correspondence/tosca/";
@@ -420,6 +421,7 @@ TEST(ShapeCorrespondence, PartialModeMapsTheCommonPartOfACroppedCopy) {
     GTEST_SKIP() << tosca << " does not hold wolf0.off and wolf1.off";
   const Mesh source = loadMesh(tosca + "wolf0.off").mesh;
   const Mesh wolf1 = loadMesh(tosca + "wolf1.off").mesh;
+  ASSERT_EQ(source.numVertices(), wolf1.numVertices());  // vertex i of one is vertex i of the other
   const Submesh cut = cropTip(wolf1, 0.1);
   const Mesh target(cut.V, cut.F);
   ASSERT_EQ(computeComponents(target).count, 1);

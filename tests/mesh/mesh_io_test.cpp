@@ -2,6 +2,7 @@
 #include "nrg/mesh/mesh_io.h"
 #include "nrg/core/atomic_file.h"
 #include "nrg/core/errors.h"
+#include "nrg/mesh/mesh_file_check.h"
 #include "nrg/mesh/procedural_shapes.h"
 #include "test_support.h"
 
@@ -125,6 +126,12 @@ TEST(MeshIo, OffWithTextureCoordinatesReadsItsCoordinates) {
       "0 2 3 0 0 1 0.7 0.8\n3 0 1 2\n3 0 2 3\n",
       "STCOFF 4 2 0\n0 0 0 255 0 0 0.1 0.2\n1 0 0 0 255 0 0.3 0.4\n1 2 0 0 0 255 0.5 0.6\n"
       "0 2 3 9 9 9 0.7 0.8\n3 0 1 2\n3 0 2 3\n"};
+  // Whether CGAL would have misread them depends on stack contents, so the rewrite is checked too.
+  EXPECT_EQ(withoutOffTextureKeyword("STOFF\n3 1 0\n"), "OFF\n3 1 0\n");
+  EXPECT_EQ(withoutOffTextureKeyword("# c\n  STNOFF 4 2 0\n"), "# c\n  NOFF 4 2 0\n");
+  EXPECT_EQ(withoutOffTextureKeyword("STCOFF\n"), "STCOFF\n");
+  EXPECT_EQ(withoutOffTextureKeyword("STCNOFF\n"), "STCNOFF\n");
+  EXPECT_EQ(withoutOffTextureKeyword("OFF\n# STOFF\n"), "OFF\n# STOFF\n");
   const double expected[4][3] = {{0, 0, 0}, {1, 0, 0}, {1, 2, 0}, {0, 2, 3}};
   for (const char* text : files) {
     SCOPED_TRACE(text);

@@ -158,7 +158,26 @@ TEST(Validation, GarbageInEveryFormat) {
             2);
 }
 
+TEST(Validation, PlyIntegerValuesAreWholeAndFitTheirType) {
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nproperty uchar red\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n";
+  const std::string vertices = "0 0 0 9\n1 0 0 9\n0 1 0 9\n";
+  EXPECT_EQ(parsePolygonSoup(header + vertices + "3 0 1 2\n", MeshFormat::Ply, "a.ply").polygons.size(), 1U);
+  // CGAL would read "1.5" as 1 and then ".5" as the next value, and a uchar of 300 as 44.
+  EXPECT_TRUE(has(loadError<InvalidInputError>("a.ply", header + vertices + "3 0 1.5 2\n"), "not a whole number"));
+  EXPECT_TRUE(
+      has(loadError<InvalidInputError>("a.ply", header + "0 0 0 9\n1 0 0 300\n0 1 0 9\n3 0 1 2\n"), "does not fit"));
+  EXPECT_TRUE(has(loadError<InvalidInputError>("a.ply", header + vertices + "300 0 1 2\n"), "bad list length"));
+  // A float beyond float's range is infinite.
+  EXPECT_TRUE(
+      has(loadError<InvalidInputError>("a.ply", header + "0 0 1e39 9\n1 0 0 9\n0 1 0 9\n3 0 1 2\n"), "non-finite"));
+}
+
 TEST(Validation, NonFiniteCoordinates) {
+  // Too small to represent is 0 (as stream extraction reads it), not non-finite.
+  EXPECT_EQ(parsePolygonSoup("v 0 0 1e-400\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", MeshFormat::Obj, "a.obj").points[0][2], 0);
   EXPECT_TRUE(has(loadError<InvalidInputError>("a.off", "OFF\n4 2 0\n0 0 0\n1 0 nan\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n"),
                   "vertex 1"));
   EXPECT_TRUE(has(loadError<InvalidInputError>("a.obj", "v 0 0 0\nv 1 0 0\nv inf 1 0\nf 1 2 3\n"), "vertex 2"));

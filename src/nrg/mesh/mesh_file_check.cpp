@@ -5,9 +5,13 @@
 
 #include <algorithm>
 #include <bit>
+#include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <limits>
+#include <string>
 #include <vector>
 
 namespace nrg {
@@ -116,8 +120,17 @@ Num parseDouble(std::string_view t, double& out) {
   if (t.empty()) return Num::Bad;
   const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), out);
   if (ec != std::errc() || p != t.data() + t.size()) {
-    // from_chars rejects out-of-range magnitudes such as 1e999: those are not finite either.
-    if (ec == std::errc::result_out_of_range && p == t.data() + t.size()) return Num::NonFinite;
+    // from_chars rejects out-of-range magnitudes. Too large (1e999) is not finite; too small
+    // (1e-400) is read as 0 (or a subnormal) by stream extraction, as by strtod.
+    if (ec == std::errc::result_out_of_range && p == t.data() + t.size()) {
+      const std::string copy(t);
+      const double v = std::strtod(copy.c_str(), nullptr);
+      if (std::abs(v) < 1) {
+        out = v;
+        return Num::Ok;
+      }
+      return Num::NonFinite;
+    }
     return Num::Bad;
   }
   return std::isfinite(out) ? Num::Ok : Num::NonFinite;
@@ -451,6 +464,22 @@ bool isFloatType(PlyType t) {
   return t == PlyType::Float32 || t == PlyType::Float64;
 }
 
+/// Whether an integer fits a PLY integer type (CGAL reads an ASCII value through a wider type and
+/// casts it, so 300 as a uchar would become 44).
+bool fitsPlyInteger(PlyType t, std::int64_t v) {
+  switch (t) {
+    case PlyType::Int8: return v >= -128 && v <= 127;
+    case PlyType::UInt8: return v >= 0 && v <= 255;
+    case PlyType::Int16: return v >= -32768 && v <= 32767;
+    case PlyType::UInt16: return v >= 0 && v <= 65535;
+    case PlyType::Int32: return v >= -2147483648LL && v <= 2147483647LL;
+    case PlyType::UInt32: return v >= 0 && v <= 4294967295LL;
+    case PlyType::Float32:
+    case PlyType::Float64: return true;
+  }
+  return false;
+}
+
 struct PlyProperty {
   std::string name;
   PlyType type = PlyType::Float32;
@@ -697,16 +726,38 @@ FileCheck checkPly(std::string_view bytes) {
           std::int64_t n = 1;
           if (p.list) {
             if (!need(1)) return shortRecord();
-            if (!parseInt(l.tokens[t], n) || n < 0) {
-              return fail(FileProblem::Garbage, lineRef(l) + ": bad list length " + quoted(l.tokens[t]));
+            if (!parseInt(l.tokens[t], n) || n < 0 || !fitsPlyInteger(p.countType, n)) {
+              return fail(FileProblem::Garbage, lineRef(l) + ": bad list length " + quoted(l.tokens[t]) +
+                                                    " (a whole number that fits the declared count type)");
             }
             ++t;
           }
           if (!need(static_cast<std::size_t>(n))) return shortRecord();
           for (std::int64_t k = 0; k < n; ++k, ++t) {
             double x = 0;
-            const Num num = parseDouble(l.tokens[t], x);
-            if (num == Num::Bad || (num == Num::NonFinite && !isFloatType(p.type))) {
+            Num num = Num::Ok;
+            if (isFloatType(p.type)) {
+              num = parseDouble(l.tokens[t], x);
+              // CGAL reads a float property as a float: beyond its range is infinite.
+              if (num == Num::Ok && p.type == PlyType::Float32 && std::abs(x) > std::numeric_limits<float>::max())
+                num = Num::NonFinite;
+            } else {
+              // An integer property must be a whole number: CGAL reads "1.5" as 1 and then ".5" as
+              // the next value.
+              std::int64_t i = 0;
+              if (!parseInt(l.tokens[t], i)) {
+                if (cut && t + 1 == l.tokens.size()) return shortRecord();
+                return fail(FileProblem::Garbage, lineRef(l) + ": " + quoted(l.tokens[t]) +
+                                                      " is not a whole number (property '" + p.name +
+                                                      "' has an integer type)");
+              }
+              if (!fitsPlyInteger(p.type, i)) {
+                return fail(FileProblem::Garbage, lineRef(l) + ": " + quoted(l.tokens[t]) + " does not fit property '" +
+                                                      p.name + "''s integer type");
+              }
+              x = static_cast<double>(i);
+            }
+            if (num == Num::Bad) {
               if (cut && t + 1 == l.tokens.size()) return shortRecord();
               return fail(FileProblem::Garbage, lineRef(l) + ": " + quoted(l.tokens[t]) + " is not a number");
             }
@@ -877,6 +928,23 @@ FileCheck checkMeshFile(std::string_view bytes, MeshFormat format) {
     case MeshFormat::Stl: return checkStl(bytes);
   }
   return fail(FileProblem::Garbage, "unknown format");
+}
+
+std::string withoutOffTextureKeyword(std::string_view bytes) {
+  std::string text(bytes);
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    if (std::isspace(static_cast<unsigned char>(text[pos]))) {
+      ++pos;
+    } else if (text[pos] == '#') {
+      pos = text.find('\n', pos);
+      if (pos == std::string::npos) return text;
+    } else {
+      break;
+    }
+  }
+  if (text.compare(pos, 2, "ST") == 0 && pos + 2 < text.size() && text[pos + 2] != 'C') text.erase(pos, 2);
+  return text;
 }
 
 }  // namespace nrg

@@ -27,6 +27,13 @@ struct FileCheck {
 /// Checks the bytes of a mesh file of the given format without building anything.
 [[nodiscard]] FileCheck checkMeshFile(std::string_view bytes, MeshFormat format);
 
+/// The OFF text with the "ST" of an STOFF or STNOFF keyword taken out (an STC... keyword and any
+/// other text are returned as they are). CGAL 5.5's OFF scanner reads texture coordinates at an
+/// offset it sets only in coloured files, so without "C" it indexes with uninitialised values;
+/// as OFF or NOFF it reads the same coordinates (and normals) and skips the rest of each vertex
+/// line. For text that checkMeshFile() has passed: the first token after comments is the keyword.
+[[nodiscard]] std::string withoutOffTextureKeyword(std::string_view bytes);
+
 /// Stable snake_case code of a problem ("empty_file", "truncated_file", ...).
 [[nodiscard]] const char* problemCode(FileProblem problem);
 

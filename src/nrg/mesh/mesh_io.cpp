@@ -59,28 +59,6 @@ std::string problemTitle(FileProblem p) {
   return "invalid file";
 }
 
-/// The OFF text with the "ST" of an STOFF or STNOFF keyword taken out. CGAL 5.5's scanner reads
-/// texture coordinates at an offset it sets only in coloured files, so without "C" it indexes with
-/// uninitialised values. nrg does not use texture coordinates: as OFF or NOFF, CGAL reads the same
-/// coordinates (and normals) and skips the rest of each vertex line. checkMeshFile() has already
-/// checked the layout, so the first token after comments is the keyword.
-std::string withoutOffTextureKeyword(std::string_view bytes) {
-  std::string text(bytes);
-  std::size_t pos = 0;
-  while (pos < text.size()) {
-    if (std::isspace(static_cast<unsigned char>(text[pos]))) {
-      ++pos;
-    } else if (text[pos] == '#') {
-      pos = text.find('\n', pos);
-      if (pos == std::string::npos) return text;
-    } else {
-      break;
-    }
-  }
-  if (text.compare(pos, 2, "ST") == 0 && pos + 2 < text.size() && text[pos + 2] != 'C') text.erase(pos, 2);
-  return text;
-}
-
 }  // namespace
 
 PolygonSoup parsePolygonSoup(std::string_view bytes, MeshFormat format, const std::string& source) {

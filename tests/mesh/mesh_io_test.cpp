@@ -145,6 +145,19 @@ TEST(MeshIo, OffWithTextureCoordinatesReadsItsCoordinates) {
   }
 }
 
+TEST(MeshIo, ObjFaceCornersMaySitBetweenTabs) {
+  // CGAL skips from a corner's id to the next space: it would read "f 1/1\t2/2\t3/3 4/4" as 1 4.
+  const PolygonSoup soup =
+      parsePolygonSoup("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1/1\t2/2\t3/3 4/4\r\n", MeshFormat::Obj, "t.obj");
+  ASSERT_EQ(soup.polygons.size(), 1U);
+  EXPECT_EQ(soup.polygons[0], (std::vector<std::int64_t>{0, 1, 2, 3}));
+  EXPECT_EQ(withObjSpaces("f 1\t2\v3\f4\r\nv"), "f 1 2 3 4 \nv");
+  // A corner longer than the 256 characters it skips is refused.
+  EXPECT_THROW((void)parsePolygonSoup("v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1/" + std::string(300, '1') + " 2 3\n",
+                                      MeshFormat::Obj, "t.obj"),
+               InvalidInputError);
+}
+
 TEST(MeshIo, AtomicWritesLeaveNoPartialFile) {
   TempDir dir;
   const std::string path = dir.file("out.txt");

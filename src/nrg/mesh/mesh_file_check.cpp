@@ -403,6 +403,14 @@ FileCheck checkObj(std::string_view bytes) {
           return fail(FileProblem::Garbage, lineRef(l) + ": face " + std::to_string(nf) + " has the corner " +
                                                 quoted(t) + ", which is not a vertex reference");
         }
+        // CGAL skips from the id to the next space, at most 256 characters: a longer corner would
+        // leave the rest of it to be read as further corners.
+        const std::size_t idLength = std::min(t.find('/'), t.size());
+        if (t.size() - idLength > 255) {
+          return fail(FileProblem::Garbage, lineRef(l) + ": face " + std::to_string(nf) + " has a corner of " +
+                                                std::to_string(t.size()) +
+                                                " characters; after its vertex id, at most 255 are read");
+        }
         if (id == 0 || (id < 0 && -id > nv)) {
           return fail(FileProblem::IndexOutOfRange, lineRef(l) + ": face " + std::to_string(nf) + " refers to vertex " +
                                                         std::to_string(id) + "; OBJ ids are 1-based and " +
@@ -928,6 +936,13 @@ FileCheck checkMeshFile(std::string_view bytes, MeshFormat format) {
     case MeshFormat::Stl: return checkStl(bytes);
   }
   return fail(FileProblem::Garbage, "unknown format");
+}
+
+std::string withObjSpaces(std::string_view bytes) {
+  std::string text(bytes);
+  std::replace_if(
+      text.begin(), text.end(), [](char c) { return c != '\n' && isSpace(c); }, ' ');
+  return text;
 }
 
 std::string withoutOffTextureKeyword(std::string_view bytes) {

@@ -34,6 +34,11 @@ struct FileCheck {
 /// line. For text that checkMeshFile() has passed: the first token after comments is the keyword.
 [[nodiscard]] std::string withoutOffTextureKeyword(std::string_view bytes);
 
+/// The OBJ text with every whitespace character but '\n' made a space. CGAL 5.5's OBJ reader
+/// skips from a face corner's vertex id to the next space, so after "f 1\t2\t3 4" it would read
+/// the corners 1 and 4.
+[[nodiscard]] std::string withObjSpaces(std::string_view bytes);
+
 /// Stable snake_case code of a problem ("empty_file", "truncated_file", ...).
 [[nodiscard]] const char* problemCode(FileProblem problem);
 

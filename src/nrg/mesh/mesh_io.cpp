@@ -67,7 +67,9 @@ PolygonSoup parsePolygonSoup(std::string_view bytes, MeshFormat format, const st
     throw InvalidInputError(source + ": " + problemTitle(*check.problem) + ": " + check.message);
   }
 
-  std::istringstream in{format == MeshFormat::Off ? withoutOffTextureKeyword(bytes) : std::string(bytes),
+  std::istringstream in{format == MeshFormat::Off   ? withoutOffTextureKeyword(bytes)
+                        : format == MeshFormat::Obj ? withObjSpaces(bytes)
+                                                    : std::string(bytes),
                         std::ios::in | std::ios::binary};
   std::vector<Point> points;
   std::vector<std::vector<std::size_t>> polygons;

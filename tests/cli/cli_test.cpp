@@ -908,8 +908,8 @@ TEST(Cli, EvalCorrespondenceScoresEveryPairBesideThePeers) {
     EXPECT_EQ(job["options"]["consensus"].get<double>(), 2.5);
     EXPECT_EQ(job["options"]["cell-spacing"].get<double>(), 0.3);
     EXPECT_EQ(job["options"]["rounding-batch"].get<int>(), 8);
-    EXPECT_TRUE(job["options"]["no-prune"].get<bool>());
-    EXPECT_FALSE(job["options"].contains("prune"));
+    EXPECT_FALSE(job["options"]["prune"].get<bool>());  // one key, run as --prune=false
+    EXPECT_FALSE(job["options"].contains("no-prune"));
     ++jobCount;
   }
   EXPECT_EQ(jobCount, 2);

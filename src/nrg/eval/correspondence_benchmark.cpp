@@ -129,8 +129,9 @@ std::string correspondenceBenchmarkManifest(const std::string& dir, const Corres
                             {"iterations", o.correspondence.iterations},
                             {"consensus", o.correspondence.consensusRadius},
                             {"cell-spacing", o.correspondence.hyper.cellSpacing},
-                            {"rounding-batch", o.correspondence.solve.roundingBatch}}}};
-    job["options"][o.correspondence.pruneInconsistent ? "prune" : "no-prune"] = true;
+                            {"rounding-batch", o.correspondence.solve.roundingBatch},
+                            // A false boolean runs as --prune=false (see batch_manifest.cpp).
+                            {"prune", o.correspondence.pruneInconsistent}}}};
     out += job.dump() + "\n";
   }
   return out;

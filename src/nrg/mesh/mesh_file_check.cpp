@@ -760,8 +760,8 @@ FileCheck checkPly(std::string_view bytes) {
                                                       "' has an integer type)");
               }
               if (!fitsPlyInteger(p.type, i)) {
-                return fail(FileProblem::Garbage, lineRef(l) + ": " + quoted(l.tokens[t]) + " does not fit property '" +
-                                                      p.name + "''s integer type");
+                return fail(FileProblem::Garbage, lineRef(l) + ": " + quoted(l.tokens[t]) +
+                                                      " does not fit the integer type of property '" + p.name + "'");
               }
               x = static_cast<double>(i);
             }

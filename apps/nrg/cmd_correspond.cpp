@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -51,8 +52,8 @@ int runCorrespond(CorrespondSettings s, const GlobalOptions& g) {
   for (const MappedPoint& p : r.map) mapped += p.covered ? 1 : 0;
   char buf[512];
   if (r.triangles.empty()) {
-    bool anySelected = false;
-    for (const CorrespondenceRound& round : r.rounds) anySelected = anySelected || round.selected > 0;
+    const bool anySelected = std::any_of(r.rounds.begin(), r.rounds.end(),
+                                         [](const CorrespondenceRound& round) { return round.selected > 0; });
     std::snprintf(buf, sizeof buf, "no correspondence found: %s (%zu rounds)\n",
                   anySelected ? "no selected hyper-patch passed the consistency test (--no-prune keeps them)"
                               : "no hyper-patch was selected",

@@ -395,10 +395,9 @@ Submesh cropTip(const Mesh& mesh, double fraction) {
   std::vector<double> d(static_cast<std::size_t>(mesh.numVertices()));
   for (int v = 0; v < mesh.numVertices(); ++v)
     d[static_cast<std::size_t>(v)] = (mesh.V().row(v) - mesh.V().row(tip)).norm();
-  std::vector<double> sorted = d;
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(fraction * sorted.size()),
-                   sorted.end());
-  const double radius = sorted[static_cast<std::size_t>(fraction * static_cast<double>(sorted.size()))];
+  const auto cut = static_cast<std::size_t>(fraction * static_cast<double>(d.size()));
+  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(cut), d.end());
+  const double radius = d[cut];
   std::vector<int> kept;
   for (int f = 0; f < mesh.numFaces(); ++f) {
     Eigen::RowVector3d c = Eigen::RowVector3d::Zero();

@@ -104,10 +104,11 @@ struct CorrespondenceOptions {
   /// consensusRadius disagree on the two shapes), before its coverage is measured and its map
   /// made, so it is this coverage that must grow for the rounds to go on; a source vertex no
   /// other triangle covers stays unmatched, and the next round matches it again. Off with
-  /// consensusRadius 0; a structure with fewer than 4 corners is kept whole. A locally consistent region matched to the
-  /// wrong part is otherwise part of the result: on Table I the mean error went from 0.117 to 0.052 (TOSCA) and from
-  /// 0.159 to 0.118 (SCAPE), the fraction under 0.25 from 75.2 % to 74.7 % and from 70.8 % to 67.8 %, and the mapped
-  /// fraction from 88.7 % to 77.0 % and from 88.6 % to 77.6 %.
+  /// consensusRadius 0; a structure with fewer than 4 corners is kept whole. A locally
+  /// consistent region matched to the wrong part is otherwise part of the result: on Table I the
+  /// mean error went from 0.117 to 0.052 (TOSCA) and from 0.159 to 0.118 (SCAPE), the fraction
+  /// under 0.25 from 75.2 % to 74.7 % and from 70.8 % to 67.8 %, and the mapped fraction from
+  /// 88.7 % to 77.0 % and from 88.6 % to 77.6 %.
   bool pruneInconsistent = true;
   int threads = 0;  ///< worker threads; 0 uses every core
 };

@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <bit>
-#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -110,14 +109,16 @@ class LineReader {
 
 enum class Num { Ok, NonFinite, Bad };
 
+/// Takes out one leading '+', which std::from_chars does not read; false for "+-", which
+/// from_chars would then read as negative ("+-20" as -20) where stream extraction (CGAL) fails.
+bool dropPlus(std::string_view& t) {
+  if (t.empty() || t.front() != '+') return true;
+  t.remove_prefix(1);
+  return t.empty() || t.front() != '-';
+}
+
 Num parseDouble(std::string_view t, double& out) {
-  // One leading '+' is allowed (std::from_chars does not take it), but not "+-": from_chars would
-  // read "+-20" as -20, where stream extraction (CGAL's OFF reader) fails.
-  if (!t.empty() && t.front() == '+') {
-    t.remove_prefix(1);
-    if (!t.empty() && t.front() == '-') return Num::Bad;
-  }
-  if (t.empty()) return Num::Bad;
+  if (!dropPlus(t) || t.empty()) return Num::Bad;
   const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), out);
   if (ec != std::errc() || p != t.data() + t.size()) {
     // from_chars rejects out-of-range magnitudes. Too large (1e999) is not finite; too small
@@ -137,11 +138,7 @@ Num parseDouble(std::string_view t, double& out) {
 }
 
 bool parseInt(std::string_view t, std::int64_t& out) {
-  if (!t.empty() && t.front() == '+') {
-    t.remove_prefix(1);
-    if (!t.empty() && t.front() == '-') return false;
-  }
-  if (t.empty()) return false;
+  if (!dropPlus(t) || t.empty()) return false;
   const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), out);
   return ec == std::errc() && p == t.data() + t.size();
 }
@@ -475,13 +472,16 @@ bool isFloatType(PlyType t) {
 /// Whether an integer fits a PLY integer type (CGAL reads an ASCII value through a wider type and
 /// casts it, so 300 as a uchar would become 44).
 bool fitsPlyInteger(PlyType t, std::int64_t v) {
+  const auto fits = [v]<class T>(T) {
+    return v >= std::numeric_limits<T>::min() && v <= std::numeric_limits<T>::max();
+  };
   switch (t) {
-    case PlyType::Int8: return v >= -128 && v <= 127;
-    case PlyType::UInt8: return v >= 0 && v <= 255;
-    case PlyType::Int16: return v >= -32768 && v <= 32767;
-    case PlyType::UInt16: return v >= 0 && v <= 65535;
-    case PlyType::Int32: return v >= -2147483648LL && v <= 2147483647LL;
-    case PlyType::UInt32: return v >= 0 && v <= 4294967295LL;
+    case PlyType::Int8: return fits(std::int8_t{});
+    case PlyType::UInt8: return fits(std::uint8_t{});
+    case PlyType::Int16: return fits(std::int16_t{});
+    case PlyType::UInt16: return fits(std::uint16_t{});
+    case PlyType::Int32: return fits(std::int32_t{});
+    case PlyType::UInt32: return fits(std::uint32_t{});
     case PlyType::Float32:
     case PlyType::Float64: return true;
   }
@@ -949,7 +949,7 @@ std::string withoutOffTextureKeyword(std::string_view bytes) {
   std::string text(bytes);
   std::size_t pos = 0;
   while (pos < text.size()) {
-    if (std::isspace(static_cast<unsigned char>(text[pos]))) {
+    if (isSpace(text[pos])) {
       ++pos;
     } else if (text[pos] == '#') {
       pos = text.find('\n', pos);

@@ -168,8 +168,10 @@ void bindDetection(py::module_& m) {
   OptionsClass<SelectionSolveOptions> solve(m, "SelectionSolveOptions",
                                             "Options of the LP solves: Clp, rounding (Sec. 3.4), an exact Cbc run.");
   solve
-      .choice("method", &SelectionSolveOptions::method,
-              {{"dual_simplex", LpMethod::DualSimplex}, {"barrier", LpMethod::Barrier}}, "Clp's LP algorithm.")
+      .choice(
+          "method", &SelectionSolveOptions::method,
+          {{"dual_simplex", LpMethod::DualSimplex}, {"barrier", LpMethod::Barrier}, {"automatic", LpMethod::Automatic}},
+          "Clp's LP algorithm: the dual simplex, the barrier, or Clp's own choice from the program's shape.")
       .field("integrality_tolerance", &SelectionSolveOptions::integralityTolerance,
              "A value within this of 0 or 1 counts as integral.")
       .field("round", &SelectionSolveOptions::round, "Round a fractional solution (Sec. 3.4).")

@@ -71,11 +71,13 @@ struct CorrespondenceOptions {
   /// images (ShapeCorrespondence.RecoversAMovedRenumberedCopy). They fix 64 patches per re-solve:
   /// with pruneInconsistent, on the whole of Table I, 64 gave TOSCA 0.052 / 74.7 % under 0.25 and
   /// SCAPE 0.118 / 67.8 %; without it, 64 gave 0.117 / 75.2 % and 0.159 / 70.8 %, 32 gave 0.113 /
-  /// 76.4 % and 0.194 / 65.3 %.
+  /// 76.4 % and 0.194 / 65.3 %. The relaxation is Clp's automatic choice (LpMethod::Automatic):
+  /// the first round's program, most of a pair's time, solves 3–4× faster than by the dual simplex.
   SelectionSolveOptions solve = wholeRounding();
 
   static SelectionSolveOptions wholeRounding() {
     SelectionSolveOptions o;
+    o.method = LpMethod::Automatic;
     o.localRounding = false;
     o.roundingBatch = 64;
     o.decomposeAbove = 0;  // blocks would round locally

@@ -55,7 +55,9 @@ inline int runClp(ClpSimplex& model, LpMethod method) {
   ClpSolve options;
   options.setPresolveType(ClpSolve::presolveOn);
   options.setSpecialOption(2, 1);  // no SIGINT handler: it is process-wide, and programs run concurrently
-  options.setSolveType(method == LpMethod::Barrier ? ClpSolve::useBarrier : ClpSolve::useDual);
+  options.setSolveType(method == LpMethod::Barrier     ? ClpSolve::useBarrier
+                       : method == LpMethod::Automatic ? ClpSolve::automatic
+                                                       : ClpSolve::useDual);
   model.initialSolve(options);
   return model.status();
 }

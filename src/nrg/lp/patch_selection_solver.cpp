@@ -22,7 +22,7 @@ using coin::loadClp;
 using coin::runClp;
 
 const char* lpMethodName(LpMethod m) {
-  return m == LpMethod::Barrier ? "barrier" : "dual";
+  return m == LpMethod::Barrier ? "barrier" : m == LpMethod::Automatic ? "automatic" : "dual";
 }
 
 std::vector<double> solveLpRelaxation(const IntegerProgram& p, LpMethod method, double* objective) {

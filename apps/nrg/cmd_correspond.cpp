@@ -125,11 +125,6 @@ void registerCorrespond(CLI::App& app, const GlobalOptions& global, Command* sel
                   "Fractional hyper-patches fixed per rounding re-solve of the whole program: the best one and "
                   "others sharing no cell with it (default 64)")
       ->check(CLI::Range(1, 1 << 20));
-  sub->add_option("--rounding-seed", s->options.solve.roundingSeedValue,
-                  "Rounding: fill each batch, beyond the hyper-patches next to the selection, with others from "
-                  "anywhere whose LP value is at least this (new seeds); 0 grows from the selection only, as "
-                  "the paper does (default 0.5)")
-      ->check(numberIn(0.0, 1.0));
   sub->add_option("--consensus", s->options.consensusRadius,
                   "Between rounds, free a landmark unless its geodesic distances to at least half of the "
                   "landmarks within this radius (x d_s) agree on both shapes; 0 keeps every landmark (default 4)")

@@ -437,10 +437,6 @@ void registerEval(CLI::App& app, const GlobalOptions& global, Command* selected)
   corr->add_option("--rounding-batch", c->options.correspondence.solve.roundingBatch,
                    "Correspondence hyper-patches fixed per rounding re-solve (default 64; see nrg correspond)")
       ->check(CLI::Range(1, 1 << 20));
-  corr->add_option("--rounding-seed", c->options.correspondence.solve.roundingSeedValue,
-                   "Correspondence rounding seeds: LP value from which a hyper-patch anywhere may join a batch "
-                   "(default 0.5; 0: grow from the selection only; see nrg correspond)")
-      ->check(numberIn(0.0, 1.0));
   corr->add_option("--consensus", c->options.correspondence.consensusRadius,
                    "Correspondence consensus radius between rounds, x d_s (default 4; 0 keeps every landmark; see "
                    "nrg correspond)")

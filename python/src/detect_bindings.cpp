@@ -179,9 +179,6 @@ void bindDetection(py::module_& m) {
       .field("rounding_batch", &SelectionSolveOptions::roundingBatch,
              "Fractional patches fixed per rounding re-solve (0: 1 with local re-solves, the paper's step; 32 "
              "with whole ones).")
-      .field("rounding_seed_value", &SelectionSolveOptions::roundingSeedValue,
-             "Whole re-solves: fill each rounding batch with patches from anywhere whose value is at least this "
-             "(new seeds); 0 grows from the selection only.")
       .field("local_rounding", &SelectionSolveOptions::localRounding,
              "Partial mode: re-solve only the fixed patches' neighbourhood after each rounding step.")
       .field("rounding_hops", &SelectionSolveOptions::roundingHops,

@@ -826,7 +826,6 @@ TEST(Cli, CorrespondWritesTheMapAndItsFiles) {
   // default 64; 0 is bad input.
   EXPECT_EQ(jo["parameters"]["rounding_batch"].get<int>(), 64);
   EXPECT_EQ(jo["parameters"]["lp_method"].get<std::string>(), "automatic");
-  EXPECT_EQ(jo["parameters"]["rounding_seed"].get<double>(), 0.5);
   // The pruning: on by default, and the structure written is one round's selection less its pruned
   // hyper-patches; with --consensus 0 it is off, and recorded so.
   EXPECT_TRUE(j["parameters"]["prune_inconsistent"].get<bool>());
@@ -839,13 +838,11 @@ TEST(Cli, CorrespondWritesTheMapAndItsFiles) {
   EXPECT_TRUE(oneRound);
   EXPECT_FALSE(jo["parameters"]["prune_inconsistent"].get<bool>());
   for (const auto& round : jo["rounds"]) EXPECT_EQ(round["pruned"].get<int>(), 0);
-  const CliRun single =
-      run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") +
-          " --samples 40 --iterations 1 --rounding-batch 1 --rounding-seed 0 --no-prune --out " + dir.file("single"));
+  const CliRun single = run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") +
+                            " --samples 40 --iterations 1 --rounding-batch 1 --no-prune --out " + dir.file("single"));
   ASSERT_EQ(single.code, 0) << single.err;
   const nlohmann::json js = nlohmann::json::parse(readFileBytes(dir.file("single") + "/correspondence.json"));
   EXPECT_EQ(js["parameters"]["rounding_batch"].get<int>(), 1);
-  EXPECT_EQ(js["parameters"]["rounding_seed"].get<double>(), 0.0);
   EXPECT_FALSE(js["parameters"]["prune_inconsistent"].get<bool>());
   EXPECT_EQ(js["rounds"][0]["pruned"].get<int>(), 0);
   EXPECT_GE(js["rounds"][0]["lp"]["rounding_steps"].get<int>(), jo["rounds"][0]["lp"]["rounding_steps"].get<int>());
@@ -856,11 +853,6 @@ TEST(Cli, CorrespondWritesTheMapAndItsFiles) {
     const CliRun b2 = run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") + " --consensus " + bad);
     EXPECT_EQ(b2.code, 2) << bad << ": " << b2.err;
     EXPECT_NE(b2.err.find("--consensus"), std::string::npos) << b2.err;
-  }
-  for (const char* bad : {"-0.1", "1.5", "nan", "x"}) {
-    const CliRun b3 = run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") + " --rounding-seed " + bad);
-    EXPECT_EQ(b3.code, 2) << bad << ": " << b3.err;
-    EXPECT_NE(b3.err.find("--rounding-seed"), std::string::npos) << b3.err;
   }
 
   const CliRun json =
@@ -907,9 +899,7 @@ TEST(Cli, EvalCorrespondenceScoresEveryPairBesideThePeers) {
   const std::string manifest = dir.file("corr.jsonl");
   const CliRun m =
       run("eval correspondence " + data +
-          " --samples 40 --consensus 2.5 --cell-spacing 0.3 --rounding-batch 8 --rounding-seed 0.7 --no-prune "
-          "--manifest " +
-          manifest);
+          " --samples 40 --consensus 2.5 --cell-spacing 0.3 --rounding-batch 8 --no-prune --manifest " + manifest);
   ASSERT_EQ(m.code, 0) << m.err;
   std::istringstream jobs(readFileBytes(manifest));
   int jobCount = 0;
@@ -919,7 +909,6 @@ TEST(Cli, EvalCorrespondenceScoresEveryPairBesideThePeers) {
     EXPECT_EQ(job["options"]["consensus"].get<double>(), 2.5);
     EXPECT_EQ(job["options"]["cell-spacing"].get<double>(), 0.3);
     EXPECT_EQ(job["options"]["rounding-batch"].get<int>(), 8);
-    EXPECT_EQ(job["options"]["rounding-seed"].get<double>(), 0.7);
     EXPECT_FALSE(job["options"]["prune"].get<bool>());  // one key, run as --prune=false
     EXPECT_FALSE(job["options"].contains("no-prune"));
     ++jobCount;

@@ -156,52 +156,6 @@ TEST(PatchSelection, BatchRoundingMatchesThePapersSingleSteps) {
   for (const auto& step : a.rounding) EXPECT_EQ(step.batch, 1);
 }
 
-// Four fans that the relaxation mixes half and half (competingFans), and a lone triangle at 1 on
-// the rim of the first. Rounding grows from the triangle: its first batch holds sectors of the
-// first fan only. With seeds at 0.4 it also takes a sector in each of the others, so fewer
-// re-solves reach the same objective (every fan's two tilings cost the same).
-TEST(PatchSelection, RoundingSeedsStartWhereTheRelaxationLeans) {
-  PatchCollection pc = test::disjointUnion({competingFans(), competingFans(), competingFans(), competingFans()}, true);
-  const int rim = 1;  // a rim vertex of the first fan
-  const auto v = static_cast<int>(pc.vertices.size());
-  pc.vertices.push_back({v, true});
-  pc.vertices.push_back({v + 1, true});
-  const auto c = static_cast<int>(pc.curves.size());
-  pc.curves.push_back({rim, v, true});
-  pc.curves.push_back({v, v + 1, true});
-  pc.curves.push_back({rim, v + 1, true});
-  PatchCollection::Patch lone;
-  lone.corners = {rim, v, v + 1};
-  lone.curves = {{c, 1}, {c + 1, 1}, {c + 2, -1}};
-  pc.cellGroupStart.push_back(pc.numCells);
-  lone.cells = {pc.numCells++};
-  lone.score = 1;
-  pc.patches.push_back(lone);
-  pc.buildIncidences();
-  SelectionProgramOptions o;
-  o.mode = SelectionMode::Complete;
-  o.eta = 6;
-  const SelectionProgram sp = buildSelectionProgram(pc, o);
-  SelectionSolveOptions grow, seeded;
-  grow.roundingBatch = seeded.roundingBatch = 32;
-  seeded.roundingSeedValue = 0.4;
-  const SelectionResult a = solveSelection(sp, pc, grow), b = solveSelection(sp, pc, seeded);
-  ASSERT_FALSE(a.integral) << "the instance must need rounding to test it";
-  ASSERT_FALSE(a.rounding.empty());
-  ASSERT_FALSE(b.rounding.empty());
-  expectValidSubdivision(pc, a.selected, true);
-  expectValidSubdivision(pc, b.selected, true);
-  EXPECT_NEAR(a.finalObjective, b.finalObjective, 1e-9);
-  EXPECT_LT(b.rounding.size(), a.rounding.size());
-  EXPECT_LE(a.rounding.front().batch, 2) << "grown from the triangle: sectors of the first fan at its corner";
-  EXPECT_GE(b.rounding.front().batch, a.rounding.front().batch + 3) << "and a seed in each other fan";
-  SelectionSolveOptions bad;
-  bad.roundingSeedValue = -1;
-  EXPECT_THROW((void)solveSelection(sp, pc, bad), InvalidInputError);
-  bad.roundingSeedValue = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW((void)solveSelection(sp, pc, bad), InvalidInputError);
-}
-
 // With a uniqueness row on every overlapping pair, rounding also gives the patches overlapping a
 // fixed one the upper bound 0 (implied by those rows). The program, and so the rounded answer,
 // stays what it is without those bounds.

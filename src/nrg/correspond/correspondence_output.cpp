@@ -30,7 +30,6 @@ nlohmann::json correspondenceParameters(const CorrespondenceOptions& o, const st
           {"uniqueness_fraction", o.uniquenessFraction},
           {"uniqueness", o.uniqueness == UniquenessCells::SampleAndOverlaps ? "overlaps" : "sample"},
           {"rounding_batch", o.solve.roundingBatch},
-          {"rounding_seed", o.solve.roundingSeedValue},
           {"lp_method", lpMethodName(o.solve.method)},
           {"refine_radius", o.refineRadius},
           {"consensus_radius", o.consensusRadius},

@@ -78,7 +78,6 @@ struct CorrespondenceOptions {
   static SelectionSolveOptions wholeRounding() {
     SelectionSolveOptions o;
     o.method = LpMethod::Automatic;
-    o.roundingSeedValue = 0.5;
     o.localRounding = false;
     o.roundingBatch = 64;
     o.decomposeAbove = 0;  // blocks would round locally

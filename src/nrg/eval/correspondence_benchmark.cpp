@@ -130,7 +130,6 @@ std::string correspondenceBenchmarkManifest(const std::string& dir, const Corres
                             {"consensus", o.correspondence.consensusRadius},
                             {"cell-spacing", o.correspondence.hyper.cellSpacing},
                             {"rounding-batch", o.correspondence.solve.roundingBatch},
-                            {"rounding-seed", o.correspondence.solve.roundingSeedValue},
                             // A false boolean runs as --prune=false (see batch_manifest.cpp).
                             {"prune", o.correspondence.pruneInconsistent}}}};
     out += job.dump() + "\n";

@@ -38,11 +38,10 @@ std::vector<double> solveLpRelaxation(const IntegerProgram& p, LpMethod method, 
 
 void validateSelectionSolveOptions(const SelectionSolveOptions& o) {
   if (o.roundingHops < 1 || o.blockPatches < 1 || o.blockSweeps < 1 || o.decomposeAbove < 0 || o.roundingBatch < 0 ||
-      !(o.maxBlockOverlap >= 0) || !std::isfinite(o.maxBlockOverlap) || !(o.roundingSeedValue >= 0) ||
-      !std::isfinite(o.roundingSeedValue)) {
+      !(o.maxBlockOverlap >= 0) || !std::isfinite(o.maxBlockOverlap)) {
     throw InvalidInputError(
         "patch selection: rounding hops, block patches and block sweeps must be at least 1, and the decomposition "
-        "threshold, the block overlap limit, the rounding batch and the rounding seed value at least 0");
+        "threshold, the block overlap limit and the rounding batch at least 0");
   }
 }
 
@@ -110,11 +109,8 @@ SelectionResult solveSelection(const SelectionProgram& sp, const PatchCollection
         if (detail::nextToSelected(pc, z, q, tol)) near.push_back(q);
       }
       if (pool.empty()) break;
-      const int batchSize = o.roundingBatch > 0 ? o.roundingBatch : 32;
-      std::vector<int> batch = detail::roundingBatch(near.empty() ? pool : near, pc, z, batchSize);
-      if (o.roundingSeedValue > 0 && !near.empty()) {
-        detail::fillRoundingBatch(batch, pool, pc, z, batchSize, o.roundingSeedValue);
-      }
+      const std::vector<int> batch =
+          detail::roundingBatch(near.empty() ? pool : near, pc, z, o.roundingBatch > 0 ? o.roundingBatch : 32);
       const int best = batch.front();
       RoundingStep rs;
       rs.patch = best;

@@ -38,14 +38,6 @@ struct SelectionSolveOptions {
   /// lose objective (stanford-dragon-50k's first quad program, from the same relaxation: whole
   /// re-solves of 32 ended at −296.3, local ones of 1 at −295.1).
   int roundingBatch = 0;
-  /// Whole re-solves only: when > 0, a batch drawn from next to the selection is filled up to
-  /// `roundingBatch` with fractional patches from anywhere whose value is at least this, by
-  /// decreasing value and sharing no cell with the batch: new seeds of the selection where the
-  /// relaxation already leans to one patch. 0 (the default) keeps the paper's growth from the
-  /// selection. Patches next to a conflict-free batch limit it there (7–24 of 64 in wolf0 →
-  /// wolf1's first program, 11 re-solves of thousands of dual iterations each); seeds at 0.5 cut
-  /// that to 5 re-solves.
-  double roundingSeedValue = 0;
   /// Partial mode: after each rounding step, re-solve only the program of the fixed patches'
   /// neighbourhood (`roundingHops` rows deep; the other columns keep their values) instead of
   /// the whole one. Complete mode always re-solves the whole program: its curve equalities have

@@ -49,25 +49,4 @@ inline std::vector<int> roundingBatch(std::vector<int> pool, const PatchCollecti
   return batch;
 }
 
-/// Fills `batch` up to `size` patches with patches of `pool` whose value is at least `minValue`,
-/// by decreasing value (stable), skipping those in the batch or sharing a cell with it.
-inline void fillRoundingBatch(std::vector<int>& batch, std::vector<int> pool, const PatchCollection& pc,
-                              const std::vector<double>& z, int size, double minValue) {
-  std::set<int> usedCells, inBatch(batch.begin(), batch.end());
-  for (const int q : batch) {
-    const auto& cells = pc.patches[static_cast<std::size_t>(q)].cells;
-    usedCells.insert(cells.begin(), cells.end());
-  }
-  std::erase_if(pool, [&](int q) { return inBatch.count(q) > 0 || z[static_cast<std::size_t>(q)] < minValue; });
-  std::stable_sort(pool.begin(), pool.end(),
-                   [&](int a, int b) { return z[static_cast<std::size_t>(a)] > z[static_cast<std::size_t>(b)]; });
-  for (const int q : pool) {
-    if (static_cast<int>(batch.size()) >= size) break;
-    const auto& cells = pc.patches[static_cast<std::size_t>(q)].cells;
-    if (std::any_of(cells.begin(), cells.end(), [&](int c) { return usedCells.count(c) > 0; })) continue;
-    usedCells.insert(cells.begin(), cells.end());
-    batch.push_back(q);
-  }
-}
-
 }  // namespace nrg::detail

@@ -20,8 +20,8 @@ int main() {
       const nrg::SelectionProgram sp = nrg::buildSelectionProgram(pc, po);
       const double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       nrg::SelectionSolveOptions dual, barrier, automatic, exact;
-      dual.decomposeAbove = barrier.decomposeAbove = automatic.decomposeAbove =
-          0;  // the whole relaxation by each method
+      // The whole relaxation by each method.
+      dual.decomposeAbove = barrier.decomposeAbove = automatic.decomposeAbove = 0;
       barrier.method = nrg::LpMethod::Barrier;
       automatic.method = nrg::LpMethod::Automatic;
       exact.exact = true;

@@ -13,15 +13,15 @@ namespace nrg {
 enum class LpMethod {
   DualSimplex,  ///< Clp's dual simplex (the default: fastest on these programs, see bench_lp)
   Barrier,      ///< Clp's interior point method with crossover
-  /// Clp's own choice from the program's shape (ClpSolve::automatic): the dual simplex on small
-  /// programs and on those with more rows than columns (bench_lp's lattices: the same time as
-  /// DualSimplex); on large ones with a few columns per row, the Idiot crash (an approximate
-  /// augmented-Lagrangian start) and the primal simplex. The correspondence's first hyper-patch
-  /// programs solve 3–4× faster this way, to the same optimum and the same map (TOSCA wolf0 →
-  /// wolf1: 20,427 columns, 7,591 rows, 6.6 s against 18.7 s; SCAPE mesh000 → mesh037: 15.3 s
-  /// against 39 s). It is no general win: on a planar lattice collection of that shape it took
-  /// 8× the dual's time and ended at another optimal vertex, a fractional one
-  /// (PatchSelection.AutomaticReachesTheDualOptimum).
+  /// Clp's own choice from the program's shape (ClpSolve::automatic). On small programs and on
+  /// bench_lp's lattices (more rows than columns) it takes the dual simplex's time; on the
+  /// correspondence's hyper-patch programs (2.7 columns per row) it runs the Idiot crash (an
+  /// approximate augmented-Lagrangian start) and the primal simplex, 3–4× faster to the same
+  /// optimum (TOSCA wolf0 → wolf1's first program: 20,427 columns, 7,591 rows, 6.6 s against
+  /// 18.7 s; SCAPE mesh000 → mesh037's, in Clp alone: 11.5 s against 43.9 s), and Table I's
+  /// maps stay the same on 19 of its 26 pairs. It is no general win: on a planar lattice
+  /// collection of 3 columns per row it took 8× the dual's time and ended at another optimal
+  /// vertex, a fractional one (PatchSelection.AutomaticReachesTheDualOptimum).
   Automatic,
 };
 

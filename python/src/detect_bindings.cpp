@@ -179,6 +179,9 @@ void bindDetection(py::module_& m) {
       .field("rounding_batch", &SelectionSolveOptions::roundingBatch,
              "Fractional patches fixed per rounding re-solve (0: 1 with local re-solves, the paper's step; 32 "
              "with whole ones).")
+      .field("grow_batch", &SelectionSolveOptions::growBatch,
+             "Whole re-solves: grow each rounding batch as the paper's single steps would on the current values "
+             "(from next to the selection or to the batch so far) instead of drawing it from next to the selection.")
       .field("local_rounding", &SelectionSolveOptions::localRounding,
              "Partial mode: re-solve only the fixed patches' neighbourhood after each rounding step.")
       .field("rounding_hops", &SelectionSolveOptions::roundingHops,

@@ -156,6 +156,53 @@ TEST(PatchSelection, BatchRoundingMatchesThePapersSingleSteps) {
   for (const auto& step : a.rounding) EXPECT_EQ(step.batch, 1);
 }
 
+// A strip of squares, each holding five patches over a ring of five cells (patch k covers cells k
+// and k + 1), so that the relaxation puts every one at 1/2 (an odd cycle of overlaps), and a
+// lone triangle at 1 at the strip's start. Rounding grows from the triangle. Drawn from next to
+// the selection, a batch holds at most two patches of the first square; grown as the paper's
+// single steps would on the current values, it runs down the strip. Both end at the optimum.
+TEST(PatchSelection, AGrownRoundingBatchRunsAlongTheStructure) {
+  const int n = 10;
+  test::LatticeBuilder b(n);
+  const std::vector<std::vector<std::pair<int, int>>> shapes = {{{0, 0}, {1, 0}, {1, 1}},
+                                                                {{0, 0}, {1, 1}, {0, 1}},
+                                                                {{0, 0}, {1, 0}, {0, 1}},
+                                                                {{1, 0}, {1, 1}, {0, 1}},
+                                                                {{0, 0}, {1, 0}, {1, 1}, {0, 1}}};
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < 5; ++k) {
+      std::vector<std::pair<int, int>> corners;
+      for (const auto& [x, y] : shapes[static_cast<std::size_t>(k)]) corners.emplace_back(i + x, y);
+      b.addPatch(corners, {5 * i + k, 5 * i + (k + 1) % 5}, 1.0);
+    }
+  }
+  b.addPatch({{0, 1}, {1, 2}, {0, 2}}, {5 * n}, 2.0);  // the lone triangle, at the first square's corner (0, 1)
+  b.pc.buildIncidences();
+  const PatchCollection& pc = b.pc;
+  SelectionProgramOptions o;
+  o.lambdaV = 0;
+  o.lambdaC = 0;
+  o.reward = PatchReward::Score;
+  o.uniqueness = UniquenessCells::Sample;
+  o.uniquenessFraction = 1;
+  const SelectionProgram sp = buildSelectionProgram(pc, o);
+  SelectionSolveOptions drawn, grown;
+  drawn.localRounding = grown.localRounding = false;
+  drawn.roundingBatch = grown.roundingBatch = 64;
+  grown.growBatch = true;
+  const SelectionResult a = solveSelection(sp, pc, drawn), c = solveSelection(sp, pc, grown);
+  ASSERT_EQ(a.fractional, 5 * n) << "every ring's patches at 1/2";
+  EXPECT_NEAR(a.objective, -(2.5 * n + 2), 1e-9);
+  const double optimum = -(2.0 * n + 2);  // two of each ring's five, and the triangle
+  EXPECT_NEAR(a.finalObjective, optimum, 1e-9);
+  EXPECT_NEAR(c.finalObjective, optimum, 1e-9);
+  EXPECT_EQ(a.selected.size(), c.selected.size());
+  for (const auto& step : a.rounding) EXPECT_LE(step.batch, 2);
+  ASSERT_FALSE(c.rounding.empty());
+  EXPECT_GE(c.rounding.front().batch, 2 * n) << "the first batch runs down the whole strip";
+  EXPECT_LT(c.rounding.size(), a.rounding.size());
+}
+
 // With a uniqueness row on every overlapping pair, rounding also gives the patches overlapping a
 // fixed one the upper bound 0 (implied by those rows). The program, and so the rounded answer,
 // stays what it is without those bounds.

@@ -31,6 +31,7 @@ nlohmann::json correspondenceParameters(const CorrespondenceOptions& o, const st
           {"uniqueness", o.uniqueness == UniquenessCells::SampleAndOverlaps ? "overlaps" : "sample"},
           {"rounding_batch", o.solve.roundingBatch},
           {"lp_method", lpMethodName(o.solve.method)},
+          {"grow_batch", o.solve.growBatch},
           {"refine_radius", o.refineRadius},
           {"consensus_radius", o.consensusRadius},
           {"consensus_tolerance", o.consensusTolerance},

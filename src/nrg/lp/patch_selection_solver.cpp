@@ -109,8 +109,15 @@ SelectionResult solveSelection(const SelectionProgram& sp, const PatchCollection
         if (detail::nextToSelected(pc, z, q, tol)) near.push_back(q);
       }
       if (pool.empty()) break;
-      const std::vector<int> batch =
-          detail::roundingBatch(near.empty() ? pool : near, pc, z, o.roundingBatch > 0 ? o.roundingBatch : 32);
+      const int batchSize = o.roundingBatch > 0 ? o.roundingBatch : 32;
+      std::vector<int> batch;
+      if (o.growBatch && !near.empty()) {
+        std::vector<char> fractional(static_cast<std::size_t>(np), 0);
+        for (const int q : pool) fractional[static_cast<std::size_t>(q)] = 1;
+        batch = detail::grownRoundingBatch(near, fractional, pc, z, batchSize);
+      } else {
+        batch = detail::roundingBatch(near.empty() ? pool : near, pc, z, batchSize);
+      }
       const int best = batch.front();
       RoundingStep rs;
       rs.patch = best;

@@ -38,6 +38,12 @@ struct SelectionSolveOptions {
   /// lose objective (stanford-dragon-50k's first quad program, from the same relaxation: whole
   /// re-solves of 32 ended at −296.3, local ones of 1 at −295.1).
   int roundingBatch = 0;
+  /// Whole re-solves only: a batch grows as the paper's sequence of single steps would on the
+  /// current values, each next patch the best fractional one next to the selection or to the
+  /// batch so far (sharing no cell with the batch), instead of being drawn from the patches next
+  /// to the selection alone. Those overlap each other, which limited wolf0 → wolf1's first
+  /// rounding to batches of 7–24 and 11 re-solves; grown, it takes 4.
+  bool growBatch = false;
   /// Partial mode: after each rounding step, re-solve only the program of the fixed patches'
   /// neighbourhood (`roundingHops` rows deep; the other columns keep their values) instead of
   /// the whole one. Complete mode always re-solves the whole program: its curve equalities have

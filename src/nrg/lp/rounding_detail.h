@@ -49,4 +49,38 @@ inline std::vector<int> roundingBatch(std::vector<int> pool, const PatchCollecti
   return batch;
 }
 
+/// The patches a rounding step fixes at 1, grown from `near` (the fractional patches next to the
+/// selection) as the paper's single steps would on the values `z`: each next one is the best of
+/// `near` and of the fractional patches (`fractional`, per patch) next to the batch so far,
+/// sharing no cell with the batch; up to `size` of them. The first is the paper's single choice.
+inline std::vector<int> grownRoundingBatch(const std::vector<int>& near, const std::vector<char>& fractional,
+                                           const PatchCollection& pc, const std::vector<double>& z, int size) {
+  std::vector<char> offered(pc.patches.size(), 0);
+  std::set<std::pair<double, int>> front;  // (−value, patch): best first, ties by id
+  auto offer = [&](int q) {
+    if (!fractional[static_cast<std::size_t>(q)] || offered[static_cast<std::size_t>(q)]) return;
+    offered[static_cast<std::size_t>(q)] = 1;
+    front.insert({-z[static_cast<std::size_t>(q)], q});
+  };
+  for (const int q : near) offer(q);
+  std::vector<int> batch;
+  std::set<int> usedCells;
+  while (!front.empty() && static_cast<int>(batch.size()) < std::max(1, size)) {
+    const int q = front.begin()->second;
+    front.erase(front.begin());
+    const auto& Q = pc.patches[static_cast<std::size_t>(q)];
+    if (std::any_of(Q.cells.begin(), Q.cells.end(), [&](int c) { return usedCells.count(c) > 0; })) continue;
+    usedCells.insert(Q.cells.begin(), Q.cells.end());
+    batch.push_back(q);
+    for (const auto& [c, s] : Q.curves) {
+      for (const int r : pc.leftPatches[static_cast<std::size_t>(c)]) offer(r);
+      for (const int r : pc.rightPatches[static_cast<std::size_t>(c)]) offer(r);
+    }
+    for (const int v : Q.corners) {
+      for (const int r : pc.vertexPatches[static_cast<std::size_t>(v)]) offer(r);
+    }
+  }
+  return batch;
+}
+
 }  // namespace nrg::detail

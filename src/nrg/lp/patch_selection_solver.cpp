@@ -112,9 +112,7 @@ SelectionResult solveSelection(const SelectionProgram& sp, const PatchCollection
       const int batchSize = o.roundingBatch > 0 ? o.roundingBatch : 32;
       std::vector<int> batch;
       if (o.growBatch && !near.empty()) {
-        std::vector<char> fractional(static_cast<std::size_t>(np), 0);
-        for (const int q : pool) fractional[static_cast<std::size_t>(q)] = 1;
-        batch = detail::grownRoundingBatch(near, fractional, pc, z, batchSize);
+        batch = detail::grownRoundingBatch(near, pc, z, tol, batchSize);
       } else {
         batch = detail::roundingBatch(near.empty() ? pool : near, pc, z, batchSize);
       }

@@ -29,6 +29,7 @@ add_library(nrg STATIC
   nrg/core/thread_limit.cpp
   nrg/correspond/correspondence_output.cpp
   nrg/correspond/hyper_patch_collection.cpp
+  nrg/correspond/map_extension.cpp
   nrg/correspond/patch_map.cpp
   nrg/correspond/shape_correspondence.cpp
   nrg/edit/disc_parameterization.cpp

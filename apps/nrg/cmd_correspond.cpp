@@ -38,7 +38,7 @@ int runCorrespond(CorrespondSettings s, const GlobalOptions& g) {
   const nlohmann::json parameters = correspondenceParameters(s.options, s.source, s.target);
   if (!s.out.empty()) {
     writeCorrespondenceFiles(s.out, r, a, b, parameters);
-    console.note("wrote correspondence.json, map.txt, source.ply and target.ply to " + s.out);
+    console.note("wrote correspondence.json, map.txt, map_extended.txt, source.ply and target.ply to " + s.out);
   }
   if (s.json) {
     nlohmann::json j = correspondenceToJson(r, a, b, parameters);
@@ -48,9 +48,12 @@ int runCorrespond(CorrespondSettings s, const GlobalOptions& g) {
     std::cout << j.dump(2) << '\n';
     return kOk;
   }
-  int mapped = 0;
-  for (const MappedPoint& p : r.map) mapped += p.covered ? 1 : 0;
-  char buf[512];
+  int mapped = 0, extended = 0;
+  for (const MappedPoint& p : r.map) {
+    mapped += p.covered ? 1 : 0;
+    extended += p.extended ? 1 : 0;
+  }
+  char buf[768];
   if (r.triangles.empty()) {
     const bool anySelected = std::any_of(r.rounds.begin(), r.rounds.end(),
                                          [](const CorrespondenceRound& round) { return round.selected > 0; });
@@ -63,13 +66,14 @@ int runCorrespond(CorrespondSettings s, const GlobalOptions& g) {
     const CorrespondenceRound& last = r.rounds.back();
     std::snprintf(buf, sizeof buf,
                   "correspondence: %zu hyper-patches, %zu hyper-vertices; %d of %d source vertices mapped\n"
+                  "extension:      %d more mapped outside the structure (%d unreached, %d rejected)\n"
                   "coverage:       source %.1f %%, target %.1f %% of the area\n"
                   "samples:        %zu source, %zu target; d_s = %.6g\n"
                   "rounds:         %zu; last LP %d variables, %d constraints, %s, %s (%d fractional), %.2f s\n",
-                  r.triangles.size(), r.matches.size(), mapped, a.mesh.numVertices(), 100 * r.sourceCoverage,
-                  100 * r.targetCoverage, r.sourceSamples.size(), r.targetSamples.size(), r.spacing, r.rounds.size(),
-                  last.lpVariables, last.lpConstraints, last.lpStatus.c_str(), last.lpIntegral ? "integral" : "rounded",
-                  last.lpFractional, last.lpSeconds);
+                  r.triangles.size(), r.matches.size(), mapped, a.mesh.numVertices(), extended, r.extension.unreached,
+                  r.extension.rejected, 100 * r.sourceCoverage, 100 * r.targetCoverage, r.sourceSamples.size(),
+                  r.targetSamples.size(), r.spacing, r.rounds.size(), last.lpVariables, last.lpConstraints,
+                  last.lpStatus.c_str(), last.lpIntegral ? "integral" : "rounded", last.lpFractional, last.lpSeconds);
     std::cout << buf;
   }
   printTimings("timings:       ", r.timings);
@@ -84,7 +88,8 @@ void registerCorrespond(CLI::App& app, const GlobalOptions& global, Command* sel
       "correspond", "Markerless correspondence from SOURCE to TARGET by hyper-patch extraction (Sec. 4.2)");
   sub->add_option("SOURCE", s->source, "Source mesh file (.obj, .ply, .off, .stl)")->required();
   sub->add_option("TARGET", s->target, "Target mesh file")->required();
-  sub->add_option("--out", s->out, "Write correspondence.json, map.txt, source.ply and target.ply into this folder");
+  sub->add_option("--out", s->out,
+                  "Write correspondence.json, map.txt, map_extended.txt, source.ply and target.ply into this folder");
   auto* partial = sub->add_flag("--partial", s->partial,
                                 "Partial program (eq. 14): match what the shapes have in common (the default)");
   sub->add_flag("--complete", s->complete, "Complete program (eq. 11): the structure must cover both closed shapes")
@@ -133,6 +138,14 @@ void registerCorrespond(CLI::App& app, const GlobalOptions& global, Command* sel
                 "Take out of each round's structure the triangles with a corner that fails the consensus test "
                 "(its distances to the structure's other corners within --consensus disagree on the shapes), so "
                 "a region matched to the wrong part is left unmatched; --consensus 0 turns it off (default on)");
+  sub->add_flag("--extend,!--no-extend", s->options.extendMap,
+                "Map the source vertices outside the final structure too, into map_extended.txt, each to the "
+                "target vertex whose geodesic distances to the structure's matched samples best agree with its "
+                "own (default on; map.txt keeps -1 for them)");
+  sub->add_option("--extension-radius", s->options.extension.radius,
+                  "The matched samples within this geodesic radius (x d_s) place a vertex outside the structure "
+                  "(default 4; a second pass reaches 8 for the vertices left out)")
+      ->check(numberIn(0.1, 1000.0));
   sub->add_flag("--same-scale", s->sameScale,
                 "The shapes are in the same units (a part against the whole); default: compare relative to "
                 "sqrt(area)");

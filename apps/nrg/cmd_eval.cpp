@@ -363,6 +363,10 @@ int runEvalCorrespondence(CorrespondenceBenchmarkOptions o, const EvalCorrespond
                    {"frac_under_0.25", p.fractionUnder},
                    {"p_m", p.areaInCorrespondence},
                    {"e_geo", std::isnan(p.eGeo) ? nlohmann::json() : nlohmann::json(p.eGeo)},
+                   {"extended", p.extended},
+                   {"extended_mean_error",
+                    std::isnan(p.extendedMeanError) ? nlohmann::json() : nlohmann::json(p.extendedMeanError)},
+                   {"extended_frac_under_0.25", p.extendedFractionUnder},
                    {"seconds", p.seconds},
                    {"error", p.error}});
     }
@@ -444,6 +448,10 @@ void registerEval(CLI::App& app, const GlobalOptions& global, Command* selected)
   corr->add_flag("--prune,!--no-prune", c->options.correspondence.pruneInconsistent,
                  "Correspondence: leave the structure's inconsistent triangles unmatched (default on; see nrg "
                  "correspond)");
+  corr->add_option("--extension-radius", c->options.correspondence.extension.radius,
+                   "Correspondence: matched samples within this radius (x d_s) place a vertex outside the "
+                   "structure (default 4; see nrg correspond)")
+      ->check(numberIn(0.1, 1000.0));
   corr->add_flag("--json", c->json, "Print the per-pair scores as JSON instead of the table");
   corr->add_option("--pair", c->options.onlyPair, "Run only this pair of pairs.txt (SOURCE TARGET)")->expected(2);
   auto* cm = corr->add_option("--manifest", c->manifest,

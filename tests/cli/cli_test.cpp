@@ -770,7 +770,7 @@ TEST(Cli, CorrespondWritesTheMapAndItsFiles) {
   const CliRun r = run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") + " --samples 40 --out " + out);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("hyper-patches"), std::string::npos) << r.out;
-  for (const char* f : {"correspondence.json", "map.txt", "source.ply", "target.ply"}) {
+  for (const char* f : {"correspondence.json", "map.txt", "map_extended.txt", "source.ply", "target.ply"}) {
     EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
   }
   // map.txt: one line per source vertex; the copy has the same ids, so mapped lines name their
@@ -789,7 +789,27 @@ TEST(Cli, CorrespondWritesTheMapAndItsFiles) {
   }
   EXPECT_GT(mapped, a.numVertices() / 2);
   EXPECT_GT(near, 9 * mapped / 10);
+  // map_extended.txt: the same lines where map.txt maps, and the extension's images elsewhere.
+  std::ifstream inExtended(out + "/map_extended.txt");
+  std::vector<int> extendedMap;
+  for (int v; inExtended >> v;) extendedMap.push_back(v);
+  ASSERT_EQ(extendedMap.size(), map.size());
+  int extended = 0, extendedNear = 0;
+  for (std::size_t v = 0; v < map.size(); ++v) {
+    if (map[v] >= 0) {
+      EXPECT_EQ(extendedMap[v], map[v]) << v;
+    } else if (extendedMap[v] >= 0) {
+      ++extended;
+      extendedNear += (a.V().row(extendedMap[v]) - a.V().row(static_cast<int>(v))).norm() < 2.5 * edge ? 1 : 0;
+    }
+  }
   const nlohmann::json j = nlohmann::json::parse(readFileBytes(out + "/correspondence.json"));
+  EXPECT_EQ(j["mapped"].get<int>(), mapped);
+  EXPECT_EQ(j["mapped_extended"].get<int>(), mapped + extended);
+  EXPECT_EQ(j["extension"]["extended"].get<int>(), extended);
+  EXPECT_GE(extendedNear, 9 * extended / 10);  // this blob's structure covers most or all of it
+  EXPECT_TRUE(j["parameters"]["extend_map"].get<bool>());
+  EXPECT_EQ(j["parameters"]["extension_radius"].get<double>(), 4.0);
   for (const char* k : {"hyper_vertices", "hyper_patches", "coverage", "rounds", "timings", "parameters"}) {
     EXPECT_TRUE(j.contains(k)) << k;
   }
@@ -856,6 +876,20 @@ TEST(Cli, CorrespondWritesTheMapAndItsFiles) {
     EXPECT_NE(b2.err.find("--consensus"), std::string::npos) << b2.err;
   }
 
+  // --no-extend: map_extended.txt is map.txt; a radius out of range is bad input.
+  const CliRun noExtend = run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") +
+                              " --samples 40 --iterations 1 --no-extend --out " + dir.file("plain"));
+  ASSERT_EQ(noExtend.code, 0) << noExtend.err;
+  EXPECT_EQ(readFileBytes(dir.file("plain") + "/map_extended.txt"), readFileBytes(dir.file("plain") + "/map.txt"));
+  const nlohmann::json jn = nlohmann::json::parse(readFileBytes(dir.file("plain") + "/correspondence.json"));
+  EXPECT_FALSE(jn["parameters"]["extend_map"].get<bool>());
+  EXPECT_EQ(jn["extension"]["extended"].get<int>(), 0);
+  for (const char* bad : {"0", "-2", "nan"}) {
+    const CliRun b3 = run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") + " --extension-radius " + bad);
+    EXPECT_EQ(b3.code, 2) << bad << ": " << b3.err;
+    EXPECT_NE(b3.err.find("--extension-radius"), std::string::npos) << b3.err;
+  }
+
   const CliRun json =
       run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") + " --samples 40 --iterations 1 --json");
   ASSERT_EQ(json.code, 0) << json.err;
@@ -885,22 +919,34 @@ TEST(Cli, EvalCorrespondenceScoresEveryPairBesideThePeers) {
     EXPECT_GT(p["mapped"].get<int>(), 100);
     EXPECT_LT(p["mean_error"].get<double>(), 0.03);  // geodesic, relative to sqrt(area)
     EXPECT_GT(p["frac_under_0.25"].get<double>(), 0.5);
+    // The extended map keeps the structure's samples and adds its own.
+    EXPECT_GE(p["extended_frac_under_0.25"].get<double>(), p["frac_under_0.25"].get<double>());
+    EXPECT_LE(p["mapped"].get<int>() + p["extended"].get<int>(), 200);
+    EXPECT_LT(p["extended_mean_error"].get<double>(), 0.05);
   }
   const std::string md = readFileBytes(out + "/summary.md");
-  EXPECT_NE(md.find("nrg (hyper-patches)"), std::string::npos) << md;
+  EXPECT_NE(md.find("nrg (hyper-patches) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("nrg (hyper-patches, extended map) |"), std::string::npos) << md;
   EXPECT_NE(md.find("some_peer (2 pairs) | 0.0600 | 0.850"), std::string::npos) << md;
   const std::string csv = readFileBytes(out + "/summary.csv");
   EXPECT_NE(csv.find("blobs,a,b,nrg,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("blobs,a,b,nrg_extended,"), std::string::npos) << csv;
   EXPECT_NE(csv.find("blobs,b,a,some_peer,0.07000"), std::string::npos) << csv;
   std::ifstream pair(out + "/pairs/a-b.csv");
   int lines = 0;
-  for (std::string line; std::getline(pair, line);) ++lines;
+  for (std::string line; std::getline(pair, line);) {
+    if (lines++ == 0) {
+      EXPECT_EQ(line, "sample,source_vertex,mapped_vertex,error,in_structure");
+    }
+  }
   EXPECT_EQ(lines, 201);
   // A manifest passes the correspondence options to its jobs; a bad consensus radius exits 2.
   const std::string manifest = dir.file("corr.jsonl");
   const CliRun m =
       run("eval correspondence " + data +
-          " --samples 40 --consensus 2.5 --cell-spacing 0.3 --rounding-batch 8 --no-prune --manifest " + manifest);
+          " --samples 40 --consensus 2.5 --cell-spacing 0.3 --rounding-batch 8 --no-prune --extension-radius 3 "
+          "--manifest " +
+          manifest);
   ASSERT_EQ(m.code, 0) << m.err;
   std::istringstream jobs(readFileBytes(manifest));
   int jobCount = 0;
@@ -912,6 +958,7 @@ TEST(Cli, EvalCorrespondenceScoresEveryPairBesideThePeers) {
     EXPECT_EQ(job["options"]["rounding-batch"].get<int>(), 8);
     EXPECT_FALSE(job["options"]["prune"].get<bool>());  // one key, run as --prune=false
     EXPECT_FALSE(job["options"].contains("no-prune"));
+    EXPECT_EQ(job["options"]["extension-radius"].get<double>(), 3.0);
     ++jobCount;
   }
   EXPECT_EQ(jobCount, 2);

@@ -36,16 +36,24 @@ nlohmann::json correspondenceParameters(const CorrespondenceOptions& o, const st
           {"consensus_radius", o.consensusRadius},
           {"consensus_tolerance", o.consensusTolerance},
           {"consensus_relative_tolerance", o.consensusRelativeTolerance},
-          {"prune_inconsistent", o.pruneInconsistent && o.consensusRadius > 0}};
+          {"prune_inconsistent", o.pruneInconsistent && o.consensusRadius > 0},
+          {"extend_map", o.extendMap},
+          {"extension_radius", o.extension.radius},
+          {"extension_fallback_radius", o.extension.fallbackRadius},
+          {"extension_landmarks", o.extension.landmarks},
+          {"extension_tolerance", o.extension.tolerance},
+          {"extension_relative_tolerance", o.extension.relativeTolerance}};
 }
 
-std::vector<int> inputVertexMap(const CorrespondenceResult& r, const LoadedMesh& s, const LoadedMesh& t) {
+std::vector<int> inputVertexMap(const CorrespondenceResult& r, const LoadedMesh& s, const LoadedMesh& t,
+                                bool extended) {
   std::vector<int> out(static_cast<std::size_t>(s.inputVertexCount), -1);
   for (std::size_t v = 0; v < r.map.size() && v < s.inputVertex.size(); ++v) {
     const MappedPoint& p = r.map[v];
     int& slot = out[static_cast<std::size_t>(s.inputVertex[v])];
     // A split non-manifold vertex keeps the image of its first copy.
-    if (p.covered && p.vertex >= 0 && slot < 0) slot = t.inputVertex[static_cast<std::size_t>(p.vertex)];
+    if ((p.covered || (extended && p.extended)) && p.vertex >= 0 && slot < 0)
+      slot = t.inputVertex[static_cast<std::size_t>(p.vertex)];
   }
   return out;
 }
@@ -68,9 +76,18 @@ nlohmann::json correspondenceToJson(const CorrespondenceResult& r, const LoadedM
   }
   j["hyper_patches"] = std::move(hp);
   j["coverage"] = {{"source", r.sourceCoverage}, {"target", r.targetCoverage}};
-  int mapped = 0;
-  for (const MappedPoint& p : r.map) mapped += p.covered ? 1 : 0;
+  int mapped = 0, extended = 0;
+  for (const MappedPoint& p : r.map) {
+    mapped += p.covered ? 1 : 0;
+    extended += p.extended ? 1 : 0;
+  }
   j["mapped"] = mapped;
+  j["mapped_extended"] = mapped + extended;
+  j["extension"] = {{"landmarks", r.extension.landmarks},
+                    {"extended", r.extension.extended},
+                    {"unreached", r.extension.unreached},
+                    {"rejected", r.extension.rejected},
+                    {"seconds", r.extension.seconds}};
   j["spacing"] = r.spacing;
   nlohmann::json rounds = nlohmann::json::array();
   for (const CorrespondenceRound& c : r.rounds) {
@@ -127,9 +144,11 @@ void writeCorrespondenceFiles(const std::string& dir, const CorrespondenceResult
   const std::filesystem::path d(dir);
   writeTextFileAtomically((d / "correspondence.json").string(),
                           correspondenceToJson(r, s, t, parameters).dump(1) + "\n");
-  std::ostringstream map;
-  for (const int v : inputVertexMap(r, s, t)) map << v << '\n';
-  writeTextFileAtomically((d / "map.txt").string(), map.str());
+  for (const bool extended : {false, true}) {
+    std::ostringstream map;
+    for (const int v : inputVertexMap(r, s, t, extended)) map << v << '\n';
+    writeTextFileAtomically((d / (extended ? "map_extended.txt" : "map.txt")).string(), map.str());
+  }
   writeColouredMesh((d / "source.ply").string(), s, r.triangles, true);
   writeColouredMesh((d / "target.ply").string(), t, r.triangles, false);
 }

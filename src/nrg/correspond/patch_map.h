@@ -35,9 +35,10 @@ struct TriangleParameterization {
 
 /// A source point's image on the target.
 struct MappedPoint {
-  bool covered = false;  ///< the point lies in a matched triangle
-  SurfacePoint point;    ///< its image (a face point), when covered
-  int vertex = -1;       ///< the target vertex nearest to the image (largest barycentric), or −1
+  bool covered = false;   ///< the point lies in a matched triangle
+  bool extended = false;  ///< not covered, but given an image by extendMap() (a target vertex)
+  SurfacePoint point;     ///< its image (a face point when covered, a vertex when extended)
+  int vertex = -1;        ///< the target vertex nearest to the image (largest barycentric), or −1
 };
 
 /// For every vertex of the source patch, its image in the target patch with the same reference

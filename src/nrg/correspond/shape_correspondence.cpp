@@ -456,6 +456,12 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
     fixed = std::move(nextFixed);
     r.timings["geometric_optimization"] += secondsSince(t) - consensusSeconds;
   }
+  if (o.extendMap) {
+    MapExtensionOptions eo = o.extension;
+    eo.threads = o.threads;
+    r.extension = extendMap(S, T, r.matches, r.spacing, lengthScale, r.map, eo);
+    r.timings["extension"] = r.extension.seconds;
+  }
   r.timings["total"] = secondsSince(start);
   return r;
 }

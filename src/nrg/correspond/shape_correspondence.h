@@ -1,10 +1,12 @@
 // Markerless correspondence between two surfaces by hyper NRG-subdivision extraction (Huang,
 // Guibas & Mitra 2014, Sec. 4.2): samples on both shapes, the hyper-patch collection, the patch
 // selection LP with the vertex term off, then rounds of geometric optimization and re-sampling
-// until the extracted structure stops growing; finally a dense map through the matched triangles.
+// until the extracted structure stops growing; finally a dense map through the matched triangles,
+// extended outside them by geodesic multilateration from the structure's hyper-vertices.
 #pragma once
 
 #include "nrg/correspond/hyper_patch_collection.h"
+#include "nrg/correspond/map_extension.h"
 #include "nrg/correspond/patch_map.h"
 #include "nrg/lp/patch_selection_program.h"
 #include "nrg/lp/patch_selection_solver.h"
@@ -118,7 +120,12 @@ struct CorrespondenceOptions {
   /// under 0.25 from 75.2 % to 74.7 % and from 70.8 % to 67.8 %, and the mapped fraction from
   /// 88.7 % to 77.0 % and from 88.6 % to 77.6 %.
   bool pruneInconsistent = true;
-  int threads = 0;  ///< worker threads; 0 uses every core
+  /// The dense map continues outside the final structure (extendMap(), from the structure's
+  /// hyper-vertices as landmarks): those source vertices get a target vertex marked
+  /// MappedPoint::extended, not covered. Off: they stay unmatched.
+  bool extendMap = true;
+  MapExtensionOptions extension;  ///< the extension's radius, landmark count and residual test
+  int threads = 0;                ///< worker threads; 0 uses every core
 };
 
 /// One extraction round.
@@ -157,8 +164,10 @@ struct CorrespondenceResult {
   std::vector<int> sourceSamples, targetSamples;  ///< of the last round (vertex ids)
   /// The hyper-vertices of the structure: (source vertex, target vertex), sorted.
   std::vector<std::pair<int, int>> matches;
-  std::vector<MatchedTriangle> triangles;         ///< the structure's hyper-patches
-  std::vector<MappedPoint> map;                   ///< per source vertex: its image, or not covered
+  std::vector<MatchedTriangle> triangles;  ///< the structure's hyper-patches
+  /// Per source vertex: its image (covered: in the structure; extended: by extendMap()), or neither.
+  std::vector<MappedPoint> map;
+  MapExtensionStats extension;                    ///< the extension's counts (all 0 when off)
   double sourceCoverage = 0, targetCoverage = 0;  ///< area fractions of the final structure
   double spacing = 0;                             ///< mean sample spacing d_s of the last round
   std::vector<CorrespondenceRound> rounds;

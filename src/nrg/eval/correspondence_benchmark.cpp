@@ -48,7 +48,8 @@ PairScore scoreCorrespondence(const LoadedMesh& s, const LoadedMesh& t, const Co
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const int v = samples[i];
     const int truth = targetOf[static_cast<std::size_t>(s.inputVertex[static_cast<std::size_t>(v)])];
-    if (truth >= 0 && r.map[static_cast<std::size_t>(v)].covered) {
+    const MappedPoint& m = r.map[static_cast<std::size_t>(v)];
+    if (truth >= 0 && (m.covered || m.extended)) {
       truths.push_back(truth);
       which.push_back(static_cast<int>(i));
     }
@@ -76,22 +77,36 @@ PairScore scoreCorrespondence(const LoadedMesh& s, const LoadedMesh& t, const Co
     });
   }
   p.samples = static_cast<int>(samples.size());
-  double sum = 0;
-  int under = 0;
+  double sum = 0, sumAll = 0;
+  int under = 0, underAll = 0;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const int v = samples[i];
     p.sampleVertices.push_back(s.inputVertex[static_cast<std::size_t>(v)]);
     const MappedPoint& m = r.map[static_cast<std::size_t>(v)];
-    p.mappedVertices.push_back(m.covered && m.vertex >= 0 ? t.inputVertex[static_cast<std::size_t>(m.vertex)] : -1);
+    const bool imaged = (m.covered || m.extended) && m.vertex >= 0;
+    p.mappedVertices.push_back(imaged ? t.inputVertex[static_cast<std::size_t>(m.vertex)] : -1);
+    p.inStructure.push_back(m.covered ? 1 : 0);
     if (std::isnan(p.errors[i])) continue;
+    const bool below = p.errors[i] < o.threshold;
+    sumAll += p.errors[i];
+    underAll += below ? 1 : 0;
+    if (!m.covered) {
+      ++p.extended;
+      continue;
+    }
     ++p.mapped;
     sum += p.errors[i];
-    under += p.errors[i] < o.threshold ? 1 : 0;
+    under += below ? 1 : 0;
   }
-  p.meanError = p.mapped > 0 ? sum / p.mapped : std::numeric_limits<double>::quiet_NaN();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const int all = p.mapped + p.extended;
+  p.meanError = p.mapped > 0 ? sum / p.mapped : nan;
   p.fractionUnder = p.samples > 0 ? static_cast<double>(under) / p.samples : 0;
+  p.extendedMeanError = all > 0 ? sumAll / all : nan;
+  p.extendedFractionUnder = p.samples > 0 ? static_cast<double>(underAll) / p.samples : 0;
   p.areaInCorrespondence = r.sourceCoverage;
-  p.eGeo = p.mapped > 0 ? 100 * p.meanError * scale / diagonal : std::numeric_limits<double>::quiet_NaN();
+  p.eGeo = p.mapped > 0 ? 100 * p.meanError * scale / diagonal : nan;
+  p.extendedEGeo = all > 0 ? 100 * p.extendedMeanError * scale / diagonal : nan;
   p.seconds = r.timings.count("total") ? r.timings.at("total") : 0;
   return p;
 }
@@ -131,7 +146,8 @@ std::string correspondenceBenchmarkManifest(const std::string& dir, const Corres
                             {"cell-spacing", o.correspondence.hyper.cellSpacing},
                             {"rounding-batch", o.correspondence.solve.roundingBatch},
                             // A false boolean runs as --prune=false (see batch_manifest.cpp).
-                            {"prune", o.correspondence.pruneInconsistent}}}};
+                            {"prune", o.correspondence.pruneInconsistent},
+                            {"extension-radius", o.correspondence.extension.radius}}}};
     out += job.dump() + "\n";
   }
   return out;
@@ -182,6 +198,7 @@ double numberOrNan(const nlohmann::json& j) {
 nlohmann::json pairScoreToJson(const PairScore& p) {
   nlohmann::json errors = nlohmann::json::array();
   for (const double e : p.errors) errors.push_back(numberOrNull(e));
+  std::vector<int> inStructure(p.inStructure.begin(), p.inStructure.end());
   return {{"source", p.source},
           {"target", p.target},
           {"samples", p.samples},
@@ -190,10 +207,15 @@ nlohmann::json pairScoreToJson(const PairScore& p) {
           {"frac_under", p.fractionUnder},
           {"p_m", p.areaInCorrespondence},
           {"e_geo", numberOrNull(p.eGeo)},
+          {"extended", p.extended},
+          {"extended_mean_error", numberOrNull(p.extendedMeanError)},
+          {"extended_frac_under", p.extendedFractionUnder},
+          {"extended_e_geo", numberOrNull(p.extendedEGeo)},
           {"seconds", p.seconds},
           {"sample_vertices", p.sampleVertices},
           {"mapped_vertices", p.mappedVertices},
           {"errors", errors},
+          {"in_structure", inStructure},
           {"error", p.error}};
 }
 
@@ -208,10 +230,15 @@ PairScore pairScoreFromJson(const nlohmann::json& j) {
     p.fractionUnder = j.at("frac_under").get<double>();
     p.areaInCorrespondence = j.at("p_m").get<double>();
     p.eGeo = numberOrNan(j.at("e_geo"));
+    p.extended = j.at("extended").get<int>();
+    p.extendedMeanError = numberOrNan(j.at("extended_mean_error"));
+    p.extendedFractionUnder = j.at("extended_frac_under").get<double>();
+    p.extendedEGeo = numberOrNan(j.at("extended_e_geo"));
     p.seconds = j.at("seconds").get<double>();
     p.sampleVertices = j.at("sample_vertices").get<std::vector<int>>();
     p.mappedVertices = j.at("mapped_vertices").get<std::vector<int>>();
     for (const auto& e : j.at("errors")) p.errors.push_back(numberOrNan(e));
+    for (const int b : j.at("in_structure").get<std::vector<int>>()) p.inStructure.push_back(b != 0 ? 1 : 0);
     p.error = j.at("error").get<std::string>();
     return p;
   } catch (const nlohmann::json::exception& e) {
@@ -314,22 +341,25 @@ std::string correspondenceSummaryTable(const std::string& dataset, const std::ve
   t << "| method (" << dataset << ", " << ours.size() << " of " << scores.size()
     << " pairs) | mean error | fraction under 0.25 | mapped | p_m | e_geo (%) | seconds per pair |\n"
     << "|---|---|---|---|---|---|---|\n";
-  double e = 0, f = 0, m = 0, pm = 0, g = 0, sec = 0;
-  int n = 0;
-  for (const PairScore& p : scores) {
-    if (!p.error.empty()) continue;
-    ++n;
-    e += std::isnan(p.meanError) ? 0 : p.meanError;
-    f += p.fractionUnder;
-    m += p.samples > 0 ? static_cast<double>(p.mapped) / p.samples : 0;
-    pm += p.areaInCorrespondence;
-    g += std::isnan(p.eGeo) ? 0 : p.eGeo;
-    sec += p.seconds;
-  }
-  if (n > 0) {
-    t << "| nrg (hyper-patches) | " << number(e / n) << " | " << number(f / n, "%.3f") << " | " << number(m / n, "%.3f")
-      << " | " << number(pm / n, "%.3f") << " | " << number(g / n, "%.2f") << " | " << number(sec / n, "%.1f")
-      << " |\n";
+  for (const bool extended : {false, true}) {
+    double e = 0, f = 0, m = 0, pm = 0, g = 0, sec = 0;
+    int n = 0;
+    for (const PairScore& p : scores) {
+      if (!p.error.empty()) continue;
+      ++n;
+      const double pe = extended ? p.extendedMeanError : p.meanError, pg = extended ? p.extendedEGeo : p.eGeo;
+      e += std::isnan(pe) ? 0 : pe;
+      f += extended ? p.extendedFractionUnder : p.fractionUnder;
+      m += p.samples > 0 ? static_cast<double>(p.mapped + (extended ? p.extended : 0)) / p.samples : 0;
+      pm += p.areaInCorrespondence;
+      g += std::isnan(pg) ? 0 : pg;
+      sec += p.seconds;
+    }
+    if (n > 0) {
+      t << (extended ? "| nrg (hyper-patches, extended map) | " : "| nrg (hyper-patches) | ") << number(e / n) << " | "
+        << number(f / n, "%.3f") << " | " << number(m / n, "%.3f") << " | " << number(pm / n, "%.3f") << " | "
+        << number(g / n, "%.2f") << " | " << number(sec / n, "%.1f") << " |\n";
+    }
   }
   for (const auto& [method, rows] : byMethod) {
     double me = 0, mf = 0;
@@ -352,10 +382,10 @@ void writeCorrespondenceBenchmark(const std::string& dir, const std::string& dat
   summary << "dataset,source,target,method,mean_error,frac_under_0.25,samples,mapped,p_m,e_geo,seconds,error\n";
   for (const PairScore& p : scores) {
     std::ostringstream csv;
-    csv << "sample,source_vertex,mapped_vertex,error\n";
+    csv << "sample,source_vertex,mapped_vertex,error,in_structure\n";
     for (std::size_t i = 0; i < p.sampleVertices.size(); ++i) {
-      csv << i << ',' << p.sampleVertices[i] << ',' << p.mappedVertices[i] << ',' << number(p.errors[i], "%.6g")
-          << '\n';
+      csv << i << ',' << p.sampleVertices[i] << ',' << p.mappedVertices[i] << ',' << number(p.errors[i], "%.6g") << ','
+          << (i < p.inStructure.size() && p.inStructure[i] ? 1 : 0) << '\n';
     }
     writeTextFileAtomically((d / "pairs" / (p.source + "-" + p.target + ".csv")).string(), csv.str());
     std::string err = p.error;
@@ -365,6 +395,10 @@ void writeCorrespondenceBenchmark(const std::string& dir, const std::string& dat
     summary << dataset << ',' << p.source << ',' << p.target << ",nrg," << number(p.meanError, "%.5f") << ','
             << number(p.fractionUnder) << ',' << p.samples << ',' << p.mapped << ',' << number(p.areaInCorrespondence)
             << ',' << number(p.eGeo, "%.3f") << ',' << number(p.seconds, "%.2f") << ',' << err << '\n';
+    summary << dataset << ',' << p.source << ',' << p.target << ",nrg_extended," << number(p.extendedMeanError, "%.5f")
+            << ',' << number(p.extendedFractionUnder) << ',' << p.samples << ',' << p.mapped + p.extended << ','
+            << number(p.areaInCorrespondence) << ',' << number(p.extendedEGeo, "%.3f") << ','
+            << number(p.seconds, "%.2f") << ',' << err << '\n';
     for (const PeerResult& r : peers) {
       if (r.dataset == dataset && r.source == p.source && r.target == p.target) {
         summary << dataset << ',' << r.source << ',' << r.target << ',' << r.method << ','

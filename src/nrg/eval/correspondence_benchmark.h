@@ -34,15 +34,21 @@ struct PairScore {
   std::string source, target;
   int samples = 0;                  ///< evaluated samples
   int mapped = 0;                   ///< of those, inside the extracted structure
-  double meanError = 0;             ///< mean error of the mapped samples (relative to sqrt(area))
-  double fractionUnder = 0;         ///< samples mapped with error below the threshold, over all samples
+  double meanError = 0;             ///< mean error of the samples in the structure (relative to sqrt(area))
+  double fractionUnder = 0;         ///< samples in the structure with error below the threshold, over all samples
   double areaInCorrespondence = 0;  ///< p_m: fraction of the source area the structure covers
-  double eGeo = 0;                  ///< mean geodesic error of the mapped samples, % of the target's bbox diagonal
-  double seconds = 0;               ///< the correspondence's wall time
-  std::vector<int> sampleVertices;  ///< source vertex of each sample (file ids)
-  std::vector<int> mappedVertices;  ///< its image's nearest target vertex (file ids), or −1
-  std::vector<double> errors;       ///< per sample, or NaN when not mapped
-  std::string error;                ///< non-empty when the pair failed (its scores are then zero)
+  double eGeo = 0;  ///< mean geodesic error of the samples in the structure, % of the target's bbox diagonal
+  /// Of the samples, those outside the structure that the map's extension placed (extendMap()).
+  int extended = 0;
+  double extendedMeanError = 0;      ///< mean error of the samples mapped by the structure or the extension
+  double extendedFractionUnder = 0;  ///< samples mapped by either with error below the threshold, over all samples
+  double extendedEGeo = 0;           ///< e_geo of the samples mapped by either
+  double seconds = 0;                ///< the correspondence's wall time
+  std::vector<int> sampleVertices;   ///< source vertex of each sample (file ids)
+  std::vector<int> mappedVertices;   ///< its image's nearest target vertex (file ids; structure or extension), or −1
+  std::vector<double> errors;        ///< per sample (structure or extension), or NaN when not mapped
+  std::vector<char> inStructure;     ///< per sample: its image lies in the structure (else extended, or none)
+  std::string error;                 ///< non-empty when the pair failed (its scores are then zero)
 };
 
 /// Scores a computed correspondence between two loaded meshes (same vertex ids are partners).
@@ -93,9 +99,10 @@ struct PeerResult {
 /// Throws IoError or InvalidInputError.
 [[nodiscard]] std::vector<PeerResult> readPeerResults(const std::string& path);
 
-/// Writes DIR/pairs/<source>-<target>.csv (sample, source_vertex, mapped_vertex, error), DIR/
-/// summary.csv (one row per pair and method, ours and the peers' on the same pairs) and DIR/
-/// summary.md (means per method over the pairs every method has). Throws IoError.
+/// Writes DIR/pairs/<source>-<target>.csv (sample, source_vertex, mapped_vertex, error,
+/// in_structure), DIR/summary.csv (one row per pair and method: ours as "nrg", the structure alone,
+/// and "nrg_extended", with the extension, and the peers' on the same pairs) and DIR/summary.md
+/// (means per method over the pairs every method has). Throws IoError.
 void writeCorrespondenceBenchmark(const std::string& dir, const std::string& dataset,
                                   const std::vector<PairScore>& scores, const std::vector<PeerResult>& peers);
 

@@ -1,0 +1,60 @@
+// Extends a sparse correspondence to the source vertices outside the matched structure by geodesic
+// multilateration from landmark pairs: each vertex goes to the target vertex whose geodesic
+// distances to the landmarks' images best agree with its own distances to the landmarks.
+#pragma once
+
+#include "nrg/correspond/patch_map.h"
+#include "nrg/mesh/mesh.h"
+
+#include <utility>
+#include <vector>
+
+namespace nrg {
+
+/// Options of extendMap().
+struct MapExtensionOptions {
+  /// Landmarks within this geodesic distance of a vertex place it (relative to the spacing).
+  double radius = 4.0;
+  /// A second pass places the vertices the first left with fewer than minLandmarks landmarks
+  /// within the radius, with the landmarks within this one (relative to the spacing; not above
+  /// the radius: no second pass). The first pass's placements continue into it.
+  double fallbackRadius = 8.0;
+  int landmarks = 8;  ///< the nearest landmarks within the radius that place a vertex (≥ minLandmarks)
+  /// A vertex with fewer landmarks within the radius stays unmatched (≥ 3): with as few as the
+  /// placement's two degrees of freedom and one more, a point the target lacks still fits.
+  int minLandmarks = 5;
+  /// A placement on the target's boundary (or next to it) is kept only when the root mean square of
+  /// its distance residuals is at most tolerance × spacing plus relativeTolerance × the mean
+  /// landmark distance (both in target lengths): a source part that the target lacks (cut off)
+  /// ends up at the cut, where no placement agrees, and stays unmatched. Placements inside the
+  /// target are kept whatever their residual: there the shapes differ by more than a bend.
+  double tolerance = 0.5;
+  double relativeTolerance = 0.05;  ///< see tolerance (fraction)
+  int threads = 0;                  ///< worker threads of the geodesic runs; 0 uses every core
+};
+
+/// Counts of an extension.
+struct MapExtensionStats {
+  /// Landmark pairs near enough to an uncovered vertex to be used (a source vertex given two
+  /// targets is dropped).
+  int landmarks = 0;
+  int extended = 0;   ///< vertices given an image
+  int unreached = 0;  ///< vertices with fewer than minLandmarks landmarks within either radius
+  int rejected = 0;   ///< vertices whose best placement, on the target's boundary, failed the residual test
+  double seconds = 0;
+};
+
+/// Gives every source vertex that `map` leaves uncovered a target vertex (MappedPoint::extended),
+/// by geodesic multilateration: its `options.landmarks` nearest landmarks within `options.radius`
+/// spacings (in a second pass, `options.fallbackRadius`), and the target vertex y minimizing Σ_k (g_T(y, t_k) − scale ·
+/// g_S(x, s_k))² over the landmark pairs (s_k, t_k). Vertices are placed in order of their distance from the covered
+/// ones, each by descent over the target's one-rings from the images of its placed neighbours (or,
+/// with none, from the best vertex at the right distance from its nearest landmark's image), so
+/// the extension continues the map. `map` has one entry per source vertex; covered entries are
+/// kept. `spacing` is in source units and `scale` is target lengths per source length. Throws
+/// InvalidInputError for a map of the wrong size, vertex ids outside their mesh, or bad options.
+MapExtensionStats extendMap(const Mesh& source, const Mesh& target, const std::vector<std::pair<int, int>>& landmarks,
+                            double spacing, double scale, std::vector<MappedPoint>& map,
+                            const MapExtensionOptions& options = {});
+
+}  // namespace nrg

@@ -470,6 +470,30 @@ TEST(ShapeCorrespondence, PartialModeMapsTheCommonPartOfACroppedCopy) {
   }
   EXPECT_LT(outsideMapped, static_cast<int>(outside.size()) / 2);
   EXPECT_EQ(farMapped, 0);
+  // The extended map: the common part nearly all mapped; of the tip, only what lies near the cut.
+  int commonExtended = 0, commonExtendedUnder = 0, tipExtended = 0, tipFar = 0;
+  double tipReach = 0;
+  for (int v = 0; v < source.numVertices(); ++v) {
+    const MappedPoint& p = r.map[static_cast<std::size_t>(v)];
+    if (!p.extended) continue;
+    const int t = inTarget[static_cast<std::size_t>(v)];
+    if (t >= 0) {
+      ++commonExtended;
+      commonExtendedUnder += (target.V().row(p.vertex) - target.V().row(t)).norm() / unit < 0.25 ? 1 : 0;
+      continue;
+    }
+    ++tipExtended;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const int w : cut.vertex) nearest = std::min(nearest, (source.V().row(v) - source.V().row(w)).norm());
+    tipReach = std::max(tipReach, nearest / r.spacing);
+    tipFar += nearest > 1.5 * r.spacing ? 1 : 0;
+  }
+  // Measured: 841 common vertices extended (3,933 of 3,935 mapped), all under 0.25; 22 tip
+  // vertices extended, all within 1.09 d_s of the common part.
+  EXPECT_GE(mapped + commonExtended, static_cast<int>(0.98 * common));
+  EXPECT_GE(commonExtendedUnder, static_cast<int>(0.95 * commonExtended));
+  EXPECT_LT(outsideMapped + tipExtended, static_cast<int>(outside.size()) / 2);
+  EXPECT_EQ(tipFar, 0) << "an extended tip vertex " << tipReach << " d_s from the common part";
 }
 
 /// Whether a source triangle and its matched target triangle face the same way (both outward, as

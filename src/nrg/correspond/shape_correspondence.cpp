@@ -11,6 +11,7 @@
 
 #include "nrg/core/errors.h"
 #include "nrg/geodesic/geodesic_batch.h"
+#include "nrg/geodesic/pairwise_geodesic.h"
 #include "nrg/mesh/geometry.h"
 #include "nrg/patch/candidate_stage.h"
 #include "nrg/spectral/heat_kernel_signature.h"
@@ -113,27 +114,37 @@ std::vector<char> consistentLandmarks(const Mesh& S, const std::vector<int>& sou
     throw InvalidInputError("consensus: need a finite radius and tolerances ≥ 0, spacing > 0 and scale > 0");
   const double radius = o.consensusRadius * spacing, tolerance = o.consensusTolerance * spacing;
   // Per landmark, the landmarks within each shape's bound and their distances: a SparseField
-  // over landmark indices (memory grows with the landmarks in reach, not with n²).
+  // over landmark indices (memory grows with the landmarks in reach, not with n²). The distances
+  // come from pairwise geodesics, each vertex run to half the bound (meeting in the middle).
   std::vector<SparseField> reachS(n), reachT(n);
-  auto between = [](const std::vector<int>& vertices, std::vector<SparseField>& out) {
-    std::unordered_map<int, std::vector<int>> at;  // vertex → the landmarks on it
-    for (std::size_t j = 0; j < vertices.size(); ++j) at[vertices[j]].push_back(static_cast<int>(j));
-    return [at = std::move(at), &out](std::size_t i, const GeodesicPropagator& g) {
-      for (const int w : g.reachedVertices()) {
-        const auto it = at.find(w);
-        if (it == at.end()) continue;
-        for (const int j : it->second) out[i].emplace_back(j, g.distance(w));
-      }
-      std::sort(out[i].begin(), out[i].end());
-    };
+  auto between = [&o](const Mesh& mesh, const std::vector<int>& vertices, double bound, std::vector<SparseField>& out) {
+    std::vector<int> distinct(vertices);
+    std::sort(distinct.begin(), distinct.end());
+    distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+    std::vector<std::vector<int>> at(distinct.size());  // distinct vertex → the landmarks on it
+    for (std::size_t j = 0; j < vertices.size(); ++j) {
+      const auto d = std::lower_bound(distinct.begin(), distinct.end(), vertices[j]) - distinct.begin();
+      at[static_cast<std::size_t>(d)].push_back(static_cast<int>(j));
+    }
+    for (const auto& here : at) {
+      for (const int i : here)
+        for (const int j : here) out[static_cast<std::size_t>(i)].emplace_back(j, 0.0);
+    }
+    PairwiseGeodesicOptions po;
+    po.maxDistance = bound;
+    po.threads = o.threads;
+    for (const VertexPairGeodesic& p : computePairwiseGeodesics(mesh, distinct, po).pairs) {
+      for (const int i : at[static_cast<std::size_t>(p.a)])
+        for (const int j : at[static_cast<std::size_t>(p.b)]) {
+          out[static_cast<std::size_t>(i)].emplace_back(j, p.path.length);
+          out[static_cast<std::size_t>(j)].emplace_back(i, p.path.length);
+        }
+    }
+    for (auto& f : out) std::sort(f.begin(), f.end());
   };
-  GeodesicBatchOptions go;
-  go.threads = o.threads;
-  go.geodesic.maxDistance = radius;
-  runGeodesicBatch(S, sourceVertices, go, between(sourceVertices, reachS));
+  between(S, sourceVertices, radius * (1 + 1e-9), reachS);
   // Far enough on T to tell a distance that grew past the tolerance from one within it.
-  go.geodesic.maxDistance = scale * ((1 + o.consensusRelativeTolerance) * radius + tolerance) * 1.01;
-  runGeodesicBatch(T, targetVertices, go, between(targetVertices, reachT));
+  between(T, targetVertices, scale * ((1 + o.consensusRelativeTolerance) * radius + tolerance) * 1.01, reachT);
   std::vector<int> nearAll(n, 0);
   for (std::size_t a = 0; a < n; ++a) {
     for (const auto& [b, d] : reachS[a]) nearAll[a] += static_cast<int>(a) != b && d <= radius ? 1 : 0;

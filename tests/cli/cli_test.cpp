@@ -770,6 +770,7 @@ TEST(Cli, CorrespondWritesTheMapAndItsFiles) {
   const CliRun r = run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") + " --samples 40 --out " + out);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("hyper-patches"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("extension:      "), std::string::npos) << r.out;
   for (const char* f : {"correspondence.json", "map.txt", "map_extended.txt", "source.ply", "target.ply"}) {
     EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
   }

@@ -6,6 +6,7 @@
 #include "nrg/correspond/map_extension.h"
 
 #include "nrg/core/errors.h"
+#include "nrg/correspond/sparse_field.h"
 #include "nrg/geodesic/geodesic_batch.h"
 
 #include <algorithm>
@@ -19,14 +20,6 @@
 namespace nrg {
 
 namespace {
-
-/// A bounded distance field as (vertex, distance) pairs sorted by vertex.
-using SparseField = std::vector<std::pair<int, double>>;
-
-double lookup(const SparseField& f, int v, double missing) {
-  const auto it = std::lower_bound(f.begin(), f.end(), std::make_pair(v, -std::numeric_limits<double>::infinity()));
-  return it != f.end() && it->first == v ? it->second : missing;
-}
 
 /// Edge-graph distances from the `from` vertices (0 there), by Dijkstra; infinity where unreached.
 std::vector<double> graphDistances(const Mesh& mesh, const std::vector<char>& from) {

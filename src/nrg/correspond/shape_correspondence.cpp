@@ -10,6 +10,7 @@
 #include "nrg/correspond/shape_correspondence.h"
 
 #include "nrg/core/errors.h"
+#include "nrg/correspond/sparse_field.h"
 #include "nrg/geodesic/geodesic_batch.h"
 #include "nrg/geodesic/pairwise_geodesic.h"
 #include "nrg/mesh/geometry.h"
@@ -65,14 +66,6 @@ double coveredAreaFraction(const Mesh& mesh, const Eigen::VectorXd& areas, const
     if (covered[static_cast<std::size_t>(f)]) a += areas[f];
   }
   return a / areas.sum();
-}
-
-/// A bounded distance field as (vertex, distance) pairs sorted by vertex.
-using SparseField = std::vector<std::pair<int, double>>;
-
-double lookup(const SparseField& f, int v) {
-  const auto it = std::lower_bound(f.begin(), f.end(), std::make_pair(v, -std::numeric_limits<double>::infinity()));
-  return it != f.end() && it->first == v ? it->second : std::numeric_limits<double>::infinity();
 }
 
 /// The consensus test's radius and tolerances are finite and ≥ 0.

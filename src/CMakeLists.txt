@@ -5,6 +5,7 @@
 add_library(nrg_mesh STATIC
   nrg/core/atomic_file.cpp
   nrg/mesh/closest_point.cpp
+  nrg/mesh/edge_graph_distance.cpp
   nrg/mesh/geometry.cpp
   nrg/mesh/mesh.cpp
   nrg/mesh/mesh_file_check.cpp

@@ -16,6 +16,7 @@ function(nrg_add_test_suite name)
 endfunction()
 
 nrg_add_test_suite(test_mesh
+  mesh/edge_graph_distance_test.cpp
   mesh/fuzz_regression_test.cpp
   mesh/geometry_test.cpp
   mesh/mesh_io_test.cpp

@@ -8,47 +8,15 @@
 #include "nrg/core/errors.h"
 #include "nrg/correspond/sparse_field.h"
 #include "nrg/geodesic/geodesic_batch.h"
+#include "nrg/mesh/edge_graph_distance.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <map>
-#include <queue>
 
 namespace nrg {
-
-namespace {
-
-/// Edge-graph distances from the `from` vertices (0 there), by Dijkstra; infinity where unreached.
-std::vector<double> graphDistances(const Mesh& mesh, const std::vector<char>& from) {
-  std::vector<double> d(static_cast<std::size_t>(mesh.numVertices()), std::numeric_limits<double>::infinity());
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
-  for (int v = 0; v < mesh.numVertices(); ++v) {
-    if (from[static_cast<std::size_t>(v)]) {
-      d[static_cast<std::size_t>(v)] = 0;
-      queue.emplace(0.0, v);
-    }
-  }
-  while (!queue.empty()) {
-    const auto [dv, v] = queue.top();
-    queue.pop();
-    if (dv > d[static_cast<std::size_t>(v)]) continue;
-    mesh.forEachOutgoing(v, [&](int h) {
-      const int w = mesh.head(h);
-      const double dw = dv + (mesh.position(w) - mesh.position(v)).norm();
-      if (dw < d[static_cast<std::size_t>(w)]) {
-        d[static_cast<std::size_t>(w)] = dw;
-        queue.emplace(dw, w);
-      }
-    });
-  }
-  return d;
-}
-
-}  // namespace
 
 MapExtensionStats extendMap(const Mesh& S, const Mesh& T, const std::vector<std::pair<int, int>>& landmarks,
                             double spacing, double scale, std::vector<MappedPoint>& map, const MapExtensionOptions& o) {
@@ -107,7 +75,7 @@ MapExtensionStats extendMap(const Mesh& S, const Mesh& T, const std::vector<std:
   for (std::size_t v = 0; v < map.size(); ++v) {
     if (covered[v]) best[v] = map[v].vertex;
   }
-  const std::vector<double> fromCovered = graphDistances(S, covered);
+  const std::vector<double> fromCovered = edgeGraphDistances(S, covered);
   GeodesicBatchOptions go;
   go.threads = o.threads;
 
@@ -122,7 +90,7 @@ MapExtensionStats extendMap(const Mesh& S, const Mesh& T, const std::vector<std:
     if (pass == 1 && !(radius > radii[0])) break;
     // Only landmarks near pending vertices place any (edge-graph distances bound geodesic ones
     // from above, and exceed them by far less than half on usable meshes).
-    const std::vector<double> fromPending = graphDistances(S, pending);
+    const std::vector<double> fromPending = edgeGraphDistances(S, pending);
     std::vector<int> srcS, srcT;
     std::size_t li = 0;
     for (const auto& [s, t] : targetOf) {

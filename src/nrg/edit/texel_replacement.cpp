@@ -6,6 +6,7 @@
 #include "nrg/core/errors.h"
 #include "nrg/edit/laplacian_editing.h"
 #include "nrg/mesh/closest_point.h"
+#include "nrg/mesh/edge_graph_distance.h"
 #include "nrg/mesh/geometry.h"
 
 #include <Eigen/Eigenvalues>
@@ -15,7 +16,6 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <queue>
 #include <string>
 #include <utility>
 
@@ -135,24 +135,9 @@ TexelReplaceResult replaceBaseTexel(const Mesh& mesh, const TexelResult& texels,
   if (o.borderBlend > 0) {
     std::vector<char> isFree(static_cast<std::size_t>(mesh.numVertices()), 0);
     for (const int v : e.freeVertices) isFree[static_cast<std::size_t>(v)] = 1;
-    std::vector<double> depth(static_cast<std::size_t>(mesh.numVertices()), std::numeric_limits<double>::infinity());
-    using Item = std::pair<double, int>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
-    for (int v = 0; v < mesh.numVertices(); ++v) {
-      if (!isFree[static_cast<std::size_t>(v)]) depth[static_cast<std::size_t>(v)] = 0, queue.emplace(0.0, v);
-    }
-    while (!queue.empty()) {
-      const auto [d, v] = queue.top();
-      queue.pop();
-      if (d > depth[static_cast<std::size_t>(v)]) continue;
-      for (const int w : mesh.neighbors(v)) {
-        const double nd = d + (mesh.position(w) - mesh.position(v)).norm();
-        if (isFree[static_cast<std::size_t>(w)] && nd < depth[static_cast<std::size_t>(w)]) {
-          depth[static_cast<std::size_t>(w)] = nd;
-          queue.emplace(nd, w);
-        }
-      }
-    }
+    std::vector<char> isFixed(isFree.size());
+    for (std::size_t v = 0; v < isFree.size(); ++v) isFixed[v] = isFree[v] ? 0 : 1;
+    const std::vector<double> depth = edgeGraphDistances(mesh, isFixed, isFree);
     for (const TexelCorrespondence& c : out.correspondence.texels) {
       double deepest = 0;
       for (const int v : c.vertices) deepest = std::max(deepest, depth[static_cast<std::size_t>(v)]);

@@ -846,7 +846,7 @@ TEST(Cli, CorrespondWritesTheMapAndItsFiles) {
   // The rounding batch is recorded; one patch per re-solve takes at least as many steps as the
   // default 64; 0 is bad input.
   EXPECT_EQ(jo["parameters"]["rounding_batch"].get<int>(), 64);
-  EXPECT_EQ(jo["parameters"]["lp_method"].get<std::string>(), "automatic");
+  EXPECT_EQ(jo["parameters"]["lp_method"].get<std::string>(), "idiot");
   EXPECT_TRUE(jo["parameters"]["grow_batch"].get<bool>());
   // The pruning: on by default, and the structure written is one round's selection less its pruned
   // hyper-patches; with --consensus 0 it is off, and recorded so.

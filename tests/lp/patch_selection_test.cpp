@@ -94,26 +94,35 @@ TEST(PatchSelection, BarrierAndDualAgree) {
   EXPECT_EQ(a.selected, b.selected);
 }
 
-TEST(PatchSelection, AutomaticReachesTheDualOptimum) {
+TEST(PatchSelection, AutomaticAndIdiotReachTheDualOptimum) {
   // Partial mode without the vertex term and with uniqueness on a 5% sample: about 3 columns per
   // row, the shape of the correspondence's hyper-patch programs. At n = 24 Clp's automatic choice
   // leaves the dual simplex (3x the iterations here) and ends at another vertex of the optimal
-  // face, one with a fractional value; the optimum is the same.
-  for (const int n : {5, 24}) {
+  // face, one with a fractional value; the optimum is the same. At n = 45 the program has more
+  // than 12,000 columns, where the Idiot method runs its crash (below, it is Automatic).
+  for (const int n : {5, 24, 45}) {
     const auto [pc, truth] = triGrid(n);
     SelectionProgramOptions po;
     po.uniqueness = UniquenessCells::Sample;
     po.lambdaV = 0;
     const SelectionProgram sp = buildSelectionProgram(pc, po);
-    SelectionSolveOptions dual, automatic;
-    dual.decomposeAbove = automatic.decomposeAbove = 0;
-    automatic.method = LpMethod::Automatic;
-    const SelectionResult a = solveSelection(sp, pc, dual), b = solveSelection(sp, pc, automatic);
-    EXPECT_EQ(b.status, "optimal") << n;
-    EXPECT_NEAR(a.objective, b.objective, 1e-6 * std::max(1.0, std::abs(a.objective))) << n;
+    if (n == 45) {
+      EXPECT_GE(sp.program.numCols(), 12000);
+    }
+    SelectionSolveOptions dual;
+    dual.decomposeAbove = 0;
+    const SelectionResult a = solveSelection(sp, pc, dual);
     EXPECT_TRUE(a.integral) << n;
-    // Rounded from its vertex, the automatic run keeps within 0.1% of the optimum.
-    EXPECT_LE(b.finalObjective, a.objective + 1e-3 * std::abs(a.objective)) << n;
+    for (const LpMethod method : {LpMethod::Automatic, LpMethod::Idiot}) {
+      if (n == 45 && method == LpMethod::Automatic) continue;  // the same path as at n = 24
+      SelectionSolveOptions other = dual;
+      other.method = method;
+      const SelectionResult b = solveSelection(sp, pc, other);
+      EXPECT_EQ(b.status, "optimal") << n << " " << lpMethodName(method);
+      EXPECT_NEAR(a.objective, b.objective, 1e-6 * std::max(1.0, std::abs(a.objective))) << n;
+      // Rounded from its vertex, the run keeps within 0.1% of the optimum.
+      EXPECT_LE(b.finalObjective, a.objective + 1e-3 * std::abs(a.objective)) << n << " " << lpMethodName(method);
+    }
   }
 }
 

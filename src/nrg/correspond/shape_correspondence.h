@@ -74,17 +74,19 @@ struct CorrespondenceOptions {
   /// with pruneInconsistent, on the whole of Table I, 64 gave TOSCA 0.052 / 74.7 % under 0.25 and
   /// SCAPE 0.118 / 67.8 %; without it, 64 gave 0.117 / 75.2 % and 0.159 / 70.8 %, 32 gave 0.113 /
   /// 76.4 % and 0.194 / 65.3 % (all with the dual simplex and drawn batches). The relaxation is
-  /// Clp's automatic choice (LpMethod::Automatic): the first round's program, most of a pair's
-  /// time, solves 3–4× faster than by the dual simplex. The batches grow (growBatch): wolf0 →
-  /// wolf1's first rounding takes 4 re-solves instead of 11 (the pair 18 s instead of 34), SCAPE
-  /// mesh000 → mesh037's 3 instead of 16 (43 s instead of 101); on Table I, TOSCA 0.057 / 74.7 %
-  /// under 0.25 against 0.055 / 75.3 % with drawn batches, SCAPE 0.102 / 71.7 % against 0.117 /
-  /// 69.4 %.
+  /// Clp's Idiot crash and primal simplex (LpMethod::Idiot): the first round's program, most of a
+  /// pair's time, solves 3.5–7× faster than by the dual simplex, and 1.2–2.3× faster than by Clp's
+  /// automatic choice (Table I: TOSCA 30.6 s per pair against 32.6, SCAPE 30.4 against 34.7, with
+  /// the maps of 18 of the 26 pairs unchanged and the others slightly better; extended maps at
+  /// 0.061 / 94.9 % and 0.106 / 87.5 % against 0.064 / 94.6 % and 0.117 / 85.9 %). The batches grow (growBatch): wolf0
+  /// → wolf1's first rounding takes 4 re-solves instead of 11 (the pair 18 s instead of 34), SCAPE mesh000 → mesh037's
+  /// 3 instead of 16 (43 s instead of 101); on Table I, TOSCA 0.057 / 74.7 % under 0.25 against 0.055 / 75.3 % with
+  /// drawn batches, SCAPE 0.102 / 71.7 % against 0.117 / 69.4 %.
   SelectionSolveOptions solve = wholeRounding();
 
   static SelectionSolveOptions wholeRounding() {
     SelectionSolveOptions o;
-    o.method = LpMethod::Automatic;
+    o.method = LpMethod::Idiot;
     o.growBatch = true;
     o.localRounding = false;
     o.roundingBatch = 64;

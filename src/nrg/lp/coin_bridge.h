@@ -55,9 +55,14 @@ inline int runClp(ClpSimplex& model, LpMethod method) {
   ClpSolve options;
   options.setPresolveType(ClpSolve::presolveOn);
   options.setSpecialOption(2, 1);  // no SIGINT handler: it is process-wide, and programs run concurrently
-  options.setSolveType(method == LpMethod::Barrier     ? ClpSolve::useBarrier
-                       : method == LpMethod::Automatic ? ClpSolve::automatic
-                                                       : ClpSolve::useDual);
+  if (method == LpMethod::Idiot && model.numberColumns() >= 12000) {
+    options.setSolveType(ClpSolve::usePrimal);
+    options.setSpecialOption(1, 2, 50);  // the Idiot crash for 50 passes (see LpMethod::Idiot)
+  } else {
+    options.setSolveType(method == LpMethod::Barrier       ? ClpSolve::useBarrier
+                         : method == LpMethod::DualSimplex ? ClpSolve::useDual
+                                                           : ClpSolve::automatic);
+  }
   model.initialSolve(options);
   return model.status();
 }

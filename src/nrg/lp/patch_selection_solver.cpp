@@ -22,7 +22,13 @@ using coin::loadClp;
 using coin::runClp;
 
 const char* lpMethodName(LpMethod m) {
-  return m == LpMethod::Barrier ? "barrier" : m == LpMethod::Automatic ? "automatic" : "dual";
+  switch (m) {
+    case LpMethod::Barrier: return "barrier";
+    case LpMethod::Automatic: return "automatic";
+    case LpMethod::Idiot: return "idiot";
+    case LpMethod::DualSimplex: break;
+  }
+  return "dual";
 }
 
 std::vector<double> solveLpRelaxation(const IntegerProgram& p, LpMethod method, double* objective) {

@@ -21,8 +21,19 @@ enum class LpMethod {
   /// 18.7 s; SCAPE mesh000 → mesh037's, in Clp alone: 11.5 s against 43.9 s), and Table I's
   /// maps stay the same on 19 of its 26 pairs. It is no general win: on a planar lattice
   /// collection of 3 columns per row it took 8× the dual's time and ended at another optimal
-  /// vertex, a fractional one (PatchSelection.AutomaticReachesTheDualOptimum).
+  /// vertex, a fractional one (PatchSelection.AutomaticAndIdiotReachTheDualOptimum).
   Automatic,
+  /// Clp's Idiot crash (an approximate augmented-Lagrangian start, Conn's "idiot" method) run
+  /// for 50 passes from Clp's starting weight for 50 or more passes, then the primal simplex:
+  /// what Automatic does on the hyper-patch programs, without its choice of passes. On the first
+  /// programs of eight Table I pairs (in Clp alone) it took 0.45–0.85× Automatic's time to the
+  /// same optimum: SCAPE mesh000 → mesh037 5.9 s against 11.2 s, mesh005 → mesh059 5.7 against
+  /// 13.1, TOSCA wolf0 → wolf1 5.4 against 6.6, cat0 → cat6 2.7 against 3.3. Fewer passes start
+  /// from a lower weight and took 3–6× longer (40 passes: 34–40 s). Programs of fewer than
+  /// 12,000 columns are solved as by Automatic, which was as fast or faster there (SCAPE mesh002
+  /// → mesh055 with fewer samples: 6,498 columns 0.54 s against 0.70, 11,045 columns 1.75 s
+  /// against 1.87, 15,630 columns 3.2 s against 2.6).
+  Idiot,
 };
 
 /// Options of solveSelection().

@@ -848,6 +848,7 @@ TEST(Cli, CorrespondWritesTheMapAndItsFiles) {
   EXPECT_EQ(jo["parameters"]["rounding_batch"].get<int>(), 64);
   EXPECT_EQ(jo["parameters"]["lp_method"].get<std::string>(), "idiot");
   EXPECT_TRUE(jo["parameters"]["grow_batch"].get<bool>());
+  EXPECT_TRUE(jo["parameters"]["presolve_resolves"].get<bool>());
   // The pruning: on by default, and the structure written is one round's selection less its pruned
   // hyper-patches; with --consensus 0 it is off, and recorded so.
   EXPECT_TRUE(j["parameters"]["prune_inconsistent"].get<bool>());

@@ -212,6 +212,51 @@ TEST(PatchSelection, AGrownRoundingBatchRunsAlongTheStructure) {
   EXPECT_LT(c.rounding.size(), a.rounding.size());
 }
 
+// Presolved re-solves (SelectionSolveOptions::presolveResolves) round the strip above to the same
+// optimum, by grown and by drawn batches.
+TEST(PatchSelection, PresolvedRoundingResolvesReachTheOptimum) {
+  const int n = 10;
+  test::LatticeBuilder b(n);
+  const std::vector<std::vector<std::pair<int, int>>> shapes = {{{0, 0}, {1, 0}, {1, 1}},
+                                                                {{0, 0}, {1, 1}, {0, 1}},
+                                                                {{0, 0}, {1, 0}, {0, 1}},
+                                                                {{1, 0}, {1, 1}, {0, 1}},
+                                                                {{0, 0}, {1, 0}, {1, 1}, {0, 1}}};
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < 5; ++k) {
+      std::vector<std::pair<int, int>> corners;
+      for (const auto& [x, y] : shapes[static_cast<std::size_t>(k)]) corners.emplace_back(i + x, y);
+      b.addPatch(corners, {5 * i + k, 5 * i + (k + 1) % 5}, 1.0);
+    }
+  }
+  b.addPatch({{0, 1}, {1, 2}, {0, 2}}, {5 * n}, 2.0);
+  b.pc.buildIncidences();
+  const PatchCollection& pc = b.pc;
+  SelectionProgramOptions o;
+  o.lambdaV = 0;
+  o.lambdaC = 0;
+  o.reward = PatchReward::Score;
+  o.uniqueness = UniquenessCells::Sample;
+  o.uniquenessFraction = 1;
+  const SelectionProgram sp = buildSelectionProgram(pc, o);
+  for (const bool grow : {false, true}) {
+    for (const LpMethod method : {LpMethod::DualSimplex, LpMethod::Idiot}) {
+      SelectionSolveOptions so;
+      so.localRounding = false;
+      so.roundingBatch = 64;
+      so.growBatch = grow;
+      so.method = method;
+      so.presolveResolves = true;
+      const SelectionResult r = solveSelection(sp, pc, so);
+      EXPECT_FALSE(r.integral);
+      EXPECT_FALSE(r.rounding.empty());
+      EXPECT_NEAR(r.finalObjective, -(2.0 * n + 2), 1e-9) << grow << " " << lpMethodName(method);
+      EXPECT_EQ(r.selected.size(), static_cast<std::size_t>(2 * n + 1));
+      expectValidSubdivision(pc, r.selected, false);
+    }
+  }
+}
+
 // With a uniqueness row on every overlapping pair, rounding also gives the patches overlapping a
 // fixed one the upper bound 0 (implied by those rows). The program, and so the rounded answer,
 // stays what it is without those bounds.

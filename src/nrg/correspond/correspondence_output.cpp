@@ -32,6 +32,7 @@ nlohmann::json correspondenceParameters(const CorrespondenceOptions& o, const st
           {"rounding_batch", o.solve.roundingBatch},
           {"lp_method", lpMethodName(o.solve.method)},
           {"grow_batch", o.solve.growBatch},
+          {"presolve_resolves", o.solve.presolveResolves},
           {"refine_radius", o.refineRadius},
           {"consensus_radius", o.consensusRadius},
           {"consensus_tolerance", o.consensusTolerance},

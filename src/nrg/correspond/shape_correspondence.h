@@ -88,6 +88,7 @@ struct CorrespondenceOptions {
     SelectionSolveOptions o;
     o.method = LpMethod::Idiot;
     o.growBatch = true;
+    o.presolveResolves = true;
     o.localRounding = false;
     o.roundingBatch = 64;
     o.decomposeAbove = 0;  // blocks would round locally

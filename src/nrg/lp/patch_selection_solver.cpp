@@ -147,7 +147,8 @@ SelectionResult solveSelection(const SelectionProgram& sp, const PatchCollection
         model.setColumnLower(sp.patchColumn[static_cast<std::size_t>(q)], 1.0);
       }
       for (const int q : batch) zeroOverlaps(q);
-      status = coin::resolveClp(model);
+      const auto resolve = [&] { return o.presolveResolves ? runClp(model, o.method) : coin::resolveClp(model); };
+      status = resolve();
       if (status != 0 && batch.size() > 1) {
         for (std::size_t i = 1; i < batch.size(); ++i) {
           fixed[static_cast<std::size_t>(batch[i])] = 0;
@@ -156,7 +157,7 @@ SelectionResult solveSelection(const SelectionProgram& sp, const PatchCollection
         for (const int col : zeroed) model.setColumnUpper(col, 1.0);
         zeroed.clear();
         zeroOverlaps(batch[0]);
-        status = coin::resolveClp(model);
+        status = resolve();
         rs.batch = 1;
       } else {
         rs.batch = static_cast<int>(batch.size());

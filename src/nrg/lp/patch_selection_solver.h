@@ -55,6 +55,14 @@ struct SelectionSolveOptions {
   /// to the selection alone. Those overlap each other, which limited wolf0 → wolf1's first
   /// rounding to batches of 7–24 and 11 re-solves; grown, it takes 4.
   bool growBatch = false;
+  /// Whole re-solves only: each rounding re-solve runs `method` again with Clp's presolve, which
+  /// takes out the columns the step fixed (the batch at 1, its overlaps at 0) and what they
+  /// decide, instead of the dual simplex warm-started on the whole program. Fixing a batch
+  /// decides much of these programs: on the first programs of five Table I pairs (in Clp alone,
+  /// 64 per batch) the three re-solves took 0.17–0.6× the warm dual's time (SCAPE mesh000 →
+  /// mesh037 2.0 s against 11.9, TOSCA wolf0 → wolf1 5.7 against 9.3); the optimum of each
+  /// re-solve is the same, and the vertex it ends at may differ.
+  bool presolveResolves = false;
   /// Partial mode: after each rounding step, re-solve only the program of the fixed patches'
   /// neighbourhood (`roundingHops` rows deep; the other columns keep their values) instead of
   /// the whole one. Complete mode always re-solves the whole program: its curve equalities have

@@ -76,12 +76,14 @@ struct CorrespondenceOptions {
   /// 76.4 % and 0.194 / 65.3 % (all with the dual simplex and drawn batches). The relaxation is
   /// Clp's Idiot crash and primal simplex (LpMethod::Idiot): the first round's program, most of a
   /// pair's time, solves 3.5–7× faster than by the dual simplex, and 1.2–2.3× faster than by Clp's
-  /// automatic choice (Table I: TOSCA 30.6 s per pair against 32.6, SCAPE 30.4 against 34.7, with
-  /// the maps of 18 of the 26 pairs unchanged and the others slightly better; extended maps at
-  /// 0.061 / 94.9 % and 0.106 / 87.5 % against 0.064 / 94.6 % and 0.117 / 85.9 %). The batches grow (growBatch): wolf0
-  /// → wolf1's first rounding takes 4 re-solves instead of 11 (the pair 18 s instead of 34), SCAPE mesh000 → mesh037's
-  /// 3 instead of 16 (43 s instead of 101); on Table I, TOSCA 0.057 / 74.7 % under 0.25 against 0.055 / 75.3 % with
-  /// drawn batches, SCAPE 0.102 / 71.7 % against 0.117 / 69.4 %.
+  /// automatic choice (Table I: TOSCA 30.6 s per pair against 32.6, SCAPE 30.4 against 34.7, 18 of
+  /// the 26 maps unchanged and the others slightly better). The batches grow (growBatch): wolf0 →
+  /// wolf1's first rounding takes 4 re-solves instead of 11 (the pair 18 s instead of 34), SCAPE
+  /// mesh000 → mesh037's 3 instead of 16 (43 s instead of 101); on Table I, TOSCA 0.057 / 74.7 %
+  /// under 0.25 against 0.055 / 75.3 % with drawn batches, SCAPE 0.102 / 71.7 % against 0.117 /
+  /// 69.4 %. The re-solves are presolved (presolveResolves): mesh000 → mesh037's rounding 6.5 s
+  /// instead of 11.4, Table I at 26.5 s (TOSCA) and 23.5 s (SCAPE) per pair, 16 of the 26 maps
+  /// unchanged, extended maps 0.062 / 94.7 % and 0.107 / 87.6 % under 0.25.
   SelectionSolveOptions solve = wholeRounding();
 
   static SelectionSolveOptions wholeRounding() {

@@ -23,8 +23,8 @@ enum class LpMethod {
   /// collection of 3 columns per row it took 8× the dual's time and ended at another optimal
   /// vertex, a fractional one (PatchSelection.AutomaticAndIdiotReachTheDualOptimum).
   Automatic,
-  /// Clp's Idiot crash (an approximate augmented-Lagrangian start, Conn's "idiot" method) run
-  /// for 50 passes from Clp's starting weight for 50 or more passes, then the primal simplex:
+  /// Clp's Idiot crash (an approximate start by a penalty method whose weight falls pass by
+  /// pass) for 50 passes, from the starting weight Clp gives 50 or more, then the primal simplex:
   /// what Automatic does on the hyper-patch programs, without its choice of passes. On the first
   /// programs of eight Table I pairs (in Clp alone) it took 0.45–0.85× Automatic's time to the
   /// same optimum: SCAPE mesh000 → mesh037 5.9 s against 11.2 s, mesh005 → mesh059 5.7 against

@@ -29,7 +29,8 @@ std::vector<double> edgeGraphDistances(const Mesh& mesh, const std::vector<char>
     queue.emplace(0.0, static_cast<int>(v));
   }
   while (!queue.empty()) {
-    const auto [dv, v] = queue.top();
+    const double dv = queue.top().first;  // not a structured binding: lambdas capture it in C++20 only
+    const int v = queue.top().second;
     queue.pop();
     if (dv > d[static_cast<std::size_t>(v)]) continue;
     mesh.forEachOutgoing(v, [&](int h) {

@@ -80,7 +80,7 @@ endif()
 
 nrg_add_test_suite(test_texel texel/texel_test.cpp)
 nrg_add_test_suite(test_synth synth/synthetic_pattern_test.cpp)
-nrg_add_test_suite(test_eval eval/synthetic_study_test.cpp)
+nrg_add_test_suite(test_eval eval/synthetic_study_test.cpp eval/correspondence_score_test.cpp)
 nrg_add_test_suite(test_edit edit/laplacian_editing_test.cpp edit/texel_replacement_test.cpp edit/texel_swap_test.cpp edit/edit_check_test.cpp edit/row_removal_test.cpp)
 nrg_add_test_suite(test_correspond correspond/shape_correspondence_test.cpp correspond/map_extension_test.cpp)
 

@@ -55,11 +55,14 @@ PairScore scoreCorrespondence(const LoadedMesh& s, const LoadedMesh& t, const Co
     }
   }
   p.errors.assign(samples.size(), std::numeric_limits<double>::quiet_NaN());
+  // Most errors are small: the first propagations run to half the threshold, and only the samples
+  // they leave unreached run again, to twice the threshold and then without a bound (a bounded
+  // run's cost grows with the area it covers, about as the bound squared).
   GeodesicBatchOptions go;
   go.threads = o.correspondence.threads;
-  go.geodesic.maxDistance = 2 * o.threshold * scale;
-  std::vector<std::size_t> far;  // beyond the bound: propagated again without one
-  for (int pass = 0; pass < 2; ++pass) {
+  const double bounds[3] = {0.5 * o.threshold * scale, 2 * o.threshold * scale,
+                            std::numeric_limits<double>::infinity()};
+  for (int pass = 0; pass < 3; ++pass) {
     std::vector<int> sources;
     std::vector<std::size_t> index;
     for (std::size_t k = 0; k < truths.size(); ++k) {
@@ -69,7 +72,7 @@ PairScore scoreCorrespondence(const LoadedMesh& s, const LoadedMesh& t, const Co
       }
     }
     if (sources.empty()) break;
-    if (pass == 1) go.geodesic.maxDistance = std::numeric_limits<double>::infinity();
+    go.geodesic.maxDistance = bounds[pass];
     runGeodesicBatch(t.mesh, sources, go, [&](std::size_t i, const GeodesicPropagator& g) {
       const std::size_t k = index[i];
       const int v = samples[static_cast<std::size_t>(which[k])];

@@ -165,13 +165,9 @@ TEST(PatchSelection, BatchRoundingMatchesThePapersSingleSteps) {
   for (const auto& step : a.rounding) EXPECT_EQ(step.batch, 1);
 }
 
-// A strip of squares, each holding five patches over a ring of five cells (patch k covers cells k
-// and k + 1), so that the relaxation puts every one at 1/2 (an odd cycle of overlaps), and a
-// lone triangle at 1 at the strip's start. Rounding grows from the triangle. Drawn from next to
-// the selection, a batch holds at most two patches of the first square; grown as the paper's
-// single steps would on the current values, it runs down the strip. Both end at the optimum.
-TEST(PatchSelection, AGrownRoundingBatchRunsAlongTheStructure) {
-  const int n = 10;
+/// A strip of n squares, each holding five patches over a ring of five cells (patch k covers cells
+/// k and k + 1), and a lone triangle of score 2 at the first square's corner (0, 1).
+PatchCollection ringStrip(int n) {
   test::LatticeBuilder b(n);
   const std::vector<std::vector<std::pair<int, int>>> shapes = {{{0, 0}, {1, 0}, {1, 1}},
                                                                 {{0, 0}, {1, 1}, {0, 1}},
@@ -185,16 +181,31 @@ TEST(PatchSelection, AGrownRoundingBatchRunsAlongTheStructure) {
       b.addPatch(corners, {5 * i + k, 5 * i + (k + 1) % 5}, 1.0);
     }
   }
-  b.addPatch({{0, 1}, {1, 2}, {0, 2}}, {5 * n}, 2.0);  // the lone triangle, at the first square's corner (0, 1)
+  b.addPatch({{0, 1}, {1, 2}, {0, 2}}, {5 * n}, 2.0);
   b.pc.buildIncidences();
-  const PatchCollection& pc = b.pc;
+  return b.pc;
+}
+
+/// The ring strip's program: scores alone, a uniqueness row on every cell.
+SelectionProgramOptions ringStripProgramOptions() {
   SelectionProgramOptions o;
   o.lambdaV = 0;
   o.lambdaC = 0;
   o.reward = PatchReward::Score;
   o.uniqueness = UniquenessCells::Sample;
   o.uniquenessFraction = 1;
-  const SelectionProgram sp = buildSelectionProgram(pc, o);
+  return o;
+}
+
+// A strip of squares, each holding five patches over a ring of five cells (patch k covers cells k
+// and k + 1), so that the relaxation puts every one at 1/2 (an odd cycle of overlaps), and a
+// lone triangle at 1 at the strip's start. Rounding grows from the triangle. Drawn from next to
+// the selection, a batch holds at most two patches of the first square; grown as the paper's
+// single steps would on the current values, it runs down the strip. Both end at the optimum.
+TEST(PatchSelection, AGrownRoundingBatchRunsAlongTheStructure) {
+  const int n = 10;
+  const PatchCollection pc = ringStrip(n);
+  const SelectionProgram sp = buildSelectionProgram(pc, ringStripProgramOptions());
   SelectionSolveOptions drawn, grown;
   drawn.localRounding = grown.localRounding = false;
   drawn.roundingBatch = grown.roundingBatch = 64;
@@ -216,29 +227,8 @@ TEST(PatchSelection, AGrownRoundingBatchRunsAlongTheStructure) {
 // optimum, by grown and by drawn batches.
 TEST(PatchSelection, PresolvedRoundingResolvesReachTheOptimum) {
   const int n = 10;
-  test::LatticeBuilder b(n);
-  const std::vector<std::vector<std::pair<int, int>>> shapes = {{{0, 0}, {1, 0}, {1, 1}},
-                                                                {{0, 0}, {1, 1}, {0, 1}},
-                                                                {{0, 0}, {1, 0}, {0, 1}},
-                                                                {{1, 0}, {1, 1}, {0, 1}},
-                                                                {{0, 0}, {1, 0}, {1, 1}, {0, 1}}};
-  for (int i = 0; i < n; ++i) {
-    for (int k = 0; k < 5; ++k) {
-      std::vector<std::pair<int, int>> corners;
-      for (const auto& [x, y] : shapes[static_cast<std::size_t>(k)]) corners.emplace_back(i + x, y);
-      b.addPatch(corners, {5 * i + k, 5 * i + (k + 1) % 5}, 1.0);
-    }
-  }
-  b.addPatch({{0, 1}, {1, 2}, {0, 2}}, {5 * n}, 2.0);
-  b.pc.buildIncidences();
-  const PatchCollection& pc = b.pc;
-  SelectionProgramOptions o;
-  o.lambdaV = 0;
-  o.lambdaC = 0;
-  o.reward = PatchReward::Score;
-  o.uniqueness = UniquenessCells::Sample;
-  o.uniquenessFraction = 1;
-  const SelectionProgram sp = buildSelectionProgram(pc, o);
+  const PatchCollection pc = ringStrip(n);
+  const SelectionProgram sp = buildSelectionProgram(pc, ringStripProgramOptions());
   for (const bool grow : {false, true}) {
     for (const LpMethod method : {LpMethod::DualSimplex, LpMethod::Idiot}) {
       SelectionSolveOptions so;

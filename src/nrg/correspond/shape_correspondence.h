@@ -75,7 +75,7 @@ struct CorrespondenceOptions {
   /// SCAPE 0.118 / 67.8 %; without it, 64 gave 0.117 / 75.2 % and 0.159 / 70.8 %, 32 gave 0.113 /
   /// 76.4 % and 0.194 / 65.3 % (all with the dual simplex and drawn batches). The relaxation is
   /// Clp's Idiot crash and primal simplex (LpMethod::Idiot): the first round's program, most of a
-  /// pair's time, solves 3.5–7× faster than by the dual simplex, and 1.2–2.3× faster than by Clp's
+  /// pair's time, solves 3.5–7× faster than by the dual simplex, and up to 2.3× faster than by Clp's
   /// automatic choice (Table I: TOSCA 30.6 s per pair against 32.6, SCAPE 30.4 against 34.7, 18 of
   /// the 26 maps unchanged and the others slightly better). The batches grow (growBatch): wolf0 →
   /// wolf1's first rounding takes 4 re-solves instead of 11 (the pair 18 s instead of 34), SCAPE

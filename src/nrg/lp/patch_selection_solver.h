@@ -26,7 +26,7 @@ enum class LpMethod {
   /// Clp's Idiot crash (an approximate start by a penalty method whose weight falls pass by
   /// pass) for 50 passes, from the starting weight Clp gives 50 or more, then the primal simplex:
   /// what Automatic does on the hyper-patch programs, without its choice of passes. On the first
-  /// programs of eight Table I pairs (in Clp alone) it took 0.45–0.85× Automatic's time to the
+  /// programs of eight Table I pairs (in Clp alone) it took 0.43–0.98× Automatic's time to the
   /// same optimum: SCAPE mesh000 → mesh037 5.9 s against 11.2 s, mesh005 → mesh059 5.7 against
   /// 13.1, TOSCA wolf0 → wolf1 5.4 against 6.6, cat0 → cat6 2.7 against 3.3. Fewer passes start
   /// from a lower weight and took 3–6× longer (40 passes: 34–40 s). Programs of fewer than

@@ -107,7 +107,7 @@ TEST(PatchSelection, AutomaticAndIdiotReachTheDualOptimum) {
     po.lambdaV = 0;
     const SelectionProgram sp = buildSelectionProgram(pc, po);
     if (n == 45) {
-      EXPECT_GE(sp.program.numCols(), 12000);
+      EXPECT_GE(sp.program.numCols(), kIdiotMinColumns);
     }
     SelectionSolveOptions dual;
     dual.decomposeAbove = 0;

@@ -55,7 +55,7 @@ inline int runClp(ClpSimplex& model, LpMethod method) {
   ClpSolve options;
   options.setPresolveType(ClpSolve::presolveOn);
   options.setSpecialOption(2, 1);  // no SIGINT handler: it is process-wide, and programs run concurrently
-  if (method == LpMethod::Idiot && model.numberColumns() >= 12000) {
+  if (method == LpMethod::Idiot && model.numberColumns() >= kIdiotMinColumns) {
     options.setSolveType(ClpSolve::usePrimal);
     options.setSpecialOption(1, 2, 50);  // the Idiot crash for 50 passes (see LpMethod::Idiot)
   } else {

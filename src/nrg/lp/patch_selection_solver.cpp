@@ -102,6 +102,7 @@ SelectionResult solveSelection(const SelectionProgram& sp, const PatchCollection
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   } else if (!r.integral && o.round) {
     std::vector<char> fixed(static_cast<std::size_t>(np), 0);
+    const auto resolve = [&] { return o.presolveResolves ? runClp(model, o.method) : coin::resolveClp(model); };
     for (int step = 0; detail::countFractional(z, tol) > 0; ++step) {
       if (step >= o.maxRoundingSteps) throw SolverError("patch selection: rounding did not finish");
       // The fractional patches next to the selection (else anywhere). Up to roundingBatch of
@@ -147,7 +148,6 @@ SelectionResult solveSelection(const SelectionProgram& sp, const PatchCollection
         model.setColumnLower(sp.patchColumn[static_cast<std::size_t>(q)], 1.0);
       }
       for (const int q : batch) zeroOverlaps(q);
-      const auto resolve = [&] { return o.presolveResolves ? runClp(model, o.method) : coin::resolveClp(model); };
       status = resolve();
       if (status != 0 && batch.size() > 1) {
         for (std::size_t i = 1; i < batch.size(); ++i) {

@@ -36,6 +36,9 @@ enum class LpMethod {
   Idiot,
 };
 
+/// LpMethod::Idiot runs its crash on programs of at least this many columns (below, Automatic).
+inline constexpr int kIdiotMinColumns = 12000;
+
 /// Options of solveSelection().
 struct SelectionSolveOptions {
   LpMethod method = LpMethod::DualSimplex;

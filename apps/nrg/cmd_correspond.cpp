@@ -138,6 +138,11 @@ void registerCorrespond(CLI::App& app, const GlobalOptions& global, Command* sel
                 "Take out of each round's structure the triangles with a corner that fails the consensus test "
                 "(its distances to the structure's other corners within --consensus disagree on the shapes), so "
                 "a region matched to the wrong part is left unmatched; --consensus 0 turns it off (default on)");
+  sub->add_flag("--component-consensus,!--no-component-consensus", s->options.componentConsensus,
+                "With --prune, also test the structure's connected pieces against the largest and those that "
+                "agree with it: a piece fewer than a third of whose distances to them (within --consensus) agree "
+                "on the shapes, and with at most 2/3 of their corners, is left unmatched, so a part matched to "
+                "its mirror twin (a left leg to the right) goes too (default on)");
   sub->add_flag("--extend,!--no-extend", s->options.extendMap,
                 "Map the source vertices outside the final structure too, into map_extended.txt, each to the "
                 "target vertex whose geodesic distances to the structure's matched samples best agree with its "

@@ -448,6 +448,9 @@ void registerEval(CLI::App& app, const GlobalOptions& global, Command* selected)
   corr->add_flag("--prune,!--no-prune", c->options.correspondence.pruneInconsistent,
                  "Correspondence: leave the structure's inconsistent triangles unmatched (default on; see nrg "
                  "correspond)");
+  corr->add_flag("--component-consensus,!--no-component-consensus", c->options.correspondence.componentConsensus,
+                 "Correspondence: test the structure's pieces against the largest too (default on; see nrg "
+                 "correspond)");
   corr->add_option("--extension-radius", c->options.correspondence.extension.radius,
                    "Correspondence: matched samples within this radius (x d_s) place a vertex outside the "
                    "structure (default 4; see nrg correspond)")

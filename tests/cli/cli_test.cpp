@@ -833,11 +833,16 @@ TEST(Cli, CorrespondWritesTheMapAndItsFiles) {
   // than every face (--cell-spacing 0) does; the first round is `off`'s, as the consensus test
   // only acts after it.
   EXPECT_EQ(jo["parameters"]["cell_spacing"].get<double>(), 0.25);
-  const CliRun cells = run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") +
-                           " --samples 40 --iterations 1 --cell-spacing 0 --out " + dir.file("cells"));
+  const CliRun cells =
+      run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") +
+          " --samples 40 --iterations 1 --cell-spacing 0 --no-component-consensus --out " + dir.file("cells"));
   ASSERT_EQ(cells.code, 0) << cells.err;
   const nlohmann::json jc = nlohmann::json::parse(readFileBytes(dir.file("cells") + "/correspondence.json"));
   EXPECT_EQ(jc["parameters"]["cell_spacing"].get<double>(), 0.0);
+  // The component test: on by default, off by its flag, and off with the pruning.
+  EXPECT_TRUE(j["parameters"]["component_consensus"].get<bool>());
+  EXPECT_FALSE(jc["parameters"]["component_consensus"].get<bool>());
+  EXPECT_FALSE(jo["parameters"]["component_consensus"].get<bool>());
   EXPECT_EQ(jc["rounds"][0]["hyper_patches"].get<int>(), jo["rounds"][0]["hyper_patches"].get<int>());
   EXPECT_GT(jc["rounds"][0]["lp"]["constraints"].get<int>(), jo["rounds"][0]["lp"]["constraints"].get<int>());
   const CliRun badCells = run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") + " --cell-spacing -1");

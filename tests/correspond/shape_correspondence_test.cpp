@@ -356,6 +356,85 @@ TEST(ShapeCorrespondence, ConsistentTrianglesDropThoseWithAMisplacedCorner) {
   EXPECT_THROW((void)consistentTriangles(blob, blob, triangles, o, spacing), InvalidInputError);
 }
 
+TEST(ShapeCorrespondence, ComponentConsensusDropsARegionMatchedToTheWrongPart) {
+  // A sphere onto itself. Triangles over the samples above the equator (z > 0) map to
+  // themselves; those below z = −0.5 map through a quarter turn about the axis: an isometry, so
+  // they agree with each other and pass the local test, but their distances to the upper region
+  // do not. The sphere is a UV sphere of 48 segments, so the turn maps vertices onto vertices.
+  const Mesh sphere = makeUvSphere(40, 48);
+  const std::vector<int> samples = farthestPointSamples(sphere, 200);
+  const double spacing = std::sqrt(totalArea(sphere) / 200);
+  const auto position = [&](int v) -> Eigen::Vector3d { return sphere.V().row(v).transpose(); };
+  const auto nearestVertex = [&](const Eigen::Vector3d& p) {
+    int best = 0;
+    for (int v = 1; v < sphere.numVertices(); ++v)
+      if ((position(v) - p).norm() < (position(best) - p).norm()) best = v;
+    return best;
+  };
+  const Eigen::Matrix3d quarter = Eigen::AngleAxisd(std::acos(-1.0) / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  std::vector<std::vector<int>> regions(2);  // the upper half, then the turned cap
+  for (const int v : samples) {
+    if (position(v).z() > 0) regions[0].push_back(v);
+    if (position(v).z() < -0.5) regions[1].push_back(v);
+  }
+  // Each region's triangles are consecutive triples along a nearest-neighbour path through its
+  // samples, so that they form one component.
+  std::vector<MatchedTriangle> triangles;
+  std::vector<char> turnedTriangle;
+  std::size_t upperCount = 0;
+  for (std::size_t r = 0; r < regions.size(); ++r) {
+    std::vector<int> path = {regions[r].front()};
+    std::vector<int> left(regions[r].begin() + 1, regions[r].end());
+    while (!left.empty()) {
+      const auto next = std::min_element(left.begin(), left.end(), [&](int a, int b) {
+        return (position(a) - position(path.back())).norm() < (position(b) - position(path.back())).norm();
+      });
+      path.push_back(*next);
+      left.erase(next);
+    }
+    const bool turned = r == 1;
+    if (!turned) upperCount += path.size();
+    for (std::size_t i = 0; i + 2 < path.size(); ++i) {
+      MatchedTriangle m;
+      m.source = {path[i], path[i + 1], path[i + 2]};
+      for (std::size_t k = 0; k < 3; ++k)
+        m.target[k] = turned ? nearestVertex(quarter * position(m.source[k])) : m.source[k];
+      triangles.push_back(m);
+      turnedTriangle.push_back(turned ? 1 : 0);
+    }
+  }
+  ASSERT_GE(2 * upperCount, 3 * regions[1].size());  // the anchored half outweighs the cap 1.5 to 1
+  ASSERT_GT(regions[1].size(), 30U);
+  CorrespondenceOptions o;
+  o.componentConsensus = false;
+  const std::vector<char> local = consistentTriangles(sphere, sphere, triangles, o, spacing);
+  std::size_t turnedKept = 0, turnedAll = 0;
+  for (std::size_t i = 0; i < triangles.size(); ++i) {
+    if (turnedTriangle[i]) {
+      ++turnedAll;
+      turnedKept += local[i] ? 1U : 0U;
+    } else {
+      EXPECT_TRUE(local[i]) << i;
+    }
+  }
+  EXPECT_GT(turnedKept, turnedAll / 2);  // the local test alone keeps most of the turned cap
+  o.componentConsensus = true;
+  const std::vector<char> keep = consistentTriangles(sphere, sphere, triangles, o, spacing);
+  for (std::size_t i = 0; i < triangles.size(); ++i) EXPECT_EQ(keep[i] != 0, turnedTriangle[i] == 0) << i;
+  // Through the scale on a copy twice the size, and with the regions out of each other's reach
+  // (a radius of 1.2 d_s against the gap of 0.5 below the equator): the turned cap stays, there
+  // being nothing to judge it by.
+  Positions doubled = 2 * sphere.V();
+  EXPECT_EQ(consistentTriangles(sphere, Mesh(doubled, sphere.F()), triangles, o, spacing, 2.0), keep);
+  o.consensusRadius = 1.2;
+  const std::vector<char> apart = consistentTriangles(sphere, sphere, triangles, o, spacing);
+  for (std::size_t i = 0; i < triangles.size(); ++i) {
+    if (turnedTriangle[i]) {
+      EXPECT_TRUE(apart[i]) << i;
+    }
+  }
+}
+
 TEST(ShapeCorrespondence, PruningKeepsTheRemeshedCopysMap) {
   // The blob on a cube-sphere of 12 cells per face (see FindsRemeshedCopiesAtOtherResolutions):
   // the first round's misplaced triangles leave the structure (mean error 0.025).

@@ -38,6 +38,7 @@ nlohmann::json correspondenceParameters(const CorrespondenceOptions& o, const st
           {"consensus_tolerance", o.consensusTolerance},
           {"consensus_relative_tolerance", o.consensusRelativeTolerance},
           {"prune_inconsistent", o.pruneInconsistent && o.consensusRadius > 0},
+          {"component_consensus", o.pruneInconsistent && o.consensusRadius > 0 && o.componentConsensus},
           {"extend_map", o.extendMap},
           {"extension_radius", o.extension.radius},
           {"extension_fallback_radius", o.extension.fallbackRadius},

@@ -23,6 +23,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <string>
 #include <unordered_map>
 
@@ -93,9 +94,20 @@ Eigen::MatrixXd computeShapeDescriptors(const Mesh& mesh, const std::vector<doub
   return hks.array().max(1e-300).log().matrix();
 }
 
-std::vector<char> consistentLandmarks(const Mesh& S, const std::vector<int>& sourceVertices, const Mesh& T,
-                                      const std::vector<int>& targetVertices, const CorrespondenceOptions& o,
-                                      double spacing, double scale) {
+namespace {
+
+/// Per landmark, the landmarks within each shape's bound and their distances: SparseFields over
+/// landmark indices (memory grows with the landmarks in reach, not with n²). The source's bound is
+/// the consensus radius; the target's is far enough to tell a distance that grew past the
+/// tolerance from one within it. Validates the inputs as consistentLandmarks() documents.
+struct LandmarkReach {
+  std::vector<SparseField> source, target;
+  double radius = 0, tolerance = 0;  ///< the consensus radius and tolerance, source units
+};
+
+LandmarkReach landmarkReach(const Mesh& S, const std::vector<int>& sourceVertices, const Mesh& T,
+                            const std::vector<int>& targetVertices, const CorrespondenceOptions& o, double spacing,
+                            double scale) {
   const std::size_t n = sourceVertices.size();
   if (targetVertices.size() != n) throw InvalidInputError("consensus: the landmark lists differ in length");
   for (std::size_t k = 0; k < n; ++k) {
@@ -105,11 +117,13 @@ std::vector<char> consistentLandmarks(const Mesh& S, const std::vector<int>& sou
   }
   if (!consensusOptionsValid(o) || !(spacing > 0) || !std::isfinite(spacing) || !(scale > 0) || !std::isfinite(scale))
     throw InvalidInputError("consensus: need a finite radius and tolerances ≥ 0, spacing > 0 and scale > 0");
-  const double radius = o.consensusRadius * spacing, tolerance = o.consensusTolerance * spacing;
-  // Per landmark, the landmarks within each shape's bound and their distances: a SparseField
-  // over landmark indices (memory grows with the landmarks in reach, not with n²). The distances
-  // come from pairwise geodesics, each vertex run to half the bound (meeting in the middle).
-  std::vector<SparseField> reachS(n), reachT(n);
+  LandmarkReach r;
+  r.radius = o.consensusRadius * spacing;
+  r.tolerance = o.consensusTolerance * spacing;
+  r.source.resize(n);
+  r.target.resize(n);
+  // The distances come from pairwise geodesics, each vertex run to half the bound (meeting in the
+  // middle).
   auto between = [&o](const Mesh& mesh, const std::vector<int>& vertices, double bound, std::vector<SparseField>& out) {
     std::vector<int> distinct(vertices);
     std::sort(distinct.begin(), distinct.end());
@@ -135,12 +149,22 @@ std::vector<char> consistentLandmarks(const Mesh& S, const std::vector<int>& sou
     }
     for (auto& f : out) std::sort(f.begin(), f.end());
   };
-  between(S, sourceVertices, radius * (1 + 1e-9), reachS);
-  // Far enough on T to tell a distance that grew past the tolerance from one within it.
-  between(T, targetVertices, scale * ((1 + o.consensusRelativeTolerance) * radius + tolerance) * 1.01, reachT);
+  between(S, sourceVertices, r.radius * (1 + 1e-9), r.source);
+  between(T, targetVertices, scale * ((1 + o.consensusRelativeTolerance) * r.radius + r.tolerance) * 1.01, r.target);
+  return r;
+}
+
+/// Landmark a's distance d to landmark b on the source agrees with theirs on the target.
+bool agrees(const LandmarkReach& r, const CorrespondenceOptions& o, double scale, std::size_t a, int b, double d) {
+  return std::abs(lookup(r.target[a], b) / scale - d) <= r.tolerance + o.consensusRelativeTolerance * d;
+}
+
+/// The local vote of consistentLandmarks() on landmarks with their reach computed.
+std::vector<char> localVote(const LandmarkReach& r, const CorrespondenceOptions& o, double scale) {
+  const std::size_t n = r.source.size();
   std::vector<int> nearAll(n, 0);
   for (std::size_t a = 0; a < n; ++a) {
-    for (const auto& [b, d] : reachS[a]) nearAll[a] += static_cast<int>(a) != b && d <= radius ? 1 : 0;
+    for (const auto& [b, d] : r.source[a]) nearAll[a] += static_cast<int>(a) != b && d <= r.radius ? 1 : 0;
   }
   std::vector<char> keep(n, 1);
   for (int pass = 0; pass < 2; ++pass) {
@@ -148,16 +172,24 @@ std::vector<char> consistentLandmarks(const Mesh& S, const std::vector<int>& sou
     for (std::size_t a = 0; a < n; ++a) {
       if (nearAll[a] < 3) continue;
       int near = 0, agree = 0;
-      for (const auto& [b, d] : reachS[a]) {
-        if (static_cast<int>(a) == b || !keep[static_cast<std::size_t>(b)] || !(d <= radius)) continue;
+      for (const auto& [b, d] : r.source[a]) {
+        if (static_cast<int>(a) == b || !keep[static_cast<std::size_t>(b)] || !(d <= r.radius)) continue;
         ++near;
-        agree += std::abs(lookup(reachT[a], b) / scale - d) <= tolerance + o.consensusRelativeTolerance * d ? 1 : 0;
+        agree += agrees(r, o, scale, a, b, d) ? 1 : 0;
       }
       next[a] = near > 0 && 2 * agree >= near ? 1 : 0;
     }
     keep = std::move(next);
   }
   return keep;
+}
+
+}  // namespace
+
+std::vector<char> consistentLandmarks(const Mesh& S, const std::vector<int>& sourceVertices, const Mesh& T,
+                                      const std::vector<int>& targetVertices, const CorrespondenceOptions& o,
+                                      double spacing, double scale) {
+  return localVote(landmarkReach(S, sourceVertices, T, targetVertices, o, spacing, scale), o, scale);
 }
 
 std::vector<char> consistentTriangles(const Mesh& S, const Mesh& T, const std::vector<MatchedTriangle>& triangles,
@@ -169,14 +201,104 @@ std::vector<char> consistentTriangles(const Mesh& S, const Mesh& T, const std::v
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
   std::vector<int> sv, tv;
   for (const auto& [a, b] : pairs) sv.push_back(a), tv.push_back(b);
-  std::vector<char> keep(triangles.size(), 1);
-  const std::vector<char> pass = consistentLandmarks(S, sv, T, tv, o, spacing, scale);
+  std::vector<std::array<int, 3>> corner(triangles.size());  // per triangle, its corners' pair indices
   for (std::size_t i = 0; i < triangles.size(); ++i) {
     for (std::size_t k = 0; k < 3; ++k) {
       const auto it =
           std::lower_bound(pairs.begin(), pairs.end(), std::make_pair(triangles[i].source[k], triangles[i].target[k]));
-      if (!pass[static_cast<std::size_t>(it - pairs.begin())]) keep[i] = 0;
+      corner[i][k] = static_cast<int>(it - pairs.begin());
     }
+  }
+  const LandmarkReach reach = landmarkReach(S, sv, T, tv, o, spacing, scale);
+  const std::vector<char> pass = localVote(reach, o, scale);
+  std::vector<char> keep(triangles.size(), 1);
+  for (std::size_t i = 0; i < triangles.size(); ++i) {
+    for (const int c : corner[i])
+      if (!pass[static_cast<std::size_t>(c)]) keep[i] = 0;
+  }
+  if (!o.componentConsensus) return keep;
+
+  // The kept triangles' connected components, through shared corner pairs.
+  std::vector<int> parent(pairs.size());
+  for (std::size_t c = 0; c < parent.size(); ++c) parent[c] = static_cast<int>(c);
+  const auto find = [&parent](int x) {
+    while (parent[static_cast<std::size_t>(x)] != x) {
+      parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+      x = parent[static_cast<std::size_t>(x)];
+    }
+    return x;
+  };
+  std::vector<char> used(pairs.size(), 0);
+  for (std::size_t i = 0; i < triangles.size(); ++i) {
+    if (!keep[i]) continue;
+    for (const int c : corner[i]) {
+      used[static_cast<std::size_t>(c)] = 1;
+      parent[static_cast<std::size_t>(find(c))] = find(corner[i][0]);
+    }
+  }
+  std::vector<int> componentOf(pairs.size(), -1);  // per used corner pair, its component
+  std::vector<int> sizes;                          // per component, its corner pairs
+  {
+    std::vector<int> index(pairs.size(), -1);  // per root, its component
+    for (std::size_t c = 0; c < pairs.size(); ++c) {
+      if (!used[c]) continue;
+      int& k = index[static_cast<std::size_t>(find(static_cast<int>(c)))];
+      if (k < 0) k = static_cast<int>(sizes.size()), sizes.push_back(0);
+      componentOf[c] = k;
+      ++sizes[static_cast<std::size_t>(k)];
+    }
+  }
+  const std::size_t K = sizes.size();
+  if (K < 2) return keep;
+  // Per component, for each other in reach: the corner distances between them within the radius,
+  // and how many agree.
+  std::vector<std::map<int, std::pair<int, int>>> links(K);
+  for (std::size_t a = 0; a < pairs.size(); ++a) {
+    if (componentOf[a] < 0) continue;
+    for (const auto& [b, d] : reach.source[a]) {
+      const int kb = componentOf[static_cast<std::size_t>(b)];
+      if (!(d <= reach.radius) || kb < 0 || kb == componentOf[a]) continue;
+      auto& [n, ok] = links[static_cast<std::size_t>(componentOf[a])][kb];
+      ++n;
+      ok += agrees(reach, o, scale, a, b, d) ? 1 : 0;
+    }
+  }
+  // Grown from the largest component (1 anchored, 0 dropped, −1 undecided and kept): a component
+  // joins the anchored ones when at least half of its distances to them within the radius agree
+  // (at least 3 distances), and goes when fewer than a third do and the anchored ones hold at least
+  // 1.5 times its corners: between two regions of about the same size that disagree, neither is
+  // known to be the wrong one.
+  std::vector<int> state(K, -1);
+  const auto largest = static_cast<std::size_t>(std::max_element(sizes.begin(), sizes.end()) - sizes.begin());
+  state[largest] = 1;
+  int anchored = sizes[largest];
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::vector<int> next = state;
+    int grown = anchored;
+    for (std::size_t k = 0; k < K; ++k) {
+      if (state[k] != -1) continue;
+      int n = 0, ok = 0;
+      for (const auto& [j, counts] : links[k]) {
+        if (state[static_cast<std::size_t>(j)] != 1) continue;
+        n += counts.first;
+        ok += counts.second;
+      }
+      if (n < 3) continue;  // out of the anchored ones' reach, for now
+      if (2 * ok >= n) {
+        next[k] = 1;
+        grown += sizes[k];
+      } else if (3 * ok < n && 2 * anchored >= 3 * sizes[k]) {
+        next[k] = 0;
+      }
+      changed = changed || next[k] != -1;
+    }
+    state = std::move(next);
+    anchored = grown;
+  }
+  for (std::size_t i = 0; i < triangles.size(); ++i) {
+    if (keep[i] && state[static_cast<std::size_t>(componentOf[static_cast<std::size_t>(corner[i][0])])] == 0)
+      keep[i] = 0;
   }
   return keep;
 }

@@ -125,6 +125,15 @@ struct CorrespondenceOptions {
   /// under 0.25 from 75.2 % to 74.7 % and from 70.8 % to 67.8 %, and the mapped fraction from
   /// 88.7 % to 77.0 % and from 88.6 % to 77.6 %.
   bool pruneInconsistent = true;
+  /// The pruning also tests the structure's connected components (triangles that share a corner
+  /// pair) against each other, after the local test: the largest anchors the structure, another
+  /// joins it when at least half of its corners' distances to the anchored corners within
+  /// consensusRadius agree on the two shapes (at least 3 such distances), and goes when fewer than
+  /// a third agree and the anchored components hold at least 1.5 times its corners; the rest stay.
+  /// A component matched to the wrong part agrees with itself, so the local test keeps it: SCAPE
+  /// mesh005 → mesh059's legs, swapped left for right, gave 0.277 / 59.6 % under 0.25 (extended
+  /// map), and 0.039 / 100 % with this test.
+  bool componentConsensus = true;
   /// The dense map continues outside the final structure (extendMap(), from the structure's
   /// hyper-vertices as landmarks): those source vertices get a target vertex marked
   /// MappedPoint::extended, not covered. Off: they stay unmatched.

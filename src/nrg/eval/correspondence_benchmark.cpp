@@ -150,6 +150,7 @@ std::string correspondenceBenchmarkManifest(const std::string& dir, const Corres
                             {"rounding-batch", o.correspondence.solve.roundingBatch},
                             // A false boolean runs as --prune=false (see batch_manifest.cpp).
                             {"prune", o.correspondence.pruneInconsistent},
+                            {"component-consensus", o.correspondence.componentConsensus},
                             {"extension-radius", o.correspondence.extension.radius}}}};
     out += job.dump() + "\n";
   }

@@ -206,8 +206,10 @@ struct CorrespondenceResult {
 
 /// Per matched triangle (source[k] on `source` ↦ target[k] on `target`, k = 0, 1, 2; the other
 /// fields are not read), 1 when all three of its corner pairs pass consistentLandmarks() among the
-/// triangles' distinct corner pairs (the same spacing and scale). Throws InvalidInputError as consistentLandmarks()
-/// does.
+/// triangles' distinct corner pairs (the same spacing and scale) and, with
+/// options.componentConsensus, the connected piece of such triangles it belongs to is not dropped
+/// by the test between pieces (see CorrespondenceOptions::componentConsensus). Throws
+/// InvalidInputError as consistentLandmarks() does.
 [[nodiscard]] std::vector<char> consistentTriangles(const Mesh& source, const Mesh& target,
                                                     const std::vector<MatchedTriangle>& triangles,
                                                     const CorrespondenceOptions& options, double spacing,

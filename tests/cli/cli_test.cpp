@@ -951,8 +951,8 @@ TEST(Cli, EvalCorrespondenceScoresEveryPairBesideThePeers) {
   const std::string manifest = dir.file("corr.jsonl");
   const CliRun m =
       run("eval correspondence " + data +
-          " --samples 40 --consensus 2.5 --cell-spacing 0.3 --rounding-batch 8 --no-prune --extension-radius 3 "
-          "--manifest " +
+          " --samples 40 --consensus 2.5 --cell-spacing 0.3 --rounding-batch 8 --no-prune --no-component-consensus "
+          "--extension-radius 3 --manifest " +
           manifest);
   ASSERT_EQ(m.code, 0) << m.err;
   std::istringstream jobs(readFileBytes(manifest));
@@ -965,6 +965,7 @@ TEST(Cli, EvalCorrespondenceScoresEveryPairBesideThePeers) {
     EXPECT_EQ(job["options"]["rounding-batch"].get<int>(), 8);
     EXPECT_FALSE(job["options"]["prune"].get<bool>());  // one key, run as --prune=false
     EXPECT_FALSE(job["options"].contains("no-prune"));
+    EXPECT_FALSE(job["options"]["component-consensus"].get<bool>());
     EXPECT_EQ(job["options"]["extension-radius"].get<double>(), 3.0);
     ++jobCount;
   }

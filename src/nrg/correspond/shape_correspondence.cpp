@@ -103,6 +103,13 @@ namespace {
 struct LandmarkReach {
   std::vector<SparseField> source, target;
   double radius = 0, tolerance = 0;  ///< the consensus radius and tolerance, source units
+  double relativeTolerance = 0;      ///< the allowance for stretch (fraction)
+  double scale = 1;                  ///< target lengths per source length
+
+  /// Landmark a's distance d to landmark b on the source agrees with theirs on the target.
+  [[nodiscard]] bool agrees(std::size_t a, int b, double d) const {
+    return std::abs(lookup(target[a], b) / scale - d) <= tolerance + relativeTolerance * d;
+  }
 };
 
 LandmarkReach landmarkReach(const Mesh& S, const std::vector<int>& sourceVertices, const Mesh& T,
@@ -120,6 +127,8 @@ LandmarkReach landmarkReach(const Mesh& S, const std::vector<int>& sourceVertice
   LandmarkReach r;
   r.radius = o.consensusRadius * spacing;
   r.tolerance = o.consensusTolerance * spacing;
+  r.relativeTolerance = o.consensusRelativeTolerance;
+  r.scale = scale;
   r.source.resize(n);
   r.target.resize(n);
   // The distances come from pairwise geodesics, each vertex run to half the bound (meeting in the
@@ -154,13 +163,8 @@ LandmarkReach landmarkReach(const Mesh& S, const std::vector<int>& sourceVertice
   return r;
 }
 
-/// Landmark a's distance d to landmark b on the source agrees with theirs on the target.
-bool agrees(const LandmarkReach& r, const CorrespondenceOptions& o, double scale, std::size_t a, int b, double d) {
-  return std::abs(lookup(r.target[a], b) / scale - d) <= r.tolerance + o.consensusRelativeTolerance * d;
-}
-
 /// The local vote of consistentLandmarks() on landmarks with their reach computed.
-std::vector<char> localVote(const LandmarkReach& r, const CorrespondenceOptions& o, double scale) {
+std::vector<char> localVote(const LandmarkReach& r) {
   const std::size_t n = r.source.size();
   std::vector<int> nearAll(n, 0);
   for (std::size_t a = 0; a < n; ++a) {
@@ -175,7 +179,7 @@ std::vector<char> localVote(const LandmarkReach& r, const CorrespondenceOptions&
       for (const auto& [b, d] : r.source[a]) {
         if (static_cast<int>(a) == b || !keep[static_cast<std::size_t>(b)] || !(d <= r.radius)) continue;
         ++near;
-        agree += agrees(r, o, scale, a, b, d) ? 1 : 0;
+        agree += r.agrees(a, b, d) ? 1 : 0;
       }
       next[a] = near > 0 && 2 * agree >= near ? 1 : 0;
     }
@@ -189,7 +193,7 @@ std::vector<char> localVote(const LandmarkReach& r, const CorrespondenceOptions&
 std::vector<char> consistentLandmarks(const Mesh& S, const std::vector<int>& sourceVertices, const Mesh& T,
                                       const std::vector<int>& targetVertices, const CorrespondenceOptions& o,
                                       double spacing, double scale) {
-  return localVote(landmarkReach(S, sourceVertices, T, targetVertices, o, spacing, scale), o, scale);
+  return localVote(landmarkReach(S, sourceVertices, T, targetVertices, o, spacing, scale));
 }
 
 std::vector<char> consistentTriangles(const Mesh& S, const Mesh& T, const std::vector<MatchedTriangle>& triangles,
@@ -210,7 +214,7 @@ std::vector<char> consistentTriangles(const Mesh& S, const Mesh& T, const std::v
     }
   }
   const LandmarkReach reach = landmarkReach(S, sv, T, tv, o, spacing, scale);
-  const std::vector<char> pass = localVote(reach, o, scale);
+  const std::vector<char> pass = localVote(reach);
   std::vector<char> keep(triangles.size(), 1);
   for (std::size_t i = 0; i < triangles.size(); ++i) {
     for (const int c : corner[i])
@@ -260,7 +264,7 @@ std::vector<char> consistentTriangles(const Mesh& S, const Mesh& T, const std::v
       if (!(d <= reach.radius) || kb < 0 || kb == componentOf[a]) continue;
       auto& [n, ok] = links[static_cast<std::size_t>(componentOf[a])][kb];
       ++n;
-      ok += agrees(reach, o, scale, a, b, d) ? 1 : 0;
+      ok += reach.agrees(a, b, d) ? 1 : 0;
     }
   }
   // Grown from the largest component (1 anchored, 0 dropped, −1 undecided and kept): a component

@@ -66,14 +66,16 @@ int runCorrespond(CorrespondSettings s, const GlobalOptions& g) {
     const CorrespondenceRound& last = r.rounds.back();
     std::snprintf(buf, sizeof buf,
                   "correspondence: %zu hyper-patches, %zu hyper-vertices; %d of %d source vertices mapped\n"
-                  "extension:      %d more mapped outside the structure (%d unreached, %d rejected)\n"
+                  "extension:      %d more mapped outside the structure (%d unreached, %d rejected); %d inside "
+                  "placed by multilateration\n"
                   "coverage:       source %.1f %%, target %.1f %% of the area\n"
                   "samples:        %zu source, %zu target; d_s = %.6g\n"
                   "rounds:         %zu; last LP %d variables, %d constraints, %s, %s (%d fractional), %.2f s\n",
                   r.triangles.size(), r.matches.size(), mapped, a.mesh.numVertices(), extended, r.extension.unreached,
-                  r.extension.rejected, 100 * r.sourceCoverage, 100 * r.targetCoverage, r.sourceSamples.size(),
-                  r.targetSamples.size(), r.spacing, r.rounds.size(), last.lpVariables, last.lpConstraints,
-                  last.lpStatus.c_str(), last.lpIntegral ? "integral" : "rounded", last.lpFractional, last.lpSeconds);
+                  r.extension.rejected, r.extension.replaced, 100 * r.sourceCoverage, 100 * r.targetCoverage,
+                  r.sourceSamples.size(), r.targetSamples.size(), r.spacing, r.rounds.size(), last.lpVariables,
+                  last.lpConstraints, last.lpStatus.c_str(), last.lpIntegral ? "integral" : "rounded",
+                  last.lpFractional, last.lpSeconds);
     std::cout << buf;
   }
   printTimings("timings:       ", r.timings);
@@ -145,8 +147,14 @@ void registerCorrespond(CLI::App& app, const GlobalOptions& global, Command* sel
                 "its mirror twin (a left leg to the right) goes too (default on)");
   sub->add_flag("--extend,!--no-extend", s->options.extendMap,
                 "Map the source vertices outside the final structure too, into map_extended.txt, each to the "
-                "target vertex whose geodesic distances to the structure's matched samples best agree with its "
+                "target point whose geodesic distances to the structure's matched samples best agree with its "
                 "own (default on; map.txt keeps -1 for them)");
+  sub->add_flag("--multilaterate-structure,!--no-multilaterate-structure", s->options.extension.placeCovered,
+                "Place the source vertices inside the structure the same way, from their image through the "
+                "matched triangles, which pin each corner to a sample (default on; off: that image)");
+  sub->add_flag("--sub-vertex,!--no-sub-vertex", s->options.extension.subVertex,
+                "A placement continues into the faces around the best target vertex, to a surface point "
+                "(default on; off: a target vertex)");
   sub->add_option("--extension-radius", s->options.extension.radius,
                   "The matched samples within this geodesic radius (x d_s) place a vertex outside the structure "
                   "(default 4; a second pass reaches 8 for the vertices left out)")

@@ -451,6 +451,13 @@ void registerEval(CLI::App& app, const GlobalOptions& global, Command* selected)
   corr->add_flag("--component-consensus,!--no-component-consensus", c->options.correspondence.componentConsensus,
                  "Correspondence: test the structure's pieces against the largest too (default on; see nrg "
                  "correspond)");
+  corr->add_flag("--multilaterate-structure,!--no-multilaterate-structure",
+                 c->options.correspondence.extension.placeCovered,
+                 "Correspondence: place the vertices inside the structure by multilateration too (default on; see "
+                 "nrg correspond)");
+  corr->add_flag("--sub-vertex,!--no-sub-vertex", c->options.correspondence.extension.subVertex,
+                 "Correspondence: placements are surface points, not only target vertices (default on; see nrg "
+                 "correspond)");
   corr->add_option("--extension-radius", c->options.correspondence.extension.radius,
                    "Correspondence: matched samples within this radius (x d_s) place a vertex outside the "
                    "structure (default 4; see nrg correspond)")

@@ -808,6 +808,11 @@ TEST(Cli, CorrespondWritesTheMapAndItsFiles) {
   EXPECT_EQ(j["mapped"].get<int>(), mapped);
   EXPECT_EQ(j["mapped_extended"].get<int>(), mapped + extended);
   EXPECT_EQ(j["extension"]["extended"].get<int>(), extended);
+  // The vertices inside the structure are placed by multilateration too, at surface points.
+  EXPECT_TRUE(j["parameters"]["multilaterate_structure"].get<bool>());
+  EXPECT_TRUE(j["parameters"]["sub_vertex"].get<bool>());
+  EXPECT_GT(j["extension"]["replaced"].get<int>(), 0);
+  EXPECT_LE(j["extension"]["replaced"].get<int>(), mapped);
   EXPECT_GE(extendedNear, 9 * extended / 10);  // this blob's structure covers most or all of it
   EXPECT_TRUE(j["parameters"]["extend_map"].get<bool>());
   EXPECT_EQ(j["parameters"]["extension_radius"].get<double>(), 4.0);
@@ -883,14 +888,25 @@ TEST(Cli, CorrespondWritesTheMapAndItsFiles) {
     EXPECT_NE(b2.err.find("--consensus"), std::string::npos) << b2.err;
   }
 
-  // --no-extend: map_extended.txt is map.txt; a radius out of range is bad input.
+  // --no-extend: map_extended.txt is map.txt; a radius out of range is bad input. The vertices
+  // inside are placed by multilateration unless --no-multilaterate-structure.
+  EXPECT_GT(js["extension"]["replaced"].get<int>(), 0);
   const CliRun noExtend = run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") +
-                              " --samples 40 --iterations 1 --no-extend --out " + dir.file("plain"));
+                              " --samples 40 --iterations 1 --no-extend --no-multilaterate-structure --no-sub-vertex "
+                              "--out " +
+                              dir.file("plain"));
   ASSERT_EQ(noExtend.code, 0) << noExtend.err;
   EXPECT_EQ(readFileBytes(dir.file("plain") + "/map_extended.txt"), readFileBytes(dir.file("plain") + "/map.txt"));
   const nlohmann::json jn = nlohmann::json::parse(readFileBytes(dir.file("plain") + "/correspondence.json"));
   EXPECT_FALSE(jn["parameters"]["extend_map"].get<bool>());
   EXPECT_EQ(jn["extension"]["extended"].get<int>(), 0);
+  EXPECT_FALSE(jn["parameters"]["multilaterate_structure"].get<bool>());
+  EXPECT_FALSE(jn["parameters"]["sub_vertex"].get<bool>());
+  EXPECT_EQ(jn["extension"]["replaced"].get<int>(), 0);
+  for (const char* flag : {"--multilaterate-structure=maybe", "--sub-vertex=maybe"}) {
+    const CliRun b4 = run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") + " " + flag);
+    EXPECT_EQ(b4.code, 2) << flag << ": " << b4.err;
+  }
   for (const char* bad : {"0", "-2", "nan"}) {
     const CliRun b3 = run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") + " --extension-radius " + bad);
     EXPECT_EQ(b3.code, 2) << bad << ": " << b3.err;
@@ -952,7 +968,7 @@ TEST(Cli, EvalCorrespondenceScoresEveryPairBesideThePeers) {
   const CliRun m =
       run("eval correspondence " + data +
           " --samples 40 --consensus 2.5 --cell-spacing 0.3 --rounding-batch 8 --no-prune --no-component-consensus "
-          "--extension-radius 3 --manifest " +
+          "--no-sub-vertex --extension-radius 3 --manifest " +
           manifest);
   ASSERT_EQ(m.code, 0) << m.err;
   std::istringstream jobs(readFileBytes(manifest));
@@ -966,6 +982,8 @@ TEST(Cli, EvalCorrespondenceScoresEveryPairBesideThePeers) {
     EXPECT_FALSE(job["options"]["prune"].get<bool>());  // one key, run as --prune=false
     EXPECT_FALSE(job["options"].contains("no-prune"));
     EXPECT_FALSE(job["options"]["component-consensus"].get<bool>());
+    EXPECT_TRUE(job["options"]["multilaterate-structure"].get<bool>());
+    EXPECT_FALSE(job["options"]["sub-vertex"].get<bool>());
     EXPECT_EQ(job["options"]["extension-radius"].get<double>(), 3.0);
     ++jobCount;
   }

@@ -91,12 +91,6 @@ Copy movedCopy(const Mesh& m, bool mirror, unsigned seed) {
   return c;
 }
 
-Eigen::Vector3d positionOf(const Mesh& m, const SurfacePoint& p) {
-  const int f = p.element;
-  return p.barycentric[0] * m.V().row(m.F()(f, 0)).transpose() + p.barycentric[1] * m.V().row(m.F()(f, 1)).transpose() +
-         p.barycentric[2] * m.V().row(m.F()(f, 2)).transpose();
-}
-
 /// The map's error over the covered source vertices: Euclidean distance (a lower bound of the
 /// geodesic one, and close to it at these sizes) from each image to `truth(v)`, relative to
 /// sqrt(area) of the target.
@@ -113,7 +107,7 @@ MapError mapError(const CorrespondenceResult& r, const Mesh& target, const Truth
   for (std::size_t v = 0; v < r.map.size(); ++v) {
     if (!r.map[v].covered) continue;
     ++e.covered;
-    sum += (positionOf(target, r.map[v].point) - truth(static_cast<int>(v))).norm() / scale;
+    sum += (r.map[v].point.position(target) - truth(static_cast<int>(v))).norm() / scale;
   }
   e.mean = e.covered > 0 ? sum / e.covered : 0;
   return e;
@@ -152,7 +146,7 @@ TEST(ShapeCorrespondence, RecoversAMovedRenumberedCopy) {
       if (!p.covered) continue;
       ++covered;
       const Eigen::Vector3d truth = copy.mesh.V().row(copy.image[static_cast<std::size_t>(v)]).transpose();
-      const double e = (positionOf(copy.mesh, p.point) - truth).norm() / scale;
+      const double e = (p.point.position(copy.mesh) - truth).norm() / scale;
       sum += e;
       if (e > 0.1) ++far;
     }
@@ -230,12 +224,21 @@ TEST(ShapeCorrespondence, FindsARemeshedCopy) {
   Positions V = remeshed.V();
   for (int v = 0; v < V.rows(); ++v) V.row(v) = (1.3 * (R * V.row(v).transpose()) + shift).transpose();
   const Mesh target(V, remeshed.F());
+  const auto truth = [&](int v) -> Eigen::Vector3d { return 1.3 * (R * source.V().row(v).transpose()) + shift; };
   const CorrespondenceResult r = computeShapeCorrespondence(source, target, smallOptions());
   EXPECT_GT(r.sourceCoverage, 0.9);
-  const MapError e =
-      mapError(r, target, [&](int v) -> Eigen::Vector3d { return 1.3 * (R * source.V().row(v).transpose()) + shift; });
+  const MapError e = mapError(r, target, truth);
   ASSERT_GT(e.covered, 0);
-  EXPECT_LE(e.mean, 0.03);
+  EXPECT_GT(r.extension.replaced, 9 * e.covered / 10);
+  EXPECT_LE(e.mean, 0.02);
+  // The covered vertices' images through the matched triangles alone, whose corners are samples of
+  // the target: measured 0.024 against 0.017.
+  CorrespondenceOptions o = smallOptions();
+  o.extension.placeCovered = false;
+  const CorrespondenceResult pinned = computeShapeCorrespondence(source, target, o);
+  EXPECT_EQ(pinned.extension.replaced, 0);
+  const MapError ep = mapError(pinned, target, truth);
+  EXPECT_LT(e.mean, 0.8 * ep.mean);
 }
 
 TEST(ShapeCorrespondence, FindsRemeshedCopiesAtOtherResolutions) {
@@ -528,7 +531,7 @@ TEST(ShapeCorrespondence, PartialModeMapsTheCommonPartOfACroppedCopy) {
     const MappedPoint& p = r.map[static_cast<std::size_t>(v)];
     if (!p.covered) continue;
     ++mapped;
-    const double e = (positionOf(target, p.point) - target.V().row(t).transpose()).norm() / unit;
+    const double e = (p.point.position(target) - target.V().row(t).transpose()).norm() / unit;
     sum += e;
     under += e < 0.25 ? 1 : 0;
   }
@@ -622,7 +625,7 @@ TEST(ShapeCorrespondence, MirrorImageIsNotMatchedFlipped) {
     if (!p.covered) continue;
     ++covered;
     const Eigen::Vector3d truth = mirror.mesh.V().row(mirror.image[static_cast<std::size_t>(v)]).transpose();
-    agree += (positionOf(mirror.mesh, p.point) - truth).norm() < 0.02 * scale ? 1 : 0;
+    agree += (p.point.position(mirror.mesh) - truth).norm() < 0.02 * scale ? 1 : 0;
   }
   EXPECT_LT(agree, covered / 5 + 1);
 }

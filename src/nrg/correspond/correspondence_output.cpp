@@ -44,7 +44,9 @@ nlohmann::json correspondenceParameters(const CorrespondenceOptions& o, const st
           {"extension_fallback_radius", o.extension.fallbackRadius},
           {"extension_landmarks", o.extension.landmarks},
           {"extension_tolerance", o.extension.tolerance},
-          {"extension_relative_tolerance", o.extension.relativeTolerance}};
+          {"extension_relative_tolerance", o.extension.relativeTolerance},
+          {"multilaterate_structure", o.extension.placeCovered},
+          {"sub_vertex", o.extension.subVertex}};
 }
 
 std::vector<int> inputVertexMap(const CorrespondenceResult& r, const LoadedMesh& s, const LoadedMesh& t,
@@ -85,11 +87,9 @@ nlohmann::json correspondenceToJson(const CorrespondenceResult& r, const LoadedM
   }
   j["mapped"] = mapped;
   j["mapped_extended"] = mapped + extended;
-  j["extension"] = {{"landmarks", r.extension.landmarks},
-                    {"extended", r.extension.extended},
-                    {"unreached", r.extension.unreached},
-                    {"rejected", r.extension.rejected},
-                    {"seconds", r.extension.seconds}};
+  j["extension"] = {{"landmarks", r.extension.landmarks}, {"extended", r.extension.extended},
+                    {"replaced", r.extension.replaced},   {"unreached", r.extension.unreached},
+                    {"rejected", r.extension.rejected},   {"seconds", r.extension.seconds}};
   j["spacing"] = r.spacing;
   nlohmann::json rounds = nlohmann::json::array();
   for (const CorrespondenceRound& c : r.rounds) {

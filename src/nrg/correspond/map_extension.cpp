@@ -10,13 +10,75 @@
 #include "nrg/geodesic/geodesic_batch.h"
 #include "nrg/mesh/edge_graph_distance.h"
 
+#include <Eigen/Dense>
+
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
 
 namespace nrg {
+namespace {
+
+/// The least squares of Σ_i (d_i(b) − g_i)² over the barycentric coordinates b of a face, where
+/// d_i(b) = Σ_k b_k D[i][k] interpolates landmark i's distances at the face's corners: the
+/// unconstrained optimum when it lies in the face, otherwise the best point on the face's sides
+/// (the cost is convex).
+struct FaceFit {
+  double cost = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+};
+
+FaceFit fitInFace(const std::vector<std::array<double, 3>>& D, const std::vector<double>& g) {
+  const auto costAt = [&](const Eigen::Vector3d& b) {
+    double c = 0;
+    for (std::size_t i = 0; i < D.size(); ++i) {
+      const double r = b[0] * D[i][0] + b[1] * D[i][1] + b[2] * D[i][2] - g[i];
+      c += r * r;
+    }
+    return c;
+  };
+  // b = (1 − u − v, u, v): residual r_i = r0_i + u e1_i + v e2_i.
+  Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < D.size(); ++i) {
+    const Eigen::Vector2d e(D[i][1] - D[i][0], D[i][2] - D[i][0]);
+    A += e * e.transpose();
+    rhs -= e * (D[i][0] - g[i]);
+  }
+  FaceFit best;
+  if (std::abs(A.determinant()) > 1e-12 * (A.squaredNorm() + 1e-300)) {
+    const Eigen::Vector2d uv = A.ldlt().solve(rhs);
+    if (uv.allFinite() && uv[0] >= 0 && uv[1] >= 0 && uv[0] + uv[1] <= 1) {
+      best.b = Eigen::Vector3d(1 - uv[0] - uv[1], uv[0], uv[1]);
+      best.cost = costAt(best.b);
+      return best;
+    }
+  }
+  for (int p = 0; p < 3; ++p) {  // the side from corner p to corner q
+    const int q = (p + 1) % 3;
+    double num = 0, den = 0;
+    for (std::size_t i = 0; i < D.size(); ++i) {
+      const double e = D[i][static_cast<std::size_t>(q)] - D[i][static_cast<std::size_t>(p)];
+      num -= e * (D[i][static_cast<std::size_t>(p)] - g[i]);
+      den += e * e;
+    }
+    const double t = den > 0 ? std::clamp(num / den, 0.0, 1.0) : 0.0;
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    b[p] = 1 - t;
+    b[q] = t;
+    const double c = costAt(b);
+    if (c < best.cost) {
+      best.cost = c;
+      best.b = b;
+    }
+  }
+  return best;
+}
+
+}  // namespace
 
 MapExtensionStats extendMap(const Mesh& S, const Mesh& T, const std::vector<std::pair<int, int>>& landmarks,
                             double spacing, double scale, std::vector<MappedPoint>& map, const MapExtensionOptions& o) {
@@ -55,12 +117,15 @@ MapExtensionStats extendMap(const Mesh& S, const Mesh& T, const std::vector<std:
   for (const int s : ambiguous) targetOf.erase(s);
 
   std::vector<char> covered(map.size(), 0);
-  bool anyUncovered = false;
+  std::vector<char> pending(map.size(), 0);  // to place
+  bool anyPending = false;
   for (std::size_t v = 0; v < map.size(); ++v) {
     covered[v] = map[v].covered ? 1 : 0;
-    anyUncovered = anyUncovered || !covered[v];
+    pending[v] = (covered[v] ? o.placeCovered : o.placeUncovered) ? 1 : 0;
+    anyPending = anyPending || pending[v];
   }
-  if (!anyUncovered || targetOf.size() < static_cast<std::size_t>(o.minLandmarks)) {
+  if (!anyPending || targetOf.size() < static_cast<std::size_t>(o.minLandmarks)) {
+    for (std::size_t v = 0; v < map.size(); ++v) stats.unreached += pending[v] && !covered[v] ? 1 : 0;
     return done();
   }
 
@@ -71,7 +136,7 @@ MapExtensionStats extendMap(const Mesh& S, const Mesh& T, const std::vector<std:
     nearBoundary[static_cast<std::size_t>(v)] = 1;
     T.forEachOutgoing(v, [&](int h) { nearBoundary[static_cast<std::size_t>(T.head(h))] = 1; });
   }
-  std::vector<int> best(map.size(), -1);  // per source vertex: its best target vertex, placed or not
+  std::vector<int> best(map.size(), -1);  // per source vertex: its best target vertex (or its structure's)
   for (std::size_t v = 0; v < map.size(); ++v) {
     if (covered[v]) best[v] = map[v].vertex;
   }
@@ -81,8 +146,6 @@ MapExtensionStats extendMap(const Mesh& S, const Mesh& T, const std::vector<std:
 
   // The first pass places what the landmarks within the radius reach, the second (with the
   // fallback radius) what the first left unreached.
-  std::vector<char> pending(map.size(), 0);
-  for (std::size_t v = 0; v < map.size(); ++v) pending[v] = covered[v] ? 0 : 1;
   std::vector<char> used(targetOf.size(), 0);
   const double radii[2] = {o.radius * spacing, std::max(o.radius, o.fallbackRadius) * spacing};
   for (int pass = 0; pass < 2; ++pass) {
@@ -161,10 +224,14 @@ MapExtensionStats extendMap(const Mesh& S, const Mesh& T, const std::vector<std:
       if (fromCovered[ia] != fromCovered[ib]) return fromCovered[ia] < fromCovered[ib];
       return nearest[ia] < nearest[ib];
     });
+    std::vector<std::array<double, 3>> faceDistances;  // per landmark: its distances at a face's corners
+    std::vector<double> faceTargets;                   // per landmark: the distance to keep
     for (const int x : order) {
       const auto& n = near[static_cast<std::size_t>(x)];
       if (n.size() < static_cast<std::size_t>(o.minLandmarks)) continue;  // pending still
       const std::size_t k = n.size();
+      faceDistances.resize(k);
+      faceTargets.resize(k);
       double meanDistance = 0;
       for (std::size_t j = 0; j < k; ++j) meanDistance += n[j].first;
       meanDistance /= static_cast<double>(k);
@@ -187,6 +254,7 @@ MapExtensionStats extendMap(const Mesh& S, const Mesh& T, const std::vector<std:
           y = w;
         }
       };
+      consider(best[static_cast<std::size_t>(x)]);
       S.forEachOutgoing(x, [&](int h) { consider(best[static_cast<std::size_t>(S.head(h))]); });
       if (y < 0) {
         // No placed neighbour: the vertices of the nearest landmark's target field.
@@ -200,6 +268,29 @@ MapExtensionStats extendMap(const Mesh& S, const Mesh& T, const std::vector<std:
       }
       best[static_cast<std::size_t>(x)] = y;
       pending[static_cast<std::size_t>(x)] = 0;
+      SurfacePoint point = SurfacePoint::atVertex(y);
+      int nearestVertex = y;
+      if (o.subVertex) {  // into the faces around y
+        T.forEachOutgoing(y, [&](int h) {
+          const int f = T.face(h);
+          if (f < 0) return;
+          for (std::size_t j = 0; j < k; ++j) {
+            const auto i = static_cast<std::size_t>(n[j].second);
+            for (int corner = 0; corner < 3; ++corner) {
+              faceDistances[j][static_cast<std::size_t>(corner)] = lookup(fieldT[i], T.F()(f, corner), boundOf(i));
+            }
+            faceTargets[j] = scale * n[j].first;
+          }
+          const FaceFit fit = fitInFace(faceDistances, faceTargets);
+          if (fit.cost < c) {
+            c = fit.cost;
+            point = SurfacePoint::inFace(f, fit.b);
+            Eigen::Index corner = 0;
+            fit.b.maxCoeff(&corner);
+            nearestVertex = T.F()(f, corner);
+          }
+        });
+      }
       const double rms = std::sqrt(c / static_cast<double>(k));
       if (nearBoundary[static_cast<std::size_t>(y)] &&
           rms > scale * (o.tolerance * spacing + o.relativeTolerance * meanDistance)) {
@@ -207,14 +298,18 @@ MapExtensionStats extendMap(const Mesh& S, const Mesh& T, const std::vector<std:
         continue;
       }
       auto& m = map[static_cast<std::size_t>(x)];
-      m.extended = true;
-      m.vertex = y;
-      m.point = SurfacePoint::atVertex(y);
-      ++stats.extended;
+      m.vertex = nearestVertex;
+      m.point = point;
+      if (covered[static_cast<std::size_t>(x)]) {
+        ++stats.replaced;
+      } else {
+        m.extended = true;
+        ++stats.extended;
+      }
     }
   }
   stats.landmarks = static_cast<int>(std::count(used.begin(), used.end(), 1));
-  for (const char p : pending) stats.unreached += p ? 1 : 0;
+  for (std::size_t v = 0; v < map.size(); ++v) stats.unreached += pending[v] && !covered[v] ? 1 : 0;
   return done();
 }
 

@@ -1,6 +1,7 @@
-// Extends a sparse correspondence to the source vertices outside the matched structure by geodesic
-// multilateration from landmark pairs: each vertex goes to the target vertex whose geodesic
-// distances to the landmarks' images best agree with its own distances to the landmarks.
+// Places source vertices on the target by geodesic multilateration from landmark pairs: each
+// vertex goes to the target point whose geodesic distances to the landmarks' images best agree with
+// its own distances to the landmarks. It extends a sparse correspondence outside the matched
+// structure, and re-places the vertices inside it.
 #pragma once
 
 #include "nrg/correspond/patch_map.h"
@@ -30,7 +31,22 @@ struct MapExtensionOptions {
   /// target are kept whatever their residual: there the shapes differ by more than a bend.
   double tolerance = 0.5;
   double relativeTolerance = 0.05;  ///< see tolerance (fraction)
-  int threads = 0;                  ///< worker threads of the geodesic runs; 0 uses every core
+  /// Uncovered source vertices are placed (MappedPoint::extended). Off: only covered ones are
+  /// (placeCovered), and the uncovered stay unmatched.
+  bool placeUncovered = true;
+  /// Covered source vertices are placed too. Their image from the structure (the matched
+  /// triangles' map) starts their descent, and it stays when they are unreached or rejected; they
+  /// stay MappedPoint::covered. The triangles' map pins each corner to a sample, and a sample can
+  /// sit an edge or more from where the distances around it put it; the placement weighs `landmarks`
+  /// landmarks at once. On six Table I pairs (TOSCA wolf0 → wolf1, centaur1 → centaur4, horse0 →
+  /// horse10, SCAPE mesh000 → mesh037, mesh004 → mesh041, mesh006 → mesh057) the mean error of the
+  /// extended map fell from 0.019–0.069 to 0.013–0.038.
+  bool placeCovered = true;
+  /// A placement continues from its best target vertex into the faces around it, where each
+  /// landmark's distance is interpolated linearly between the face's corners (least squares over
+  /// the face): the image is a surface point. Off: a target vertex.
+  bool subVertex = true;
+  int threads = 0;  ///< worker threads of the geodesic runs; 0 uses every core
 };
 
 /// Counts of an extension.
@@ -38,20 +54,27 @@ struct MapExtensionStats {
   /// Landmark pairs near enough to an uncovered vertex to be used (a source vertex given two
   /// targets is dropped).
   int landmarks = 0;
-  int extended = 0;   ///< vertices given an image
-  int unreached = 0;  ///< vertices with fewer than minLandmarks landmarks within either radius
-  int rejected = 0;   ///< vertices whose best placement, on the target's boundary, failed the residual test
+  int extended = 0;  ///< uncovered vertices given an image
+  int replaced = 0;  ///< covered vertices given the placement's image instead of the structure's (placeCovered)
+  /// Vertices to place with fewer than minLandmarks landmarks within either radius (covered ones
+  /// keep the structure's image).
+  int unreached = 0;
+  /// Vertices whose best placement, on the target's boundary, failed the residual test (covered
+  /// ones keep the structure's image).
+  int rejected = 0;
   double seconds = 0;
 };
 
-/// Gives every source vertex that `map` leaves uncovered a target vertex (MappedPoint::extended),
-/// by geodesic multilateration: its `options.landmarks` nearest landmarks within `options.radius`
-/// spacings (in a second pass, `options.fallbackRadius`), and the target vertex y minimizing Σ_k (g_T(y, t_k) − scale ·
-/// g_S(x, s_k))² over the landmark pairs (s_k, t_k). Vertices are placed in order of their distance from the covered
-/// ones, each by descent over the target's one-rings from the images of its placed neighbours (or,
-/// with none, from the best vertex at the right distance from its nearest landmark's image), so
-/// the extension continues the map. `map` has one entry per source vertex; covered entries are
-/// kept. `spacing` is in source units and `scale` is target lengths per source length. Throws
+/// Gives every source vertex that `map` leaves uncovered a target point (MappedPoint::extended;
+/// options.placeUncovered), and every covered one a new image (options.placeCovered), by geodesic
+/// multilateration: its `options.landmarks` nearest landmarks within `options.radius` spacings (in
+/// a second pass, `options.fallbackRadius`), and the target point y minimizing Σ_k (g_T(y, t_k) −
+/// scale · g_S(x, s_k))² over the landmark pairs (s_k, t_k). Vertices are placed in order of
+/// their distance from the covered ones, each by descent over the target's one-rings from its own
+/// image (covered) and those of its placed neighbours (or, with none, from the best vertex at the
+/// right distance from its nearest landmark's image), so the placement continues the map; then,
+/// with options.subVertex, into the faces around the vertex found. `map` has one entry per source
+/// vertex. `spacing` is in source units and `scale` is target lengths per source length. Throws
 /// InvalidInputError for a map of the wrong size, vertex ids outside their mesh, or bad options.
 MapExtensionStats extendMap(const Mesh& source, const Mesh& target, const std::vector<std::pair<int, int>>& landmarks,
                             double spacing, double scale, std::vector<MappedPoint>& map,

@@ -36,8 +36,8 @@ struct TriangleParameterization {
 /// A source point's image on the target.
 struct MappedPoint {
   bool covered = false;   ///< the point lies in a matched triangle
-  bool extended = false;  ///< not covered, but given an image by extendMap() (a target vertex)
-  SurfacePoint point;     ///< its image (a face point when covered, a vertex when extended)
+  bool extended = false;  ///< not covered, but given an image by extendMap()
+  SurfacePoint point;     ///< its image: a face point, or a vertex (extendMap() without MapExtensionOptions::subVertex)
   int vertex = -1;        ///< the target vertex nearest to the image (largest barycentric), or −1
 };
 

@@ -586,8 +586,9 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
     fixed = std::move(nextFixed);
     r.timings["geometric_optimization"] += secondsSince(t) - consensusSeconds;
   }
-  if (o.extendMap) {
+  if (o.extendMap || o.extension.placeCovered) {
     MapExtensionOptions eo = o.extension;
+    eo.placeUncovered = o.extendMap;
     eo.threads = o.threads;
     r.extension = extendMap(S, T, r.matches, r.spacing, lengthScale, r.map, eo);
     r.timings["extension"] = r.extension.seconds;

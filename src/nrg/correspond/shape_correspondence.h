@@ -1,8 +1,9 @@
 // Markerless correspondence between two surfaces by hyper NRG-subdivision extraction (Huang,
 // Guibas & Mitra 2014, Sec. 4.2): samples on both shapes, the hyper-patch collection, the patch
 // selection LP with the vertex term off, then rounds of geometric optimization and re-sampling
-// until the extracted structure stops growing; finally a dense map through the matched triangles,
-// extended outside them by geodesic multilateration from the structure's hyper-vertices.
+// until the extracted structure stops growing; finally a dense map by geodesic multilateration from
+// the structure's hyper-vertices, inside the matched triangles (starting from their map) and
+// outside them.
 #pragma once
 
 #include "nrg/correspond/hyper_patch_collection.h"
@@ -135,11 +136,15 @@ struct CorrespondenceOptions {
   /// map), and 0.039 / 100 % with this test.
   bool componentConsensus = true;
   /// The dense map continues outside the final structure (extendMap(), from the structure's
-  /// hyper-vertices as landmarks): those source vertices get a target vertex marked
-  /// MappedPoint::extended, not covered. Off: they stay unmatched.
+  /// hyper-vertices as landmarks): those source vertices get a target point marked
+  /// MappedPoint::extended, not covered. Off: they stay unmatched. It sets
+  /// extension.placeUncovered.
   bool extendMap = true;
-  MapExtensionOptions extension;  ///< the extension's radius, landmark count and residual test
-  int threads = 0;                ///< worker threads; 0 uses every core
+  /// The multilateration's radius, landmark count and residual test; with placeCovered (on) it
+  /// also places the vertices inside the structure, from their image through the matched
+  /// triangles.
+  MapExtensionOptions extension;
+  int threads = 0;  ///< worker threads; 0 uses every core
 };
 
 /// One extraction round.

@@ -151,6 +151,8 @@ std::string correspondenceBenchmarkManifest(const std::string& dir, const Corres
                             // A false boolean runs as --prune=false (see batch_manifest.cpp).
                             {"prune", o.correspondence.pruneInconsistent},
                             {"component-consensus", o.correspondence.componentConsensus},
+                            {"multilaterate-structure", o.correspondence.extension.placeCovered},
+                            {"sub-vertex", o.correspondence.extension.subVertex},
                             {"extension-radius", o.correspondence.extension.radius}}}};
     out += job.dump() + "\n";
   }

@@ -145,6 +145,11 @@ void registerCorrespond(CLI::App& app, const GlobalOptions& global, Command* sel
                 "agree with it: a piece fewer than a third of whose distances to them (within --consensus) agree "
                 "on the shapes, and with at most 2/3 of their corners, is left unmatched, so a part matched to "
                 "its mirror twin (a left leg to the right) goes too (default on)");
+  sub->add_option("--consensus-loosen", s->options.consensusLoosenFactor,
+                  "When a round's pruning keeps under 40 % of the selection and would end the rounds with less "
+                  "than half of the source covered, prune it again with the relative tolerance times this, and go "
+                  "on so if that covers more (shapes that stretch; default 2, 1 turns it off)")
+      ->check(numberIn(1.0, 100.0));
   sub->add_flag("--extend,!--no-extend", s->options.extendMap,
                 "Map the source vertices outside the final structure too, into map_extended.txt, each to the "
                 "target point whose geodesic distances to the structure's matched samples best agree with its "

@@ -451,6 +451,10 @@ void registerEval(CLI::App& app, const GlobalOptions& global, Command* selected)
   corr->add_flag("--component-consensus,!--no-component-consensus", c->options.correspondence.componentConsensus,
                  "Correspondence: test the structure's pieces against the largest too (default on; see nrg "
                  "correspond)");
+  corr->add_option("--consensus-loosen", c->options.correspondence.consensusLoosenFactor,
+                   "Correspondence: loosen the consensus by this factor for shapes that stretch (default 2; 1 "
+                   "off; see nrg correspond)")
+      ->check(numberIn(1.0, 100.0));
   corr->add_flag("--multilaterate-structure,!--no-multilaterate-structure",
                  c->options.correspondence.extension.placeCovered,
                  "Correspondence: place the vertices inside the structure by multilateration too (default on; see "

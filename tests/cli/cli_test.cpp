@@ -840,12 +840,16 @@ TEST(Cli, CorrespondWritesTheMapAndItsFiles) {
   EXPECT_EQ(jo["parameters"]["cell_spacing"].get<double>(), 0.25);
   const CliRun cells =
       run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") +
-          " --samples 40 --iterations 1 --cell-spacing 0 --no-component-consensus --out " + dir.file("cells"));
+          " --samples 40 --iterations 1 --cell-spacing 0 --no-component-consensus --consensus-loosen 1 --out " +
+          dir.file("cells"));
   ASSERT_EQ(cells.code, 0) << cells.err;
   const nlohmann::json jc = nlohmann::json::parse(readFileBytes(dir.file("cells") + "/correspondence.json"));
   EXPECT_EQ(jc["parameters"]["cell_spacing"].get<double>(), 0.0);
   // The component test: on by default, off by its flag, and off with the pruning.
   EXPECT_TRUE(j["parameters"]["component_consensus"].get<bool>());
+  EXPECT_EQ(j["parameters"]["consensus_loosen_factor"].get<double>(), 2.0);
+  EXPECT_TRUE(j["rounds"][0].contains("consensus_loosened"));
+  EXPECT_EQ(jc["parameters"]["consensus_loosen_factor"].get<double>(), 1.0);
   EXPECT_FALSE(jc["parameters"]["component_consensus"].get<bool>());
   EXPECT_FALSE(jo["parameters"]["component_consensus"].get<bool>());
   EXPECT_EQ(jc["rounds"][0]["hyper_patches"].get<int>(), jo["rounds"][0]["hyper_patches"].get<int>());
@@ -903,7 +907,8 @@ TEST(Cli, CorrespondWritesTheMapAndItsFiles) {
   EXPECT_FALSE(jn["parameters"]["multilaterate_structure"].get<bool>());
   EXPECT_FALSE(jn["parameters"]["sub_vertex"].get<bool>());
   EXPECT_EQ(jn["extension"]["replaced"].get<int>(), 0);
-  for (const char* flag : {"--multilaterate-structure=maybe", "--sub-vertex=maybe"}) {
+  for (const char* flag :
+       {"--multilaterate-structure=maybe", "--sub-vertex=maybe", "--consensus-loosen 0.5", "--consensus-loosen nan"}) {
     const CliRun b4 = run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") + " " + flag);
     EXPECT_EQ(b4.code, 2) << flag << ": " << b4.err;
   }
@@ -968,7 +973,7 @@ TEST(Cli, EvalCorrespondenceScoresEveryPairBesideThePeers) {
   const CliRun m =
       run("eval correspondence " + data +
           " --samples 40 --consensus 2.5 --cell-spacing 0.3 --rounding-batch 8 --no-prune --no-component-consensus "
-          "--no-sub-vertex --extension-radius 3 --manifest " +
+          "--no-sub-vertex --consensus-loosen 1.5 --extension-radius 3 --manifest " +
           manifest);
   ASSERT_EQ(m.code, 0) << m.err;
   std::istringstream jobs(readFileBytes(manifest));
@@ -984,6 +989,7 @@ TEST(Cli, EvalCorrespondenceScoresEveryPairBesideThePeers) {
     EXPECT_FALSE(job["options"]["component-consensus"].get<bool>());
     EXPECT_TRUE(job["options"]["multilaterate-structure"].get<bool>());
     EXPECT_FALSE(job["options"]["sub-vertex"].get<bool>());
+    EXPECT_EQ(job["options"]["consensus-loosen"].get<double>(), 1.5);
     EXPECT_EQ(job["options"]["extension-radius"].get<double>(), 3.0);
     ++jobCount;
   }

@@ -270,6 +270,40 @@ TEST(ShapeCorrespondence, FindsRemeshedCopiesAtOtherResolutions) {
   }
 }
 
+TEST(ShapeCorrespondence, ConsensusLoosensForAStretchedCopy) {
+  // The blob remeshed and stretched by 1.35 along x: distances change by up to 35 %, beyond the
+  // consensus's 10 %, so the pruning takes most of each round's selection and the rounds end
+  // after the second (its structure covers less than the first's). Pruned again with twice the
+  // tolerance, the second round covers more, and the rounds go on.
+  const Mesh source = asymmetricBlob();
+  Positions V = asymmetricBlob(makeCubeSphere(16)).V();
+  for (int v = 0; v < V.rows(); ++v) V(v, 0) *= 1.35;
+  const Mesh target(V, makeCubeSphere(16).F());
+  const auto truth = [&](int v) -> Eigen::Vector3d {
+    return {1.35 * source.V()(v, 0), source.V()(v, 1), source.V()(v, 2)};
+  };
+  CorrespondenceOptions o = smallOptions();
+  o.consensusLoosenFactor = 1;
+  const CorrespondenceResult fixed = computeShapeCorrespondence(source, target, o);
+  ASSERT_EQ(fixed.rounds.size(), 2U);
+  EXPECT_LT(fixed.rounds[1].selected - fixed.rounds[1].pruned, 0.4 * fixed.rounds[1].selected);
+  EXPECT_LT(fixed.sourceCoverage, 0.2);
+  for (const auto& round : fixed.rounds) EXPECT_FALSE(round.consensusLoosened);
+
+  const CorrespondenceResult r = computeShapeCorrespondence(source, target, smallOptions());
+  ASSERT_GE(r.rounds.size(), 3U);
+  EXPECT_TRUE(r.rounds[1].consensusLoosened);
+  int loosened = 0;
+  for (const auto& round : r.rounds) loosened += round.consensusLoosened ? 1 : 0;
+  EXPECT_EQ(loosened, 1);
+  EXPECT_GT(r.sourceCoverage, 0.5);
+  const MapError e = mapError(r, target, truth);
+  ASSERT_GT(e.covered, source.numVertices() / 2);
+  // Measured: 0.079 against 0.29 (the stretch is far from an isometry, which the distances assume).
+  EXPECT_LE(e.mean, 0.1);
+  EXPECT_LT(e.mean, 0.5 * mapError(fixed, target, truth).mean);
+}
+
 TEST(ShapeCorrespondence, ConsensusFreesTheLandmarksThatDisagreeWithTheirNeighbours) {
   // The blob onto itself: 30 farthest-point landmarks on their own vertices, three of them sent
   // to the landmark farthest from them.
@@ -678,7 +712,21 @@ TEST(ShapeCorrespondence, RejectsBadOptions) {
     o = CorrespondenceOptions{};
     o.hyper.cellSpacing = bad;
     EXPECT_THROW((void)computeShapeCorrespondence(m, m, o), InvalidInputError) << bad;
+    o = CorrespondenceOptions{};
+    o.consensusLoosenKept = bad;
+    EXPECT_THROW((void)computeShapeCorrespondence(m, m, o), InvalidInputError) << bad;
+    o = CorrespondenceOptions{};
+    o.consensusLoosenCoverage = bad;
+    EXPECT_THROW((void)computeShapeCorrespondence(m, m, o), InvalidInputError) << bad;
   }
+  for (const double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    o = CorrespondenceOptions{};
+    o.consensusLoosenFactor = bad;
+    EXPECT_THROW((void)computeShapeCorrespondence(m, m, o), InvalidInputError) << bad;
+  }
+  o = CorrespondenceOptions{};
+  o.consensusLoosenKept = 1.5;
+  EXPECT_THROW((void)computeShapeCorrespondence(m, m, o), InvalidInputError);
 }
 
 }  // namespace

@@ -20,7 +20,10 @@ struct MapExtensionOptions {
   /// within the radius, with the landmarks within this one (relative to the spacing; not above
   /// the radius: no second pass). The first pass's placements continue into it.
   double fallbackRadius = 8.0;
-  int landmarks = 8;  ///< the nearest landmarks within the radius that place a vertex (≥ minLandmarks)
+  /// The nearest landmarks within the radius that place a vertex (≥ minLandmarks). On the six
+  /// Table I pairs of placeCovered, 12 lowered the extended map's mean error against 8 on all six
+  /// (by 1–8 %); 20 lowered it further on four of them and raised it on two.
+  int landmarks = 12;
   /// A vertex with fewer landmarks within the radius stays unmatched (≥ 3): with as few as the
   /// placement's two degrees of freedom and one more, a point the target lacks still fits.
   int minLandmarks = 5;

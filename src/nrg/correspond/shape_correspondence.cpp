@@ -311,11 +311,13 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
   const auto start = Clock::now();
   if (o.samples < 4 || o.iterations < 1 || !(o.resample >= 0) || !(o.maxDistance > 1) || !(o.refineRadius >= 0) ||
       !(o.uniquenessFraction > 0 && o.uniquenessFraction <= 1) || !(o.targetDensity >= 1) ||
-      !consensusOptionsValid(o)) {
+      !consensusOptionsValid(o) || !std::isfinite(o.consensusLoosenFactor) ||
+      !(o.consensusLoosenKept >= 0 && o.consensusLoosenKept <= 1) ||
+      !(o.consensusLoosenCoverage >= 0 && o.consensusLoosenCoverage <= 1)) {
     throw InvalidInputError(
         "correspondence: need samples ≥ 4, iterations ≥ 1, resample ≥ 0, maxDistance > 1, refineRadius ≥ 0, "
         "uniquenessFraction in (0, 1], targetDensity ≥ 1, finite consensus radius and tolerances "
-        "≥ 0");
+        "≥ 0, a finite consensus loosening factor, and its kept and coverage fractions in [0, 1]");
   }
   const Eigen::VectorXd areaS = faceAreas(S), areaT = faceAreas(T);
   const bool same = o.scale == CorrespondenceScale::Same;
@@ -345,6 +347,7 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
   r.timings["sampling"] = secondsSince(t);
 
   double bestCoverage = -1;
+  CorrespondenceOptions oc = o;  // the consensus tolerances in use (looserConsensusBelow can loosen them)
   for (int round = 0; round < o.iterations; ++round) {
     const auto roundStart = Clock::now();
     CorrespondenceRound info;
@@ -416,10 +419,41 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
           corners[i].target[k] = sT[static_cast<std::size_t>(hv.target)];
         }
       }
-      const std::vector<char> keep = consistentTriangles(S, T, corners, o, h.spacing, h.scale);
-      std::vector<int> kept;
-      for (std::size_t i = 0; i < structure.size(); ++i)
-        if (keep[i]) kept.push_back(structure[i]);
+      const auto prune = [&](const CorrespondenceOptions& opts) {
+        const std::vector<char> keep = consistentTriangles(S, T, corners, opts, h.spacing, h.scale);
+        std::vector<int> kept;
+        for (std::size_t i = 0; i < structure.size(); ++i)
+          if (keep[i]) kept.push_back(structure[i]);
+        return kept;
+      };
+      const auto coverageOf = [&](const std::vector<int>& pids) {
+        std::vector<char> cov(static_cast<std::size_t>(S.numFaces()), 0);
+        for (const int pid : pids) {
+          const HyperPatch& hp = h.patches[static_cast<std::size_t>(pid)];
+          for (const int f : triangleSet(cS).patches[static_cast<std::size_t>(hp.sourcePatch)].faces)
+            cov[static_cast<std::size_t>(f)] = 1;
+        }
+        return coveredAreaFraction(S, areaS, cov);
+      };
+      std::vector<int> kept = prune(oc);
+      // A round that would end the rounds on a structure covering little of the source: the
+      // shapes may stretch more than the tolerance allows (the consensus then takes most of the
+      // selection), so the round is pruned again with a looser one, kept (with the rest of the
+      // pair) when its structure covers more than the best round's.
+      if (o.consensusLoosenFactor > 1 && oc.consensusRelativeTolerance == o.consensusRelativeTolerance &&
+          static_cast<double>(kept.size()) < o.consensusLoosenKept * static_cast<double>(structure.size()) &&
+          bestCoverage < o.consensusLoosenCoverage) {
+        if (coverageOf(kept) <= bestCoverage + 1e-9) {
+          CorrespondenceOptions looser = oc;
+          looser.consensusRelativeTolerance *= o.consensusLoosenFactor;
+          std::vector<int> alt = prune(looser);
+          if (coverageOf(alt) > bestCoverage + 1e-9) {
+            kept = std::move(alt);
+            oc = looser;
+            info.consensusLoosened = true;
+          }
+        }
+      }
       info.pruned = static_cast<int>(structure.size() - kept.size());
       structure = std::move(kept);
       r.timings["consensus"] += secondsSince(pruneStart);
@@ -548,7 +582,7 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
         sourceVertices.push_back(sS[static_cast<std::size_t>(i)]);
         targetVertices.push_back(landmarkOf.at(i));
       }
-      const std::vector<char> keep = consistentLandmarks(S, sourceVertices, T, targetVertices, o, h.spacing, h.scale);
+      const std::vector<char> keep = consistentLandmarks(S, sourceVertices, T, targetVertices, oc, h.spacing, h.scale);
       int& dropped = r.rounds.back().landmarksDropped;
       for (std::size_t k = 0; k < ids.size(); ++k) {
         if (keep[k]) continue;

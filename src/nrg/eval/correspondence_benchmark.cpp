@@ -151,6 +151,7 @@ std::string correspondenceBenchmarkManifest(const std::string& dir, const Corres
                             // A false boolean runs as --prune=false (see batch_manifest.cpp).
                             {"prune", o.correspondence.pruneInconsistent},
                             {"component-consensus", o.correspondence.componentConsensus},
+                            {"consensus-loosen", o.correspondence.consensusLoosenFactor},
                             {"multilaterate-structure", o.correspondence.extension.placeCovered},
                             {"sub-vertex", o.correspondence.extension.subVertex},
                             {"extension-radius", o.correspondence.extension.radius}}}};

@@ -43,11 +43,15 @@ struct MapExtensionOptions {
   /// sit an edge or more from where the distances around it put it; the placement weighs `landmarks`
   /// landmarks at once. On six Table I pairs (TOSCA wolf0 → wolf1, centaur1 → centaur4, horse0 →
   /// horse10, SCAPE mesh000 → mesh037, mesh004 → mesh041, mesh006 → mesh057) the mean error of the
-  /// extended map fell from 0.019–0.069 to 0.013–0.038.
+  /// extended map fell from 0.019–0.069 to 0.014–0.037 (with 8 landmarks and subVertex).
   bool placeCovered = true;
   /// A placement continues from its best target vertex into the faces around it, where each
   /// landmark's distance is interpolated linearly between the face's corners (least squares over
-  /// the face): the image is a surface point. Off: a target vertex.
+  /// the face): the image is a surface point. Off: a target vertex. On a remeshed copy (the blob
+  /// of FindsARemeshedCopy at 12, 16 and 18 cells per cube face) the mean error fell from 0.018 /
+  /// 0.019 / 0.023 to 0.013 / 0.017 / 0.021. On the six pairs above, whose shapes share their
+  /// triangulation (so a true image is a vertex), it was lower on five (by 1–2 %) and higher on
+  /// wolf0 → wolf1 (0.0142 against 0.0130).
   bool subVertex = true;
   int threads = 0;  ///< worker threads of the geodesic runs; 0 uses every core
 };

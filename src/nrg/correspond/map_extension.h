@@ -50,8 +50,8 @@ struct MapExtensionOptions {
   /// the face): the image is a surface point. Off: a target vertex. On a remeshed copy (the blob
   /// of FindsARemeshedCopy at 12, 16 and 18 cells per cube face) the mean error fell from 0.018 /
   /// 0.019 / 0.023 to 0.013 / 0.017 / 0.021. On the six pairs above, whose shapes share their
-  /// triangulation (so a true image is a vertex), it was lower on five (by 1–2 %) and higher on
-  /// wolf0 → wolf1 (0.0142 against 0.0130).
+  /// triangulation (so a true image is a vertex), it was lower on four (by 0.5–1.4 %), the same on
+  /// one and higher on wolf0 → wolf1 (0.0142 against 0.0130).
   bool subVertex = true;
   int threads = 0;  ///< worker threads of the geodesic runs; 0 uses every core
 };

@@ -347,7 +347,8 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
   r.timings["sampling"] = secondsSince(t);
 
   double bestCoverage = -1;
-  CorrespondenceOptions oc = o;  // the consensus tolerances in use (looserConsensusBelow can loosen them)
+  CorrespondenceOptions oc = o;  // the consensus tolerances in use (consensusLoosenFactor can loosen them)
+  bool loosened = false;
   for (int round = 0; round < o.iterations; ++round) {
     const auto roundStart = Clock::now();
     CorrespondenceRound info;
@@ -440,18 +441,17 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
       // shapes may stretch more than the tolerance allows (the consensus then takes most of the
       // selection), so the round is pruned again with a looser one, kept (with the rest of the
       // pair) when its structure covers more than the best round's.
-      if (o.consensusLoosenFactor > 1 && oc.consensusRelativeTolerance == o.consensusRelativeTolerance &&
+      if (!loosened && o.consensusLoosenFactor > 1 &&
           static_cast<double>(kept.size()) < o.consensusLoosenKept * static_cast<double>(structure.size()) &&
-          bestCoverage < o.consensusLoosenCoverage) {
-        if (coverageOf(kept) <= bestCoverage + 1e-9) {
-          CorrespondenceOptions looser = oc;
-          looser.consensusRelativeTolerance *= o.consensusLoosenFactor;
-          std::vector<int> alt = prune(looser);
-          if (coverageOf(alt) > bestCoverage + 1e-9) {
-            kept = std::move(alt);
-            oc = looser;
-            info.consensusLoosened = true;
-          }
+          bestCoverage < o.consensusLoosenCoverage && coverageOf(kept) <= bestCoverage + 1e-9) {
+        CorrespondenceOptions looser = oc;
+        looser.consensusRelativeTolerance *= o.consensusLoosenFactor;
+        std::vector<int> alt = prune(looser);
+        if (coverageOf(alt) > bestCoverage + 1e-9) {
+          kept = std::move(alt);
+          oc = looser;
+          loosened = true;
+          info.consensusLoosened = true;
         }
       }
       info.pruned = static_cast<int>(structure.size() - kept.size());

@@ -232,7 +232,7 @@ TEST(ShapeCorrespondence, FindsARemeshedCopy) {
   EXPECT_GT(r.extension.replaced, 9 * e.covered / 10);
   EXPECT_LE(e.mean, 0.02);
   // The covered vertices' images through the matched triangles alone, whose corners are samples of
-  // the target: measured 0.024 against 0.017.
+  // the target: measured 0.024 against 0.014.
   CorrespondenceOptions o = smallOptions();
   o.extension.placeCovered = false;
   const CorrespondenceResult pinned = computeShapeCorrespondence(source, target, o);

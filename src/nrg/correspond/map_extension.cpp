@@ -102,7 +102,10 @@ MapExtensionStats extendMap(const Mesh& S, const Mesh& T, const std::vector<std:
     }
   }
   MapExtensionStats stats;
+  std::vector<char> covered(map.size(), 0);
+  std::vector<char> pending(map.size(), 0);  // to place
   const auto done = [&] {
+    for (std::size_t v = 0; v < map.size(); ++v) stats.unreached += pending[v] && !covered[v] ? 1 : 0;
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return stats;
   };
@@ -116,18 +119,13 @@ MapExtensionStats extendMap(const Mesh& S, const Mesh& T, const std::vector<std:
   }
   for (const int s : ambiguous) targetOf.erase(s);
 
-  std::vector<char> covered(map.size(), 0);
-  std::vector<char> pending(map.size(), 0);  // to place
   bool anyPending = false;
   for (std::size_t v = 0; v < map.size(); ++v) {
     covered[v] = map[v].covered ? 1 : 0;
     pending[v] = (covered[v] ? o.placeCovered : o.placeUncovered) ? 1 : 0;
     anyPending = anyPending || pending[v];
   }
-  if (!anyPending || targetOf.size() < static_cast<std::size_t>(o.minLandmarks)) {
-    for (std::size_t v = 0; v < map.size(); ++v) stats.unreached += pending[v] && !covered[v] ? 1 : 0;
-    return done();
-  }
+  if (!anyPending || targetOf.size() < static_cast<std::size_t>(o.minLandmarks)) return done();
 
   // Target vertices on the boundary or next to it: where a source part the target lacks ends up.
   std::vector<char> nearBoundary(static_cast<std::size_t>(T.numVertices()), 0);
@@ -225,21 +223,24 @@ MapExtensionStats extendMap(const Mesh& S, const Mesh& T, const std::vector<std:
       return nearest[ia] < nearest[ib];
     });
     std::vector<std::array<double, 3>> faceDistances;  // per landmark: its distances at a face's corners
-    std::vector<double> faceTargets;                   // per landmark: the distance to keep
+    std::vector<double> targets;                       // per landmark: the target distance to keep
     for (const int x : order) {
       const auto& n = near[static_cast<std::size_t>(x)];
       if (n.size() < static_cast<std::size_t>(o.minLandmarks)) continue;  // pending still
       const std::size_t k = n.size();
       faceDistances.resize(k);
-      faceTargets.resize(k);
+      targets.resize(k);
       double meanDistance = 0;
-      for (std::size_t j = 0; j < k; ++j) meanDistance += n[j].first;
+      for (std::size_t j = 0; j < k; ++j) {
+        meanDistance += n[j].first;
+        targets[j] = scale * n[j].first;
+      }
       meanDistance /= static_cast<double>(k);
       const auto cost = [&](int y) {
         double c = 0;
         for (std::size_t j = 0; j < k; ++j) {
           const auto i = static_cast<std::size_t>(n[j].second);
-          const double r = lookup(fieldT[i], y, boundOf(i)) - scale * n[j].first;
+          const double r = lookup(fieldT[i], y, boundOf(i)) - targets[j];
           c += r * r;
         }
         return c;
@@ -279,9 +280,8 @@ MapExtensionStats extendMap(const Mesh& S, const Mesh& T, const std::vector<std:
             for (int corner = 0; corner < 3; ++corner) {
               faceDistances[j][static_cast<std::size_t>(corner)] = lookup(fieldT[i], T.F()(f, corner), boundOf(i));
             }
-            faceTargets[j] = scale * n[j].first;
           }
-          const FaceFit fit = fitInFace(faceDistances, faceTargets);
+          const FaceFit fit = fitInFace(faceDistances, targets);
           if (fit.cost < c) {
             c = fit.cost;
             point = SurfacePoint::inFace(f, fit.b);
@@ -309,7 +309,6 @@ MapExtensionStats extendMap(const Mesh& S, const Mesh& T, const std::vector<std:
     }
   }
   stats.landmarks = static_cast<int>(std::count(used.begin(), used.end(), 1));
-  for (std::size_t v = 0; v < map.size(); ++v) stats.unreached += pending[v] && !covered[v] ? 1 : 0;
   return done();
 }
 

@@ -48,6 +48,7 @@ add_library(nrg STATIC
   nrg/geodesic/boundary_curve.cpp
   nrg/geodesic/exact_geodesic.cpp
   nrg/geodesic/geodesic_batch.cpp
+  nrg/geodesic/pairwise_distance_cache.cpp
   nrg/geodesic/pairwise_geodesic.cpp
   nrg/geodesic/surface_point.cpp
   nrg/lp/integer_program.cpp

@@ -40,6 +40,7 @@ nrg_add_test_suite(test_geodesic
   geodesic/boundary_curve_test.cpp
   geodesic/exact_geodesic_test.cpp
   geodesic/geodesic_batch_test.cpp
+  geodesic/pairwise_distance_cache_test.cpp
   geodesic/pairwise_geodesic_test.cpp
 )
 target_link_libraries(test_geodesic PRIVATE nrg_cgal_oracle)

@@ -334,7 +334,20 @@ TEST(ShapeCorrespondence, ConsensusFreesTheLandmarksThatDisagreeWithTheirNeighbo
   CorrespondenceOptions small = o;
   small.consensusRadius = 0.3;
   for (const char k : consistentLandmarks(blob, samples, blob, targets, small, spacing)) EXPECT_EQ(k, 1);
+  // With distance caches (one per shape, as the pipeline keeps them across rounds), the same
+  // verdicts; a second call with a landmark moved reuses the rest of the distances.
+  PairwiseDistanceCache sourceCache(blob), targetCache(big);
+  EXPECT_EQ(consistentLandmarks(blob, samples, big, targets, o, spacing, 2.0, &sourceCache, &targetCache), keep);
+  std::vector<int> moved = targets;
+  moved[0] = samples[0];  // the first planted landmark put right
+  std::vector<char> fixedKeep = consistentLandmarks(blob, samples, big, moved, o, spacing, 2.0);
+  EXPECT_EQ(fixedKeep[0], 1);
+  EXPECT_EQ(consistentLandmarks(blob, samples, big, moved, o, spacing, 2.0, &sourceCache, &targetCache), fixedKeep);
+  EXPECT_EQ(targetCache.stats().singleRuns, 1);
+  EXPECT_EQ(sourceCache.stats().reusedVertices, static_cast<std::int64_t>(samples.size()));
   // Bad input.
+  EXPECT_THROW((void)consistentLandmarks(blob, samples, big, targets, o, spacing, 2.0, &targetCache, &sourceCache),
+               InvalidInputError);
   EXPECT_THROW((void)consistentLandmarks(blob, samples, blob, {1, 2}, o, spacing), InvalidInputError);
   std::vector<int> outside = targets;
   outside[3] = blob.numVertices();

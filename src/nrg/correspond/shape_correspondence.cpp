@@ -12,7 +12,6 @@
 #include "nrg/core/errors.h"
 #include "nrg/correspond/sparse_field.h"
 #include "nrg/geodesic/geodesic_batch.h"
-#include "nrg/geodesic/pairwise_geodesic.h"
 #include "nrg/mesh/geometry.h"
 #include "nrg/patch/candidate_stage.h"
 #include "nrg/spectral/heat_kernel_signature.h"
@@ -24,6 +23,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <unordered_map>
 
@@ -114,7 +114,7 @@ struct LandmarkReach {
 
 LandmarkReach landmarkReach(const Mesh& S, const std::vector<int>& sourceVertices, const Mesh& T,
                             const std::vector<int>& targetVertices, const CorrespondenceOptions& o, double spacing,
-                            double scale) {
+                            double scale, PairwiseDistanceCache* sourceCache, PairwiseDistanceCache* targetCache) {
   const std::size_t n = sourceVertices.size();
   if (targetVertices.size() != n) throw InvalidInputError("consensus: the landmark lists differ in length");
   for (std::size_t k = 0; k < n; ++k) {
@@ -124,6 +124,8 @@ LandmarkReach landmarkReach(const Mesh& S, const std::vector<int>& sourceVertice
   }
   if (!consensusOptionsValid(o) || !(spacing > 0) || !std::isfinite(spacing) || !(scale > 0) || !std::isfinite(scale))
     throw InvalidInputError("consensus: need a finite radius and tolerances ≥ 0, spacing > 0 and scale > 0");
+  if ((sourceCache && &sourceCache->mesh() != &S) || (targetCache && &targetCache->mesh() != &T))
+    throw InvalidInputError("consensus: a distance cache belongs to another mesh");
   LandmarkReach r;
   r.radius = o.consensusRadius * spacing;
   r.tolerance = o.consensusTolerance * spacing;
@@ -131,9 +133,9 @@ LandmarkReach landmarkReach(const Mesh& S, const std::vector<int>& sourceVertice
   r.scale = scale;
   r.source.resize(n);
   r.target.resize(n);
-  // The distances come from pairwise geodesics, each vertex run to half the bound (meeting in the
-  // middle).
-  auto between = [&o](const Mesh& mesh, const std::vector<int>& vertices, double bound, std::vector<SparseField>& out) {
+  // The distances come from the cache, or from pairwise geodesics (meeting in the middle).
+  auto between = [&o](const Mesh& mesh, const std::vector<int>& vertices, double bound, PairwiseDistanceCache* cache,
+                      std::vector<SparseField>& out) {
     std::vector<int> distinct(vertices);
     std::sort(distinct.begin(), distinct.end());
     distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
@@ -146,20 +148,24 @@ LandmarkReach landmarkReach(const Mesh& S, const std::vector<int>& sourceVertice
       for (const int i : here)
         for (const int j : here) out[static_cast<std::size_t>(i)].emplace_back(j, 0.0);
     }
-    PairwiseGeodesicOptions po;
-    po.maxDistance = bound;
-    po.threads = o.threads;
-    for (const VertexPairGeodesic& p : computePairwiseGeodesics(mesh, distinct, po).pairs) {
+    std::optional<PairwiseDistanceCache> own;
+    if (!cache) {
+      PairwiseDistanceCacheOptions co;
+      co.threads = o.threads;
+      cache = &own.emplace(mesh, co);
+    }
+    for (const VertexPairDistance& p : cache->distances(distinct, bound)) {
       for (const int i : at[static_cast<std::size_t>(p.a)])
         for (const int j : at[static_cast<std::size_t>(p.b)]) {
-          out[static_cast<std::size_t>(i)].emplace_back(j, p.path.length);
-          out[static_cast<std::size_t>(j)].emplace_back(i, p.path.length);
+          out[static_cast<std::size_t>(i)].emplace_back(j, p.distance);
+          out[static_cast<std::size_t>(j)].emplace_back(i, p.distance);
         }
     }
     for (auto& f : out) std::sort(f.begin(), f.end());
   };
-  between(S, sourceVertices, r.radius * (1 + 1e-9), r.source);
-  between(T, targetVertices, scale * ((1 + o.consensusRelativeTolerance) * r.radius + r.tolerance) * 1.01, r.target);
+  between(S, sourceVertices, r.radius * (1 + 1e-9), sourceCache, r.source);
+  between(T, targetVertices, scale * ((1 + o.consensusRelativeTolerance) * r.radius + r.tolerance) * 1.01, targetCache,
+          r.target);
   return r;
 }
 
@@ -192,12 +198,14 @@ std::vector<char> localVote(const LandmarkReach& r) {
 
 std::vector<char> consistentLandmarks(const Mesh& S, const std::vector<int>& sourceVertices, const Mesh& T,
                                       const std::vector<int>& targetVertices, const CorrespondenceOptions& o,
-                                      double spacing, double scale) {
-  return localVote(landmarkReach(S, sourceVertices, T, targetVertices, o, spacing, scale));
+                                      double spacing, double scale, PairwiseDistanceCache* sourceCache,
+                                      PairwiseDistanceCache* targetCache) {
+  return localVote(landmarkReach(S, sourceVertices, T, targetVertices, o, spacing, scale, sourceCache, targetCache));
 }
 
 std::vector<char> consistentTriangles(const Mesh& S, const Mesh& T, const std::vector<MatchedTriangle>& triangles,
-                                      const CorrespondenceOptions& o, double spacing, double scale) {
+                                      const CorrespondenceOptions& o, double spacing, double scale,
+                                      PairwiseDistanceCache* sourceCache, PairwiseDistanceCache* targetCache) {
   std::vector<std::pair<int, int>> pairs;  // the distinct corner pairs (source vertex, target vertex)
   for (const MatchedTriangle& m : triangles)
     for (std::size_t k = 0; k < 3; ++k) pairs.emplace_back(m.source[k], m.target[k]);
@@ -213,7 +221,7 @@ std::vector<char> consistentTriangles(const Mesh& S, const Mesh& T, const std::v
       corner[i][k] = static_cast<int>(it - pairs.begin());
     }
   }
-  const LandmarkReach reach = landmarkReach(S, sv, T, tv, o, spacing, scale);
+  const LandmarkReach reach = landmarkReach(S, sv, T, tv, o, spacing, scale, sourceCache, targetCache);
   const std::vector<char> pass = localVote(reach);
   std::vector<char> keep(triangles.size(), 1);
   for (std::size_t i = 0; i < triangles.size(); ++i) {
@@ -349,6 +357,10 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
   double bestCoverage = -1;
   CorrespondenceOptions oc = o;  // the consensus tolerances in use (consensusLoosenFactor can loosen them)
   bool loosened = false;
+  // The consensus test's distances, kept across its calls: most landmarks repeat.
+  PairwiseDistanceCacheOptions cacheOptions;
+  cacheOptions.threads = o.threads;
+  PairwiseDistanceCache sourceDistances(S, cacheOptions), targetDistances(T, cacheOptions);
   for (int round = 0; round < o.iterations; ++round) {
     const auto roundStart = Clock::now();
     CorrespondenceRound info;
@@ -421,7 +433,8 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
         }
       }
       const auto prune = [&](const CorrespondenceOptions& opts) {
-        const std::vector<char> keep = consistentTriangles(S, T, corners, opts, h.spacing, h.scale);
+        const std::vector<char> keep =
+            consistentTriangles(S, T, corners, opts, h.spacing, h.scale, &sourceDistances, &targetDistances);
         std::vector<int> kept;
         for (std::size_t i = 0; i < structure.size(); ++i)
           if (keep[i]) kept.push_back(structure[i]);
@@ -582,7 +595,8 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
         sourceVertices.push_back(sS[static_cast<std::size_t>(i)]);
         targetVertices.push_back(landmarkOf.at(i));
       }
-      const std::vector<char> keep = consistentLandmarks(S, sourceVertices, T, targetVertices, oc, h.spacing, h.scale);
+      const std::vector<char> keep = consistentLandmarks(S, sourceVertices, T, targetVertices, oc, h.spacing, h.scale,
+                                                         &sourceDistances, &targetDistances);
       int& dropped = r.rounds.back().landmarksDropped;
       for (std::size_t k = 0; k < ids.size(); ++k) {
         if (keep[k]) continue;

@@ -9,6 +9,7 @@
 #include "nrg/correspond/hyper_patch_collection.h"
 #include "nrg/correspond/map_extension.h"
 #include "nrg/correspond/patch_map.h"
+#include "nrg/geodesic/pairwise_distance_cache.h"
 #include "nrg/lp/patch_selection_program.h"
 #include "nrg/lp/patch_selection_solver.h"
 #include "nrg/mesh/mesh.h"
@@ -218,23 +219,27 @@ struct CorrespondenceResult {
 /// source length). A landmark with fewer than 3 landmarks within r is kept: there is too little to
 /// judge it by. The test runs twice, the second time counting only the landmarks the first kept,
 /// so that wrong ones around a right one do not outvote it; a landmark whose neighbours the first
-/// pass all dropped goes too. Throws InvalidInputError for lists of different lengths, vertex ids
-/// outside their mesh, or bad options.
+/// pass all dropped goes too. The distances come from the caches when given (each on its mesh;
+/// the pipeline keeps one per shape across rounds), else from fresh pairwise geodesics. Throws
+/// InvalidInputError for lists of different lengths, vertex ids outside their mesh, bad options, or
+/// a cache on another mesh.
 [[nodiscard]] std::vector<char> consistentLandmarks(const Mesh& source, const std::vector<int>& sourceVertices,
                                                     const Mesh& target, const std::vector<int>& targetVertices,
                                                     const CorrespondenceOptions& options, double spacing,
-                                                    double scale = 1);
+                                                    double scale = 1, PairwiseDistanceCache* sourceCache = nullptr,
+                                                    PairwiseDistanceCache* targetCache = nullptr);
 
 /// Per matched triangle (source[k] on `source` ↦ target[k] on `target`, k = 0, 1, 2; the other
 /// fields are not read), 1 when all three of its corner pairs pass consistentLandmarks() among the
 /// triangles' distinct corner pairs (the same spacing and scale) and, with
 /// options.componentConsensus, the connected piece of such triangles it belongs to is not dropped
 /// by the test between pieces (see CorrespondenceOptions::componentConsensus). Throws
-/// InvalidInputError as consistentLandmarks() does.
+/// InvalidInputError as consistentLandmarks() does, whose caches these are.
 [[nodiscard]] std::vector<char> consistentTriangles(const Mesh& source, const Mesh& target,
                                                     const std::vector<MatchedTriangle>& triangles,
                                                     const CorrespondenceOptions& options, double spacing,
-                                                    double scale = 1);
+                                                    double scale = 1, PairwiseDistanceCache* sourceCache = nullptr,
+                                                    PairwiseDistanceCache* targetCache = nullptr);
 
 /// Computes the correspondence from source to target. Both must be oriented manifolds (each
 /// component is matched as part of one shape). Throws InvalidInputError for bad options or shapes

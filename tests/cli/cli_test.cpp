@@ -825,6 +825,14 @@ TEST(Cli, CorrespondWritesTheMapAndItsFiles) {
   EXPECT_TRUE(j["rounds"][0]["landmarks"].contains("freed"));
   EXPECT_GT(j["rounds"][0]["landmarks"]["made"].get<int>(), 0);
   EXPECT_EQ(j["parameters"]["consensus_radius"].get<double>(), 4.0);
+  // The consensus test's distances: the first query of each shape is met in the middle.
+  for (const char* side : {"source", "target"}) {
+    const nlohmann::json& c = j["consensus_distances"][side];
+    EXPECT_GE(c["queries"].get<int>(), 1) << side;
+    EXPECT_GE(c["met"].get<int>(), 1) << side;
+    EXPECT_LE(c["met"].get<int>(), c["queries"].get<int>()) << side;
+    EXPECT_GE(c["single_runs"].get<int>(), 0) << side;
+  }
   EXPECT_EQ(loadMesh(out + "/target.ply").mesh.numFaces(), b.numFaces());
   // The consensus radius: 0 turns the test off; a negative or non-numeric one is bad input.
   const CliRun off = run("correspond " + dir.file("a.off") + " " + dir.file("b.obj") +

@@ -91,6 +91,13 @@ nlohmann::json correspondenceToJson(const CorrespondenceResult& r, const LoadedM
   j["extension"] = {{"landmarks", r.extension.landmarks}, {"extended", r.extension.extended},
                     {"replaced", r.extension.replaced},   {"unreached", r.extension.unreached},
                     {"rejected", r.extension.rejected},   {"seconds", r.extension.seconds}};
+  const auto cacheJson = [](const PairwiseDistanceCacheStats& c) {
+    return nlohmann::json{{"queries", c.queries},
+                          {"met", c.metQueries},
+                          {"single_runs", c.singleRuns},
+                          {"reused_vertices", c.reusedVertices}};
+  };
+  j["consensus_distances"] = {{"source", cacheJson(r.sourceDistances)}, {"target", cacheJson(r.targetDistances)}};
   j["spacing"] = r.spacing;
   nlohmann::json rounds = nlohmann::json::array();
   for (const CorrespondenceRound& c : r.rounds) {

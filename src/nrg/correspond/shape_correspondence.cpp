@@ -645,6 +645,8 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
     fixed = std::move(nextFixed);
     r.timings["geometric_optimization"] += secondsSince(t) - consensusSeconds;
   }
+  r.sourceDistances = sourceDistances.stats();
+  r.targetDistances = targetDistances.stats();
   if (o.extendMap || o.extension.placeCovered) {
     MapExtensionOptions eo = o.extension;
     eo.placeUncovered = o.extendMap;

@@ -207,6 +207,9 @@ struct CorrespondenceResult {
   double sourceCoverage = 0, targetCoverage = 0;  ///< area fractions of the final structure
   double spacing = 0;                             ///< mean sample spacing d_s of the last round
   std::vector<CorrespondenceRound> rounds;
+  /// The consensus test's distance caches over the pair (one per shape): queries, those met in
+  /// the middle, vertices run alone, vertices reused.
+  PairwiseDistanceCacheStats sourceDistances, targetDistances;
   std::map<std::string, double> timings;  ///< seconds per stage (the consensus test under "consensus")
 };
 

@@ -223,6 +223,60 @@ TEST(PatchSelection, AGrownRoundingBatchRunsAlongTheStructure) {
   EXPECT_LT(c.rounding.size(), a.rounding.size());
 }
 
+/// Complete mode over a ring of five cells, each its own uniqueness group: the pairs {i, i + 1}
+/// (score 1) and the triples {i, i + 1, i + 2} (score 1.2). Every patch has its own corners and
+/// boundary curves, so no curve rows join them and none is next to another.
+PatchCollection cellRing() {
+  PatchCollection pc;
+  pc.numCells = 5;
+  for (int c = 0; c < 5; ++c) pc.cellGroupStart.push_back(c);
+  const auto add = [&pc](std::vector<int> cells, double score) {
+    PatchCollection::Patch p;
+    const auto v0 = static_cast<int>(pc.vertices.size());
+    for (int k = 0; k < 3; ++k) {
+      pc.vertices.push_back({v0 + k, true});
+      pc.curves.push_back({v0 + k, v0 + (k + 1) % 3, true});
+      p.corners.push_back(v0 + k);
+      p.curves.emplace_back(static_cast<int>(pc.curves.size()) - 1, 1);
+    }
+    std::sort(cells.begin(), cells.end());
+    p.cells = std::move(cells);
+    p.score = score;
+    pc.patches.push_back(p);
+  };
+  for (int i = 0; i < 5; ++i) add({i, (i + 1) % 5}, 1.0);
+  for (int i = 0; i < 5; ++i) add({i, (i + 1) % 5, (i + 2) % 5}, 1.2);
+  pc.buildIncidences();
+  return pc;
+}
+
+// A batch of patches that share no cell can still be infeasible together in complete mode: on the
+// cell ring the relaxation puts every pair at 1/2 (an odd cycle), and two disjoint pairs leave a
+// cell that only patches overlapping them cover. The step then keeps its first patch alone, and
+// rounding ends at the optimum: a pair and the triple beside it.
+TEST(PatchSelection, AnInfeasibleRoundingBatchFallsBackToItsFirstPatch) {
+  const PatchCollection pc = cellRing();
+  SelectionProgramOptions po = ringStripProgramOptions();
+  po.mode = SelectionMode::Complete;
+  const SelectionProgram sp = buildSelectionProgram(pc, po);
+  SelectionSolveOptions so;
+  so.localRounding = false;
+  so.roundingBatch = 8;
+  const SelectionResult r = solveSelection(sp, pc, so);
+  ASSERT_EQ(r.fractional, 5) << "every pair at 1/2";
+  EXPECT_NEAR(r.objective, -2.5, 1e-9);
+  ASSERT_FALSE(r.rounding.empty());
+  EXPECT_EQ(r.rounding.front().batch, 1) << "two disjoint pairs were fixed together";
+  EXPECT_EQ(r.rounding.back().fractional, 0);
+  EXPECT_NEAR(r.finalObjective, -2.2, 1e-9);
+  ASSERT_EQ(r.selected.size(), 2u);
+  expectValidSubdivision(pc, r.selected, true);
+  // One patch per step never tries a batch; it ends at the same optimum.
+  so.roundingBatch = 1;
+  const SelectionResult single = solveSelection(sp, pc, so);
+  EXPECT_NEAR(single.finalObjective, -2.2, 1e-9);
+}
+
 // Presolved re-solves (SelectionSolveOptions::presolveResolves) round the strip above to the same
 // optimum, by grown and by drawn batches.
 TEST(PatchSelection, PresolvedRoundingResolvesReachTheOptimum) {

@@ -52,7 +52,8 @@ void registerSynth(CLI::App& app, const GlobalOptions& global, Command* selected
   auto s = std::make_shared<SynthSettings>();
   CLI::App* sub = app.add_subcommand(
       "synth", "Make a surface of genus 0-3 with a tri or quad pattern of bumps, modified, with its ground truth");
-  sub->add_option("--genus", s->options.genus, "Genus of the surface: 0 (sphere), 1 (torus), 2 or 3 (plates)")
+  sub->add_option("--genus", s->options.genus,
+                  "Genus of the surface: 0 (sphere), 1 (torus), 2 or 3 (tori in a row, joined by tubes)")
       ->check(CLI::Range(0, 3));
   sub->add_option("--pattern", s->options.lattice, "Lattice: tri or quad (default quad)")
       ->transform(CLI::CheckedTransformer(

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <set>
@@ -53,6 +54,40 @@ TEST(SyntheticPattern, TheTorusLatticeIsNearRegular) {
     EXPECT_LT(worstAngle, 15.0) << (lattice == SyntheticLattice::Tri ? "tri" : "quad");
     std::printf("torus %s: worst edge %.3f off the spacing, worst corner %.1f degrees off\n",
                 lattice == SyntheticLattice::Tri ? "tri" : "quad", worstLength, worstAngle);
+  }
+}
+
+// Genus 2 and 3 are tori in a row, joined where they face each other by a short tube in place of a
+// face of each: the lattice is the torus's (valence 4 or 6 everywhere) but at the tubes' corners,
+// whose valence grows by one (quads: 2 × 4 corners per tube) or two (triangles split from the
+// tube's quads: 2 × 3), and the tube's edges are about the spacing long.
+TEST(SyntheticPattern, TheChainsOfToriAreTheTorusLatticeButAtTheirJoins) {
+  for (const int genus : {2, 3}) {
+    for (const SyntheticLattice lattice : {SyntheticLattice::Tri, SyntheticLattice::Quad}) {
+      SCOPED_TRACE(std::to_string(genus) + " " + latticeName(lattice));
+      SyntheticPatternOptions o;
+      o.genus = genus;
+      o.lattice = lattice;
+      o.refinement = 6;
+      const SyntheticPattern p = makeSyntheticPattern(o);
+      std::set<std::pair<int, int>> edges;
+      for (const auto& f : p.patches) {
+        for (std::size_t k = 0; k < f.size(); ++k) edges.insert(std::minmax(f[k], f[(k + 1) % f.size()]));
+      }
+      std::map<int, int> valence;
+      for (const auto& [a, b] : edges) ++valence[a], ++valence[b];
+      std::map<int, int> histogram;  // valence → vertices
+      for (const auto& [v, n] : valence) ++histogram[n];
+      const bool tri = lattice == SyntheticLattice::Tri;
+      const int regular = tri ? 6 : 4, joined = tri ? 8 : 5, perJoin = tri ? 6 : 8;
+      EXPECT_EQ(histogram.size(), 2u);
+      EXPECT_EQ(histogram[joined], perJoin * (genus - 1));
+      EXPECT_EQ(histogram[regular] + histogram[joined], static_cast<int>(p.locationPoints.size()));
+      for (const auto& [a, b] : edges) {
+        EXPECT_GT(distance(p.mesh, a, b), 0.75 * p.spacing);
+        EXPECT_LT(distance(p.mesh, a, b), 1.65 * p.spacing);
+      }
+    }
   }
 }
 

@@ -1,7 +1,8 @@
 // Synthetic near-regular patterns for the robustness study of Huang, Guibas & Mitra 2014, Sec. 5
 // (Fig. 13–14): a coarse lattice mesh of genus 0–3 refined and smoothed into a surface, Gaussian
 // bumps as the texture elements at its vertices, and the paper's modifications (i)–(v).
-// Smoothing of the plates: Taubin, "A signal processing approach to fair surface design" (1995).
+// Smoothing of the joins between tori: Taubin, "A signal processing approach to fair surface
+// design" (1995).
 #include "nrg/synth/synthetic_pattern.h"
 
 #include "nrg/core/errors.h"
@@ -24,7 +25,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-enum class Shape { Sphere, Torus, Plate };
+enum class Shape { Sphere, Torus, Chain };
 
 // A thin tube: a lattice regular in the conformal coordinates has its scale vary as R + r cos v,
 // over the four rows below from 0.80 to 1.14, so that its elements stay about evenly spaced, as
@@ -36,6 +37,10 @@ struct Lattice {
   std::vector<Eigen::Vector3d> V;
   std::vector<std::vector<int>> F;  // 3 or 4 corners, counter-clockwise seen from outside
   Shape shape = Shape::Sphere;
+  // A chain of tori: per face, the torus it lies on (its centre's x), or −1 for a face of a tube
+  // that joins two tori.
+  std::vector<int> faceTorus;
+  std::vector<double> torusCentre;
 };
 
 Lattice sphereQuads() {  // the cube [−1, 1]³ with 3 × 3 quads per face, on the unit sphere
@@ -85,7 +90,9 @@ Lattice torusLattice(bool triangles) {
   L.shape = Shape::Torus;
   for (int i = 0; i < a; ++i) {
     for (int j = 0; j < b; ++j) {
-      const double shift = triangles && j % 2 == 1 ? 0.5 : 0.0;
+      // Quads: half a step off u = 0, so that a face is centred at u = 0 (and at u = π), where a
+      // chain of tori joins them.
+      const double shift = triangles ? (j % 2 == 1 ? 0.5 : 0.0) : 0.5;
       L.V.push_back(torusPoint(2 * kPi * (i + shift) / a, torusTubeAngle((j + 0.5) / b)));
     }
   }
@@ -106,50 +113,87 @@ Lattice torusLattice(bool triangles) {
   return L;
 }
 
-// A plate of (2g + 1) × 3 unit blocks, one block thick, with g square holes; quads are the unit
-// faces of the blocks (split into two triangles each for a tri lattice).
-Lattice plateLattice(int genus, bool triangles) {
-  const int W = 2 * genus + 1, H = 3;
-  auto solid = [&](int x, int y) { return x >= 0 && y >= 0 && x < W && y < H && !(x % 2 == 1 && y == 1); };
+// g tori in a row along x (genus g), each the mirror image of the one before across the plane
+// halfway between their centres. Where two tori face each other, each loses the face nearest the
+// other, and a short tube of quads (split in two for a tri lattice) joins the two holes' corners:
+// the lattice is the torus's everywhere but at the 2 × 4 (quad) or 2 × 3 (tri) corners of the
+// joins, whose valence grows by one (quads) or two (triangles). The tubes are as thick as the
+// tori's, several spacings around, so that the surface near every element looks as it does on
+// the torus (the plates of unit blocks these replace had tubes one spacing across).
+Lattice chainLattice(int genus, bool triangles) {
+  const Lattice torus = torusLattice(triangles);
+  // The gap between the facing holes is about one spacing (the torus's is 0.39–0.45).
+  double outer = 0;
+  for (const auto& p : torus.V) outer = std::max(outer, p.x());
+  const double step = 2 * outer + 0.42;
   Lattice L;
-  L.shape = Shape::Plate;
-  std::vector<int> top((W + 1) * (H + 1), -1), bottom((W + 1) * (H + 1), -1);
-  auto gp = [&](int x, int y) { return y * (W + 1) + x; };
-  for (int layer = 0; layer < 2; ++layer) {
-    for (int y = 0; y <= H; ++y) {
-      for (int x = 0; x <= W; ++x) {
-        if (solid(x, y) || solid(x - 1, y) || solid(x, y - 1) || solid(x - 1, y - 1)) {
-          (layer == 0 ? top : bottom)[static_cast<std::size_t>(gp(x, y))] = static_cast<int>(L.V.size());
-          L.V.emplace_back(x, y, layer == 0 ? 0.5 : -0.5);
-        }
+  L.shape = Shape::Chain;
+  std::vector<std::vector<int>> faces;
+  std::vector<int> owner;
+  for (int k = 0; k < genus; ++k) {
+    const auto base = static_cast<int>(L.V.size());
+    const bool mirrored = k % 2 == 1;  // torus k is torus k − 1 mirrored across x = (k − ½) step
+    for (const auto& p : torus.V) L.V.emplace_back(k * step + (mirrored ? -p.x() : p.x()), p.y(), p.z());
+    for (const auto& f : torus.F) {
+      std::vector<int> g;
+      for (const int c : f) g.push_back(base + c);
+      if (mirrored) std::reverse(g.begin(), g.end());  // a mirror image reverses the loops
+      faces.push_back(g);
+      owner.push_back(k);
+    }
+    L.torusCentre.push_back(k * step);
+  }
+  const auto centroidX = [&](const std::vector<int>& f) {
+    double x = 0;
+    for (const int c : f) x += L.V[static_cast<std::size_t>(c)].x();
+    return x / static_cast<double>(f.size());
+  };
+  std::vector<char> removed(faces.size(), 0);
+  std::vector<std::vector<int>> tubes;
+  for (int k = 0; k + 1 < genus; ++k) {
+    // Torus k's face farthest along +x, and its mirror image on torus k + 1.
+    std::size_t a = faces.size();
+    for (std::size_t f = 0; f < faces.size(); ++f) {
+      if (owner[f] == k && !removed[f] && (a == faces.size() || centroidX(faces[f]) > centroidX(faces[a]))) a = f;
+    }
+    // Vertex i of torus k + 1 is the mirror image of vertex i of torus k.
+    const auto nv = static_cast<int>(torus.V.size());
+    const auto mirrorOf = [nv](int v) { return v + nv; };
+    std::vector<int> mirrored;
+    for (const int c : faces[a]) mirrored.push_back(mirrorOf(c));
+    std::vector<int> key = mirrored;
+    std::reverse(key.begin(), key.end());
+    std::size_t b = faces.size();
+    for (std::size_t f = 0; f < faces.size(); ++f) {
+      if (owner[f] != k + 1) continue;
+      std::vector<int> g = faces[f];
+      for (std::size_t r = 0; r < g.size() && b == faces.size(); ++r) {
+        if (g == key) b = f;
+        std::rotate(g.begin(), g.begin() + 1, g.end());
+      }
+    }
+    if (b == faces.size()) throw InvalidInputError("synthetic pattern: a chain of tori has no mirrored face to join");
+    removed[a] = removed[b] = 1;
+    const std::vector<int>& hole = faces[a];
+    const std::size_t n = hole.size();
+    for (std::size_t q = 0; q < n; ++q) {
+      const int a0 = hole[q], a1 = hole[(q + 1) % n], b0 = mirrored[q], b1 = mirrored[(q + 1) % n];
+      if (triangles) {
+        tubes.push_back({a0, a1, b1});
+        tubes.push_back({a0, b1, b0});
+      } else {
+        tubes.push_back({a0, a1, b1, b0});
       }
     }
   }
-  std::vector<std::vector<int>> quads;
-  std::set<std::pair<int, int>> topEdges;
-  for (int y = 0; y < H; ++y) {
-    for (int x = 0; x < W; ++x) {
-      if (!solid(x, y)) continue;
-      const int ring[4] = {gp(x, y), gp(x + 1, y), gp(x + 1, y + 1), gp(x, y + 1)};
-      quads.push_back({top[static_cast<std::size_t>(ring[0])], top[static_cast<std::size_t>(ring[1])],
-                       top[static_cast<std::size_t>(ring[2])], top[static_cast<std::size_t>(ring[3])]});
-      quads.push_back({bottom[static_cast<std::size_t>(ring[0])], bottom[static_cast<std::size_t>(ring[3])],
-                       bottom[static_cast<std::size_t>(ring[2])], bottom[static_cast<std::size_t>(ring[1])]});
-      for (int k = 0; k < 4; ++k) topEdges.insert({ring[k], ring[(k + 1) % 4]});
-    }
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    if (removed[f]) continue;
+    L.F.push_back(faces[f]);
+    L.faceTorus.push_back(owner[f]);
   }
-  for (const auto& [a, b] : topEdges) {
-    if (topEdges.count({b, a})) continue;  // interior edge
-    const auto sa = static_cast<std::size_t>(a), sb = static_cast<std::size_t>(b);
-    quads.push_back({top[sb], top[sa], bottom[sa], bottom[sb]});
-  }
-  for (const auto& q : quads) {
-    if (triangles) {
-      L.F.push_back({q[0], q[1], q[2]});
-      L.F.push_back({q[0], q[2], q[3]});
-    } else {
-      L.F.push_back(q);
-    }
+  for (const auto& t : tubes) {
+    L.F.push_back(t);
+    L.faceTorus.push_back(-1);
   }
   return L;
 }
@@ -240,41 +284,86 @@ Mesh refine(const Lattice& L, int m) {
   return {std::move(V), std::move(F)};
 }
 
-// Moves the refined points onto the smooth surface: the unit sphere, the torus, or (a plate) by
-// Taubin λ|μ smoothing with uniform weights, which rounds the blocks' edges without shrinking.
-Positions smooth(const Mesh& mesh, Shape shape, int m) {
-  Positions V = mesh.V();
-  if (shape == Shape::Sphere) {
-    V.rowwise().normalize();
-  } else if (shape == Shape::Torus) {
-    for (Eigen::Index v = 0; v < V.rows(); ++v) {
-      const Eigen::Vector3d p = V.row(v).transpose();
-      const double u = std::atan2(p.y(), p.x());
-      const Eigen::Vector3d c(kTorusR * std::cos(u), kTorusR * std::sin(u), 0);
-      V.row(v) = (c + kTorusr * (p - c).normalized()).transpose();
+// Taubin λ|μ smoothing with uniform weights of the vertices marked free (the others stay), which
+// rounds edges and kinks without shrinking.
+void taubinSmooth(const Mesh& mesh, const std::vector<char>& free, int iterations, Positions& V) {
+  std::vector<std::set<int>> nbr(static_cast<std::size_t>(V.rows()));
+  for (Eigen::Index f = 0; f < mesh.F().rows(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = mesh.F()(f, k), b = mesh.F()(f, (k + 1) % 3);
+      nbr[static_cast<std::size_t>(a)].insert(b);
+      nbr[static_cast<std::size_t>(b)].insert(a);
     }
-  } else {
-    std::vector<std::set<int>> nbr(static_cast<std::size_t>(V.rows()));
-    for (Eigen::Index f = 0; f < mesh.F().rows(); ++f) {
-      for (int k = 0; k < 3; ++k) {
-        const int a = mesh.F()(f, k), b = mesh.F()(f, (k + 1) % 3);
-        nbr[static_cast<std::size_t>(a)].insert(b);
-        nbr[static_cast<std::size_t>(b)].insert(a);
+  }
+  for (int it = 0; it < iterations; ++it) {
+    for (const double factor : {0.6307, -0.6732}) {
+      Positions D = Positions::Zero(V.rows(), 3);
+      for (Eigen::Index v = 0; v < V.rows(); ++v) {
+        if (!free[static_cast<std::size_t>(v)]) continue;
+        const auto& nb = nbr[static_cast<std::size_t>(v)];
+        for (const int w : nb) D.row(v) += V.row(w);
+        D.row(v) = D.row(v) / static_cast<double>(nb.size()) - V.row(v);
       }
+      V += factor * D;
     }
-    const int iterations = 3 * m * m / 4;  // a rounding radius of about half a block
-    for (int it = 0; it < iterations; ++it) {
-      for (const double factor : {0.6307, -0.6732}) {
-        Positions D = Positions::Zero(V.rows(), 3);
-        for (Eigen::Index v = 0; v < V.rows(); ++v) {
-          const auto& nb = nbr[static_cast<std::size_t>(v)];
-          for (const int w : nb) D.row(v) += V.row(w);
-          D.row(v) = D.row(v) / static_cast<double>(nb.size()) - V.row(v);
+  }
+}
+
+// The point of the torus centred at (cx, 0, 0) (axis z) nearest to p.
+Eigen::Vector3d ontoTorus(const Eigen::Vector3d& p, double cx) {
+  const Eigen::Vector3d q(p.x() - cx, p.y(), p.z());
+  const double u = std::atan2(q.y(), q.x());
+  const Eigen::Vector3d c(kTorusR * std::cos(u), kTorusR * std::sin(u), 0);
+  const Eigen::Vector3d onto = c + kTorusr * (q - c).normalized();
+  return {onto.x() + cx, onto.y(), onto.z()};
+}
+
+// Moves the refined points onto the smooth surface: the unit sphere, the torus, or (a chain of
+// tori) each torus's points onto it, then the joining tubes and the rings of cells around them
+// (half a lattice face wide) smoothed into necks.
+Positions smooth(const Mesh& mesh, const Lattice& L, int m) {
+  Positions V = mesh.V();
+  if (L.shape == Shape::Sphere) {
+    V.rowwise().normalize();
+    return V;
+  }
+  if (L.shape == Shape::Torus) {
+    for (Eigen::Index v = 0; v < V.rows(); ++v) V.row(v) = ontoTorus(V.row(v).transpose(), 0).transpose();
+    return V;
+  }
+  // refine() emits 2m² triangles per quad and m² per triangle, face by face.
+  std::vector<int> torusOf(static_cast<std::size_t>(V.rows()), -1);
+  std::vector<char> free(static_cast<std::size_t>(V.rows()), 0);
+  Eigen::Index t = 0;
+  for (std::size_t f = 0; f < L.F.size(); ++f) {
+    const int cells = L.F[f].size() == 4 ? 2 * m * m : m * m;
+    for (int c = 0; c < cells; ++c, ++t) {
+      for (int k = 0; k < 3; ++k) {
+        const auto v = static_cast<std::size_t>(mesh.F()(t, k));
+        if (L.faceTorus[f] < 0) {
+          free[v] = 1;
+        } else {
+          torusOf[v] = L.faceTorus[f];
         }
-        V += factor * D;
       }
     }
   }
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    const int k = torusOf[static_cast<std::size_t>(v)];
+    if (k >= 0 && !free[static_cast<std::size_t>(v)])
+      V.row(v) = ontoTorus(V.row(v).transpose(), L.torusCentre[static_cast<std::size_t>(k)]).transpose();
+  }
+  for (int ring = 0; ring < m / 2; ++ring) {  // grow the free band by one ring
+    std::vector<char> next = free;
+    for (Eigen::Index f = 0; f < mesh.F().rows(); ++f) {
+      bool any = false;
+      for (int k = 0; k < 3; ++k) any = any || free[static_cast<std::size_t>(mesh.F()(f, k))];
+      if (!any) continue;
+      for (int k = 0; k < 3; ++k) next[static_cast<std::size_t>(mesh.F()(f, k))] = 1;
+    }
+    free = std::move(next);
+  }
+  taubinSmooth(mesh, free, m * m, V);
   return V;
 }
 
@@ -300,10 +389,10 @@ SyntheticPattern makeSyntheticPattern(const SyntheticPatternOptions& o) {
   const bool tri = o.lattice == SyntheticLattice::Tri;
   const Lattice L = o.genus == 0   ? (tri ? sphereTriangles() : sphereQuads())
                     : o.genus == 1 ? torusLattice(tri)
-                                   : plateLattice(o.genus, tri);
+                                   : chainLattice(o.genus, tri);
   const int m = o.refinement;
   const Mesh flat = refine(L, m);
-  const Mesh smoothMesh(smooth(flat, L.shape, m), flat.F());
+  const Mesh smoothMesh(smooth(flat, L, m), flat.F());
   const Positions& V0 = smoothMesh.V();
   const Positions N = vertexNormals(smoothMesh);
   const int lattice = static_cast<int>(L.V.size());

@@ -17,8 +17,8 @@ enum class SyntheticLattice { Tri, Quad };
 struct SyntheticPatternOptions {
   /// Genus of the surface, 0 to 3: a sphere (an icosahedral tri lattice, or a cube's 3 × 3 quads
   /// per face), a thin torus (16 × 4 quads, or 13 × 4 staggered triangles, regular in its
-  /// conformal coordinates), or a rounded plate with 2 or 3 holes (unit-block quads, or the quads
-  /// split into two triangles each).
+  /// conformal coordinates), or 2 or 3 such tori in a row, joined where they face each other by a
+  /// short tube in place of a face of each (the lattice is the torus's but at the tubes' corners).
   int genus = 1;
   SyntheticLattice lattice = SyntheticLattice::Quad;
   double extra = 0;     ///< (i) extra elements at random places, a fraction of the true ones (1 = 100%)

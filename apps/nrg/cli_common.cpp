@@ -100,7 +100,8 @@ void addSmoothOption(CLI::App* sub, int& smoothing) {
          "--smooth", [&smoothing](const std::string& v) { smoothing = v == "auto" ? -1 : std::stoi(v); },
          "Taubin smoothing pairs applied to a copy of the geometry first, for noisy scans: auto (the default) "
          "smooths 16 pairs when the input's roughness exceeds 0.25 (clean meshes measure below 0.1, 1% noise "
-         "0.5), 0 never, N always N. Ids are kept; lengths and angles are the smoothed surface's")
+         "0.5), and up to 128 when those leave more than 0.022; 0 never, N always N. Ids are kept; lengths and "
+         "angles are the smoothed surface's")
       ->check(autoOrCount)
       ->type_name("auto|N");
 }

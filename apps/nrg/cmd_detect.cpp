@@ -102,8 +102,9 @@ int runDetect(DetectSettings s, const GlobalOptions& g) {
                   r.lp.seconds, r.lp.solves, r.iterations, r.converged ? " (converged)" : "");
     std::cout << buf;
     if (r.smoothingIterations > 0) {
-      std::snprintf(buf, sizeof buf, "smoothed:  %d Taubin pairs (input roughness %.3g%s)\n", r.smoothingIterations,
-                    r.roughness, s.options.smoothing < 0 ? ", over the auto threshold" : "");
+      std::snprintf(buf, sizeof buf, "smoothed:  %d Taubin pairs (input roughness %.3g%s, %.3g left)\n",
+                    r.smoothingIterations, r.roughness, s.options.smoothing < 0 ? ", over the auto threshold" : "",
+                    r.smoothedRoughness);
       std::cout << buf;
     }
     if (r.lp.blocks > 0) {

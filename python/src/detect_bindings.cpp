@@ -222,7 +222,12 @@ void bindDetection(py::module_& m) {
       .field("auto_smoothing_roughness", &DetectOptions::autoSmoothingRoughness,
              "The roughness above which auto smoothing applies (clean meshes measure 0.05-0.14).")
       .field("auto_smoothing_iterations", &DetectOptions::autoSmoothingIterations,
-             "The Taubin pairs auto smoothing runs.")
+             "The Taubin pairs auto smoothing runs first.")
+      .field("auto_smoothing_residual", &DetectOptions::autoSmoothingResidual,
+             "When the roughness left after those pairs exceeds this, auto smoothing runs "
+             "auto_smoothing_iterations x (left / this)^3 pairs in all (0: never more).")
+      .field("auto_smoothing_max_iterations", &DetectOptions::autoSmoothingMaxIterations,
+             "The most pairs auto smoothing runs.")
       .field("initial_fraction", &DetectOptions::initialFraction,
              "Fraction of the samples that the first round uses (1 = all): the most salient HKS samples, or the "
              "first of the given samples in their order.")

@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <random>
 
@@ -411,6 +412,24 @@ TEST(DetectStructure, SmoothingAppliesWhenAskedOrWhenTheInputIsRough) {
   o.smoothing = -1;
   o.autoSmoothingRoughness = 10;
   EXPECT_EQ(detectStructure(rough, o).smoothingIterations, 0);
+
+  // Rough enough that the first pairs leave more than the residual: the pairs grow with the cube
+  // of what is left, up to the maximum, and the result is their composition.
+  o = {};
+  o.samples = samples;
+  o.maxIterations = 1;
+  ASSERT_LE(automatic.smoothedRoughness, o.autoSmoothingResidual) << "this input needs the first pairs alone";
+  EXPECT_GT(automatic.smoothedRoughness, 0);
+  o.autoSmoothingResidual = 0.6 * automatic.smoothedRoughness;
+  const StructureResult more = detectStructure(rough, o);
+  EXPECT_EQ(more.smoothingIterations, std::lround(o.autoSmoothingIterations / (0.6 * 0.6 * 0.6)));  // 74
+  EXPECT_LT(more.smoothedRoughness, automatic.smoothedRoughness);
+  so.iterations = more.smoothingIterations;
+  EXPECT_EQ(more.spacing, estimateSampleSpacing(Mesh(computeTaubinSmoothing(rough, so).V, rough.F()), samples));
+  o.autoSmoothingMaxIterations = 40;
+  EXPECT_EQ(detectStructure(rough, o).smoothingIterations, 40);
+  o.autoSmoothingResidual = 0;  // never more than the first pairs
+  EXPECT_EQ(detectStructure(rough, o).smoothingIterations, o.autoSmoothingIterations);
 }
 
 TEST(DetectStructure, BadInput) {
@@ -433,6 +452,14 @@ TEST(DetectStructure, BadInput) {
   EXPECT_THROW((void)detectStructure(grid, o), InvalidInputError);
   o.smoothing = -1;
   o.autoSmoothingRoughness = 0;
+  EXPECT_THROW((void)detectStructure(grid, o), InvalidInputError);
+  o.autoSmoothingRoughness = 0.25;
+  o.autoSmoothingResidual = -1;
+  EXPECT_THROW((void)detectStructure(grid, o), InvalidInputError);
+  o.autoSmoothingResidual = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW((void)detectStructure(grid, o), InvalidInputError);
+  o.autoSmoothingResidual = 0.022;
+  o.autoSmoothingMaxIterations = o.autoSmoothingIterations - 1;
   EXPECT_THROW((void)detectStructure(grid, o), InvalidInputError);
 }
 

@@ -190,8 +190,11 @@ StructureResult detectStructure(const Mesh& input, const DetectOptions& o) {
   }
   if (o.threads < 0) throw InvalidInputError("the thread count must be 0 (all cores) or positive");
   if (o.smoothing < -1) throw InvalidInputError("the smoothing iterations must be -1 (auto), 0 (off) or more");
-  if (!(o.autoSmoothingRoughness > 0) || o.autoSmoothingIterations < 1)
-    throw InvalidInputError("the automatic smoothing needs a positive roughness threshold and iteration count");
+  if (!(o.autoSmoothingRoughness > 0) || o.autoSmoothingIterations < 1 || !(o.autoSmoothingResidual >= 0) ||
+      !std::isfinite(o.autoSmoothingResidual) || o.autoSmoothingMaxIterations < o.autoSmoothingIterations)
+    throw InvalidInputError(
+        "the automatic smoothing needs a positive roughness threshold and iteration count, a finite residual "
+        "roughness ≥ 0, and at most as many iterations as its maximum");
   validateSelectionSolveOptions(o.solve);
   auto progress = [&](const std::string& s) {
     if (o.progress) o.progress(s);
@@ -208,14 +211,25 @@ StructureResult detectStructure(const Mesh& input, const DetectOptions& o) {
   auto t = Clock::now();
   std::optional<Mesh> smoothed;
   out.roughness = meshRoughness(input);
-  const int pairs = o.smoothing >= 0                           ? o.smoothing
-                    : out.roughness > o.autoSmoothingRoughness ? o.autoSmoothingIterations
-                                                               : 0;
+  int pairs = o.smoothing >= 0 ? o.smoothing : out.roughness > o.autoSmoothingRoughness ? o.autoSmoothingIterations : 0;
   if (pairs > 0) {
     progress("smoothing the geometry");
     TaubinSmoothingOptions so;
     so.iterations = pairs;
-    smoothed.emplace(computeTaubinSmoothing(input, so).V, input.F());
+    Positions V = computeTaubinSmoothing(input, so).V;
+    out.smoothedRoughness = meshRoughness(input, V);
+    if (o.smoothing < 0 && o.autoSmoothingResidual > 0 && out.smoothedRoughness > o.autoSmoothingResidual) {
+      // The pairs compose: the umbrella operator depends on the connectivity alone.
+      const double grow = std::pow(out.smoothedRoughness / o.autoSmoothingResidual, 3);
+      const auto all = static_cast<int>(std::min<double>(o.autoSmoothingMaxIterations, std::round(pairs * grow)));
+      if (all > pairs) {
+        so.iterations = all - pairs;
+        V = computeTaubinSmoothing(Mesh(V, input.F()), so).V;
+        out.smoothedRoughness = meshRoughness(input, V);
+        pairs = all;
+      }
+    }
+    smoothed.emplace(std::move(V), input.F());
     out.smoothingIterations = pairs;
     addTime("smoothing", since(t));
   }

@@ -53,6 +53,16 @@ struct DetectOptions {
   /// white noise over more vertices whatever the resolution; 10 to 30 detect the synthetic
   /// study's noisy lattices, 30 starts to bend coarse ones.
   int autoSmoothingIterations = 16;
+  /// After those pairs, when meshRoughness() of the smoothed copy is still above this, auto
+  /// smoothing runs more: N = autoSmoothingIterations × (roughness left / this)³ pairs in all, at
+  /// most autoSmoothingMaxIterations (0 turns it off). Stronger noise leaves more of itself at the
+  /// pattern's scale, where each pair averages less of it. Set on the synthetic study's 1% noise
+  /// (the noise grows with the bounding box, the spacing does not): 16 pairs left 0.021–0.022 on
+  /// the torus, 0.033 on the genus-2 chain of tori and 0.044 on genus 3; genus 2's quads (test
+  /// (d), δ = 0) scored 0.11 after 16 pairs, 0.92 after 32–36 and 1.00 after 48–64, genus 3's
+  /// 0.20, 0.91 after 64–96 and 0.96 after 128, and the torus 1.00 after 16, 32 or 64.
+  double autoSmoothingResidual = 0.022;
+  int autoSmoothingMaxIterations = 128;  ///< the most pairs auto smoothing runs
   /// Fraction of the samples, most salient first, that the first round uses (1 = all). With HKS
   /// samples the order is by saliency; given samples keep the file's order.
   double initialFraction = 1.0;
@@ -150,6 +160,7 @@ struct StructureResult {
   double regularity = 0;            ///< Σ w_P · area_P of the selected patches
   double roughness = 0;             ///< meshRoughness() of the input
   int smoothingIterations = 0;      ///< Taubin pairs applied to the geometry (0: none)
+  double smoothedRoughness = 0;     ///< meshRoughness() of the smoothed copy (0 when none was made)
   int iterations = 0;               ///< rounds run (by the pattern that ran most)
   bool converged = false;           ///< every pattern's last round changed neither its structure nor its samples
   std::size_t candidates = 0;       ///< candidate patches of each pattern's last round, summed

@@ -41,6 +41,8 @@ nlohmann::json detectParameters(const DetectOptions& o, const std::string& meshN
           {"smoothing", smoothingSetting(o.smoothing)},
           {"auto_smoothing_roughness", o.autoSmoothingRoughness},
           {"auto_smoothing_iterations", o.autoSmoothingIterations},
+          {"auto_smoothing_residual", o.autoSmoothingResidual},
+          {"auto_smoothing_max_iterations", o.autoSmoothingMaxIterations},
           {"initial_fraction", o.initialFraction},
           {"exact", o.solve.exact},
           {"lp_blocks_above", o.solve.decomposeAbove},
@@ -142,7 +144,8 @@ nlohmann::json structureToJson(const StructureResult& r, const LoadedMesh& m, co
   j["iterations"] = r.iterations;
   j["converged"] = r.converged;
   j["regularity"] = r.regularity;
-  j["smoothing"] = {{"roughness", r.roughness}, {"iterations", r.smoothingIterations}};
+  j["smoothing"] = {
+      {"roughness", r.roughness}, {"iterations", r.smoothingIterations}, {"smoothed_roughness", r.smoothedRoughness}};
   j["candidates"] = {{"patches", r.candidates}, {"curves", r.candidateCurves}};
   nlohmann::json timings = nlohmann::json::object();
   for (const auto& [stage, s] : r.timings) timings[stage] = s;

@@ -106,6 +106,18 @@ void addSmoothOption(CLI::App* sub, int& smoothing) {
       ->type_name("auto|N");
 }
 
+void addSplitNonManifoldOption(CLI::App* sub, bool& split) {
+  sub->add_flag("--split-non-manifold", split,
+                "Give each extra fan at a non-manifold vertex its own copy instead of rejecting the mesh (paths "
+                "then do not pass through the pinch; outputs name the file's vertex)");
+}
+
+MeshBuildOptions meshOptions(bool splitNonManifold) {
+  MeshBuildOptions o;
+  o.splitNonManifoldVertices = splitNonManifold;
+  return o;
+}
+
 void addMaxPerCurveSideOption(CLI::App* sub, int& maxPerCurveSide) {
   const CLI::Validator count(
       [](std::string& v) -> std::string {

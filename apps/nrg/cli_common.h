@@ -1,6 +1,8 @@
 // Shared pieces of the nrg command-line tool: global flags, console output, exit codes.
 #pragma once
 
+#include "nrg/mesh/validation.h"
+
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -62,6 +64,12 @@ void printTimings(const std::string& label, const Timings& timings) {
 void addCornerScaleOption(CLI::App* sub, double& cornerScale);
 /// --smooth auto|N of detect and eval synthetic (DetectOptions::smoothing: -1 auto, 0 off, N pairs).
 void addSmoothOption(CLI::App* sub, int& smoothing);
+/// --split-non-manifold of the commands that read a mesh (MeshBuildOptions::splitNonManifoldVertices):
+/// each extra fan of faces at a non-manifold vertex gets its own copy, which outputs report as the
+/// file's vertex.
+void addSplitNonManifoldOption(CLI::App* sub, bool& split);
+/// The mesh build options of a command with --split-non-manifold.
+[[nodiscard]] MeshBuildOptions meshOptions(bool splitNonManifold);
 
 /// `--max-per-curve-side K` of the commands that build candidate patches
 /// (CandidatePatchOptions::maxPerCurveSide).

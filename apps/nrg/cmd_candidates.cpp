@@ -21,6 +21,7 @@ namespace {
 
 struct CandidatesSettings {
   std::string mesh, samples, out;
+  bool splitNonManifold = false;  ///< --split-non-manifold
   PatchPattern pattern = PatchPattern::Triangle;
   double dmax = 0, spacing = 0;
   bool noHks = false;
@@ -29,7 +30,7 @@ struct CandidatesSettings {
 
 int runCandidates(CandidatesSettings s, const GlobalOptions& g) {
   const Console console(g);
-  const LoadedMesh m = loadMesh(s.mesh);
+  const LoadedMesh m = loadMesh(s.mesh, meshOptions(s.splitNonManifold));
   const std::vector<int> samples = readVertexList(s.samples, m);
   s.options.patterns = {s.pattern};
   s.options.maxDistance = s.dmax;
@@ -136,6 +137,7 @@ void registerCandidates(CLI::App& app, const GlobalOptions& global, Command* sel
   CLI::App* sub = app.add_subcommand("candidates",
                                      "Candidate curves and patches for given samples (Sec. 3.1), with scores, as JSON");
   sub->add_option("MESH", s->mesh, "Mesh file (.obj, .ply, .off, .stl)")->required();
+  addSplitNonManifoldOption(sub, s->splitNonManifold);
   sub->add_option("--samples", s->samples, "Samples file: one 0-based vertex id per line, '#' comments")->required();
   sub->add_option("--out", s->out, "Write the collection here (JSON), atomically")->required();
   sub->add_option("--pattern", s->pattern, "Patch shape: tri (3-cycles) or quad (4-cycles)")

@@ -167,8 +167,7 @@ void registerCorrespond(CLI::App& app, const GlobalOptions& global, Command* sel
   sub->add_flag("--same-scale", s->sameScale,
                 "The shapes are in the same units (a part against the whole); default: compare relative to "
                 "sqrt(area)");
-  sub->add_flag("--split-non-manifold", s->splitNonManifold,
-                "Give each extra fan at a non-manifold vertex its own copy instead of rejecting the mesh");
+  addSplitNonManifoldOption(sub, s->splitNonManifold);
   sub->add_flag("--json", s->json, "Print the summary as JSON instead of text");
   sub->callback([s, &global, selected] { *selected = [s, &global] { return runCorrespond(*s, global); }; });
 }

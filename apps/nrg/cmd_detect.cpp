@@ -24,6 +24,7 @@ namespace {
 
 struct DetectSettings {
   std::string mesh, samples, out, exportLp;
+  bool splitNonManifold = false;  ///< --split-non-manifold
   bool json = false;
   DetectOptions options;
 };
@@ -37,7 +38,7 @@ int runDetect(DetectSettings s, const GlobalOptions& g) {
                  std::to_string(demo.bumpsAround) + " x " + std::to_string(demo.bumpsAcross) + " lattice of bumps)");
     m = loadedFromMesh(makeBumpyTorus().mesh, "built-in demo");
   } else {
-    m = loadMesh(s.mesh);
+    m = loadMesh(s.mesh, meshOptions(s.splitNonManifold));
   }
   if (!s.samples.empty()) s.options.samples = readVertexList(s.samples, m);
   if (!s.exportLp.empty()) requireOutputFolderOf(s.exportLp);  // before the work, not after the outputs
@@ -127,6 +128,7 @@ void registerDetect(CLI::App& app, const GlobalOptions& global, Command* selecte
   auto s = std::make_shared<DetectSettings>();
   CLI::App* sub = app.add_subcommand("detect", "Detect the near-regular structure: location points, curves, patches");
   sub->add_option("MESH", s->mesh, "Mesh file (.obj, .ply, .off, .stl); omit for the built-in demo surface");
+  addSplitNonManifoldOption(sub, s->splitNonManifold);
   sub->add_option("--samples", s->samples, "Samples file (one 0-based vertex id per line); default: HKS extrema");
   sub->add_option("--pattern", s->options.pattern,
                   "Patch pattern: auto (both, each refined on its own, then chosen per component), tri or quad")

@@ -19,7 +19,8 @@ namespace {
 
 struct GeodesicSettings {
   std::string mesh;
-  int source = -1;  ///< vertex id of the file as read
+  bool splitNonManifold = false;  ///< --split-non-manifold
+  int source = -1;                ///< vertex id of the file as read
   double maxDistance = std::numeric_limits<double>::infinity();
   int pathTo = -1;  ///< print the path to this vertex instead of distances
   std::string out;  ///< write to this file instead of stdout
@@ -34,7 +35,7 @@ std::string number(double x) {
 
 int runGeodesic(const GeodesicSettings& s, const GlobalOptions& g) {
   const Console console(g);
-  const LoadedMesh m = loadMesh(s.mesh);
+  const LoadedMesh m = loadMesh(s.mesh, meshOptions(s.splitNonManifold));
   for (const auto& f : m.report.findings) {
     if (f.severity == Severity::Warning) console.note("warning: " + s.mesh + ": " + f.message);
   }
@@ -76,7 +77,8 @@ int runGeodesic(const GeodesicSettings& s, const GlobalOptions& g) {
     // One line per vertex of the file as read; isolated (dropped) vertices are unreachable.
     std::vector<double> d(static_cast<std::size_t>(m.inputVertexCount), std::numeric_limits<double>::infinity());
     for (std::size_t v = 0; v < m.inputVertex.size(); ++v) {
-      d[static_cast<std::size_t>(m.inputVertex[v])] = prop.distance(static_cast<int>(v));
+      auto& dv = d[static_cast<std::size_t>(m.inputVertex[v])];  // copies of a split vertex: the nearest
+      dv = std::min(dv, prop.distance(static_cast<int>(v)));
     }
     for (const double x : d) text << number(x) << '\n';
   }
@@ -97,6 +99,7 @@ void registerGeodesic(CLI::App& app, const GlobalOptions& global, Command* selec
       "geodesic",
       "Exact geodesic distances from a vertex (one per vertex, 'inf' beyond the bound), or a shortest path");
   sub->add_option("MESH", s->mesh, "Mesh file (.obj, .ply, .off, .stl)")->required();
+  addSplitNonManifoldOption(sub, s->splitNonManifold);
   sub->add_option("--source", s->source, "Source vertex id (0-based, as in the file)")
       ->required()
       ->check(nonNegativeNumber());

@@ -20,6 +20,7 @@ namespace {
 
 struct SamplesSettings {
   std::string mesh;
+  bool splitNonManifold = false;  ///< --split-non-manifold
   std::string out;
   bool json = false;
   HksSampleOptions options;
@@ -27,7 +28,7 @@ struct SamplesSettings {
 
 int runSamples(const SamplesSettings& s, const GlobalOptions& g) {
   const Console console(g);
-  const LoadedMesh m = loadMesh(s.mesh);
+  const LoadedMesh m = loadMesh(s.mesh, meshOptions(s.splitNonManifold));
   console.progress("computing the HKS and its extrema ...");
   const HksSampleResult r = computeHksSamples(m.mesh, s.options);
   console.endProgress();
@@ -71,6 +72,7 @@ void registerSamples(CLI::App& app, const GlobalOptions& global, Command* select
   CLI::App* sub =
       app.add_subcommand("samples", "Sample points: HKS extrema by geodesic non-maximum suppression, and d_s");
   sub->add_option("MESH", s->mesh, "Mesh file (.obj, .ply, .off, .stl)")->required();
+  addSplitNonManifoldOption(sub, s->splitNonManifold);
   sub->add_option("--out", s->out, "Write the samples file (one vertex id per line) here, atomically");
   sub->add_flag("--json", s->json, "Print the samples, saliencies and d_s as JSON");
   sub->add_option("--spacing", s->options.spacing, "Expected spacing d_s (mesh units); 0 estimates it")

@@ -24,6 +24,7 @@ namespace {
 struct TexelSettings {
   std::string mesh, structure, out;
   bool json = false;
+  bool splitNonManifold = false;  ///< --split-non-manifold
   TexelOptions options;
 };
 
@@ -48,7 +49,8 @@ int runTexels(TexelSettings s, const GlobalOptions& g) {
     // The mesh: as given, else the one the structure names (the built-in demo, or its path).
     if (meshName.empty()) meshName = st.value("/parameters/mesh"_json_pointer, std::string());
     if (meshName.empty()) throw InvalidInputError("give the MESH that " + s.structure + " was detected on");
-    m = meshName == "built-in demo" ? loadedFromMesh(makeBumpyTorus().mesh, "built-in demo") : loadMesh(meshName);
+    m = meshName == "built-in demo" ? loadedFromMesh(makeBumpyTorus().mesh, "built-in demo")
+                                    : loadMesh(meshName, meshOptions(s.splitNonManifold));
     const nlohmann::json& size = st.at("mesh");
     if (size.value("vertices", -1) != m.inputVertexCount || size.value("faces", -1) != m.mesh.numFaces()) {
       throw InvalidInputError(s.structure + " was detected on a mesh of " + size.dump() + ", not on " + meshName +
@@ -144,6 +146,7 @@ void registerTexels(CLI::App& app, const GlobalOptions& global, Command* selecte
   auto s = std::make_shared<TexelSettings>();
   CLI::App* sub = app.add_subcommand("texels", "Extract the texels of a structure: regions, transforms, base texel");
   sub->add_option("MESH", s->mesh, "The mesh the structure was detected on (default: the one structure.json names)");
+  addSplitNonManifoldOption(sub, s->splitNonManifold);
   sub->add_option("--structure", s->structure, "structure.json of nrg detect")->required();
   sub->add_option("--out", s->out, "Write texels.json, texels.ply and base_texel.ply into this folder");
   sub->add_flag("--json", s->json, "Print the summary as JSON instead of text");

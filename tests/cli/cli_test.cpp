@@ -123,6 +123,34 @@ TEST(Cli, EveryBadInputClassExitsWithTwoAndAClearMessage) {
   EXPECT_EQ(nlohmann::json::parse(invalidJson.out)["valid"], false);
 }
 
+// --split-non-manifold: the commands that read a mesh accept a non-manifold vertex by giving each
+// extra fan its own copy; outputs name the file's vertices, and paths do not pass the pinch.
+TEST(Cli, MeshReadingCommandsSplitNonManifoldVertices) {
+  test::TempDir dir;
+  // Two triangles that touch at vertex 0 only.
+  const std::string bowtie = dir.file("bowtie.off");
+  test::writeBytes(bowtie, "OFF\n5 2 0\n0 0 0\n1 0 0\n1 1 0\n-1 0 0\n-1 -1 0\n3 0 1 2\n3 0 3 4\n");
+  const CliRun refused = run("geodesic " + bowtie + " --source 1");
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_NE(refused.err.find("non-manifold vert"), std::string::npos) << refused.err;
+  const CliRun r = run("geodesic " + bowtie + " --source 1 --split-non-manifold");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream in(r.out);
+  std::vector<std::string> d;
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty() && line[0] != '#') d.push_back(line);
+  ASSERT_EQ(d.size(), 5u) << "one line per vertex of the file, not per copy";
+  EXPECT_EQ(std::stod(d[0]), 1.0);  // the split vertex: its copy in this fan
+  EXPECT_EQ(std::stod(d[1]), 0.0);
+  EXPECT_NEAR(std::stod(d[2]), 1.0, 1e-12);
+  EXPECT_EQ(d[3], "inf");  // the other fan, past the pinch
+  EXPECT_EQ(d[4], "inf");
+  for (const char* command : {"samples", "candidates", "detect", "texels"}) {
+    const CliRun help = run(std::string(command) + " --help");
+    EXPECT_NE(help.out.find("--split-non-manifold"), std::string::npos) << command;
+  }
+}
+
 TEST(Cli, SamplesFileAndJson) {
   test::TempDir dir;
   // A bumpy torus written to disk, then sampled.

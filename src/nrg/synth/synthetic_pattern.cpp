@@ -18,6 +18,7 @@
 #include <numeric>
 #include <random>
 #include <set>
+#include <stdexcept>
 
 namespace nrg {
 
@@ -172,7 +173,7 @@ Lattice chainLattice(int genus, bool triangles) {
         std::rotate(g.begin(), g.begin() + 1, g.end());
       }
     }
-    if (b == faces.size()) throw InvalidInputError("synthetic pattern: a chain of tori has no mirrored face to join");
+    if (b == faces.size()) throw std::logic_error("synthetic pattern: a chain of tori has no mirrored face to join");
     removed[a] = removed[b] = 1;
     const std::vector<int>& hole = faces[a];
     const std::size_t n = hole.size();

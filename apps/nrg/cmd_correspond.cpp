@@ -25,8 +25,7 @@ struct CorrespondSettings {
 
 int runCorrespond(CorrespondSettings s, const GlobalOptions& g) {
   const Console console(g);
-  MeshBuildOptions mo;
-  mo.splitNonManifoldVertices = s.splitNonManifold;
+  const MeshBuildOptions mo = meshOptions(s.splitNonManifold);
   const LoadedMesh a = loadMesh(s.source, mo);
   const LoadedMesh b = loadMesh(s.target, mo);
   if (!s.out.empty()) createOutputFolder(s.out);  // before the work: a bad folder should not cost it

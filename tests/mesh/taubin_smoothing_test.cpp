@@ -195,6 +195,40 @@ TEST(TaubinSmoothing, NoIterationsReturnsThePositionsUnchanged) {
   EXPECT_EQ(r.maxDisplacement, 0.0);
 }
 
+// Vertices marked fixed stay where they are, as the boundary does; the others are smoothed into
+// them, and without the mask they move too.
+TEST(TaubinSmoothing, FixedVerticesStayAndTheRestIsSmoothedIntoThem) {
+  const Mesh sphere = makeIcosphere(3);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.3 * meanEdgeLength(sphere));
+  Positions V = sphere.V();
+  for (Eigen::Index v = 0; v < V.rows(); ++v) V.row(v) *= 1 + noise(rng);
+  const Mesh noisy(V, sphere.F());
+  TaubinSmoothingOptions o;
+  o.fixed.assign(static_cast<std::size_t>(noisy.numVertices()), 0);
+  int fixedCount = 0;
+  for (int v = 0; v < noisy.numVertices(); ++v) {
+    if (noisy.position(v).z() < 0) o.fixed[static_cast<std::size_t>(v)] = 1, ++fixedCount;
+  }
+  ASSERT_GT(fixedCount, 0);
+  const TaubinSmoothingResult r = computeTaubinSmoothing(noisy, o);
+  const TaubinSmoothingResult all = computeTaubinSmoothing(noisy);
+  double movedFree = 0, movedFixedWithoutMask = 0;
+  for (int v = 0; v < noisy.numVertices(); ++v) {
+    const double d = (r.V.row(v) - noisy.V().row(v)).norm();
+    if (o.fixed[static_cast<std::size_t>(v)]) {
+      EXPECT_EQ(d, 0.0) << v;
+      movedFixedWithoutMask += (all.V.row(v) - noisy.V().row(v)).norm();
+    } else {
+      movedFree += d;
+    }
+  }
+  EXPECT_GT(movedFree, 0);
+  EXPECT_GT(movedFixedWithoutMask, 0);
+  o.fixed.pop_back();  // one entry short
+  EXPECT_THROW((void)computeTaubinSmoothing(noisy, o), InvalidInputError);
+}
+
 TEST(TaubinSmoothing, BadOptionsAreRefused) {
   const Mesh torus = makeTorus(24, 12);
   TaubinSmoothingOptions o;

@@ -20,4 +20,9 @@ inline void parallelFor(std::size_t n, int threads, const std::function<void(std
   }
 }
 
+/// Runs a() and b() side by side over TBB, on `threads` threads (0: every core); 1 runs them in turn.
+inline void parallelInvoke(int threads, const std::function<void()>& a, const std::function<void()>& b) {
+  parallelFor(2, threads, [&](std::size_t i) { i == 0 ? a() : b(); });
+}
+
 }  // namespace nrg::detail

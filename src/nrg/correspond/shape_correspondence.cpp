@@ -344,9 +344,9 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
   // The two shapes' descriptors, and below their samples, are computed side by side (each is
   // mostly serial: an eigensolve, a sequence of propagations).
   Eigen::MatrixXd DS, DT;
-  detail::parallelFor(2, o.threads, [&](std::size_t i) {
-    (i == 0 ? DS : DT) = computeShapeDescriptors(i == 0 ? S : T, o.hksLengths, o.eigenpairs, unit);
-  });
+  detail::parallelInvoke(
+      o.threads, [&] { DS = computeShapeDescriptors(S, o.hksLengths, o.eigenpairs, unit); },
+      [&] { DT = computeShapeDescriptors(T, o.hksLengths, o.eigenpairs, unit); });
   r.timings["descriptors"] = secondsSince(t);
 
   // HKS-seeded farthest-point sampling: the first sample is the largest-scale HKS maximum.
@@ -355,10 +355,9 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
   DS.col(DS.cols() - 1).maxCoeff(&seedS);
   DT.col(DT.cols() - 1).maxCoeff(&seedT);
   std::vector<int> sS, sT;
-  detail::parallelFor(2, o.threads, [&](std::size_t i) {
-    if (i == 0) sS = farthestPointSamples(S, o.samples, {static_cast<int>(seedS)});
-    if (i == 1) sT = farthestPointSamples(T, samplesT, {static_cast<int>(seedT)});
-  });
+  detail::parallelInvoke(
+      o.threads, [&] { sS = farthestPointSamples(S, o.samples, {static_cast<int>(seedS)}); },
+      [&] { sT = farthestPointSamples(T, samplesT, {static_cast<int>(seedT)}); });
   std::vector<int> fixed;  // per source sample: its landmark target sample, or −1
   r.timings["sampling"] = secondsSince(t);
 
@@ -635,12 +634,12 @@ CorrespondenceResult computeShapeCorrespondence(const Mesh& S, const Mesh& T, co
     const int countT =
         std::min(T.numVertices(), static_cast<int>(nextT.size()) +
                                       static_cast<int>(std::lround(o.targetDensity * areaRatio * unmatched)));
-    detail::parallelFor(2, o.threads, [&](std::size_t i) {
-      if (i == 0) sS = farthestPointSamples(S, countS, sS);
-      if (i == 1)
-        sT = nextT.empty() ? farthestPointSamples(T, countT, {static_cast<int>(seedT)})
-                           : farthestPointSamples(T, countT, nextT);
-    });
+    detail::parallelInvoke(
+        o.threads, [&] { sS = farthestPointSamples(S, countS, sS); },
+        [&] {
+          sT = nextT.empty() ? farthestPointSamples(T, countT, {static_cast<int>(seedT)})
+                             : farthestPointSamples(T, countT, nextT);
+        });
     nextFixed.resize(sS.size(), -1);
     fixed = std::move(nextFixed);
     r.timings["geometric_optimization"] += secondsSince(t) - consensusSeconds;

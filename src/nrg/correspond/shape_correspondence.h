@@ -145,9 +145,8 @@ struct CorrespondenceOptions {
   /// pair; ≤ 1 turns it off. On Table I it fires on two pairs, TOSCA cat0 → cat6 (its second
   /// round kept 55 of 172 hyper-patches; extended map 0.154 / 77.0 % under 0.25 → 0.059 / 96.8 %,
   /// with 8 extension landmarks) and cat3 → cat2 (its third, 55 of 175; 0.089 / 91.4 % → 0.079 /
-  /// 90.7 %). Without the kept
-  /// fraction's condition it fired on SCAPE mesh009 → mesh070 too (104 of 220 kept), whose
-  /// structure then covered more, matched wrong (0.334 / 38.3 % → 0.456 / 24.1 %).
+  /// 90.7 %). Without the kept fraction's condition it fired on SCAPE mesh009 → mesh070 too (104 of
+  /// 220 kept), whose structure then covered more, matched wrong (0.334 / 38.3 % → 0.456 / 24.1 %).
   double consensusLoosenFactor = 2.0;
   double consensusLoosenKept = 0.4;      ///< see consensusLoosenFactor (fraction of the selection)
   double consensusLoosenCoverage = 0.5;  ///< see consensusLoosenFactor (fraction of the source area)

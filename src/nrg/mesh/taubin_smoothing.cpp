@@ -75,6 +75,8 @@ TaubinSmoothingResult computeTaubinSmoothing(const Mesh& mesh, const TaubinSmoot
         "this smoothing step lambda and pass band make the filter unstable (the gain at the "
         "highest frequency is below -1); use a smaller lambda or pass band");
   const int n = mesh.numVertices();
+  if (!o.fixed.empty() && o.fixed.size() != static_cast<std::size_t>(n))
+    throw InvalidInputError("the smoothing's fixed-vertex mask needs one entry per vertex");
 
   // The neighbours each vertex averages, in compressed rows.
   std::vector<int> start(static_cast<std::size_t>(n) + 1, 0), ring;
@@ -94,7 +96,7 @@ TaubinSmoothingResult computeTaubinSmoothing(const Mesh& mesh, const TaubinSmoot
     const auto first = weight.size();
     // Boundary vertices stay where they are: a loop of a few vertices, smoothed as a curve, has
     // only frequencies far above the pass band and would collapse (a one-face hole, to a point).
-    if (!mesh.isBoundaryVertex(v)) {
+    if (!mesh.isBoundaryVertex(v) && (o.fixed.empty() || !o.fixed[static_cast<std::size_t>(v)])) {
       mesh.forEachOutgoing(v, [&](int h) {
         ring.push_back(mesh.head(h));
         weight.push_back(
@@ -115,7 +117,7 @@ TaubinSmoothingResult computeTaubinSmoothing(const Mesh& mesh, const TaubinSmoot
   auto step = [&](double w) {
     for (int v = 0; v < n; ++v) {
       const int b = start[static_cast<std::size_t>(v)], e = start[static_cast<std::size_t>(v) + 1];
-      if (b == e) {  // a boundary vertex
+      if (b == e) {  // a boundary or fixed vertex
         delta.row(v).setZero();
         continue;
       }

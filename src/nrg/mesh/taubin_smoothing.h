@@ -4,6 +4,8 @@
 
 #include "nrg/mesh/mesh.h"
 
+#include <vector>
+
 namespace nrg {
 
 /// The weights of the umbrella operator's average.
@@ -29,6 +31,9 @@ struct TaubinSmoothingOptions {
   /// The pass-band frequency k_PB = 1/λ + 1/μ, in (0, 1): frequencies below it are kept, which
   /// sets the inflating step μ = 1 / (k_PB − 1/λ) < −λ. Taubin's 0.1.
   double passBand = 0.1;
+  /// Per vertex, 1 to keep it where it is, as the boundary vertices are kept (a region smoothed
+  /// into fixed surroundings). Empty: only the boundary is kept. Else one entry per vertex.
+  std::vector<char> fixed;
 };
 
 /// The roughness of a surface, a measure of per-vertex noise that smooth curvature does not
@@ -57,8 +62,9 @@ struct TaubinSmoothingResult {
 /// minus the vertex). Boundary vertices stay fixed: a small loop (a one-face hole) smoothed as a
 /// curve would collapse. The connectivity is untouched: a Mesh(result.V, mesh.F()) has the same
 /// vertex, edge, halfedge and face ids. Throws InvalidInputError for a negative iteration count
-/// or target roughness, λ outside (0, 1), k_PB outside (0, 1), or a λ and k_PB whose pair gain
-/// (1 − 2λ)(1 − 2μ) at the highest frequency is below −1 (the filter would diverge).
+/// or target roughness, λ outside (0, 1), k_PB outside (0, 1), a `fixed` mask of another size than
+/// the vertex count, or a λ and k_PB whose pair gain (1 − 2λ)(1 − 2μ) at the highest frequency is
+/// below −1 (the filter would diverge).
 [[nodiscard]] TaubinSmoothingResult computeTaubinSmoothing(const Mesh& mesh,
                                                            const TaubinSmoothingOptions& options = {});
 

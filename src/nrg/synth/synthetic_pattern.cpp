@@ -8,6 +8,7 @@
 #include "nrg/core/errors.h"
 #include "nrg/mesh/geometry.h"
 #include "nrg/mesh/procedural_shapes.h"
+#include "nrg/mesh/taubin_smoothing.h"
 
 #include <Eigen/Geometry>
 
@@ -199,11 +200,18 @@ Lattice chainLattice(int genus, bool triangles) {
   return L;
 }
 
+// A refined lattice: the mesh, and per triangle the lattice face it lies in.
+struct Refined {
+  Mesh mesh;
+  std::vector<int> latticeFace;
+};
+
 // Refines every lattice face into m × m cells (triangles into m² triangles) with shared edge
 // points. Lattice vertex k stays vertex k. Positions are interpolated linearly.
-Mesh refine(const Lattice& L, int m) {
+Refined refine(const Lattice& L, int m) {
   std::vector<Eigen::Vector3d> P = L.V;
   std::vector<Eigen::Vector3i> T;
+  std::vector<int> owner;                        // per triangle of T: its lattice face
   std::map<std::pair<int, int>, int> edgeStart;  // (a < b) → id of the point 1/m from a
   auto edgePoint = [&](int a, int b, int k) {    // the point k/m of the way from a to b
     if (k == 0) return a;
@@ -277,37 +285,13 @@ Mesh refine(const Lattice& L, int m) {
         }
       }
     }
+    owner.resize(T.size(), static_cast<int>(&f - L.F.data()));
   }
   Positions V(static_cast<Eigen::Index>(P.size()), 3);
   for (std::size_t i = 0; i < P.size(); ++i) V.row(static_cast<Eigen::Index>(i)) = P[i].transpose();
   Faces F(static_cast<Eigen::Index>(T.size()), 3);
   for (std::size_t i = 0; i < T.size(); ++i) F.row(static_cast<Eigen::Index>(i)) = T[i].transpose();
-  return {std::move(V), std::move(F)};
-}
-
-// Taubin λ|μ smoothing with uniform weights of the vertices marked free (the others stay), which
-// rounds edges and kinks without shrinking.
-void taubinSmooth(const Mesh& mesh, const std::vector<char>& free, int iterations, Positions& V) {
-  std::vector<std::set<int>> nbr(static_cast<std::size_t>(V.rows()));
-  for (Eigen::Index f = 0; f < mesh.F().rows(); ++f) {
-    for (int k = 0; k < 3; ++k) {
-      const int a = mesh.F()(f, k), b = mesh.F()(f, (k + 1) % 3);
-      nbr[static_cast<std::size_t>(a)].insert(b);
-      nbr[static_cast<std::size_t>(b)].insert(a);
-    }
-  }
-  for (int it = 0; it < iterations; ++it) {
-    for (const double factor : {0.6307, -0.6732}) {
-      Positions D = Positions::Zero(V.rows(), 3);
-      for (Eigen::Index v = 0; v < V.rows(); ++v) {
-        if (!free[static_cast<std::size_t>(v)]) continue;
-        const auto& nb = nbr[static_cast<std::size_t>(v)];
-        for (const int w : nb) D.row(v) += V.row(w);
-        D.row(v) = D.row(v) / static_cast<double>(nb.size()) - V.row(v);
-      }
-      V += factor * D;
-    }
-  }
+  return {Mesh(std::move(V), std::move(F)), std::move(owner)};
 }
 
 // The point of the torus centred at (cx, 0, 0) (axis z) nearest to p.
@@ -321,8 +305,9 @@ Eigen::Vector3d ontoTorus(const Eigen::Vector3d& p, double cx) {
 
 // Moves the refined points onto the smooth surface: the unit sphere, the torus, or (a chain of
 // tori) each torus's points onto it, then the joining tubes and the rings of cells around them
-// (half a lattice face wide) smoothed into necks.
-Positions smooth(const Mesh& mesh, const Lattice& L, int m) {
+// (half a lattice face wide) smoothed into necks by Taubin λ|μ steps, the rest held fixed.
+Positions smooth(const Refined& refined, const Lattice& L, int m) {
+  const Mesh& mesh = refined.mesh;
   Positions V = mesh.V();
   if (L.shape == Shape::Sphere) {
     V.rowwise().normalize();
@@ -332,20 +317,16 @@ Positions smooth(const Mesh& mesh, const Lattice& L, int m) {
     for (Eigen::Index v = 0; v < V.rows(); ++v) V.row(v) = ontoTorus(V.row(v).transpose(), 0).transpose();
     return V;
   }
-  // refine() emits 2m² triangles per quad and m² per triangle, face by face.
   std::vector<int> torusOf(static_cast<std::size_t>(V.rows()), -1);
   std::vector<char> free(static_cast<std::size_t>(V.rows()), 0);
-  Eigen::Index t = 0;
-  for (std::size_t f = 0; f < L.F.size(); ++f) {
-    const int cells = L.F[f].size() == 4 ? 2 * m * m : m * m;
-    for (int c = 0; c < cells; ++c, ++t) {
-      for (int k = 0; k < 3; ++k) {
-        const auto v = static_cast<std::size_t>(mesh.F()(t, k));
-        if (L.faceTorus[f] < 0) {
-          free[v] = 1;
-        } else {
-          torusOf[v] = L.faceTorus[f];
-        }
+  for (Eigen::Index t = 0; t < mesh.F().rows(); ++t) {
+    const int k = L.faceTorus[static_cast<std::size_t>(refined.latticeFace[static_cast<std::size_t>(t)])];
+    for (int c = 0; c < 3; ++c) {
+      const auto v = static_cast<std::size_t>(mesh.F()(t, c));
+      if (k < 0) {
+        free[v] = 1;
+      } else {
+        torusOf[v] = k;
       }
     }
   }
@@ -364,8 +345,12 @@ Positions smooth(const Mesh& mesh, const Lattice& L, int m) {
     }
     free = std::move(next);
   }
-  taubinSmooth(mesh, free, m * m, V);
-  return V;
+  TaubinSmoothingOptions so;
+  so.iterations = m * m;
+  so.passBand = 1 / so.lambda - 1 / 0.6732;  // μ = −0.6732, the steps the study was measured with
+  so.fixed.resize(free.size());
+  for (std::size_t v = 0; v < free.size(); ++v) so.fixed[v] = free[v] ? 0 : 1;
+  return computeTaubinSmoothing(Mesh(V, mesh.F()), so).V;
 }
 
 void require(bool ok, const std::string& what) {
@@ -392,8 +377,8 @@ SyntheticPattern makeSyntheticPattern(const SyntheticPatternOptions& o) {
                     : o.genus == 1 ? torusLattice(tri)
                                    : chainLattice(o.genus, tri);
   const int m = o.refinement;
-  const Mesh flat = refine(L, m);
-  const Mesh smoothMesh(smooth(flat, L, m), flat.F());
+  const Refined flat = refine(L, m);
+  const Mesh smoothMesh(smooth(flat, L, m), flat.mesh.F());
   const Positions& V0 = smoothMesh.V();
   const Positions N = vertexNormals(smoothMesh);
   const int lattice = static_cast<int>(L.V.size());

@@ -3,6 +3,8 @@
 #include "nrg/core/errors.h"
 #include "nrg/eval/detection_score.h"
 #include "nrg/mesh/procedural_shapes.h"
+#include "nrg/structure/detect_structure.h"
+#include "nrg/synth/synthetic_pattern.h"
 
 #include <gtest/gtest.h>
 
@@ -132,6 +134,32 @@ TEST(SyntheticStudy, EachPatternIsRefinedOnItsOwnBeforeThePatternsCompete) {
   ASSERT_EQ(study.runs.size(), 1U);
   EXPECT_EQ(study.runs[0].detectedPattern, "quad");
   expectEveryRatioAtLeast(study, 0.95);
+}
+
+// A quad lattice at δ = 0.2 s among 100% extra elements, where the triangles through the
+// distractors (the quads split by their diagonals, extras inside) score a higher Σ w_P · area_P
+// than the quads (measured: 8.62 against 8.51). Their valences are irregular (18 units of defect
+// at 55 inner points, against 3 at 48), and the choice between the patterns counts them as the
+// program does, so the quads are kept (measured: ratio 0.72, 50 correct and 4 incorrect; 0.61
+// with the triangles, which were kept before the valences counted).
+TEST(SyntheticStudy, TheChoiceBetweenPatternsCountsTheValences) {
+  SyntheticPatternOptions so = syntheticTest('a');
+  so.genus = 1, so.lattice = SyntheticLattice::Quad, so.delta = 0.2, so.seed = 1003004;
+  const SyntheticPattern s = makeSyntheticPattern(so);
+  DetectOptions o = syntheticStudyDetectOptions();
+  o.samples = s.samples;
+  auto run = [&](PatternChoice choice) {
+    o.pattern = choice;
+    return detectStructure(s.mesh, o);
+  };
+  const StructureResult tri = run(PatternChoice::Triangle), chosen = run(PatternChoice::Auto);
+  EXPECT_EQ(chosen.pattern, "quad");
+  EXPECT_GT(tri.regularity, chosen.regularity);
+  std::vector<std::vector<int>> patches;
+  for (const StructurePatch& p : chosen.patches) patches.push_back(p.corners);
+  const DetectionScore score =
+      scoreDetection(s.mesh, {s.locationPoints, s.patches, s.spacing}, chosen.locationPoints, patches);
+  EXPECT_GE(score.ratio, 0.65) << score.correct << " correct, " << score.incorrect << " incorrect";
 }
 
 // Test (d) adds normal noise of 1% of the bounding-box diagonal (about 1.1 mesh edges at the

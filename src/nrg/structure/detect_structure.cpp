@@ -8,6 +8,7 @@
 #include "nrg/geodesic/exact_geodesic.h"
 #include "nrg/geodesic/geodesic_batch.h"
 #include "nrg/mesh/taubin_smoothing.h"
+#include "nrg/mesh/topology.h"
 #include "nrg/patch/candidate_stage.h"
 #include "nrg/spectral/heat_kernel_signature.h"
 #include "nrg/spectral/laplace_eigenpairs.h"
@@ -17,6 +18,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <numeric>
 #include <optional>
 #include <set>
@@ -47,13 +49,15 @@ struct UnionFind {
 using Pick = std::pair<int, int>;
 
 // Fig. 9: per connected component of the selections, the pattern with the larger Σ w_P · area_P,
-// plus γ (SelectionProgramOptions::countWeight) times its corner shares for near ties.
+// plus γ (SelectionProgramOptions::countWeight) times its corner shares for near ties, less λ_v
+// times its valence defects (eq. 8) at inner points.
 // Components of different patterns that overlap (a common face or corner) compete.
 // Each pattern's patches index its own sample list (`samples`, mesh vertices): corners are
 // compared as vertices.
-std::vector<Pick> choosePerComponent(const std::vector<const CandidatePatchSet*>& sets,
+std::vector<Pick> choosePerComponent(const Mesh& mesh, const std::vector<const CandidatePatchSet*>& sets,
                                      const std::vector<const std::vector<int>*>& samples,
-                                     const std::vector<std::vector<int>>& selected, double gamma) {
+                                     const std::vector<std::vector<int>>& selected, double gamma, double lambdaV,
+                                     bool forcedDefectsFree) {
   std::vector<Pick> picks;
   for (std::size_t k = 0; k < selected.size(); ++k) {
     for (const int p : selected[k]) picks.emplace_back(static_cast<int>(k), p);
@@ -83,28 +87,78 @@ std::vector<Pick> choosePerComponent(const std::vector<const CandidatePatchSet*>
     }
   }
   // Per group and pattern: the regularity Σ w_P · area_P (regular area, so that two triangles do
-  // not out-count the quad they split), and what the near-tie term below needs.
+  // not out-count the quad they split), what the near-tie term below needs, and the valences.
   struct Side {
     int patches = 0;
     double regularity = 0, area = 0;
-    double shares = 0;      // Σ w_P · k_P / η_P
-    std::set<int> corners;  // distinct location points
+    double shares = 0;             // Σ w_P · k_P / η_P
+    std::set<int> corners;         // distinct location points
+    std::map<int, int> valence;    // per location point, its patches
+    std::map<int, int> curveUses;  // per curve (of this pattern's set), its patches
+    std::set<int> border;          // ends of a curve with a patch on one side only
+    double eta = 6;
   };
   std::map<int, std::array<Side, 2>> groups;
   for (std::size_t i = 0; i < picks.size(); ++i) {
     const CandidatePatch& p = patch(picks[i]);
+    const std::vector<int>& ids = *samples[static_cast<std::size_t>(picks[i].first)];
     Side& side = groups[uf.find(static_cast<int>(i))][static_cast<std::size_t>(picks[i].first)];
     ++side.patches;
     side.regularity += p.score * p.area;
     side.area += p.area;
-    side.shares += p.score * static_cast<double>(p.corners.size()) / (p.corners.size() == 3 ? 6.0 : 4.0);
-    for (const int index : p.corners)
-      side.corners.insert((*samples[static_cast<std::size_t>(picks[i].first)])[static_cast<std::size_t>(index)]);
+    side.eta = p.corners.size() == 3 ? 6.0 : 4.0;
+    side.shares += p.score * static_cast<double>(p.corners.size()) / side.eta;
+    for (const int index : p.corners) {
+      side.corners.insert(ids[static_cast<std::size_t>(index)]);
+      ++side.valence[ids[static_cast<std::size_t>(index)]];
+    }
+    for (const auto& [c, sign] : p.curves) ++side.curveUses[c];
   }
+  for (std::size_t i = 0; i < picks.size(); ++i) {
+    const CandidatePatch& p = patch(picks[i]);
+    const std::vector<int>& ids = *samples[static_cast<std::size_t>(picks[i].first)];
+    Side& side = groups[uf.find(static_cast<int>(i))][static_cast<std::size_t>(picks[i].first)];
+    for (std::size_t j = 0; j < p.curves.size(); ++j) {
+      if (side.curveUses[p.curves[j].first] > 1) continue;
+      side.border.insert(ids[static_cast<std::size_t>(p.corners[j])]);
+      side.border.insert(ids[static_cast<std::size_t>(p.corners[(j + 1) % p.corners.size()])]);
+    }
+  }
+  // The vertex term of eq. 8 over a side's inner location points (those off its border and off
+  // the mesh boundary): Σ |valence − η|. On a closed surface of χ > 0 up to ηχ units of deficit,
+  // at most one per point, are free, as in the program (SelectionProgramOptions::forcedDefectsFree).
+  const auto topology = mesh.derived<Topology>([&] { return std::make_shared<const Topology>(computeTopology(mesh)); });
+  auto defects = [&](const Side& side) {
+    double units = 0;
+    std::map<int, int> freeLeft;  // per closed mesh component of χ > 0, its free units left
+    for (const auto& [v, n] : side.valence) {
+      if (side.border.count(v) > 0 || mesh.isBoundaryVertex(v)) continue;
+      double d = std::abs(static_cast<double>(n) - side.eta);
+      const int k = topology->components.vertexComponent[static_cast<std::size_t>(v)];
+      const ComponentTopology& c = topology->perComponent[static_cast<std::size_t>(k)];
+      if (forcedDefectsFree && n < side.eta && c.boundaryLoops == 0 && c.eulerCharacteristic > 0) {
+        const auto it = freeLeft.emplace(k, static_cast<int>(side.eta) * c.eulerCharacteristic).first;
+        if (it->second > 0) {
+          --it->second;
+          d -= 1;
+        }
+      }
+      units += d;
+    }
+    return units;
+  };
   // The finer lattice wins a near tie (as γ breaks it within a pattern's program): each pattern
   // gains γ × its corner shares, in units of the group's area per location point. A triangular
   // lattice is also a centred rectangular one whose right angles can score a little better over
-  // the same area; the triangles use all the points, the rectangles half. A lone pattern keeps
+  // the same area; the triangles use all the points, the rectangles half. Each pattern also pays
+  // λ_v × its mean patch area per unit of valence defect at its inner points: the price the
+  // program puts on a defect (eq. 8) against a patch's reward (PatchReward::ScoreTimesArea, in
+  // which a patch of median area earns w_P). A quad lattice whose corners are displaced by
+  // 0.2–0.3 spacings otherwise loses to triangles of about the same shape score that take in
+  // extra elements around it (its quads split by their diagonals, distractors inside), whose
+  // valences are irregular. The border of a partial structure is left out: its deficits are
+  // the border's, which the program prices through the curve term, and charging them would
+  // favour the pattern with the shorter border, not the more regular one. A lone pattern keeps
   // its group.
   std::map<int, int> winner;
   for (const auto& [g, sides] : groups) {
@@ -115,7 +169,11 @@ std::vector<Pick> choosePerComponent(const std::vector<const CandidatePatchSet*>
     const auto points = static_cast<double>(std::max(sides[0].corners.size(), sides[1].corners.size()));
     const double unit = std::max(sides[0].area, sides[1].area) / points;
     std::array<double, 2> r{};
-    for (std::size_t k = 0; k < 2; ++k) r[k] = sides[k].regularity + gamma * sides[k].shares * unit;
+    for (std::size_t k = 0; k < 2; ++k) {
+      const Side& side = sides[k];
+      r[k] = side.regularity + gamma * side.shares * unit -
+             lambdaV * defects(side) * side.area / static_cast<double>(side.patches);
+    }
     winner[g] = r[1] > r[0] ? 1 : 0;
   }
   std::vector<Pick> kept;
@@ -455,7 +513,8 @@ StructureResult detectStructure(const Mesh& input, const DetectOptions& o) {
     samplesOf.push_back(&ch.used);
     selected.push_back(ch.selected);
   }
-  const std::vector<Pick> picks = choosePerComponent(sets, samplesOf, selected, o.program.countWeight);
+  const std::vector<Pick> picks = choosePerComponent(mesh, sets, samplesOf, selected, o.program.countWeight,
+                                                     o.program.lambdaV, o.program.forcedDefectsFree);
   // Chains share curves (the same cached geodesic between the same two samples): one entry each.
   using CurveKey = std::tuple<int, int, bool, double>;
   auto curveKey = [](int a, int b, const CandidateCurve& cc) {

@@ -20,8 +20,9 @@ namespace nrg {
 /// Which patch patterns to detect.
 enum class PatternChoice {
   /// both, each refined on its own, keeping per connected component of the final structures the
-  /// one with the higher regularity Σ w_P · area_P; near ties go to the pattern whose patches
-  /// use more location points (see the README)
+  /// one with the higher regularity Σ w_P · area_P less λ_v × its mean patch area per unit of
+  /// valence defect (eq. 8) at its inner points; near ties go to the pattern whose patches use
+  /// more location points (see the README)
   Auto,
   Triangle,  ///< 3-cycles only
   Quad,      ///< 4-cycles only

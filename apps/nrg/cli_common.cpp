@@ -133,10 +133,12 @@ void addMaxPerCurveSideOption(CLI::App* sub, int& maxPerCurveSide) {
 }
 
 void addLambdaOptions(CLI::App* sub, double& lambdaV, double& lambdaC) {
-  sub->add_option("--lambda-v", lambdaV,
-                  "Weight lambda_v of the vertex regularity term (eq. 11, 14; default 1, the paper's): higher "
-                  "prefers a smaller but more regular partial structure, lower a larger, more approximate one, "
-                  "0 drops the term")
+  sub->add_option(
+         "--lambda-v", lambdaV,
+         "Weight lambda_v of the vertex regularity term (eq. 11, 14; default 1, the paper's): higher "
+         "prefers a smaller but more regular partial structure, lower a larger, more approximate one, "
+         "0 drops the term; where both patterns are detected it also prices each one's valence defects in the choice "
+         "between them")
       ->check(nonNegativeNumber());
   sub->add_option("--lambda-c", lambdaC,
                   "Weight lambda_c of partial mode's curve term (eq. 13, 14; default 0.5, the paper's): how much "

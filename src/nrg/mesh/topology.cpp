@@ -103,4 +103,8 @@ Submesh submeshOfFaces(const Mesh& mesh, const std::vector<int>& faces) {
   return s;
 }
 
+std::shared_ptr<const Topology> cachedTopology(const Mesh& mesh) {
+  return mesh.derived<Topology>([&] { return std::make_shared<const Topology>(computeTopology(mesh)); });
+}
+
 }  // namespace nrg

@@ -3,6 +3,7 @@
 
 #include "nrg/mesh/mesh.h"
 
+#include <memory>
 #include <vector>
 
 namespace nrg {
@@ -59,5 +60,7 @@ struct Submesh {
 
 /// Components, boundary loops, Euler characteristic and genus, per component and in total.
 [[nodiscard]] Topology computeTopology(const Mesh& mesh);
+/// computeTopology(mesh), computed once per mesh and kept with it (Mesh::derived).
+[[nodiscard]] std::shared_ptr<const Topology> cachedTopology(const Mesh& mesh);
 
 }  // namespace nrg

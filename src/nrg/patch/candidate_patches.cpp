@@ -317,7 +317,7 @@ PatchCollection makePatchCollection(const Mesh& mesh, const CandidateCurveSet& c
   PatchCollection pc;
   // Closed components, numbered in the order of their first sample. The topology is the mesh's,
   // computed once for all the rounds and patterns that build collections on it.
-  const auto cached = mesh.derived<Topology>([&] { return std::make_shared<const Topology>(computeTopology(mesh)); });
+  const auto cached = cachedTopology(mesh);
   const Topology& topology = *cached;
   std::vector<int> closedSurface(topology.perComponent.size(), -1);
   for (const int v : curves.samples) {

@@ -92,8 +92,7 @@ std::vector<Pick> choosePerComponent(const Mesh& mesh, const std::vector<const C
     int patches = 0;
     double regularity = 0, area = 0;
     double shares = 0;             // Σ w_P · k_P / η_P
-    std::set<int> corners;         // distinct location points
-    std::map<int, int> valence;    // per location point, its patches
+    std::map<int, int> valence;    // per distinct location point, its patches
     std::map<int, int> curveUses;  // per curve (of this pattern's set), its patches
     std::set<int> border;          // ends of a curve with a patch on one side only
     double eta = 6;
@@ -108,10 +107,7 @@ std::vector<Pick> choosePerComponent(const Mesh& mesh, const std::vector<const C
     side.area += p.area;
     side.eta = p.corners.size() == 3 ? 6.0 : 4.0;
     side.shares += p.score * static_cast<double>(p.corners.size()) / side.eta;
-    for (const int index : p.corners) {
-      side.corners.insert(ids[static_cast<std::size_t>(index)]);
-      ++side.valence[ids[static_cast<std::size_t>(index)]];
-    }
+    for (const int index : p.corners) ++side.valence[ids[static_cast<std::size_t>(index)]];
     for (const auto& [c, sign] : p.curves) ++side.curveUses[c];
   }
   for (std::size_t i = 0; i < picks.size(); ++i) {
@@ -127,7 +123,7 @@ std::vector<Pick> choosePerComponent(const Mesh& mesh, const std::vector<const C
   // The vertex term of eq. 8 over a side's inner location points (those off its border and off
   // the mesh boundary): Σ |valence − η|. On a closed surface of χ > 0 up to ηχ units of deficit,
   // at most one per point, are free, as in the program (SelectionProgramOptions::forcedDefectsFree).
-  const auto topology = mesh.derived<Topology>([&] { return std::make_shared<const Topology>(computeTopology(mesh)); });
+  const auto topology = cachedTopology(mesh);
   auto defects = [&](const Side& side) {
     double units = 0;
     std::map<int, int> freeLeft;  // per closed mesh component of χ > 0, its free units left
@@ -166,7 +162,7 @@ std::vector<Pick> choosePerComponent(const Mesh& mesh, const std::vector<const C
       winner[g] = sides[0].patches == 0 ? 1 : 0;
       continue;
     }
-    const auto points = static_cast<double>(std::max(sides[0].corners.size(), sides[1].corners.size()));
+    const auto points = static_cast<double>(std::max(sides[0].valence.size(), sides[1].valence.size()));
     const double unit = std::max(sides[0].area, sides[1].area) / points;
     std::array<double, 2> r{};
     for (std::size_t k = 0; k < 2; ++k) {

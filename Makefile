@@ -3,7 +3,8 @@
 #
 #   make demo    install deps, build (Release), run the main job on the built-in demo
 #   make test    install deps, build, run every test: Release (with the Python module and MPI), ASan+UBSan
-#                (built without MPI: the mpirun half of the batch test runs in Release only), and a fuzz run
+#                (built without MPI: the mpirun half of the batch test runs in Release only; it skips 19
+#                end-to-end checks, see NRG_SANITIZER_SKIPPED_TESTS in tests/CMakeLists.txt), and a fuzz run
 #   make build   configure and build the Release tree only (no package install)
 #   make bench   build and run the benchmarks
 #   make format  clang-format the sources

@@ -21,7 +21,9 @@ if(NRG_BUILD_TESTS)
   endif()
   add_test(NAME python
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  # COST: ctest starts it first (48 tests in one process, the longest in the Release tree).
   set_tests_properties(python PROPERTIES
     TIMEOUT 900
+    COST 100
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;NRG_CLI=$<TARGET_FILE:nrg_cli>;NRG_DATA_DIR=${NRG_DATA_DIR};NRG_EXAMPLES_DIR=${CMAKE_CURRENT_SOURCE_DIR}/examples")
 endif()

@@ -7,12 +7,44 @@ target_compile_definitions(nrg_test_support INTERFACE
   NRG_DATA_DIR="${NRG_DATA_DIR}"
   NRG_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
+# The end-to-end checks the sanitizer tree does not run. They run in the Release tree, and every
+# line of src/ and apps/ they reach is also reached by the tests the sanitizer tree runs (gcov;
+# scripts/sanitizer-skip-coverage.py checks it). They are the slowest tests under ASan (503 s of
+# its 1,135 test-seconds at e773734): detections at the study's sizes, repeated on other lattices,
+# seeds and resolutions. A test joins the list only when that script finds no line it alone reaches.
+set(NRG_SANITIZER_SKIPPED_TESTS
+  SyntheticStudy.TheTorusIsDetectedAmongDistractorsAtSmallDisplacements
+  SyntheticStudy.TheNoisyTorusIsDetectedAfterAutomaticSmoothing
+  SyntheticStudy.TheChoiceBetweenPatternsCountsTheValences
+  SyntheticStudy.EachPatternIsRefinedOnItsOwnBeforeThePatternsCompete
+  DetectStructure.QuadTorusWithDistractors
+  DetectStructure.TriTorusWithDistractors
+  DetectStructure.GeodesicSphereWithDistractors
+  DetectStructure.QuadTorusFromHksSamples
+  DetectStructure.TriTorusFromHksSamples
+  DetectStructure.TwoComponentsKeepTheirOwnPatterns
+  PairwiseGeodesics.MatchTheOracleOnEveryPairWithinTheBound
+  HeatKernelDiagonal.MatchesTheDenseReferenceAtSmallAndLargeTimes
+  Hks.TruncationErrorAgainstADenseReference
+  ShapeCorrespondence.FindsRemeshedCopiesAtOtherResolutions
+  ShapeCorrespondence.FindsARemeshedCopy
+  ShapeCorrespondence.RecoversAMovedRenumberedCopy
+  ShapeCorrespondence.MirrorImageIsNotMatchedFlipped
+  Batch.AKilledBatchRunAgainFinishesOnlyWhatIsMissing
+  Cli.SamplesFileAndJson
+)
+set(NRG_TEST_FILTER "*")
+if(NRG_SANITIZE)
+  list(JOIN NRG_SANITIZER_SKIPPED_TESTS ":" _skipped)
+  set(NRG_TEST_FILTER "-${_skipped}")
+endif()
+
 function(nrg_add_test_suite name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE nrg::nrg nrg_test_support GTest::gtest GTest::gtest_main)
   nrg_set_warnings(${name})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${NRG_TEST_FILTER}" PROPERTIES TIMEOUT 600)
 endfunction()
 
 nrg_add_test_suite(test_mesh
@@ -76,7 +108,9 @@ if(NRG_BUILD_VIEWER AND NOT NRG_SANITIZE)
            COMMAND ${NRG_NODE} ${NRG_VIEWER_WORK_DIR}/test/viewer_test.mjs --nrg $<TARGET_FILE:nrg_cli>
                    --work ${PROJECT_BINARY_DIR}/viewer-test --artifacts ${PROJECT_BINARY_DIR}/test-artifacts
                    --data ${NRG_DATA_DIR})
-  set_tests_properties(viewer_browser PROPERTIES SKIP_RETURN_CODE 77 LABELS viewer TIMEOUT 600)
+  # COST: ctest starts the costliest tests first; a fresh tree has no timings, and this one would
+  # otherwise start last and run alone.
+  set_tests_properties(viewer_browser PROPERTIES SKIP_RETURN_CODE 77 LABELS viewer TIMEOUT 600 COST 100)
 endif()
 
 nrg_add_test_suite(test_texel texel/texel_test.cpp)

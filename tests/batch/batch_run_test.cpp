@@ -7,6 +7,7 @@
 #include "nrg/mesh/mesh_io.h"
 #include "nrg/mesh/procedural_shapes.h"
 #include "nrg/synth/synthetic_output.h"
+#include "nrg/view/structure_view.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
@@ -180,8 +181,9 @@ TEST(Batch, ADozenJobsLocallyAndUnderMpiAgree) {
   expectTheDozen(s1);
   EXPECT_EQ(s1["processes"], 1);
   EXPECT_NE(readFileBytes(d.dir.file("b1.out")).find("failed:    garbage"), std::string::npos);
-  for (const char* f : {"structure.json", "structure.ply", "curves.ply", "view.html"})
+  for (const char* f : {"structure.json", "structure.ply", "curves.ply"})
     EXPECT_TRUE(fs::exists(local + "/detect-quad/" + f)) << f;
+  EXPECT_EQ(fs::exists(local + "/detect-quad/view.html"), structureViewAvailable());  // NRG_BUILD_VIEWER
   EXPECT_TRUE(fs::exists(local + "/samples-blob/samples.txt"));
   EXPECT_TRUE(fs::exists(local + "/candidates/candidates.json"));
   EXPECT_TRUE(fs::exists(local + "/correspond/map.txt"));

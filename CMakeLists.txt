@@ -33,9 +33,9 @@ include(NrgPython)
 
 if(NRG_SANITIZE)
   # UBSan without its null and alignment checks: they instrument every pointer and reference use in
-  # Eigen's expression templates, and took a third of the sanitizer tree's compile time (row_removal.cpp:
-  # 82 s with them, 55 s without). A null dereference still stops the run: ASan reports it as a SEGV
-  # with its stack.
+  # Eigen's expression templates, and took a quarter to a third of the sanitizer tree's compile time
+  # (row_removal.cpp: 48 s with them, 31 s without; cmd_eval.cpp: 30 s and 22 s). A null dereference
+  # still stops the run: ASan reports it as a SEGV with its stack.
   add_compile_options(-fsanitize=address,undefined -fno-sanitize=null,alignment -fno-sanitize-recover=all
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

@@ -68,6 +68,8 @@ def main():
     ap.add_argument("--build", default=os.path.join(ROOT, "build", "coverage"), help="the gcov build tree")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
     args = ap.parse_args()
+    if args.jobs < 1:
+        ap.error("--jobs must be at least 1")
     if shutil.which("gcov") is None:
         sys.exit("sanitizer-skip-coverage: gcov is missing (Debian package gcc)")
     skipped = skipped_tests()

@@ -84,6 +84,7 @@ nrg_add_test_suite(test_patch
   patch/candidate_patches_test.cpp
   patch/curve_intersection_test.cpp
   patch/loop_regions_test.cpp
+  patch/patch_score_test.cpp
   patch/sampled_lattices.cpp
 )
 

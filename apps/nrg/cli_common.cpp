@@ -132,6 +132,26 @@ void addMaxPerCurveSideOption(CLI::App* sub, int& maxPerCurveSide) {
       ->type_name("INT:NONNEGATIVE");
 }
 
+void addSingularCornerOptions(CLI::App* sub, bool& singularCorners, int& maxPerSingularCorner) {
+  sub->add_flag_callback(
+      "--no-singular-corners", [&singularCorners] { singularCorners = false; },
+      "Rank every quad on its curve sides with all corners against 90 degrees, as the paper does. By default, on a "
+      "closed surface that is not a torus, a quad that scores better with one corner at the angle of the singular "
+      "points its lattice needs (120 degrees on a sphere, 72 at genus 2 or more) is ranked among those at the same "
+      "corner instead, so that a cube's corners are not pruned away");
+  const CLI::Validator positive(
+      [](std::string& v) -> std::string {
+        return isCount(v) && std::stoi(v) > 0 ? std::string() : "must be a whole number from 1 to 100000, not " + v;
+      },
+      "");
+  sub->add_option_function<std::string>(
+         "--max-per-singular-corner",
+         [&maxPerSingularCorner](const std::string& v) { maxPerSingularCorner = std::stoi(v); },
+         "Keep a singular candidate only if it is among the K best at its singular corner (default 8)")
+      ->check(positive)
+      ->type_name("INT:POSITIVE");
+}
+
 void addLambdaOptions(CLI::App* sub, double& lambdaV, double& lambdaC) {
   sub->add_option(
          "--lambda-v", lambdaV,

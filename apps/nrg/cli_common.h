@@ -74,6 +74,9 @@ void addSplitNonManifoldOption(CLI::App* sub, bool& split);
 /// `--max-per-curve-side K` of the commands that build candidate patches
 /// (CandidatePatchOptions::maxPerCurveSide).
 void addMaxPerCurveSideOption(CLI::App* sub, int& maxPerCurveSide);
+/// `--no-singular-corners` and `--max-per-singular-corner K` of the commands that build candidate
+/// patches (CandidatePatchOptions::singularCorners, maxPerSingularCorner).
+void addSingularCornerOptions(CLI::App* sub, bool& singularCorners, int& maxPerSingularCorner);
 /// --lambda-v and --lambda-c: the weights of the vertex and curve terms (eq. 14), finite and >= 0.
 void addLambdaOptions(CLI::App* sub, double& lambdaV, double& lambdaC);
 

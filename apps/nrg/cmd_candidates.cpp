@@ -77,14 +77,21 @@ int runCandidates(CandidatesSettings s, const GlobalOptions& g) {
       ids.push_back(c);
       signs.push_back(sign);
     }
-    patches.push_back({{"id", q},
-                       {"corners", std::move(corners)},
-                       {"curves", std::move(ids)},
-                       {"signs", std::move(signs)},
-                       {"faces", inputFaceIds(m, p.faces)},
-                       {"area", p.area},
-                       {"corner_angles", p.cornerAngles},
-                       {"score", p.score}});
+    patches.push_back(
+        {{"id", q},
+         {"corners", std::move(corners)},
+         {"curves", std::move(ids)},
+         {"signs", std::move(signs)},
+         {"faces", inputFaceIds(m, p.faces)},
+         {"area", p.area},
+         {"corner_angles", p.cornerAngles},
+         {"score", p.score},
+         {"singular_corner",
+          p.singularCorner >= 0
+              ? nlohmann::json(inputVertex(
+                    samples[static_cast<std::size_t>(p.corners[static_cast<std::size_t>(p.singularCorner)])]))
+              : nlohmann::json(nullptr)},
+         {"singular_score", p.singularScore}});
   }
   j["patches"] = std::move(patches);
   const auto& cs = r.curves.stats;
@@ -107,6 +114,7 @@ int runCandidates(CandidatesSettings s, const GlobalOptions& g) {
                 {"empty_side", ps.emptySide},
                 {"dominated", ps.dominated},
                 {"candidates", ps.candidates},
+                {"singular", ps.singular},
                 {"timings",
                  {{"spacing", r.timings.spacing},
                   {"descriptors", r.timings.descriptors},
@@ -118,13 +126,13 @@ int runCandidates(CandidatesSettings s, const GlobalOptions& g) {
   std::snprintf(buf, sizeof buf,
                 "%zu samples, d_s = %.6g, d_max = %.6g: %lld curves (%lld ties dropped), %lld %s cycles, %lld "
                 "candidates (%lld pruned by angle, %lld crossing, %lld not separating, %lld degenerate or empty, "
-                "%lld out-scored on a curve side) in %.2f s\n",
+                "%lld out-scored on a curve side or singular corner; %lld singular) in %.2f s\n",
                 samples.size(), r.spacing, r.maxDistance, static_cast<long long>(r.curves.curves.size()),
                 static_cast<long long>(cs.tiesDropped), static_cast<long long>(ps.cycles),
                 s.pattern == PatchPattern::Triangle ? "3-" : "4-", static_cast<long long>(ps.candidates),
                 static_cast<long long>(ps.prunedByAngle), static_cast<long long>(ps.crossing),
                 static_cast<long long>(ps.notSeparating), static_cast<long long>(ps.degenerate + ps.emptySide),
-                static_cast<long long>(ps.dominated), r.timings.total);
+                static_cast<long long>(ps.dominated), static_cast<long long>(ps.singular), r.timings.total);
   std::cout << buf;
   console.note("wrote " + s.out);
   return kOk;
@@ -154,6 +162,7 @@ void registerCandidates(CLI::App& app, const GlobalOptions& global, Command* sel
       ->check(nonNegativeNumber());
   addCornerScaleOption(sub, s->options.patch.cornerScale);
   addMaxPerCurveSideOption(sub, s->options.patch.maxPerCurveSide);
+  addSingularCornerOptions(sub, s->options.patch.singularCorners, s->options.patch.maxPerSingularCorner);
   sub->add_flag("--no-hks", s->noHks, "Skip the HKS edge-consistency score (s_edge = 1; no eigenpairs)");
   sub->callback([s, &global, selected] { *selected = [s, &global] { return runCandidates(*s, global); }; });
 }

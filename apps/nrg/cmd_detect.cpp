@@ -184,6 +184,7 @@ void registerDetect(CLI::App& app, const GlobalOptions& global, Command* selecte
       ->check(positiveNumber());
   addCornerScaleOption(sub, s->options.patch.cornerScale);
   addMaxPerCurveSideOption(sub, s->options.patch.maxPerCurveSide);
+  addSingularCornerOptions(sub, s->options.patch.singularCorners, s->options.patch.maxPerSingularCorner);
   sub->add_option("--dmax-factor", s->options.maxDistanceFactor,
                   "d_max as a multiple of d_s when --dmax is not given (default 3, the paper's)")
       ->check(positiveNumber());

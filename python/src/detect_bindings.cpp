@@ -133,6 +133,15 @@ void bindDetection(py::module_& m) {
       .field("max_per_curve_side", &CandidatePatchOptions::maxPerCurveSide,
              "Keep a candidate only when, on each of its curves, it is among this many best-scored candidates on "
              "its side of the curve (ties kept); 0 keeps every candidate.")
+      .field("singular_corners", &CandidatePatchOptions::singularCorners,
+             "On a closed surface of nonzero Euler characteristic, rank a patch that scores better with one corner "
+             "at the singular points' angle (a cube's 120 degrees among quads) among those at that corner instead "
+             "of on its curve sides; its score stays the regular one.")
+      .field("singular_min_deviation", &CandidatePatchOptions::singularMinDeviation,
+             "Singular corners apply only where the singular angle is farther than this from the regular one "
+             "(radians; the default pi/12 takes quads, not triangles).")
+      .field("max_per_singular_corner", &CandidatePatchOptions::maxPerSingularCorner,
+             "Keep a singular candidate only when it is among this many best at its singular corner (ties kept).")
       .property<double>(
           "score_sigma", [](const CandidatePatchOptions& o) { return o.scoreOptions.sigma; },
           [](CandidatePatchOptions& o, double v) { o.scoreOptions.sigma = v; },

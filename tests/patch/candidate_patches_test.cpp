@@ -6,6 +6,8 @@
 #include "nrg/core/errors.h"
 
 #include "nrg/mesh/procedural_shapes.h"
+#include "nrg/patch/candidate_stage.h"
+#include "nrg/synth/synthetic_pattern.h"
 #include "sampled_lattices.h"
 
 #include <gtest/gtest.h>
@@ -271,6 +273,117 @@ TEST(CandidatePatches, PluggableScoreAndDescriptors) {
       EXPECT_GT(p.score, 0.0);
     }
   }
+}
+
+// The synthetic study's first sphere quad lattice (a cube: 56 points, 8 of valence 3) with 100%
+// extra elements, at the study's d_max. Ranked on their curve sides against 90°, the 24 quads at
+// the cube's corners (120° there) fall behind quads through the extras; ranked as singular
+// candidates at their corners they stay. Either way the score w_P the LP sees is the paper's.
+TEST(CandidatePatches, TheCubeCornersOfASphereSurviveThePruning) {
+  SyntheticPatternOptions so;
+  so.genus = 0;
+  so.lattice = SyntheticLattice::Quad;
+  so.extra = 1;
+  so.seed = 1001003;
+  const SyntheticPattern sp = makeSyntheticPattern(so);
+  // The candidate stage as detection runs it: d_max = 4 d_s, HKS descriptors for s_edge.
+  CandidateOptions co;
+  co.maxDistanceFactor = 4;
+  co.patterns = {PatchPattern::Quad};
+  co.patch.maxPerCurveSide = 0;
+  const CandidateResult stage = computeCandidates(sp.mesh, sp.samples, co);
+  const CandidateCurveSet& curves = stage.curves;
+  std::map<int, int> valence;
+  for (const auto& t : sp.patches) {
+    for (const int v : t) ++valence[v];
+  }
+  auto isCornerQuad = [&](const std::vector<int>& t) {
+    return std::any_of(t.begin(), t.end(), [&](int v) { return valence[v] == 3; });
+  };
+  auto asVertices = [&](const CandidatePatch& p) {
+    std::vector<int> ids;
+    for (const int c : p.corners) ids.push_back(sp.samples[static_cast<std::size_t>(c)]);
+    return ids;
+  };
+  CandidatePatchOptions o;
+  o.pattern = PatchPattern::Quad;
+  o.sampleDescriptors = stage.sampleDescriptors;
+  const CandidatePatchSet on = computeCandidatePatches(sp.mesh, curves, o);
+  o.singularCorners = false;
+  const CandidatePatchSet off = computeCandidatePatches(sp.mesh, curves, o);
+  o.maxPerCurveSide = 0;
+  const CandidatePatchSet all = computeCandidatePatches(sp.mesh, curves, o);
+  auto find = [&](const CandidatePatchSet& set, const std::vector<int>& t) -> const CandidatePatch* {
+    for (const auto& p : set.patches) {
+      if (test::sameCycle(asVertices(p), t)) return &p;
+    }
+    return nullptr;
+  };
+  int cornerQuads = 0, keptOn = 0, keptOff = 0, interiorOn = 0, interiorOff = 0;
+  for (const auto& t : sp.patches) {
+    const CandidatePatch* a = find(all, t);
+    ASSERT_NE(a, nullptr) << "a true quad is not a cycle of the curve graph";
+    const CandidatePatch* p = find(on, t);
+    const CandidatePatch* q = find(off, t);
+    if (p != nullptr) {
+      EXPECT_DOUBLE_EQ(p->score, a->score) << "the singular ranking changed w_P";
+    }
+    if (isCornerQuad(t)) {
+      ++cornerQuads;
+      keptOn += p != nullptr ? 1 : 0;
+      keptOff += q != nullptr ? 1 : 0;
+      if (p != nullptr) {
+        ASSERT_GE(p->singularCorner, 0);
+        EXPECT_GT(p->singularScore, p->score);
+        EXPECT_EQ(
+            valence[sp.samples[static_cast<std::size_t>(p->corners[static_cast<std::size_t>(p->singularCorner)])]], 3)
+            << "the freed corner is not the cube's";
+      }
+    } else {
+      interiorOn += p != nullptr ? 1 : 0;
+      interiorOff += q != nullptr ? 1 : 0;
+    }
+  }
+  // Measured: 22 of the 24 corner quads stay (2 without singular corners), and all 30 others.
+  EXPECT_GE(keptOn, 20);
+  EXPECT_LE(keptOff, 4);
+  EXPECT_EQ(interiorOn, 30);
+  EXPECT_EQ(interiorOff, 30);
+  EXPECT_EQ(cornerQuads, 24);
+  EXPECT_GT(on.stats.singular, 0);
+  EXPECT_EQ(off.stats.singular, 0);
+  const auto& s = on.stats;
+  EXPECT_EQ(s.cycles,
+            s.prunedByAngle + s.crossing + s.notSeparating + s.degenerate + s.emptySide + s.dominated + s.candidates);
+}
+
+// A torus needs no singular point (χ = 0): the singular ranking changes nothing there.
+TEST(CandidatePatches, NoSingularCornersOnATorus) {
+  const SampledLattice L = test::quadLatticeOnTorus(16, 6);
+  CandidatePatchOptions off;
+  off.singularCorners = false;
+  const Built a = build(L), b = build(L, 3.0, off);
+  EXPECT_EQ(a.patches.stats.singular, 0);
+  ASSERT_EQ(a.patches.patches.size(), b.patches.patches.size());
+  for (std::size_t i = 0; i < a.patches.patches.size(); ++i) {
+    EXPECT_EQ(a.patches.patches[i].corners, b.patches.patches[i].corners);
+    EXPECT_EQ(a.patches.patches[i].singularCorner, -1);
+  }
+}
+
+TEST(CandidatePatches, BadPruningBoundsAreRejected) {
+  const SampledLattice L = test::quadLatticeOnGrid(3, 3);
+  const CandidateCurveSet curves = computeCandidateCurves(L.mesh, L.samples, {.maxDistance = 3.0});
+  CandidatePatchOptions o;
+  o.pattern = PatchPattern::Quad;
+  o.maxPerSingularCorner = 0;
+  EXPECT_THROW((void)computeCandidatePatches(L.mesh, curves, o), InvalidInputError);
+  o.maxPerSingularCorner = 8;
+  o.maxPerCurveSide = -1;
+  EXPECT_THROW((void)computeCandidatePatches(L.mesh, curves, o), InvalidInputError);
+  o.maxPerCurveSide = 4;
+  o.singularMinDeviation = -0.1;
+  EXPECT_THROW((void)computeCandidatePatches(L.mesh, curves, o), InvalidInputError);
 }
 
 }  // namespace

@@ -309,6 +309,44 @@ TEST(DetectStructure, TwoComponentsKeepTheirOwnPatterns) {
   expectProgramRecords(r);
 }
 
+// The synthetic study's first sphere quad lattice (a cube of 3 × 3 quads per face, 8 points of
+// valence 3) with 100% extra elements. The quads at the cube's corners reach the LP as singular
+// candidates (CandidatePatchOptions::singularCorners) and the whole cube is found; ranked on their
+// curve sides against 90°, as the paper does, none is a candidate and the 8 corners are missed.
+TEST(DetectStructure, ASphereQuadLatticeKeepsItsCubeCorners) {
+  SyntheticPatternOptions so;
+  so.genus = 0;
+  so.lattice = SyntheticLattice::Quad;
+  so.extra = 1;
+  so.seed = 1001003;
+  const SyntheticPattern sp = makeSyntheticPattern(so);
+  DetectOptions o;
+  o.samples = sp.samples;
+  o.maxDistanceFactor = 4;  // the synthetic study's
+  o.pattern = PatternChoice::Quad;
+  auto found = [&](const StructureResult& r) {
+    int n = 0;
+    for (const StructurePatch& p : r.patches) {
+      n += std::any_of(sp.patches.begin(), sp.patches.end(),
+                       [&](const auto& t) { return test::sameCycle(p.corners, t); });
+    }
+    return n;
+  };
+  const StructureResult r = detectStructure(sp.mesh, o);
+  EXPECT_EQ(found(r), 54);
+  EXPECT_EQ(r.patches.size(), 54U);
+  EXPECT_EQ(r.locationPoints.size(), 56U);
+  o.patch.singularCorners = false;
+  const StructureResult paper = detectStructure(sp.mesh, o);
+  EXPECT_LT(found(paper), 40);
+  for (const int v : sp.locationPoints) {
+    if (std::count_if(sp.patches.begin(), sp.patches.end(),
+                      [&](const auto& t) { return std::find(t.begin(), t.end(), v) != t.end(); }) == 3) {
+      EXPECT_FALSE(std::binary_search(paper.locationPoints.begin(), paper.locationPoints.end(), v));
+    }
+  }
+}
+
 TEST(DetectStructure, ConcurrentProgramsGiveTheSequentialResult) {
   const SampledLattice L = bumpyGrid();
   DetectOptions o = withLatticeFirst(L);

@@ -113,6 +113,12 @@ CandidatePatchSet computeCandidatePatches(const Mesh& mesh, const CandidateCurve
   const auto start = std::chrono::steady_clock::now();
   if (options.threads < 0) throw InvalidInputError("the thread count must be 0 (all cores) or positive");
   if (!(options.maxCornerDeviation >= 0)) throw InvalidInputError("the corner deviation bound must be ≥ 0");
+  if (options.maxPerCurveSide < 0)
+    throw InvalidInputError("the candidates kept per curve side must be 0 (all) or more");
+  if (options.maxPerSingularCorner < 1)
+    throw InvalidInputError("the singular candidates kept per corner must be 1 or more");
+  if (!(options.singularMinDeviation >= 0))
+    throw InvalidInputError("the singular angle's least deviation from the regular angle must be ≥ 0");
   const int n = static_cast<int>(options.pattern);
   const double alpha = std::numbers::pi - kTwoPi / n;
   const int ns = static_cast<int>(set.samples.size());
@@ -128,6 +134,21 @@ CandidatePatchSet computeCandidatePatches(const Mesh& mesh, const CandidateCurve
   }
   for (int s = 0; s < ns; ++s)
     corners.boundary[static_cast<std::size_t>(s)] = mesh.isBoundaryVertex(set.samples[static_cast<std::size_t>(s)]);
+  // Per sample, the corner angle of the singular points its closed component's lattice needs
+  // (0: none, or too close to α to be told apart).
+  std::vector<double> singularAngle(static_cast<std::size_t>(ns), 0.0);
+  if (options.singularCorners) {
+    const auto topology = cachedTopology(mesh);
+    const double eta = n == 3 ? 6 : 4;
+    for (int s = 0; s < ns; ++s) {
+      const int v = set.samples[static_cast<std::size_t>(s)];
+      const ComponentTopology& c = topology->perComponent[static_cast<std::size_t>(
+          topology->components.vertexComponent[static_cast<std::size_t>(v)])];
+      if (c.boundaryLoops > 0 || c.eulerCharacteristic == 0) continue;
+      const double beta = kTwoPi / (c.eulerCharacteristic > 0 ? eta - 1 : eta + 1);
+      if (std::abs(beta - alpha) > options.singularMinDeviation) singularAngle[static_cast<std::size_t>(s)] = beta;
+    }
+  }
   // With a rounding slack: at the default bound (α = π/3 for triangles), a corner whose two curves
   // leave in one direction (angle 0) deviates by exactly the bound, and π − 2π/3 rounds above π/3.
   auto angleOk = [&](int s, int c1, int c2) {
@@ -260,6 +281,19 @@ CandidatePatchSet computeCandidatePatches(const Mesh& mesh, const CandidateCurve
             }
             PatchScoreInput input{p.corners, p.curves, p.cornerAngles, d, p.area};
             p.score = score(input);
+            input.singularAngle = singularAngle[static_cast<std::size_t>(p.corners[0])];
+            if (input.singularAngle > 0) {
+              const double singular = score(input);
+              if (singular > p.score) {
+                p.singularScore = singular;
+                // The corner the singular angle frees: the one farthest from α.
+                std::size_t far = 0;
+                for (std::size_t i = 1; i < p.cornerAngles.size(); ++i) {
+                  if (std::abs(p.cornerAngles[i] - alpha) > std::abs(p.cornerAngles[far] - alpha)) far = i;
+                }
+                p.singularCorner = static_cast<int>(far);
+              }
+            }
             results[k] = std::move(p);
           }
         });
@@ -280,32 +314,52 @@ CandidatePatchSet computeCandidatePatches(const Mesh& mesh, const CandidateCurve
     }
   }
   if (options.maxPerCurveSide > 0) {
-    // Per curve side, the K-th best score; a candidate below it on any of its curves goes.
-    const std::size_t K = static_cast<std::size_t>(options.maxPerCurveSide);
-    std::vector<std::vector<double>> sideScores(2 * set.curves.size());
+    // Regular candidates: per curve side, the K-th best score among the regular ones; a candidate
+    // below it on any of its curves goes. Singular candidates: per sample, the K_s-th best singular
+    // score among those whose singular corner is there; a candidate below it at its corner goes.
+    auto side = [](const std::pair<int, int>& cs) {
+      return 2 * static_cast<std::size_t>(cs.first) + (cs.second > 0 ? 0 : 1);
+    };
+    auto corner = [](const CandidatePatch& p) {
+      return static_cast<std::size_t>(p.corners[static_cast<std::size_t>(p.singularCorner)]);
+    };
+    std::vector<std::vector<double>> sideScores(2 * set.curves.size()), cornerScores(static_cast<std::size_t>(ns));
     for (const auto& p : out.patches) {
-      for (const auto& [c, sign] : p.curves)
-        sideScores[2 * static_cast<std::size_t>(c) + (sign > 0 ? 0 : 1)].push_back(p.score);
+      if (p.singularCorner >= 0) {
+        cornerScores[corner(p)].push_back(p.singularScore);
+      } else {
+        for (const auto& cs : p.curves) sideScores[side(cs)].push_back(p.score);
+      }
     }
-    std::vector<double> threshold(sideScores.size(), -1);
-    for (std::size_t i = 0; i < sideScores.size(); ++i) {
-      auto& v = sideScores[i];
-      if (v.size() <= K) continue;
-      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(K - 1), v.end(), std::greater<>());
-      threshold[i] = v[K - 1];
-    }
+    auto thresholds = [](std::vector<std::vector<double>>& scores, int k) {  // ties kept
+      const auto K = static_cast<std::size_t>(k);
+      std::vector<double> t(scores.size(), -1);
+      for (std::size_t i = 0; i < scores.size(); ++i) {
+        auto& v = scores[i];
+        if (v.size() <= K) continue;
+        std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(K - 1), v.end(), std::greater<>());
+        t[i] = v[K - 1];
+      }
+      return t;
+    };
+    const std::vector<double> sideThreshold = thresholds(sideScores, options.maxPerCurveSide);
+    const std::vector<double> cornerThreshold = thresholds(cornerScores, options.maxPerSingularCorner);
     std::vector<CandidatePatch> kept;
     for (auto& p : out.patches) {
-      const bool keep = std::all_of(p.curves.begin(), p.curves.end(), [&](const auto& cs) {
-        return p.score >= threshold[2 * static_cast<std::size_t>(cs.first) + (cs.second > 0 ? 0 : 1)];
-      });
+      const bool keep = p.singularCorner >= 0 ? p.singularScore >= cornerThreshold[corner(p)]
+                                              : std::all_of(p.curves.begin(), p.curves.end(), [&](const auto& cs) {
+                                                  return p.score >= sideThreshold[side(cs)];
+                                                });
       if (keep) {
+        if (p.singularCorner >= 0) ++out.stats.singular;
         kept.push_back(std::move(p));
       } else {
         ++out.stats.dominated;
       }
     }
     out.patches = std::move(kept);
+  } else {
+    for (const auto& p : out.patches) out.stats.singular += p.singularCorner >= 0 ? 1 : 0;
   }
   out.stats.candidates = static_cast<std::int64_t>(out.patches.size());
   out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

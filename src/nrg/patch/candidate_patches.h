@@ -33,12 +33,31 @@ struct CandidatePatchOptions {
   /// noise, a sharp bump) does not turn the tangent; the angle is then the chords' angle in space,
   /// on the side of the loop's interior (a reflex corner stays reflex).
   double cornerScale = 0;
-  /// Keep a candidate only when, for every one of its curves, it is among the this-many best
+  /// Keep a (regular) candidate only when, for every one of its curves, it is among the this-many best
   /// scored candidates on its side of that curve (left or right; ties kept). A patch that K others
   /// out-score on each of its curves is not part of a regular structure, and without this bound
   /// the LP grows with the cube of the curves per sample (100% distractors on a lattice give
   /// ~1,000 quads per sample). 0 keeps every candidate.
   int maxPerCurveSide = 4;
+  /// A lattice of n-gons on a closed surface of Euler characteristic χ ≠ 0 has singular points:
+  /// its valences v satisfy Σ (η − v) = ηχ (η = 6 for triangles, 4 for quads), so a sphere's quad
+  /// lattice has points of valence 3 (a cube's corners, 120° against the regular 90°) and a
+  /// genus-2 surface's has points of valence 5 (72°). The patches at such a point rank below
+  /// distractor patches on their curve sides and would not reach the LP. On, a candidate on such
+  /// a component that scores higher with one corner against the singular angle β = 2π/(η − 1)
+  /// (χ > 0) or 2π/(η + 1) (χ < 0) than with every corner against α (PatchScoreInput::
+  /// singularAngle) is a singular candidate: it is ranked by that score among the singular
+  /// candidates at the same corner (maxPerSingularCorner) instead of on its curve sides. Its
+  /// score w_P, which the LP sees, stays the regular one. Off: the paper's pruning.
+  bool singularCorners = true;
+  /// Singular corners apply only where |β − α| exceeds this (radians): quads (30° on a sphere,
+  /// 18° at χ < 0), not triangles (12°, 9°), whose corners at β the regular score already ranks
+  /// near the regular ones (s_shape 0.89 at 12°), and where the singular pool only added
+  /// candidates in the synthetic study.
+  double singularMinDeviation = std::numbers::pi / 12;
+  /// Keep a singular candidate only when it is among the this-many best singular candidates at its
+  /// singular corner (ties kept). With maxPerCurveSide 0 every candidate is kept.
+  int maxPerSingularCorner = 8;
   /// Per-sample descriptors for the edge-consistency term (#samples × k, e.g. the HKS); empty
   /// gives d(c) = 0, s_edge = 1.
   Eigen::MatrixXd sampleDescriptors;
@@ -57,7 +76,13 @@ struct CandidatePatch {
   /// incoming curve, scaled by 2π / (angle sum) at an interior vertex so that angle defects do not
   /// bias it (unscaled at a boundary vertex, where a grid corner has a true 90°).
   std::vector<double> cornerAngles;
-  double score = 0;  ///< w_P
+  double score = 0;  ///< w_P, every corner against α
+  /// w_P with the singular corner against the singular angle (the rank of a singular candidate);
+  /// 0 when singularCorner is −1.
+  double singularScore = 0;
+  /// The corner (index into `corners`) scored against the singular angle, the one farthest from α
+  /// (CandidatePatchOptions::singularCorners); −1 when every corner is scored against α.
+  int singularCorner = -1;
 };
 
 /// Counters of the patch stage. Every enumerated cycle ends in exactly one of the buckets after
@@ -69,8 +94,10 @@ struct CandidatePatchStats {
   std::int64_t notSeparating = 0;  ///< the sides meet (Definition 2(ii)-(iii)), e.g. around a handle
   std::int64_t degenerate = 0;     ///< the perturbed loop collapses
   std::int64_t emptySide = 0;      ///< one side has no face
-  std::int64_t dominated = 0;      ///< out-scored on some curve side by maxPerCurveSide others
+  std::int64_t dominated = 0;      ///< out-scored on some curve side by maxPerCurveSide others (a
+                                   ///< singular candidate: at its corner by maxPerSingularCorner)
   std::int64_t candidates = 0;     ///< the rest: the candidate patches
+  std::int64_t singular = 0;       ///< of the candidates, the singular ones (singularCorners)
   double seconds = 0;
 };
 

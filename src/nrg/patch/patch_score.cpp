@@ -11,11 +11,26 @@
 
 namespace nrg {
 
-double shapeScore(std::span<const double> cornerAngles, const RegularityScoreOptions& options) {
+double shapeScore(std::span<const double> cornerAngles, const RegularityScoreOptions& options, double singularAngle) {
   if (cornerAngles.empty()) return 0;
   const double alpha = std::numbers::pi - 2 * std::numbers::pi / static_cast<double>(cornerAngles.size());
-  double worst = 0;
-  for (const double a : cornerAngles) worst = std::max(worst, std::abs(a - alpha));
+  // The largest and second largest deviation from α: a singular corner replaces the largest.
+  double worst = 0, second = 0;
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < cornerAngles.size(); ++i) {
+    const double d = std::abs(cornerAngles[i] - alpha);
+    if (d > worst) {
+      second = worst;
+      worst = d;
+      at = i;
+    } else {
+      second = std::max(second, d);
+    }
+  }
+  if (singularAngle > 0) {
+    // Making any corner but the worst one singular leaves the worst: only the worst is worth trying.
+    worst = std::min(worst, std::max(second, std::abs(cornerAngles[at] - singularAngle)));
+  }
   return std::exp(-worst * worst / (2 * options.sigma * options.sigma));
 }
 
@@ -26,7 +41,7 @@ double edgeScore(std::span<const double> curveDistances) {
 }
 
 double regularityScore(const PatchScoreInput& patch, const RegularityScoreOptions& options) {
-  return shapeScore(patch.cornerAngles, options) * edgeScore(patch.curveDistances);
+  return shapeScore(patch.cornerAngles, options, patch.singularAngle) * edgeScore(patch.curveDistances);
 }
 
 std::vector<double> curveDescriptorDistances(const CandidateCurveSet& curves, const Eigen::MatrixXd& descriptors) {

@@ -21,6 +21,11 @@ struct PatchScoreInput {
   std::span<const double> cornerAngles;         ///< interior angles (radians, intrinsic, see below)
   std::span<const double> curveDistances;       ///< d(c) ∈ [0, 1] of each loop curve
   double area = 0;                              ///< inside area, mesh units²
+  /// The interior angle at a singular point of the lattice the patch's surface needs (radians):
+  /// 2π/(η − 1) on a closed surface of χ > 0, 2π/(η + 1) of χ < 0; 0 when it needs none. The
+  /// candidate stage calls the score with 0, for w_P, and then with the angle, to rank singular
+  /// candidates (CandidatePatchOptions::singularCorners).
+  double singularAngle = 0;
 };
 
 /// A regularity score: larger is better, ≥ 0.
@@ -32,11 +37,14 @@ struct RegularityScoreOptions {
 };
 
 /// s_shape = exp(−a_P² / 2σ²), a_P the largest deviation of a corner angle from the regular angle
-/// α = π − 2π/n (π/3 for triangles, π/2 for quads).
-[[nodiscard]] double shapeScore(std::span<const double> cornerAngles, const RegularityScoreOptions& options = {});
+/// α = π − 2π/n (π/3 for triangles, π/2 for quads). With a singular angle β > 0, one corner may
+/// deviate from β instead (the corner of a singular point: a cube's 120° among quads), and a_P is
+/// the smaller of the two maxima.
+[[nodiscard]] double shapeScore(std::span<const double> cornerAngles, const RegularityScoreOptions& options = {},
+                                double singularAngle = 0);
 /// s_edge = min over the loop's curves of 1 − d(c) (1 for no curves).
 [[nodiscard]] double edgeScore(std::span<const double> curveDistances);
-/// w_P = s_shape · s_edge (Sec. 4.1).
+/// w_P = s_shape · s_edge (Sec. 4.1), s_shape with the patch's singular angle.
 [[nodiscard]] double regularityScore(const PatchScoreInput& patch, const RegularityScoreOptions& options = {});
 
 /// d(c) for every curve: the relative difference of the samples' descriptors (#samples × k, e.g.

@@ -280,12 +280,7 @@ TEST(CandidatePatches, PluggableScoreAndDescriptors) {
 // the cube's corners (120° there) fall behind quads through the extras; ranked as singular
 // candidates at their corners they stay. Either way the score w_P the LP sees is the paper's.
 TEST(CandidatePatches, TheCubeCornersOfASphereSurviveThePruning) {
-  SyntheticPatternOptions so;
-  so.genus = 0;
-  so.lattice = SyntheticLattice::Quad;
-  so.extra = 1;
-  so.seed = 1001003;
-  const SyntheticPattern sp = makeSyntheticPattern(so);
+  const SyntheticPattern sp = test::studySphereQuads();
   // The candidate stage as detection runs it: d_max = 4 d_s, HKS descriptors for s_edge.
   CandidateOptions co;
   co.maxDistanceFactor = 4;

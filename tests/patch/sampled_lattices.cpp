@@ -132,6 +132,15 @@ SampledLattice icosahedronOnSphere(int subdivisions, int level) {
   return L;
 }
 
+SyntheticPattern studySphereQuads() {
+  SyntheticPatternOptions so;
+  so.genus = 0;
+  so.lattice = SyntheticLattice::Quad;
+  so.extra = 1;
+  so.seed = 1001003;
+  return makeSyntheticPattern(so);
+}
+
 bool sameCycle(const std::vector<int>& cycle, const std::vector<int>& reference) {
   const std::size_t n = reference.size();
   if (cycle.size() != n) return false;

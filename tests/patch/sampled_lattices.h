@@ -3,6 +3,7 @@
 #pragma once
 
 #include "nrg/mesh/mesh.h"
+#include "nrg/synth/synthetic_pattern.h"
 
 #include <string>
 #include <vector>
@@ -36,6 +37,9 @@ SampledLattice cubeOnSphere(int n = 8);
 SampledLattice icosahedronOnSphere(int subdivisions = 3, int level = 0);
 
 /// True when `cycle` lists the same cycle as `reference` (up to rotation and reversal).
+/// The synthetic study's first sphere quad pattern (`nrg synth --genus 0 --pattern quad --extra 1
+/// --seed 1001003`): a cube of 3 × 3 quads a face, 56 points, 8 of valence 3, and 56 extras.
+SyntheticPattern studySphereQuads();
 bool sameCycle(const std::vector<int>& cycle, const std::vector<int>& reference);
 
 }  // namespace nrg::test

@@ -314,12 +314,7 @@ TEST(DetectStructure, TwoComponentsKeepTheirOwnPatterns) {
 // candidates (CandidatePatchOptions::singularCorners) and the whole cube is found; ranked on their
 // curve sides against 90°, as the paper does, none is a candidate and the 8 corners are missed.
 TEST(DetectStructure, ASphereQuadLatticeKeepsItsCubeCorners) {
-  SyntheticPatternOptions so;
-  so.genus = 0;
-  so.lattice = SyntheticLattice::Quad;
-  so.extra = 1;
-  so.seed = 1001003;
-  const SyntheticPattern sp = makeSyntheticPattern(so);
+  const SyntheticPattern sp = test::studySphereQuads();
   DetectOptions o;
   o.samples = sp.samples;
   o.maxDistanceFactor = 4;  // the synthetic study's

@@ -286,12 +286,7 @@ CandidatePatchSet computeCandidatePatches(const Mesh& mesh, const CandidateCurve
               const double singular = score(input);
               if (singular > p.score) {
                 p.singularScore = singular;
-                // The corner the singular angle frees: the one farthest from α.
-                std::size_t far = 0;
-                for (std::size_t i = 1; i < p.cornerAngles.size(); ++i) {
-                  if (std::abs(p.cornerAngles[i] - alpha) > std::abs(p.cornerAngles[far] - alpha)) far = i;
-                }
-                p.singularCorner = static_cast<int>(far);
+                p.singularCorner = static_cast<int>(farthestFromRegular(p.cornerAngles));
               }
             }
             results[k] = std::move(p);
@@ -351,16 +346,15 @@ CandidatePatchSet computeCandidatePatches(const Mesh& mesh, const CandidateCurve
                                                   return p.score >= sideThreshold[side(cs)];
                                                 });
       if (keep) {
-        if (p.singularCorner >= 0) ++out.stats.singular;
         kept.push_back(std::move(p));
       } else {
         ++out.stats.dominated;
       }
     }
     out.patches = std::move(kept);
-  } else {
-    for (const auto& p : out.patches) out.stats.singular += p.singularCorner >= 0 ? 1 : 0;
   }
+  out.stats.singular = std::count_if(out.patches.begin(), out.patches.end(),
+                                     [](const CandidatePatch& p) { return p.singularCorner >= 0; });
   out.stats.candidates = static_cast<std::int64_t>(out.patches.size());
   out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

@@ -11,26 +11,33 @@
 
 namespace nrg {
 
+namespace {
+
+double regularAngle(std::size_t corners) {
+  return std::numbers::pi - 2 * std::numbers::pi / static_cast<double>(corners);
+}
+
+}  // namespace
+
+std::size_t farthestFromRegular(std::span<const double> cornerAngles) {
+  const double alpha = regularAngle(cornerAngles.size());
+  std::size_t at = 0;
+  for (std::size_t i = 1; i < cornerAngles.size(); ++i) {
+    if (std::abs(cornerAngles[i] - alpha) > std::abs(cornerAngles[at] - alpha)) at = i;
+  }
+  return at;
+}
+
 double shapeScore(std::span<const double> cornerAngles, const RegularityScoreOptions& options, double singularAngle) {
   if (cornerAngles.empty()) return 0;
-  const double alpha = std::numbers::pi - 2 * std::numbers::pi / static_cast<double>(cornerAngles.size());
-  // The largest and second largest deviation from α: a singular corner replaces the largest.
-  double worst = 0, second = 0;
-  std::size_t at = 0;
+  const double alpha = regularAngle(cornerAngles.size());
+  // A singular corner can only lower a_P in place of the worst corner; the others keep theirs.
+  const std::size_t at = farthestFromRegular(cornerAngles);
+  double worst = std::abs(cornerAngles[at] - alpha), others = 0;
   for (std::size_t i = 0; i < cornerAngles.size(); ++i) {
-    const double d = std::abs(cornerAngles[i] - alpha);
-    if (d > worst) {
-      second = worst;
-      worst = d;
-      at = i;
-    } else {
-      second = std::max(second, d);
-    }
+    if (i != at) others = std::max(others, std::abs(cornerAngles[i] - alpha));
   }
-  if (singularAngle > 0) {
-    // Making any corner but the worst one singular leaves the worst: only the worst is worth trying.
-    worst = std::min(worst, std::max(second, std::abs(cornerAngles[at] - singularAngle)));
-  }
+  if (singularAngle > 0) worst = std::min(worst, std::max(others, std::abs(cornerAngles[at] - singularAngle)));
   return std::exp(-worst * worst / (2 * options.sigma * options.sigma));
 }
 

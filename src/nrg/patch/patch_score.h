@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <functional>
 #include <numbers>
 #include <span>
@@ -36,6 +37,9 @@ struct RegularityScoreOptions {
   double sigma = std::numbers::pi / 4;  ///< σ of s_shape (radians)
 };
 
+/// The index of the corner whose angle deviates most from the regular angle α = π − 2π/n (the
+/// first of equal ones); 0 for no corners.
+[[nodiscard]] std::size_t farthestFromRegular(std::span<const double> cornerAngles);
 /// s_shape = exp(−a_P² / 2σ²), a_P the largest deviation of a corner angle from the regular angle
 /// α = π − 2π/n (π/3 for triangles, π/2 for quads). With a singular angle β > 0, one corner may
 /// deviate from β instead (the corner of a singular point: a cube's 120° among quads), and a_P is
